@@ -150,21 +150,31 @@ struct Simulation::Impl {
       case CommandKind::gripper_grab: {
         if (v.held_payload) return note(NotificationKind::rejected, "already holding a payload");
         const double reach = v.airframe.grab_reach;
+        // The nearest free payload (of the type asked for) within reach below the body.
+        std::optional<std::size_t> best;
+        double best_distance = 0.0;
         for (std::size_t i = 0; i < objects.size(); ++i) {
           const auto& o = objects[i];
           if (o.kind != ObjectKind::payload) continue;
+          if (!c.payload.empty() && o.type != c.payload) continue;
           bool held_elsewhere = false;
           for (const auto& other : vehicles) held_elsewhere |= other->held_payload == i;
           if (held_elsewhere) continue;
           const Eigen::Vector3d d = in.position - (o.position + Eigen::Vector3d(0, 0, o.size.z()));
-          if (d.head<2>().norm() <= std::max(0.5, 0.5 * reach) && d.z() >= -0.2 && d.z() <= reach) {
-            v.held_payload = i;
-            set_extra_mass(v, o.mass);
-            note(NotificationKind::accepted, "");
-            return note(NotificationKind::completed, "grabbed " + o.id);
+          if (d.head<2>().norm() <= std::max(0.5, 0.5 * reach) && d.z() >= -0.2 && d.z() <= reach &&
+              (!best || d.norm() < best_distance)) {
+            best = i;
+            best_distance = d.norm();
           }
         }
-        return note(NotificationKind::rejected, "no payload within reach");
+        if (best) {
+          v.held_payload = *best;
+          set_extra_mass(v, objects[*best].mass);
+          note(NotificationKind::accepted, "");
+          return note(NotificationKind::completed, "grabbed " + objects[*best].id);
+        }
+        return note(NotificationKind::rejected, c.payload.empty() ? std::string("no payload within reach")
+                                                                  : "no payload of type '" + c.payload + "' within reach");
       }
       case CommandKind::gripper_release: {
         if (!v.held_payload) return note(NotificationKind::rejected, "not holding a payload");
@@ -398,5 +408,6 @@ void Simulation::set_consumption_factor(std::size_t v, double factor) {
 void Simulation::set_battery_pct(std::size_t v, double pct) { impl_->vehicles.at(v)->battery.set_remaining_pct(pct); }
 Eigen::Vector3d Simulation::wind() const { return impl_->wind.velocity(); }
 const WorldSpec& Simulation::world() const { return impl_->world; }
+const std::vector<WorldObject>& Simulation::objects() const { return impl_->objects; }
 
 }  // namespace ama::sim

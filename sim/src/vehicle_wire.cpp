@@ -55,6 +55,10 @@ ama_vehicle_wire_VehicleCommand to_wire(const vehicle::VehicleCommand& c, const 
   m.yaw_rate = c.yaw_rate;
   m.turns = c.turns;
   m.gimbal_pitch = c.gimbal_pitch;
+  // At most kMaxPayloadTypeLength characters (the gripper module refuses longer types).
+  static_assert(sizeof m.payload == vehicle::kMaxPayloadTypeLength + 1);
+  std::strncpy(m.payload, c.payload.c_str(), sizeof m.payload - 1);
+  m.payload[sizeof m.payload - 1] = '\0';
   return m;
 }
 
@@ -75,6 +79,9 @@ Result<vehicle::VehicleCommand> from_wire(const ama_vehicle_wire_VehicleCommand&
   c.yaw_rate = m.yaw_rate;
   c.turns = m.turns;
   c.gimbal_pitch = m.gimbal_pitch;
+  const std::size_t n = ::strnlen(m.payload, sizeof m.payload);
+  if (n == sizeof m.payload) return Failure{"payload type not terminated"};
+  c.payload.assign(m.payload, n);
   return c;
 }
 

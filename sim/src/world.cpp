@@ -58,6 +58,7 @@ Result<WorldSpec> parse_world(const std::string& json_text) {
         read(o, "radius", obj.radius);
         read_vec3(o, "size", obj.size);
         read(o, "mass", obj.mass);
+        read(o, "type", obj.type);
         if (o.contains("polygon"))
           for (const auto& p : o.at("polygon")) obj.polygon.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
         if (obj.kind == ObjectKind::no_fly && obj.polygon.size() < 3)

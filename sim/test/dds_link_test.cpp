@@ -23,6 +23,10 @@ TEST(VehicleWire, RoundTripsEveryMessage) {
   EXPECT_EQ(c2.value().kind, vehicle::CommandKind::go_to);
   EXPECT_EQ(c2.value().target, c.target);
   EXPECT_EQ(c2.value().speed, 7.0);
+  auto g2 = wire::from_wire(wire::to_wire(VehicleCommand::gripper_grab(43, "letter"), id));
+  ASSERT_TRUE(g2.ok()) << g2.reason();
+  EXPECT_EQ(g2.value().kind, vehicle::CommandKind::gripper_grab);
+  EXPECT_EQ(g2.value().payload, "letter");
 
   vehicle::VehicleState s;
   s.time = 3.25;

@@ -199,6 +199,7 @@ TEST(Flight, GimbalAndGripper) {
   box.position = Eigen::Vector3d(10.0, 0.0, 0.0);
   box.size = Eigen::Vector3d(0.3, 0.3, 0.2);
   box.mass = 0.5;
+  box.type = "parcel";
   w.objects.push_back(box);
   Simulation sim(w);
   const std::size_t v = sim.add_vehicle(VehicleSpec{}, airframe_named("large_quad"));
@@ -220,8 +221,11 @@ TEST(Flight, GimbalAndGripper) {
   EXPECT_EQ(run(VehicleCommand::gripper_grab(4), 1.0), "rejected");  // nothing below
   ASSERT_EQ(run(VehicleCommand::go_to(5, 10.0, 0.0, 1.2, 3.0), 60.0), "completed");
   sim.advance(5.0);
-  ASSERT_EQ(run(VehicleCommand::gripper_grab(6), 1.0), "completed");
+  EXPECT_EQ(run(VehicleCommand::gripper_grab(60, "letter"), 1.0), "rejected");  // not of that type
+  EXPECT_FALSE(sim.state(v).payload_held);
+  ASSERT_EQ(run(VehicleCommand::gripper_grab(6, "parcel"), 1.0), "completed");
   EXPECT_TRUE(sim.state(v).payload_held);
+  EXPECT_GT(sim.objects()[0].position.z(), 0.5);  // carried under the body
   ASSERT_EQ(run(VehicleCommand::go_to(7, 20.0, 0.0, 5.0, 3.0), 60.0), "completed");
   sim.advance(20.0);
   EXPECT_NEAR(sim.truth(v).position.z(), 5.0, 0.1) << "holds altitude with the extra mass";

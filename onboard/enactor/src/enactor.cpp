@@ -78,7 +78,7 @@ bool Enactor::take(LabelId label) {
   return true;
 }
 
-EnactorStep Enactor::step() {
+EnactorStep Enactor::step(bool may_act) {
   EnactorStep r;
   r.from = state_.state;
   r.to = state_.state;
@@ -106,6 +106,10 @@ EnactorStep Enactor::step() {
     }
     r.kind = StepKind::unexpected_event;
     r.unexpected_name = std::move(name);
+    return r;
+  }
+  if (!may_act) {
+    r.kind = StepKind::waiting;
     return r;
   }
   const auto edges = lts.out(state_.state);

@@ -54,8 +54,30 @@ ModuleRegistry builtin_module_registry() {
           if (j.contains("angles_deg")) angles = j.at("angles_deg").get<std::vector<double>>();
           return std::unique_ptr<Module>(std::make_unique<GimbalModule>(std::move(angles)));
         }));
-  r.add("gripper", guarded([](const nlohmann::json&) -> Made {
-          return std::unique_ptr<Module>(std::make_unique<GripperModule>());
+  r.add("gripper", guarded([](const nlohmann::json& j) -> Made {
+          GripperOptions o;
+          if (j.contains("types")) {
+            if (!j.at("types").is_object()) return Failure{"gripper: 'types' must map indices to payload types"};
+            for (const auto& [index, type] : j.at("types").items()) {
+              o.types[index] = type.get<std::string>();
+              if (o.types[index].size() > vehicle::kMaxPayloadTypeLength)
+                return Failure{"gripper: payload type '" + o.types[index] + "' longer than " +
+                               std::to_string(vehicle::kMaxPayloadTypeLength) + " characters"};
+            }
+          }
+          if (j.contains("pick_height")) {
+            o.pick_height = j.at("pick_height").get<double>();
+            if (!(*o.pick_height > 0.0)) return Failure{"gripper: pick_height must be positive"};
+          }
+          if (j.contains("grid")) {
+            auto g = grid_geometry_from_json(j.at("grid"));
+            if (!g) return Failure{"gripper: " + g.reason()};
+            o.grid = g.value();
+          }
+          o.tolerance = number_or(j, "tolerance", o.tolerance);
+          o.timeout_s = number_or(j, "timeout_s", o.timeout_s);
+          if (!(o.tolerance > 0.0) || !(o.timeout_s > 0.0)) return Failure{"gripper: tolerance and timeout_s must be positive"};
+          return std::unique_ptr<Module>(std::make_unique<GripperModule>(std::move(o)));
         }));
   r.add("iterator", guarded([](const nlohmann::json& j) -> Made {
           return std::unique_ptr<Module>(std::make_unique<IteratorModule>(cells_of(j, "locations")));

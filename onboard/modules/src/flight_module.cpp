@@ -17,19 +17,19 @@ StartResult FlightModule::start(std::string_view action, ModuleContext& context)
     if (!s.armed) arm_ = context.send(vehicle::VehicleCommand::arm(0));
     command_ = context.send(vehicle::VehicleCommand::takeoff(0, takeoff_altitude_));
     pending_event_ = "takeoff_done";
-    return StartResult::started();
+    return StartResult::until({pending_event_});
   }
   if (n.base == "land") {
     if (!s.armed && s.landed) return StartResult::answered("landed");
     command_ = context.send(vehicle::VehicleCommand::land(0));
     pending_event_ = "landed";
-    return StartResult::started();
+    return StartResult::until({pending_event_});
   }
   const auto k = detail::parse_index(n.indices[0]);
   if (!k || *k >= heights_.size()) return StartResult::failed(std::string(action) + ": no such height");
   command_ = context.send(vehicle::VehicleCommand::go_to(0, s.position[0], s.position[1], s.home[2] + heights_[*k]));
   pending_event_ = format_indexed("height_reached", n.indices, n.dotted);
-  return StartResult::started();
+  return StartResult::until({pending_event_});
 }
 
 void FlightModule::poll(ModuleContext& context, ModuleOutput& out) {

@@ -27,7 +27,7 @@ StartResult GimbalModule::start(std::string_view action, ModuleContext& context)
     pending_event_ = format_indexed("tilted", n.indices, n.dotted);
   }
   command_ = context.send(vehicle::VehicleCommand::set_gimbal_pitch(0, deg * std::numbers::pi / 180.0));
-  return StartResult::started();
+  return StartResult::until({pending_event_});
 }
 
 void GimbalModule::poll(ModuleContext& context, ModuleOutput& out) {

@@ -68,7 +68,7 @@ StartResult GridMotionModule::start(std::string_view action, ModuleContext& cont
   command_ = context.send(vehicle::VehicleCommand::go_to(0, p[0], p[1], p[2], speed_));
   pending_event_ = format_indexed("arrived", n.indices, n.dotted);
   pending_action_ = std::string(action);
-  return StartResult::started();
+  return StartResult::until({pending_event_});
 }
 
 void GridMotionModule::poll(ModuleContext& context, ModuleOutput& out) {

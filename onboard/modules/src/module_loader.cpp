@@ -97,6 +97,7 @@ StartResult ModuleLoader::start(const std::string& id, std::string_view action, 
     return StartResult::failed("module '" + id + "' does not perform '" + std::string(action) + "'");
   StartResult r = it->second.module->start(local, context);
   for (auto& e : r.events) e = translate(it->second.names->to_controller, e);
+  for (auto& e : r.completions) e = translate(it->second.names->to_controller, e);
   return r;
 }
 

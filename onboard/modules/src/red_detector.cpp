@@ -34,7 +34,7 @@ RedDetection detect_red(const vehicle::CameraFrame& frame, const RedDetectorPara
 
 StartResult RedDetectorModule::start(std::string_view /*action*/, ModuleContext& context) {
   waiting_since_ = context.time();
-  return StartResult::started();
+  return StartResult::until({"red_found", "red_not_found"});
 }
 
 void RedDetectorModule::poll(ModuleContext& context, ModuleOutput& out) {

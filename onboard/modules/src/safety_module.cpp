@@ -13,13 +13,13 @@ StartResult SafetyModule::start(std::string_view action, ModuleContext& context)
     if (on_ground) return StartResult::answered("held");
     command_ = context.send(vehicle::VehicleCommand::hold(0));
     hold_until_ = context.time() + hold_time_s_;
-    return StartResult::started();
+    return StartResult::until({"held"});
   }
   if (on_ground) return StartResult::answered("landed");
   awaiting_landing_ = true;
   command_ =
       context.send(action == "land" ? vehicle::VehicleCommand::land(0) : vehicle::VehicleCommand::return_to_launch(0));
-  return StartResult::started();
+  return StartResult::until({"landed"});
 }
 
 void SafetyModule::poll(ModuleContext& context, ModuleOutput& out) {

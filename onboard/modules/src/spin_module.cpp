@@ -9,7 +9,7 @@ bool SpinModule::performs(std::string_view action) const { return action == "spi
 
 StartResult SpinModule::start(std::string_view /*action*/, ModuleContext& context) {
   command_ = context.send(vehicle::VehicleCommand::spin(0, rate_deg_s_ * std::numbers::pi / 180.0, turns_));
-  return StartResult::started();
+  return StartResult::until({"spin_done"});
 }
 
 void SpinModule::poll(ModuleContext& context, ModuleOutput& out) {

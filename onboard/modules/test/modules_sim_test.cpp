@@ -95,6 +95,91 @@ TEST(ModulesOnSim, GripperPicksThePayloadUnderneath) {
   EXPECT_FALSE(f.link->state().payload_held);
 }
 
+/// A depot of typed payloads at the centre of cell 3 of a 2 x 2 grid of 10 m cells.
+sim::WorldSpec depot_world() {
+  sim::WorldSpec w;
+  for (const char* type : {"letter", "parcel"}) {
+    sim::WorldObject box;
+    box.id = std::string(type) + "_1";
+    box.type = type;
+    box.kind = sim::ObjectKind::payload;
+    box.position = Eigen::Vector3d(10.0, 10.0, 0.0);  // centre of cell 3
+    box.size = Eigen::Vector3d(0.3, 0.3, 0.2);
+    w.objects.push_back(box);
+  }
+  return w;
+}
+
+GridGeometry depot_grid() {
+  GridGeometry g;
+  g.origin_x = -5.0;
+  g.origin_y = -5.0;
+  g.cell_size = 10.0;
+  g.columns = 2;
+  g.rows = 2;
+  g.altitude = 6.0;
+  return g;
+}
+
+const sim::WorldObject& object(const sim::Simulation& s, const std::string& id) {
+  for (const auto& o : s.objects())
+    if (o.id == id) return o;
+  throw std::runtime_error("no object " + id);
+}
+
+TEST(ModulesOnSim, GripperDescendsToTheCellCentrePicksTheTypeAskedForAndClimbsBack) {
+  SimFixture f(depot_world());
+  f.take_off(6.0);
+  GridMotionModule m(depot_grid(), 0.0);
+  ASSERT_TRUE(m.start("go[3]", f.harness->context).ok);
+  ASSERT_EQ(f.harness->run(m, 60.0).events, std::vector<std::string>{"arrived[3]"});
+  GripperOptions o;
+  o.types = {{"2", "parcel"}};
+  o.pick_height = 1.0;
+  o.grid = depot_grid();
+  GripperModule g(o);
+  const auto started = g.start("grab[2]", f.harness->context);
+  ASSERT_TRUE(started.ok) << started.fault;
+  EXPECT_EQ(started.completions, std::vector<std::string>{"grabbed[2]"});
+  double lowest = 100.0;
+  ModuleOutput out;
+  for (int i = 0; i < 1200 && out.events.empty() && out.faults.empty(); ++i) {
+    f.harness->step();
+    g.poll(f.harness->context, out);
+    lowest = std::min(lowest, f.link->state().position[2]);
+  }
+  ASSERT_EQ(out.events, std::vector<std::string>{"grabbed[2]"}) << (out.faults.empty() ? "" : out.faults[0]);
+  EXPECT_LT(lowest, f.link->state().home[2] + 1.0 + o.tolerance);  // it went down to the payload
+  EXPECT_NEAR(f.link->state().position[2], 6.0, 2.0);  // and came back up
+  EXPECT_TRUE(f.link->state().payload_held);
+  EXPECT_GT(object(f.simulation, "parcel_1").position.z(), 2.0);  // carried
+  EXPECT_EQ(object(f.simulation, "letter_1").position.z(), 0.0);  // the other type stayed
+  // Released over cell 0: dropped on the ground at its centre.
+  ASSERT_TRUE(m.start("go[0]", f.harness->context).ok);
+  ASSERT_EQ(f.harness->run(m, 60.0).events, std::vector<std::string>{"arrived[0]"});
+  ASSERT_TRUE(g.start("release[2]", f.harness->context).ok);
+  ASSERT_EQ(f.harness->run(g, 60.0).events, std::vector<std::string>{"released[2]"});
+  const auto& parcel = object(f.simulation, "parcel_1");
+  EXPECT_EQ(parcel.position.z(), 0.0);
+  EXPECT_LT(std::hypot(parcel.position.x(), parcel.position.y()), 0.5);  // centre of cell 0
+  EXPECT_FALSE(f.link->state().payload_held);
+}
+
+TEST(ModulesOnSim, GripperFaultsWhenNoPayloadOfTheTypeIsThere) {
+  SimFixture f(depot_world());
+  f.take_off(6.0);
+  GripperOptions o;
+  o.types = {{"1", "medicine"}};
+  o.pick_height = 1.0;
+  GripperModule g(o);
+  ASSERT_TRUE(g.start("grab[1]", f.harness->context).ok);
+  const auto out = f.harness->run(g, 60.0);
+  EXPECT_TRUE(out.events.empty());
+  ASSERT_EQ(out.faults.size(), 1u);
+  EXPECT_NE(out.faults[0].find("no payload of type 'medicine'"), std::string::npos) << out.faults[0];
+  EXPECT_FALSE(f.link->state().payload_held);
+}
+
 TEST(ModulesOnSim, BatteryMonitorSeesTheSimulatedBattery) {
   SimFixture f;
   BatteryMonitorModule b(40.0);

@@ -1,5 +1,6 @@
 #include "ama/onboard/lockstep_runtime.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace ama::onboard {
@@ -16,6 +17,8 @@ const char* to_string(LogKind k) {
       return "unexpected_event";
     case LogKind::ignored_event:
       return "ignored_event";
+    case LogKind::completed:
+      return "completed";
     case LogKind::hot_swap:
       return "hot_swap";
     case LogKind::update_rejected:
@@ -98,6 +101,7 @@ Result<bool> LockstepRuntime::deploy(Controller controller) {
   table_ = std::move(table);
   fallback_.reset();
   updates_.clear();
+  awaited_.clear();
   finished_ = false;
   segment_ = Segment::old_mission;
   add_log(LogKind::deployed, enactor_->state(), enactor_->state(), c->name(), {}, join(loader_.bound()));
@@ -196,7 +200,17 @@ void LockstepRuntime::accept_event(const std::string& module, const std::string&
   const Controller& c = enactor_->controller();
   const auto label = c.alphabet().find(name);
   const std::string* owner = label ? table_.module_of(*label) : nullptr;
-  if (!owner || *owner != module) {
+  const bool modelled = owner && *owner == module;
+  if (const auto a = awaited_.find(module);
+      a != awaited_.end() && std::find(a->second.begin(), a->second.end(), name) != a->second.end()) {
+    awaited_.erase(a);
+    if (!modelled) {
+      const StateId s = enactor_->state();
+      add_log(LogKind::completed, s, s, name, module, "the end of an action the controller does not model");
+      return;
+    }
+  }
+  if (!modelled) {
     const StateId s = enactor_->state();
     add_log(LogKind::ignored_event, s, s, name, module,
             owner ? "bound to module " + *owner : "no binding in the running controller");
@@ -207,7 +221,7 @@ void LockstepRuntime::accept_event(const std::string& module, const std::string&
 
 void LockstepRuntime::enact() {
   for (std::size_t i = 0; i < options_.max_transitions_per_tick && !finished_; ++i) {
-    const EnactorStep s = enactor_->step();
+    const EnactorStep s = enactor_->step(awaited_.empty());
     switch (s.kind) {
       case StepKind::event_taken:
         add_log(LogKind::event, s.from, s.to, enactor_->controller().alphabet().name(*s.label));
@@ -245,6 +259,7 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
   const std::string& name = enactor_->controller().alphabet().name(*s.label);
   const std::string* module = table_.module_of(*s.label);
   add_log(LogKind::action, s.from, s.to, name, module ? *module : std::string{});
+  const std::size_t action_entry = log_.size() - 1;
   if (const auto phase = updates_.observe(*enactor_, s)) {
     add_log(LogKind::phase, s.to, s.to, to_string(*phase));
     if (*phase == UpdatePhase::started_new) segment_ = Segment::new_mission;
@@ -257,6 +272,7 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
         engage_fallback(FallbackReason::module_fault, "reconfigure: " + r.reason());
         return;
       }
+      std::erase_if(awaited_, [&](const auto& a) { return !loader_.is_bound(a.first); });
       add_log(LogKind::reconfigured, s.to, s.to, name, {},
               "bound [" + join(p.modules_bind) + "] unbound [" + join(p.modules_unbind) + "] now [" +
                   join(loader_.bound()) + "]");
@@ -270,6 +286,20 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
     if (!fallback_.active()) engage_fallback(FallbackReason::module_fault, *module + ": " + r.fault);
     return;
   }
+  // An action whose end the controller does not model (e.g. a grab with no `grabbed` event)
+  // holds the controller's next action until the module reports that end.
+  if (!r.completions.empty()) {
+    const Controller& c = enactor_->controller();
+    const bool modelled = std::any_of(r.completions.begin(), r.completions.end(), [&](const std::string& e) {
+      const auto label = c.alphabet().find(e);
+      const std::string* owner = label ? table_.module_of(*label) : nullptr;
+      return owner && *owner == *module;
+    });
+    if (!modelled) {
+      awaited_[*module] = r.completions;
+      log_[action_entry].detail = "until " + join(r.completions) + " (not in the model)";
+    }
+  }
   for (const auto& e : r.events) accept_event(*module, e);
 }
 
@@ -278,6 +308,7 @@ void LockstepRuntime::engage_fallback(FallbackReason reason, std::string detail)
   const StateId before = enactor_->state();
   fallback_.engage(*enactor_, reason, detail, time_);
   updates_.clear();
+  awaited_.clear();
   table_ = BindingTable(enactor_->controller());
   auto r = loader_.bind_exactly(table_.modules(), context_);
   if (!r) last_error_ = "fallback modules: " + r.reason();
@@ -299,6 +330,7 @@ RuntimeStatus LockstepRuntime::status() const {
   s.update = updates_.progress();
   s.segment = segment_;
   s.bound_modules = loader_.bound();
+  for (const auto& a : awaited_) s.awaited_modules.push_back(a.first);
   s.last_error = last_error_;
   return s;
 }

@@ -342,6 +342,58 @@ TEST(LockstepRuntime, DeliveryWithTheGripper) {
   EXPECT_TRUE(v.state().landed);
 }
 
+
+// As in the paper's Example 1, the model has no `grabbed` / `released` events: grab and release
+// are single controllable actions. The runtime still waits for the gripper to finish before the
+// controller's next action (a departure with the gripper still closing would lose the package).
+TEST(LockstepRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
+  test::FakeVehicle v;
+  v.payloads = {{15.0, 5.0, 0.0}};  // centre of cell 1
+  LockstepRuntime rt(v);
+  test::store_patrol_modules(rt, 1.0);
+  ASSERT_TRUE(rt.store_module(ModulePackage{"gripper", "gripper", nlohmann::json::object(), {}}));
+  const std::vector<test::ActionSpec> actions{{"takeoff", true}, {"takeoff_done", false}, {"go[1]", true},
+                                              {"arrived[1]", false}, {"grab[1]", true},   {"go[2]", true},
+                                              {"arrived[2]", false}, {"release[1]", true}, {"go[0]", true},
+                                              {"arrived[0]", false}, {"land", true},      {"landed", false}};
+  std::vector<test::TransitionSpec> ts;
+  for (StateId s = 0; s < actions.size(); ++s) ts.push_back({s, actions[s].name, s + 1});
+  std::vector<ActionBinding> b;
+  for (const auto& a : actions) {
+    const std::string m = a.name.rfind("go", 0) == 0 || a.name.rfind("arrived", 0) == 0 ? "motion"
+                          : a.name.find("[1]") != std::string::npos                      ? "gripper"
+                                                                                         : "flight";
+    b.push_back({a.name, m});
+  }
+  ASSERT_TRUE(rt.deploy(test::make_controller("BareDelivery", actions, actions.size() + 1, 0, ts, b)));
+  bool held_while_grabbing = false;
+  ASSERT_TRUE(rt.run_until(
+      [&] {
+        held_while_grabbing |= rt.status().awaited_modules == std::vector<std::string>{"gripper"};
+        return rt.status().finished;
+      },
+      200.0));
+  EXPECT_TRUE(held_while_grabbing);
+  EXPECT_FALSE(rt.status().fallback.has_value());
+  EXPECT_EQ(test::labels(rt, LogKind::completed), (std::vector<std::string>{"grabbed[1]", "released[1]"}));
+  EXPECT_TRUE(test::labels(rt, LogKind::ignored_event).empty());
+  // Each gripper action ends before the next action starts.
+  const auto& log = rt.log();
+  for (const char* action : {"grab[1]", "release[1]"}) {
+    std::size_t issued = log.size(), ended = log.size(), next = log.size();
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      if (log[i].kind == LogKind::action && log[i].label == action) issued = i;
+      if (issued < log.size() && ended == log.size() && log[i].kind == LogKind::completed) ended = i;
+      if (ended < log.size() && next == log.size() && log[i].kind == LogKind::action) next = i;
+    }
+    ASSERT_LT(issued, ended) << action;
+    ASSERT_LT(ended, next) << action;
+    EXPECT_NE(log[issued].detail.find("not in the model"), std::string::npos) << log[issued].detail;
+  }
+  EXPECT_NEAR(v.payloads[0][0], 25.0, 1e-6);  // dropped at the centre of cell 2
+  EXPECT_TRUE(v.state().landed);
+}
+
 }  // namespace
 }  // namespace ama::onboard
 

@@ -29,9 +29,12 @@ enum class CommandKind : std::uint8_t {
   land,              ///< descend vertically at the land speed and disarm on touchdown
   return_to_launch,  ///< climb to the RTL altitude, fly home, land
   set_gimbal_pitch,  ///< camera pitch [rad]: 0 forward, -pi/2 straight down
-  gripper_grab,      ///< close the gripper (picks up a payload within reach)
+  gripper_grab,      ///< close the gripper (picks up a payload within reach, of type `payload` if set)
   gripper_release,   ///< open the gripper
 };
+
+/// The longest payload type a grab can name (the wire's bound).
+inline constexpr std::size_t kMaxPayloadTypeLength = 32;
 
 /// One guided-mode command. Fields that do not apply to a kind are ignored.
 struct VehicleCommand {
@@ -44,13 +47,19 @@ struct VehicleCommand {
   double yaw_rate = 0.0;           ///< set_yaw spin rate [rad/s]
   double turns = 0.0;              ///< set_yaw spin: number of full turns
   double gimbal_pitch = 0.0;       ///< set_gimbal_pitch [rad]
+  std::string payload;             ///< gripper_grab: only a payload of this type (empty: any);
+                                   ///< at most kMaxPayloadTypeLength characters
 
   static VehicleCommand arm(CommandId id) { return simple(id, CommandKind::arm); }
   static VehicleCommand disarm(CommandId id) { return simple(id, CommandKind::disarm); }
   static VehicleCommand hold(CommandId id) { return simple(id, CommandKind::hold); }
   static VehicleCommand land(CommandId id) { return simple(id, CommandKind::land); }
   static VehicleCommand return_to_launch(CommandId id) { return simple(id, CommandKind::return_to_launch); }
-  static VehicleCommand gripper_grab(CommandId id) { return simple(id, CommandKind::gripper_grab); }
+  static VehicleCommand gripper_grab(CommandId id, std::string payload_type = {}) {
+    VehicleCommand c = simple(id, CommandKind::gripper_grab);
+    c.payload = std::move(payload_type);
+    return c;
+  }
   static VehicleCommand gripper_release(CommandId id) { return simple(id, CommandKind::gripper_release); }
   static VehicleCommand takeoff(CommandId id, double altitude_m) {
     VehicleCommand c = simple(id, CommandKind::takeoff);

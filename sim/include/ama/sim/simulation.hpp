@@ -81,6 +81,8 @@ class Simulation {
   void set_battery_pct(std::size_t v, double pct);
   [[nodiscard]] Eigen::Vector3d wind() const;
   [[nodiscard]] const WorldSpec& world() const;
+  /// The world's objects as currently placed (payloads move when picked up and released).
+  [[nodiscard]] const std::vector<WorldObject>& objects() const;
 
  private:
   struct Impl;

@@ -26,6 +26,7 @@ struct WorldObject {
   double radius = 1.0;                                 ///< red_object [m]
   Eigen::Vector3d size{1.0, 1.0, 1.0};                 ///< obstacle / payload box [m]
   double mass = 0.2;                                   ///< payload [kg]
+  std::string type;                                    ///< payload type a grab can ask for
   std::vector<Eigen::Vector2d> polygon;                ///< no_fly corners, ENU [m]
 };
 

@@ -72,8 +72,9 @@ class Enactor {
   void clear_events() { queue_.clear(); }
 
   /// One unit of enactment: the oldest queued event if there is one, otherwise the chosen
-  /// controllable action of the current state (see docs/onboard.md, "choice rule").
-  EnactorStep step();
+  /// controllable action of the current state (see docs/onboard.md, "choice rule"). With
+  /// `may_act` false only a queued event is taken; with none queued the step is `waiting`.
+  EnactorStep step(bool may_act = true);
 
   /// The controllable action step() would issue now with an empty queue (no state change).
   [[nodiscard]] std::optional<LabelId> chosen_action() const;

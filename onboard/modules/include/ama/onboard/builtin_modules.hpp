@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -99,15 +100,38 @@ class GimbalModule final : public Module {
   std::string pending_event_;
 };
 
-/// gripper: `grab` / `grab[p]` -> `grabbed` / `grabbed[p]`; `release[p]` -> `released[p]`.
-/// A grab with no payload in reach is a fault.
+/// gripper: `grab` / `grab[p]` -> `grabbed[p]`, `release` / `release[p]` -> `released[p]`.
+/// With a `pick_height`, the vehicle descends to that height (above the launch point) over the
+/// pick point, closes or opens the gripper there and climbs back to the height it came from
+/// before the event is reported; without, it acts where it is. The pick point is the centre of
+/// the `grid` cell the vehicle is in when a grid is given, else the vehicle's position.
+/// `types` maps an index to the payload type a grab asks for ("grab[1]" -> "letter").
+struct GripperOptions {
+  std::map<std::string, std::string> types;  ///< index -> payload type (absent: any payload)
+  std::optional<double> pick_height;         ///< [m] above the launch point; none: act in place
+  std::optional<GridGeometry> grid;          ///< pick at the centre of the cell below
+  double tolerance = 0.25;                   ///< [m] how close to the pick point before acting
+  double timeout_s = 30.0;                   ///< descent longer than this is a fault
+};
+
 class GripperModule final : public Module {
  public:
+  explicit GripperModule(GripperOptions options = {}) : options_(std::move(options)) {}
   [[nodiscard]] bool performs(std::string_view action) const override;
   StartResult start(std::string_view action, ModuleContext& context) override;
   void poll(ModuleContext& context, ModuleOutput& out) override;
 
  private:
+  enum class Phase : std::uint8_t { idle, descending, acting, climbing };
+  void act(ModuleContext& context);
+
+  GripperOptions options_;
+  Phase phase_ = Phase::idle;
+  bool grab_ = true;
+  std::string payload_type_;
+  std::array<double, 3> pick_point_{};
+  double cruise_z_ = 0.0;
+  double deadline_ = 0.0;
   std::optional<vehicle::CommandId> command_;
   std::string pending_event_;
   std::string pending_action_;

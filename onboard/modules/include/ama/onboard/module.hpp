@@ -75,9 +75,14 @@ struct StartResult {
   std::string fault;  ///< why not, when !ok
   /// Events known at once (e.g. an iterator answering has_next); reported like polled ones.
   std::vector<std::string> events;
+  /// The events one of which poll() will report when the action ends (empty: the action ends at
+  /// once, or its end is not reported). The runtime uses them to wait for an action whose end
+  /// the controller does not model (see docs/onboard.md, "Actions that take time").
+  std::vector<std::string> completions;
   static StartResult started() { return {}; }
-  static StartResult failed(std::string why) { return {false, std::move(why), {}}; }
-  static StartResult answered(std::string event) { return {true, {}, {std::move(event)}}; }
+  static StartResult until(std::vector<std::string> completions) { return {true, {}, {}, std::move(completions)}; }
+  static StartResult failed(std::string why) { return {false, std::move(why), {}, {}}; }
+  static StartResult answered(std::string event) { return {true, {}, {std::move(event)}, {}}; }
 };
 
 /// A hybrid module. Never throws for flight outcomes; faults are reported.

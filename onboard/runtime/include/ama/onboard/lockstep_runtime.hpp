@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,6 +27,7 @@ enum class LogKind : std::uint8_t {
   event,             ///< an uncontrollable event was taken
   unexpected_event,  ///< an event the current state does not enable
   ignored_event,     ///< a module event with no binding to that module in the running controller
+  completed,         ///< a module ended an action whose end the controller does not model
   hot_swap,          ///< an update was accepted and beginUpdate applied
   update_rejected,   ///< an update was refused (detail: the reason)
   phase,             ///< stopOldSpec / reconfigure / startNewSpec happened (label: the phase)
@@ -80,6 +82,9 @@ struct RuntimeStatus {
   std::optional<UpdateProgress> update;
   Segment segment = Segment::old_mission;
   std::vector<std::string> bound_modules;
+  /// Modules performing an action whose end the controller does not model: until they report
+  /// it, no controllable action is issued (events are still taken).
+  std::vector<std::string> awaited_modules;
   std::string last_error;
 };
 
@@ -151,6 +156,9 @@ class LockstepRuntime {
   Segment segment_ = Segment::old_mission;
   bool finished_ = false;
   std::string last_error_;
+  /// module -> the events that will end its current action, for actions whose end the running
+  /// controller does not model.
+  std::map<std::string, std::vector<std::string>> awaited_;
 };
 
 /// JSON forms of the log and trajectory (for files and the status topic).
