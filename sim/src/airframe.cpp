@@ -100,6 +100,7 @@ Result<Airframe> override_airframe(Airframe a, const std::string& json_text) {
       read_deg(c, "gimbal_rate_deg_s", a.camera.gimbal_rate);
     }
     read(j, "grab_reach", a.grab_reach);
+    read(j, "payload_capacity", a.payload_capacity);
     if (j.contains("flight_controller")) read_fc(j.at("flight_controller"), a.fc);
     const auto& m = a.model;
     if (!(m.mass > 0.0) || !(m.kf > 0.0) || !(m.km > 0.0) || !(m.arm_length > 0.0) || !(m.omega_max > m.omega_min) ||

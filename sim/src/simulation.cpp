@@ -46,7 +46,7 @@ struct VehicleRuntime {
   double gimbal_pitch = 0.0;
   double gimbal_target = 0.0;
   std::optional<vehicle::CommandId> gimbal_command;
-  std::optional<std::size_t> held_payload;  // index into Impl::objects
+  std::vector<std::size_t> held_payloads;  // indices into Impl::objects, in the order picked
   double next_frame_time = 0.0;
   std::optional<vehicle::CameraFrame> frame;
   bool contact = true;
@@ -126,6 +126,12 @@ struct Simulation::Impl {
                          v.gimbal_pitch);
   }
 
+  double held_mass(const VehicleRuntime& v) const {
+    double m = 0.0;
+    for (const std::size_t i : v.held_payloads) m += objects[i].mass;
+    return m;
+  }
+
   void set_extra_mass(VehicleRuntime& v, double extra) {
     v.extra_mass = extra;
     const double m = v.airframe.model.mass + extra;
@@ -148,7 +154,11 @@ struct Simulation::Impl {
         return note(NotificationKind::accepted, "");
       }
       case CommandKind::gripper_grab: {
-        if (v.held_payload) return note(NotificationKind::rejected, "already holding a payload");
+        if (v.held_payloads.size() >= v.airframe.payload_capacity)
+          return note(NotificationKind::rejected, v.airframe.payload_capacity == 1
+                                                      ? std::string("already holding a payload")
+                                                      : "already holding " + std::to_string(v.held_payloads.size()) +
+                                                            " payloads (the capacity)");
         const double reach = v.airframe.grab_reach;
         // The nearest free payload (of the type asked for) within reach below the body.
         std::optional<std::size_t> best;
@@ -158,7 +168,9 @@ struct Simulation::Impl {
           if (o.kind != ObjectKind::payload) continue;
           if (!c.payload.empty() && o.type != c.payload) continue;
           bool held_elsewhere = false;
-          for (const auto& other : vehicles) held_elsewhere |= other->held_payload == i;
+          for (const auto& other : vehicles)
+            held_elsewhere |= std::find(other->held_payloads.begin(), other->held_payloads.end(), i) !=
+                              other->held_payloads.end();
           if (held_elsewhere) continue;
           const Eigen::Vector3d d = in.position - (o.position + Eigen::Vector3d(0, 0, o.size.z()));
           if (d.head<2>().norm() <= std::max(0.5, 0.5 * reach) && d.z() >= -0.2 && d.z() <= reach &&
@@ -168,8 +180,8 @@ struct Simulation::Impl {
           }
         }
         if (best) {
-          v.held_payload = *best;
-          set_extra_mass(v, objects[*best].mass);
+          v.held_payloads.push_back(*best);
+          set_extra_mass(v, held_mass(v));
           note(NotificationKind::accepted, "");
           return note(NotificationKind::completed, "grabbed " + objects[*best].id);
         }
@@ -177,11 +189,18 @@ struct Simulation::Impl {
                                                                   : "no payload of type '" + c.payload + "' within reach");
       }
       case CommandKind::gripper_release: {
-        if (!v.held_payload) return note(NotificationKind::rejected, "not holding a payload");
-        auto& o = objects[*v.held_payload];
+        if (v.held_payloads.empty()) return note(NotificationKind::rejected, "not holding a payload");
+        auto it = v.held_payloads.end() - 1;
+        if (!c.payload.empty()) {
+          it = std::find_if(v.held_payloads.begin(), v.held_payloads.end(),
+                            [&](std::size_t i) { return objects[i].type == c.payload; });
+          if (it == v.held_payloads.end())
+            return note(NotificationKind::rejected, "not holding a payload of type '" + c.payload + "'");
+        }
+        auto& o = objects[*it];
         o.position = Eigen::Vector3d(in.position.x(), in.position.y(), 0.0);
-        v.held_payload.reset();
-        set_extra_mass(v, 0.0);
+        v.held_payloads.erase(it);
+        set_extra_mass(v, held_mass(v));
         note(NotificationKind::accepted, "");
         return note(NotificationKind::completed, "released " + o.id);
       }
@@ -260,10 +279,14 @@ struct Simulation::Impl {
         for (int c = 0; c < m->getNumContacts(); ++c) v.contact |= m->getContactPoint(c).getDistance() < 0.01F;
       }
     }
-    if (v.held_payload) {
+    if (!v.held_payloads.empty()) {
       const FcInput in = input_of(v, time);
-      auto& o = objects[*v.held_payload];
-      o.position = in.position - Eigen::Vector3d(0, 0, 0.5 * v.airframe.body_size.z() + o.size.z());
+      double below = 0.5 * v.airframe.body_size.z();
+      for (const std::size_t i : v.held_payloads) {  // hung one under the other
+        auto& o = objects[i];
+        below += o.size.z();
+        o.position = in.position - Eigen::Vector3d(0, 0, below);
+      }
     }
     if (options.cameras && v.airframe.camera.enabled && time + 1e-9 >= v.next_frame_time) {
       v.next_frame_time += 1.0 / v.airframe.camera.rate;
@@ -366,7 +389,7 @@ vehicle::VehicleState Simulation::state(std::size_t v) const {
   s.mode = r.fc.mode();
   s.armed = r.fc.armed();
   s.landed = r.fc.landed();
-  s.payload_held = r.held_payload.has_value();
+  s.payload_held = !r.held_payloads.empty();
   s.gimbal_pitch = r.gimbal_pitch;
   s.home = {r.fc.home().x(), r.fc.home().y(), r.fc.home().z()};
   return s;

@@ -233,6 +233,52 @@ TEST(Flight, GimbalAndGripper) {
   EXPECT_FALSE(sim.state(v).payload_held);
 }
 
+TEST(Flight, GripperHoldsUpToItsCapacityAndDropsTheTypeAsked) {
+  WorldSpec w;
+  for (const char* type : {"a", "b", "c", "d"}) {
+    WorldObject box;
+    box.id = std::string("box_") + type;
+    box.kind = ObjectKind::payload;
+    box.type = type;
+    box.position = Eigen::Vector3d(0.0, 0.0, 0.0);
+    box.size = Eigen::Vector3d(0.3, 0.3, 0.2);
+    w.objects.push_back(box);
+  }
+  Simulation sim(w);
+  const auto af = airframe_named("large_quad");
+  ASSERT_EQ(af.payload_capacity, 3u);
+  const std::size_t v = sim.add_vehicle(VehicleSpec{}, af);
+  const auto run = [&](const VehicleCommand& c, double timeout) {
+    sim.send(v, c);
+    const double deadline = sim.time() + timeout;
+    while (sim.time() < deadline) {
+      sim.step();
+      for (const auto& n : sim.take_notifications(v))
+        if (n.command_id == c.id && n.kind != vehicle::NotificationKind::accepted)
+          return std::string(vehicle::to_string(n.kind)) + " " + n.reason;
+    }
+    return std::string("timeout");
+  };
+  ASSERT_EQ(run(VehicleCommand::arm(1), 1.0).substr(0, 9), "completed");
+  ASSERT_EQ(run(VehicleCommand::takeoff(2, 1.0), 60.0).substr(0, 9), "completed");
+  sim.advance(5.0);
+  EXPECT_EQ(run(VehicleCommand::gripper_grab(3, "a"), 1.0), "completed grabbed box_a");
+  EXPECT_EQ(run(VehicleCommand::gripper_grab(4, "b"), 1.0), "completed grabbed box_b");
+  EXPECT_EQ(run(VehicleCommand::gripper_grab(5, "c"), 1.0), "completed grabbed box_c");
+  EXPECT_EQ(run(VehicleCommand::gripper_grab(6, "d"), 1.0).substr(0, 8), "rejected");  // full
+  ASSERT_EQ(run(VehicleCommand::go_to(7, 6.0, 0.0, 1.0, 2.0), 60.0).substr(0, 9), "completed");
+  sim.advance(5.0);
+  EXPECT_EQ(run(VehicleCommand::gripper_release(8, "d"), 1.0).substr(0, 8), "rejected");  // not held
+  EXPECT_EQ(run(VehicleCommand::gripper_release(9, "b"), 1.0), "completed released box_b");
+  const auto& o = sim.objects();
+  EXPECT_NEAR(o[1].position.x(), 6.0, 0.3);  // b dropped here
+  EXPECT_EQ(o[1].position.z(), 0.0);
+  EXPECT_NEAR(o[0].position.x(), sim.truth(v).position.x(), 1e-6);  // a and c still carried
+  EXPECT_NEAR(o[2].position.x(), sim.truth(v).position.x(), 1e-6);
+  EXPECT_EQ(o[3].position.x(), 0.0);  // d never moved
+  EXPECT_TRUE(sim.state(v).payload_held);
+}
+
 TEST(Flight, FleetInOneWorldFliesIndependently) {
   WorldSpec w;
   Simulation sim(w);

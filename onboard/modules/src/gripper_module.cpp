@@ -15,7 +15,7 @@ StartResult GripperModule::start(std::string_view action, ModuleContext& context
   const auto n = parse_indexed(action);
   grab_ = n.base == "grab";
   payload_type_.clear();
-  if (grab_ && !n.indices.empty()) {
+  if (!n.indices.empty()) {
     const auto t = options_.types.find(n.indices[0]);
     if (t != options_.types.end()) payload_type_ = t->second;
   }
@@ -44,7 +44,7 @@ StartResult GripperModule::start(std::string_view action, ModuleContext& context
 
 void GripperModule::act(ModuleContext& context) {
   command_ = context.send(grab_ ? vehicle::VehicleCommand::gripper_grab(0, payload_type_)
-                                : vehicle::VehicleCommand::gripper_release(0));
+                                : vehicle::VehicleCommand::gripper_release(0, payload_type_));
   phase_ = Phase::acting;
 }
 

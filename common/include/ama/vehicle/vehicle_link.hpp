@@ -30,7 +30,7 @@ enum class CommandKind : std::uint8_t {
   return_to_launch,  ///< climb to the RTL altitude, fly home, land
   set_gimbal_pitch,  ///< camera pitch [rad]: 0 forward, -pi/2 straight down
   gripper_grab,      ///< close the gripper (picks up a payload within reach, of type `payload` if set)
-  gripper_release,   ///< open the gripper
+  gripper_release,   ///< open the gripper (drops the payload of type `payload` if set, else the last one)
 };
 
 /// The longest payload type a grab can name (the wire's bound).
@@ -47,7 +47,7 @@ struct VehicleCommand {
   double yaw_rate = 0.0;           ///< set_yaw spin rate [rad/s]
   double turns = 0.0;              ///< set_yaw spin: number of full turns
   double gimbal_pitch = 0.0;       ///< set_gimbal_pitch [rad]
-  std::string payload;             ///< gripper_grab: only a payload of this type (empty: any);
+  std::string payload;             ///< gripper grab / release: a payload of this type (empty: any);
                                    ///< at most kMaxPayloadTypeLength characters
 
   static VehicleCommand arm(CommandId id) { return simple(id, CommandKind::arm); }
@@ -60,7 +60,11 @@ struct VehicleCommand {
     c.payload = std::move(payload_type);
     return c;
   }
-  static VehicleCommand gripper_release(CommandId id) { return simple(id, CommandKind::gripper_release); }
+  static VehicleCommand gripper_release(CommandId id, std::string payload_type = {}) {
+    VehicleCommand c = simple(id, CommandKind::gripper_release);
+    c.payload = std::move(payload_type);
+    return c;
+  }
   static VehicleCommand takeoff(CommandId id, double altitude_m) {
     VehicleCommand c = simple(id, CommandKind::takeoff);
     c.altitude = altitude_m;

@@ -105,7 +105,8 @@ class GimbalModule final : public Module {
 /// pick point, closes or opens the gripper there and climbs back to the height it came from
 /// before the event is reported; without, it acts where it is. The pick point is the centre of
 /// the `grid` cell the vehicle is in when a grid is given, else the vehicle's position.
-/// `types` maps an index to the payload type a grab asks for ("grab[1]" -> "letter").
+/// `types` maps an index to the payload type a grab asks for and a release drops
+/// ("grab[1]" -> "letter"); an index not in `types` takes any payload (drops the last picked).
 struct GripperOptions {
   std::map<std::string, std::string> types;  ///< index -> payload type (absent: any payload)
   std::optional<double> pick_height;         ///< [m] above the launch point; none: act in place
