@@ -84,6 +84,15 @@ OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state
     load_errors_.push_back("stored controller ignored: " + loaded.reason());
   else if (loaded.value())
     stored_ = std::move(*loaded.value());
+  if (stored_) {
+    auto updates = store_.load_updates(*stored_);
+    updates_ = std::move(updates.chain);
+    for (const auto& e : updates.errors) load_errors_.push_back("stored update " + e);
+  } else {
+    std::error_code ec;
+    if (std::filesystem::exists(store_.update_path(1), ec))
+      load_errors_.push_back("stored update update.json ignored: no stored controller to apply it to");
+  }
   const auto dir = state_dir_ / "modules";
   std::error_code ec;
   if (std::filesystem::is_directory(dir, ec)) {
@@ -135,26 +144,71 @@ Reply OnboardCore::deploy(Controller controller) {
     return Reply::refused("controller needs module '" + *m + "', which is not stored (publish it first)");
   if (auto s = store_.store(controller); !s) return Reply::refused("cannot store: " + s.reason());
   stored_ = controller;
+  updates_.clear();
+  const auto cleared = store_.clear_updates();
+  Reply r = start_controller(std::move(controller), false);
+  if (!cleared) {
+    const std::string e = "stored updates of the previous controller not removed: " + cleared.reason();
+    if (r.accepted)
+      r.detail += "; " + e;
+    else
+      r.reason += "; " + e;
+    last_error_ = e;
+  }
+  return r;
+}
+
+Reply OnboardCore::start_controller(Controller controller, bool resume) {
+  if (auto m = missing_module(controller))
+    return Reply::refused("controller needs module '" + *m + "', which is not stored (publish it first)");
+  resume = resume && !updates_.empty();
   const bool takes_off = controller.alphabet().find("takeoff").has_value();
   const auto st = link_->state();
   if (st.landed && !takes_off) {
     const double alt = launch_altitude(controller);
     pending_launch_ = std::move(controller);
+    resume_after_launch_ = resume;
+    running_updates_.reset();
     link_->launch(alt);
     char buf[96];
     std::snprintf(buf, sizeof buf, "launching to %.1f m, then starting", alt);
-    return Reply::ok(buf);
+    std::string detail = buf;
+    if (resume) detail += " and resuming update " + updates_.back().update_id;
+    return Reply::ok(detail);
   }
   pending_launch_.reset();
+  resume_after_launch_ = false;
   auto r = runtime_->deploy(std::move(controller));
   if (!r) return Reply::refused(r.reason());
+  running_updates_ = 0;
   last_error_.clear();
-  return Reply::ok("started");
+  std::string detail = "started";
+  if (resume) detail += "; " + resume_updates();
+  return Reply::ok(detail);
+}
+
+std::string OnboardCore::resume_updates() {
+  std::string done;
+  for (std::size_t i = 0; i < updates_.size(); ++i) {
+    const std::string id = updates_[i].update_id;
+    const UpdateDecision d = runtime_->submit_update(updates_[i]);
+    if (!d.accepted()) {
+      last_error_ = "stored update " + id + " not resumed: " + to_string(d.status) + ": " + d.reason;
+      return done.empty() ? last_error_ : done + "; " + last_error_;
+    }
+    running_updates_ = i + 1;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "resumed update %s: old state %u -> f = %u -> %u", id.c_str(), d.old_state,
+                  d.mapped_state, d.new_state);
+    done += done.empty() ? buf : std::string("; ") + buf;
+  }
+  return done;
 }
 
 Reply OnboardCore::update(ControllerUpdate update) {
   if (pending_launch_) return Reply::refused("the vehicle is still launching; no controller runs yet");
   const std::string id = update.update_id;
+  const ControllerUpdate package = update;
   const UpdateDecision d = runtime_->submit_update(std::move(update));
   if (!d.accepted()) return Reply::refused(std::string(to_string(d.status)) + ": " + d.reason);
   Reply r = Reply::ok();
@@ -165,6 +219,25 @@ Reply OnboardCore::update(ControllerUpdate update) {
                 d.mapped_state, d.new_state,
                 d.mode == StateMapMode::fire_begin_update ? "after beginUpdate" : "direct");
   r.detail = buf;
+  // Stored after the updates the running controller already has; the swap stands either way.
+  std::string not_stored;
+  if (!running_updates_) {
+    not_stored = "the controller it replaces is not stored";
+  } else {
+    const std::size_t index = *running_updates_ + 1;
+    if (auto s = store_.store_update(package, index); !s) {
+      not_stored = s.reason();
+      running_updates_.reset();
+    } else {
+      updates_.resize(index - 1);
+      updates_.push_back(package);
+      running_updates_ = index;
+    }
+  }
+  if (!not_stored.empty()) {
+    last_error_ = "update " + id + " not stored (a restart would not resume it): " + not_stored;
+    r.detail += "; " + last_error_;
+  }
   return r;
 }
 
@@ -197,6 +270,7 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
     case OperatorCommand::land:
       if (pending_launch_) {
         pending_launch_.reset();
+        resume_after_launch_ = false;
         link_->send(command == OperatorCommand::land || command == OperatorCommand::abort
                         ? vehicle::VehicleCommand::land(0)
                         : vehicle::VehicleCommand::return_to_launch(0));
@@ -204,6 +278,7 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
       }
       if (!st.deployed || st.finished) return Reply::refused("no controller is flying");
       runtime_->abort(why);
+      running_updates_.reset();
       if (command == OperatorCommand::land) {
         link_->send(vehicle::VehicleCommand::land(0));
         return Reply::ok("fallback engaged; landing here");
@@ -212,7 +287,7 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
     case OperatorCommand::start:
       if (st.deployed && !st.finished && !st.fallback) return Reply::refused("a controller is already running");
       if (!stored_) return Reply::refused("no stored controller to start");
-      return deploy(*stored_);
+      return start_controller(*stored_, true);
     case OperatorCommand::resume:
       return Reply::refused("resume is not supported: deploy a controller (or START the stored one)");
   }
@@ -227,7 +302,13 @@ void OnboardCore::step() {
     } else if (link_->launched()) {
       auto r = runtime_->deploy(std::move(*pending_launch_));
       pending_launch_.reset();
-      if (!r) last_error_ = "deploy after launch: " + r.reason();
+      if (!r) {
+        last_error_ = "deploy after launch: " + r.reason();
+      } else {
+        running_updates_ = 0;
+        if (resume_after_launch_) (void)resume_updates();
+      }
+      resume_after_launch_ = false;
     }
   }
   runtime_->step();

@@ -1,9 +1,9 @@
 #pragma once
 /// The onboard process without its DDS side: the lockstep runtime over a vehicle link, the
 /// launch before a controller that does not take off by itself, durable storage of the accepted
-/// controller and of module packages, package handling (deploy, update, module, command) with
-/// replies for the acks, and the status the node publishes. One thread; deterministic for a
-/// deterministic vehicle link.
+/// controller, of the updates hot-swapped on top of it and of module packages, package handling
+/// (deploy, update, module, command) with replies for the acks, and the status the node publishes.
+/// One thread; deterministic for a deterministic vehicle link.
 
 #include <cstdint>
 #include <filesystem>
@@ -58,7 +58,8 @@ struct CoreOptions {
 
 class OnboardCore {
  public:
-  /// `state_dir` holds controller.json and modules/<id>.json; stored modules are loaded again.
+  /// `state_dir` holds controller.json, the updates hot-swapped on top of it (update.json,
+  /// update-2.json, ...) and modules/<id>.json; all are loaded again.
   OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state_dir, CoreOptions options = {});
   ~OnboardCore();
   OnboardCore(const OnboardCore&) = delete;
@@ -66,13 +67,18 @@ class OnboardCore {
 
   /// A validated controller: every module its bindings name must be stored. Stored durably and
   /// started: at once when airborne or when it takes off by itself (has a `takeoff` action),
-  /// otherwise after a launch (arm, take off to the altitude of its grid_motion module).
+  /// otherwise after a launch (arm, take off to the altitude of its grid_motion module). The stored
+  /// updates, which belong to the controller it replaces, are removed.
   Reply deploy(Controller controller);
   /// An update package: accepted only against the running controller (id, hash, f total); then
-  /// hot-swapped between two events. A rejected update keeps the running controller.
+  /// hot-swapped between two events and stored durably after the updates the running controller
+  /// already has (a failure to store is reported; the swap stands). A rejected update keeps the
+  /// running controller.
   Reply update(ControllerUpdate update);
   /// A module package: checked (kind known, parameters valid), stored durably, acked.
   Reply store_module(const wire::ModuleContent& module);
+  /// START starts the stored controller (after a launch when needed) and, as soon as it runs,
+  /// hot-swaps the stored updates in order from its initial state: the mission in force resumes.
   Reply command(OperatorCommand command, const std::string& argument = {});
 
   /// One tick of the runtime (and of the launch, when one is under way).
@@ -83,13 +89,26 @@ class OnboardCore {
   [[nodiscard]] vehicle::VehicleState vehicle_state() const;
   /// The stored controller found at start-up, if any (it is not flown until deployed again or START).
   [[nodiscard]] const std::optional<Controller>& stored_controller() const { return stored_; }
-  /// Why the stored controller or a stored module could not be loaded at start-up (empty if fine).
+  /// The stored updates on top of the stored controller, in the order they were hot-swapped (each
+  /// replaces the controller of the one before it); START resumes them all.
+  [[nodiscard]] const std::vector<ControllerUpdate>& stored_updates() const { return updates_; }
+  /// The last stored update (the mission in force), if any.
+  [[nodiscard]] std::optional<ControllerUpdate> stored_update() const {
+    return updates_.empty() ? std::nullopt : std::optional<ControllerUpdate>(updates_.back());
+  }
+  /// Why the stored controller, a stored update or a stored module could not be loaded at start-up
+  /// (empty if fine).
   [[nodiscard]] const std::vector<std::string>& load_errors() const { return load_errors_; }
 
  private:
   class LaunchLink;
   std::optional<std::string> missing_module(const Controller& c) const;
   double launch_altitude(const Controller& c) const;
+  /// Starts `c` (after a launch when it is on the ground and does not take off by itself); with
+  /// `resume`, hot-swaps the stored updates once it runs.
+  Reply start_controller(Controller c, bool resume);
+  /// Hot-swaps the stored updates into the controller just started; says what was done.
+  std::string resume_updates();
 
   std::filesystem::path state_dir_;
   CoreOptions options_;
@@ -97,6 +116,11 @@ class OnboardCore {
   std::unique_ptr<LockstepRuntime> runtime_;
   ControllerStore store_;
   std::optional<Controller> stored_;
+  std::vector<ControllerUpdate> updates_;  ///< as stored: update.json, update-2.json, ...
+  /// How many of updates_ the running controller has on top of stored_; none when the running
+  /// controller is not stored (nothing runs, or an update could not be stored).
+  std::optional<std::size_t> running_updates_;
+  bool resume_after_launch_ = false;
   std::map<std::string, ModulePackage> modules_;
   std::optional<Controller> pending_launch_;
   std::vector<std::string> load_errors_;

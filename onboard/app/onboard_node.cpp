@@ -126,7 +126,9 @@ OnboardNode::OnboardNode(OnboardOptions options)
     for (const auto& e : core_->load_errors()) log(e);
     if (core_->stored_controller())
       log("resumed with stored controller " + core_->stored_controller()->id().value +
-          " (not flying; deploy or START)");
+          (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +
+                                        " (not flying; deploy, or START to resume the update)"
+                                  : std::string(" (not flying; deploy or START)")));
   }
   dds_ = std::make_unique<Dds>(options_.domain);
 }

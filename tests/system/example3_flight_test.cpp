@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 
+#include "ama/common/controller_file.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
 #include "ama/onboard/builtin_modules.hpp"
@@ -63,12 +65,7 @@ class Flight {
   explicit Flight(const std::string& name)
       : dir_(fs::temp_directory_path() / ("ama_ex3_" + std::to_string(::getpid()) + "_" + name)) {
     fs::remove_all(dir_);
-    auto a = sim::load_airframe("large_quad");
-    if (!a) throw std::runtime_error(a.reason());
-    simulation_ = std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
-    const auto v = simulation_->add_vehicle(sim::VehicleSpec{}, a.value());
-    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
-    core_ = std::make_unique<OnboardCore>(*link_, dir_);
+    boot();
     onboard::GridGeometry g;
     g.origin_x = -5;
     g.origin_y = -5;
@@ -77,7 +74,25 @@ class Flight {
     g.rows = 3;
     grid_ = g;
   }
-  ~Flight() { fs::remove_all(dir_); }
+  ~Flight() {
+    core_.reset();
+    fs::remove_all(dir_);
+  }
+
+  /// A restart of the onboard process: the core is destroyed, and a new one is built on the same
+  /// state directory over a fresh simulation (the vehicle on the ground at the launch point).
+  void restart() {
+    core_.reset();
+    link_.reset();
+    simulation_.reset();
+    scanned_ = 0;
+    stopped_old_ = started_new_ = false;
+    new_arrivals_.clear();
+    violations_ = outside_ = 0;
+    first_violation_.clear();
+    boot();
+  }
+  const fs::path& dir() const { return dir_; }
 
   void store_modules(const station::ModulesFile& f) {
     for (const auto& m : f.modules) {
@@ -157,6 +172,15 @@ class Flight {
   }
 
  private:
+  void boot() {
+    auto a = sim::load_airframe("large_quad");
+    if (!a) throw std::runtime_error(a.reason());
+    simulation_ = std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
+    const auto v = simulation_->add_vehicle(sim::VehicleSpec{}, a.value());
+    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
+    core_ = std::make_unique<OnboardCore>(*link_, dir_);
+  }
+
   fs::path dir_;
   std::unique_ptr<sim::Simulation> simulation_;
   std::unique_ptr<sim::SimVehicleLink> link_;
@@ -372,6 +396,186 @@ TEST(Example3Flight, StoredModulesSurviveARestartOfTheCore) {
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.reason.find("'motion'"), std::string::npos) << r.reason;
   fs::remove_all(dir);
+}
+
+/// Flies the old patrol, hot-swaps UpdBottom after `swap_after` seconds, flies on a little, then
+/// restarts the onboard on a fresh vehicle on the ground.
+void fly_update_then_restart(Flight& f, double swap_after) {
+  const Mission& m = mission();
+  f.store_modules(m.modules);
+  ASSERT_TRUE(f.start(m.old_controller));
+  f.run_for(swap_after);
+  const auto r = f.core().update(m.update);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_EQ(r.detail.find("not stored"), std::string::npos) << r.detail;
+  EXPECT_TRUE(fs::exists(f.dir() / "update.json"));
+  f.run_for(5.0);
+  EXPECT_EQ(f.violations(), 0) << f.first_violation();
+  f.restart();
+}
+
+TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart) {
+  const Mission& m = mission();
+  Flight f("resume");
+  fly_update_then_restart(f, 7.0);
+  if (HasFatalFailure()) return;
+  EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
+  ASSERT_TRUE(f.core().stored_controller().has_value());
+  EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
+  ASSERT_TRUE(f.core().stored_update().has_value());
+  EXPECT_EQ(f.core().stored_update()->update_id, m.update.update_id);
+  EXPECT_EQ(*f.core().stored_update(), m.update);
+  EXPECT_EQ(f.core().status().mode, CoreMode::idle);
+  EXPECT_TRUE(f.link().state().landed);
+
+  const auto r = f.core().command(onboard::OperatorCommand::start);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_NE(r.detail.find("resuming update " + m.update.update_id), std::string::npos) << r.detail;
+  // Launched, started, and the update hot-swapped from the old controller's initial state at once.
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_id == m.update.update_id; }, 60.0));
+  EXPECT_EQ(f.count(LogKind::deployed), 1u);
+  EXPECT_EQ(f.count(LogKind::hot_swap), 1u);
+  const auto& log = f.core().runtime().log();
+  std::size_t swap = 0;
+  for (std::size_t i = 0; i < log.size(); ++i)
+    if (log[i].kind == LogKind::hot_swap) swap = i;
+  EXPECT_EQ(log[swap].state_before, m.old_controller.lts().initial());
+  for (std::size_t i = 0; i < swap; ++i)  // the old controller issued nothing before the swap
+    EXPECT_NE(log[i].kind, LogKind::action) << onboard::format_log_entry(log[i]);
+  EXPECT_TRUE(f.core().status().last_error.empty()) << f.core().status().last_error;
+
+  ASSERT_TRUE(f.run_until([&] { return f.new_arrivals(3) >= 2 && f.new_arrivals(5) >= 2; }, 300.0))
+      << "new patrol: " << f.new_arrivals(3) << " arrivals at 3, " << f.new_arrivals(5) << " at 5";
+  EXPECT_EQ(f.count(LogKind::phase, "stopped_old"), 1u);
+  EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
+  EXPECT_EQ(f.count(LogKind::phase, "started_new"), 1u);
+  EXPECT_EQ(f.count(LogKind::fallback), 0u);
+  EXPECT_EQ(f.violations(), 0) << f.first_violation();
+  EXPECT_EQ(f.outside(), 0);
+  const auto st = f.core().status();
+  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.controller_id, m.update.update_controller.id().value);
+  ASSERT_TRUE(st.update_phase.has_value());
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
+  EXPECT_EQ(st.bound_modules, (std::vector<std::string>{"camera", "motion"}));
+}
+
+TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
+  const Mission& m = mission();
+  Flight f("redeploy");
+  f.store_modules(m.modules);
+  ASSERT_TRUE(f.start(m.old_controller));
+  f.run_for(6.0);
+  ASSERT_TRUE(f.core().update(m.update).accepted);
+  ASSERT_TRUE(f.core().stored_update().has_value());
+  // A deploy in flight (the old controller again, from its initial state) replaces the mission.
+  const auto r = f.core().deploy(m.old_controller);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_FALSE(f.core().stored_update().has_value());
+  EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
+  f.restart();
+  EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
+  ASSERT_TRUE(f.core().stored_controller().has_value());
+  EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
+  EXPECT_FALSE(f.core().stored_update().has_value());
+  const auto s = f.core().command(onboard::OperatorCommand::start);
+  ASSERT_TRUE(s.accepted) << s.reason;
+  EXPECT_EQ(s.detail.find("resum"), std::string::npos) << s.detail;
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running; }, 60.0));
+  f.run_for(30.0);
+  EXPECT_EQ(f.count(LogKind::hot_swap), 0u);
+  EXPECT_EQ(f.core().status().controller_id, m.old_controller.id().value);
+  EXPECT_FALSE(f.core().status().update_phase.has_value());
+  EXPECT_EQ(f.violations(), 0) << f.first_violation();
+}
+
+/// After a restart with a bad update.json: reported, ignored, and the old patrol still starts.
+void expect_update_ignored_and_old_patrol_starts(Flight& f, const std::string& why) {
+  const Mission& m = mission();
+  ASSERT_EQ(f.core().load_errors().size(), 1u);
+  EXPECT_NE(f.core().load_errors()[0].find("update.json ignored: " + why), std::string::npos)
+      << f.core().load_errors()[0];
+  ASSERT_TRUE(f.core().stored_controller().has_value());
+  EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
+  EXPECT_FALSE(f.core().stored_update().has_value());
+  const auto r = f.core().command(onboard::OperatorCommand::start);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_EQ(r.detail.find("resum"), std::string::npos) << r.detail;
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running; }, 60.0));
+  f.run_for(40.0);
+  std::set<std::string> arrived;
+  for (const auto& e : f.core().runtime().log())
+    if (e.kind == LogKind::event) arrived.insert(e.label);
+  EXPECT_TRUE(arrived.count("arrived[0]") && arrived.count("arrived[4]"));
+  EXPECT_EQ(f.count(LogKind::hot_swap), 0u);
+  EXPECT_EQ(f.core().status().controller_id, m.old_controller.id().value);
+  EXPECT_EQ(f.violations(), 0) << f.first_violation();
+}
+
+TEST(Example3Flight, CorruptOrMismatchedStoredUpdateIsReportedAndIgnored) {
+  const Mission& m = mission();
+  Flight f("badupdate");
+  fly_update_then_restart(f, 4.0);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(f.core().stored_update().has_value());
+  // Corrupt: a truncated file.
+  std::ofstream(f.dir() / "update.json") << "{ truncated";
+  f.restart();
+  expect_update_ignored_and_old_patrol_starts(f, "malformed");
+  if (HasFatalFailure()) return;
+  // Mismatched: a well-formed update pinned to another hash of the old controller.
+  ControllerUpdate other = m.update;
+  other.old_controller_hash = "sha256:" + std::string(64, '0');
+  ASSERT_TRUE(write_file_atomic(f.dir() / "update.json", update_to_json(other)).ok());
+  f.restart();
+  expect_update_ignored_and_old_patrol_starts(f, "update " + m.update.update_id + " replaces");
+}
+
+/// A hand-made second update on top of UpdBottom, back to the old patrol: direct (the old
+/// controller has no beginUpdate), every state of UpdBottom's controller mapped to the initial one.
+ControllerUpdate back_to_old_patrol() {
+  const Mission& m = mission();
+  ControllerUpdate u;
+  u.update_id = "BackToOld";
+  u.old_controller_id = m.update.update_controller.id();
+  u.old_controller_hash = m.update.update_controller.hash();
+  u.update_controller = m.old_controller;
+  u.state_map =
+      StateMap(std::vector<StateId>(m.update.update_controller.lts().num_states(), m.old_controller.lts().initial()));
+  return u;
+}
+
+TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
+  const Mission& m = mission();
+  Flight f("chain");
+  f.store_modules(m.modules);
+  ASSERT_TRUE(f.start(m.old_controller));
+  f.run_for(0.05);
+  ASSERT_TRUE(f.core().update(m.update).accepted);
+  const auto r2 = f.core().update(back_to_old_patrol());
+  ASSERT_TRUE(r2.accepted) << r2.reason;
+  EXPECT_EQ(r2.detail.find("not stored"), std::string::npos) << r2.detail;
+  EXPECT_TRUE(fs::exists(f.dir() / "update-2.json"));
+  f.restart();
+  EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
+  ASSERT_EQ(f.core().stored_updates().size(), 2u);
+  EXPECT_EQ(f.core().stored_updates()[0].update_id, m.update.update_id);
+  EXPECT_EQ(f.core().stored_update()->update_id, "BackToOld");
+  const auto r = f.core().command(onboard::OperatorCommand::start);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  ASSERT_TRUE(f.run_until([&] { return f.count(LogKind::hot_swap) == 2u; }, 60.0));
+  EXPECT_EQ(f.count(LogKind::update_rejected), 0u);
+  EXPECT_TRUE(f.core().status().last_error.empty()) << f.core().status().last_error;
+  const auto st = f.core().status();
+  EXPECT_EQ(st.update_id, "BackToOld");
+  EXPECT_EQ(st.controller_id, m.old_controller.id().value);
+  // A further update is stored after the chain.
+  f.run_for(10.0);
+  ControllerUpdate again = m.update;
+  again.update_id = "UpdBottomAgain";
+  ASSERT_TRUE(f.core().update(again).accepted);
+  EXPECT_EQ(f.core().stored_updates().size(), 3u);
+  EXPECT_TRUE(fs::exists(f.dir() / "update-3.json"));
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "ama/onboard/controller_store.hpp"
 
+#include <algorithm>
+#include <charconv>
+
 #include "ama/common/controller_file.hpp"
 
 namespace ama::onboard {
@@ -21,6 +24,88 @@ Result<bool> ControllerStore::store(const Controller& c) const {
   std::filesystem::create_directories(dir_, ec);
   if (ec) return Failure{"cannot create " + dir_.string() + ": " + ec.message()};
   return write_file_atomic(controller_path(), controller_to_json(c));
+}
+
+std::filesystem::path ControllerStore::update_path(std::size_t index) const {
+  return dir_ / (index <= 1 ? std::string("update.json") : "update-" + std::to_string(index) + ".json");
+}
+
+std::vector<std::size_t> ControllerStore::update_indices() const {
+  std::vector<std::size_t> out;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir_, ec)) return out;
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == "update.json") {
+      out.push_back(1);
+      continue;
+    }
+    const std::string prefix = "update-", suffix = ".json";
+    if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const char* first = name.data() + prefix.size();
+    const char* last = name.data() + name.size() - suffix.size();
+    std::size_t index = 0;
+    const auto [end, err] = std::from_chars(first, last, index);
+    if (err == std::errc{} && end == last && index >= 2 && update_path(index).filename() == name) out.push_back(index);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+StoredUpdates ControllerStore::load_updates(const Controller& base) const {
+  StoredUpdates out;
+  ControllerId previous_id = base.id();
+  std::string previous_hash = base.hash();
+  std::string broken;  // why the chain stopped, once it has
+  for (const std::size_t index : update_indices()) {
+    const std::string name = update_path(index).filename().string();
+    if (broken.empty() && index != out.chain.size() + 1)
+      broken = update_path(out.chain.size() + 1).filename().string() + " is missing";
+    if (!broken.empty()) {
+      out.errors.push_back(name + " ignored: " + broken);
+      continue;
+    }
+    auto text = read_file(update_path(index));
+    auto u = text ? update_from_json(text.value()) : Result<ControllerUpdate>(Failure{text.reason()});
+    if (!u) {
+      out.errors.push_back(name + " ignored: " + u.reason());
+      broken = name + " was ignored";
+      continue;
+    }
+    if (u.value().old_controller_id != previous_id || u.value().old_controller_hash != previous_hash) {
+      out.errors.push_back(name + " ignored: update " + u.value().update_id + " replaces " +
+                           u.value().old_controller_id.value + " (" + u.value().old_controller_hash +
+                           "), not the controller before it, " + previous_id.value + " (" + previous_hash + ")");
+      broken = name + " was ignored";
+      continue;
+    }
+    previous_id = u.value().update_controller.id();
+    previous_hash = u.value().update_controller.hash();
+    out.chain.push_back(std::move(u).value());
+  }
+  return out;
+}
+
+Result<bool> ControllerStore::store_update(const ControllerUpdate& u, std::size_t index) const {
+  if (index == 0) return Failure{"update index 0: indices start at 1"};
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) return Failure{"cannot create " + dir_.string() + ": " + ec.message()};
+  auto w = write_file_atomic(update_path(index), update_to_json(u));
+  if (!w) return w;
+  return remove_updates_from(index + 1);
+}
+
+Result<bool> ControllerStore::remove_updates_from(std::size_t first) const {
+  for (const std::size_t index : update_indices()) {
+    if (index < first) continue;
+    std::error_code ec;
+    std::filesystem::remove(update_path(index), ec);
+    if (ec) return Failure{"cannot remove " + update_path(index).string() + ": " + ec.message()};
+  }
+  return true;
 }
 
 }  // namespace ama::onboard

@@ -48,5 +48,120 @@ TEST_F(ControllerStoreTest, CorruptFileIsReportedNotUsed) {
   EXPECT_NE(r.reason().find("malformed"), std::string::npos) << r.reason();
 }
 
+/// An update replacing `old` by a patrol of `cells` cells named `name`, f mapping every state to 0.
+ControllerUpdate update_of(const Controller& old, const std::string& id, int cells, const std::string& name) {
+  ControllerUpdate u;
+  u.update_id = id;
+  u.old_controller_id = old.id();
+  u.old_controller_hash = old.hash();
+  u.update_controller = test::patrol_controller(cells, name);
+  u.state_map = StateMap(std::vector<StateId>(old.lts().num_states(), 0));
+  return u;
+}
+
+TEST_F(ControllerStoreTest, NoUpdatesStored) {
+  ControllerStore s(dir_);
+  const auto r = s.load_updates(test::patrol_controller(2));
+  EXPECT_TRUE(r.chain.empty());
+  EXPECT_TRUE(r.errors.empty());
+}
+
+TEST_F(ControllerStoreTest, UpdateChainStoredInOrderThenLoaded) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  const ControllerUpdate u1 = update_of(c, "U1", 3, "First");
+  const ControllerUpdate u2 = update_of(u1.update_controller, "U2", 4, "Second");
+  ASSERT_TRUE(s.store(c).ok());
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  ASSERT_TRUE(s.store_update(u2, 2).ok());
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "update.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "update-2.json"));
+  const auto r = ControllerStore(dir_).load_updates(c);
+  EXPECT_TRUE(r.errors.empty()) << r.errors.front();
+  ASSERT_EQ(r.chain.size(), 2u);
+  EXPECT_EQ(r.chain[0], u1);
+  EXPECT_EQ(r.chain[1], u2);
+}
+
+TEST_F(ControllerStoreTest, StoringAnUpdateDropsTheOnesAfterIt) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  const ControllerUpdate u1 = update_of(c, "U1", 3, "First");
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  ASSERT_TRUE(s.store_update(update_of(u1.update_controller, "U2", 4, "Second"), 2).ok());
+  const ControllerUpdate other = update_of(c, "U1b", 5, "Other");
+  ASSERT_TRUE(s.store_update(other, 1).ok());
+  EXPECT_FALSE(std::filesystem::exists(s.update_path(2)));
+  const auto r = s.load_updates(c);
+  EXPECT_TRUE(r.errors.empty());
+  ASSERT_EQ(r.chain.size(), 1u);
+  EXPECT_EQ(r.chain[0].update_id, "U1b");
+}
+
+TEST_F(ControllerStoreTest, ClearUpdatesRemovesTheChainAndKeepsTheController) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  const ControllerUpdate u1 = update_of(c, "U1", 3, "First");
+  ASSERT_TRUE(s.store(c).ok());
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  ASSERT_TRUE(s.store_update(update_of(u1.update_controller, "U2", 4, "Second"), 2).ok());
+  ASSERT_TRUE(s.clear_updates().ok());
+  EXPECT_TRUE(s.load_updates(c).chain.empty());
+  EXPECT_FALSE(std::filesystem::exists(s.update_path(1)));
+  EXPECT_FALSE(std::filesystem::exists(s.update_path(2)));
+  ASSERT_TRUE(s.load().ok());
+  EXPECT_TRUE(s.load().value().has_value());
+  EXPECT_TRUE(s.clear_updates().ok());  // nothing left to remove
+}
+
+TEST_F(ControllerStoreTest, UpdateForAnotherControllerIsReportedNotUsed) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  ASSERT_TRUE(s.store_update(update_of(test::patrol_controller(2, "Other"), "U1", 3, "First"), 1).ok());
+  const auto r = s.load_updates(c);
+  EXPECT_TRUE(r.chain.empty());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].find("update.json ignored"), std::string::npos) << r.errors[0];
+  EXPECT_NE(r.errors[0].find(c.id().value), std::string::npos) << r.errors[0];
+}
+
+TEST_F(ControllerStoreTest, UpdateChainStopsAtACorruptOrMismatchedLink) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  const ControllerUpdate u1 = update_of(c, "U1", 3, "First");
+  const ControllerUpdate u2 = update_of(u1.update_controller, "U2", 4, "Second");
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  ASSERT_TRUE(s.store_update(u2, 2).ok());
+  ASSERT_TRUE(s.store_update(update_of(u2.update_controller, "U3", 5, "Third"), 3).ok());
+  std::ofstream(s.update_path(2)) << "{ truncated";
+  auto r = s.load_updates(c);
+  ASSERT_EQ(r.chain.size(), 1u);
+  EXPECT_EQ(r.chain[0], u1);
+  ASSERT_EQ(r.errors.size(), 2u);
+  EXPECT_NE(r.errors[0].find("update-2.json ignored: malformed"), std::string::npos) << r.errors[0];
+  EXPECT_NE(r.errors[1].find("update-3.json ignored"), std::string::npos) << r.errors[1];
+  // A link naming the wrong controller stops the chain the same way.
+  ASSERT_TRUE(s.store_update(update_of(c, "U2x", 4, "Second"), 2).ok());
+  r = s.load_updates(c);
+  ASSERT_EQ(r.chain.size(), 1u);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].find("update-2.json ignored: update U2x replaces"), std::string::npos) << r.errors[0];
+}
+
+TEST_F(ControllerStoreTest, UpdateAfterAGapIsReportedNotUsed) {
+  ControllerStore s(dir_);
+  const Controller c = test::patrol_controller(2);
+  const ControllerUpdate u1 = update_of(c, "U1", 3, "First");
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  const ControllerUpdate u2 = update_of(u1.update_controller, "U2", 4, "Second");
+  ASSERT_TRUE(s.store_update(u2, 2).ok());
+  ASSERT_TRUE(s.store_update(update_of(u2.update_controller, "U3", 5, "Third"), 3).ok());
+  std::filesystem::remove(s.update_path(2));
+  const auto r = s.load_updates(c);
+  ASSERT_EQ(r.chain.size(), 1u);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].find("update-3.json ignored: update-2.json is missing"), std::string::npos) << r.errors[0];
+}
+
 }  // namespace
 }  // namespace ama::onboard

@@ -1,16 +1,30 @@
 #pragma once
-/// Durable storage of the accepted controller under the onboard's state directory.
+/// Durable storage of the accepted controller, and of the updates hot-swapped on top of it, under
+/// the onboard's state directory.
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "ama/common/controller.hpp"
 #include "ama/common/result.hpp"
 
 namespace ama::onboard {
 
-/// Keeps the last accepted controller as DIR/controller.json (written atomically) so that
-/// a restarted onboard resumes with what it had.
+/// The stored update chain as loaded against a controller: the updates to replay in order, and
+/// why any stored update file was left out.
+struct StoredUpdates {
+  std::vector<ControllerUpdate> chain;
+  std::vector<std::string> errors;
+};
+
+/// Keeps the last accepted controller as DIR/controller.json (written atomically) so that a
+/// restarted onboard resumes with what it had. The updates accepted in flight on top of it are kept
+/// in order as DIR/update.json, DIR/update-2.json, ... (each an update document, written
+/// atomically): the first replaces the stored controller, each next one the previous update's
+/// controller.
 class ControllerStore {
 public:
   explicit ControllerStore(std::filesystem::path dir);
@@ -21,7 +35,24 @@ public:
   [[nodiscard]] Result<bool> store(const Controller& c) const;
   [[nodiscard]] std::filesystem::path controller_path() const { return dir_ / "controller.json"; }
 
+  /// Loads the stored update chain on top of `base`: update.json, update-2.json, ... up to the
+  /// first missing file. The chain stops at the first file that is corrupt or does not name the
+  /// controller before it (id and hash); that file and every later one are reported in `errors`.
+  [[nodiscard]] StoredUpdates load_updates(const Controller& base) const;
+  /// Stores `u` atomically as the `index`-th update of the chain (1-based; 1 is update.json) and
+  /// removes every stored update after it.
+  [[nodiscard]] Result<bool> store_update(const ControllerUpdate& u, std::size_t index) const;
+  /// Removes every stored update (a new controller was deployed).
+  [[nodiscard]] Result<bool> clear_updates() const { return remove_updates_from(1); }
+  /// DIR/update.json for index 1, DIR/update-<index>.json after it.
+  [[nodiscard]] std::filesystem::path update_path(std::size_t index) const;
+
 private:
+  /// Removes the stored updates of index `first` and after.
+  [[nodiscard]] Result<bool> remove_updates_from(std::size_t first) const;
+  /// The indices of the update files present in DIR, ascending.
+  [[nodiscard]] std::vector<std::size_t> update_indices() const;
+
   std::filesystem::path dir_;
 };
 
