@@ -1,0 +1,370 @@
+// The paper's Example 1 (delivery service) flown in lockstep on the in-process simulator with the
+// gripper: packages p1, p2, p3 wait in depots at their sources (A, C, B); the old mission takes
+// p1 A->C, p3 B->C, p2 C->A; the update, hot-swapped at many moments, switches to p1 A->D,
+// p3 B->D, p2 C->B. Locations A, B, C, D are cells 0, 1, 2, 3 of a 2 x 2 grid of 12 m cells.
+// The checks read the simulator: where each package box lies, whether the vehicle carries one
+// when it travels, how many it carries.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "ama/dcu/model_update.hpp"
+#include "ama/lts/model.hpp"
+#include "ama/onboard/builtin_modules.hpp"
+#include "ama/sim/simulation.hpp"
+#include "ama/station/modules_file.hpp"
+#include "ama/synthesis/model_spec.hpp"
+#include "onboard_core.hpp"
+
+namespace ama::test {
+namespace {
+
+namespace fs = std::filesystem;
+using onboard::CoreMode;
+using onboard::LogKind;
+using onboard::OnboardCore;
+
+const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example1_delivery.lts";
+const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/example1_modules.json";
+
+// Package type -> cell, as the two specifications say.
+const std::map<int, std::uint32_t> kSource{{1, 0}, {2, 2}, {3, 1}};
+const std::map<int, std::uint32_t> kOldDestination{{1, 2}, {2, 0}, {3, 2}};
+const std::map<int, std::uint32_t> kNewDestination{{1, 3}, {2, 1}, {3, 3}};
+constexpr int kBoxesPerDepot = 12;
+
+struct Mission {
+  station::ModulesFile modules;
+  Controller old_controller;
+  ControllerUpdate update;        ///< Upd: the new delivery relations
+  ControllerUpdate update_limit;  ///< UpdLimit: also never all three packages at once
+};
+
+ControllerUpdate synthesise_update(lts::CompiledModel& model, const std::string& name, const Mission& m) {
+  dcu::ModelUpdateOptions options;
+  options.deployed = &m.old_controller;
+  auto upd = dcu::synthesise_update_in_model(model, name, options);
+  if (!upd || !upd.value().outcome.update) throw std::runtime_error(name + " not synthesised");
+  ControllerUpdate u = *upd.value().outcome.update;
+  u.update_controller = station::with_bindings(u.update_controller, m.modules);
+  u.modules_bind = m.modules.update_bind;
+  u.modules_unbind = m.modules.update_unbind;
+  return u;
+}
+
+const Mission& mission() {
+  static const Mission m = [] {
+    Mission out;
+    out.modules = station::read_modules_file(kModules).value();
+    auto model = lts::compile_model_file(kModel);
+    if (!model.ok()) throw std::runtime_error("model does not compile");
+    auto old = synthesis::synthesise_in_model(model, "OldController");
+    if (!old || !old.value().controller) throw std::runtime_error("OldController not synthesised");
+    out.old_controller = station::with_bindings(*old.value().controller, out.modules);
+    out.update = synthesise_update(model, "Upd", out);
+    out.update_limit = synthesise_update(model, "UpdLimit", out);
+    return out;
+  }();
+  return m;
+}
+
+onboard::GridGeometry grid() {
+  onboard::GridGeometry g;
+  g.origin_x = -6;
+  g.origin_y = -6;
+  g.cell_size = 12;
+  g.columns = 2;
+  g.rows = 2;
+  g.altitude = 6;
+  return g;
+}
+
+/// A world with a depot of kBoxesPerDepot boxes of each package type at the centre of its source.
+sim::WorldSpec depots() {
+  sim::WorldSpec w;
+  for (const auto& [type, cell] : kSource) {
+    const auto c = grid().centre(cell);
+    for (int k = 0; k < kBoxesPerDepot; ++k) {
+      sim::WorldObject box;
+      box.kind = sim::ObjectKind::payload;
+      box.type = "p" + std::to_string(type);
+      box.id = box.type + "_" + std::to_string(k);
+      box.position = Eigen::Vector3d(c[0], c[1], 0.0);
+      box.size = Eigen::Vector3d(0.3, 0.3, 0.2);
+      box.mass = 0.15;  // three at once (0.45 kg) are within what the autopilot compensates
+      w.objects.push_back(box);
+    }
+  }
+  return w;
+}
+
+enum class Phase : std::uint8_t { old_only, both, new_only };  // before startNew / until stopOld / after
+
+struct Release {
+  int type = 0;
+  std::uint32_t cell = 0;
+  Phase phase = Phase::old_only;
+};
+
+/// One vehicle (launched in cell A, off the depot) flying the delivery in lockstep.
+class Delivery {
+ public:
+  explicit Delivery(const std::string& name)
+      : dir_(fs::temp_directory_path() / ("ama_ex1_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(dir_);
+    auto a = sim::load_airframe("large_quad");
+    if (!a) throw std::runtime_error(a.reason());
+    simulation_ = std::make_unique<sim::Simulation>(depots(), sim::SimulationOptions{240.0, 5, false});
+    sim::VehicleSpec spec;
+    spec.home = Eigen::Vector3d(-3.0, -3.0, 0.0);
+    const auto v = simulation_->add_vehicle(spec, a.value());
+    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
+    core_ = std::make_unique<OnboardCore>(*link_, dir_);
+    for (const auto& m : mission().modules.modules) {
+      const auto r = core_->store_module(station::module_content(m));
+      if (!r.accepted) throw std::runtime_error(r.reason);
+    }
+  }
+  ~Delivery() { fs::remove_all(dir_); }
+
+  void step() {
+    core_->step();
+    const auto& log = core_->runtime().log();
+    for (; scanned_ < log.size(); ++scanned_) {
+      const auto& e = log[scanned_];
+      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::action && e.label.rfind("go[", 0) == 0) moving_ = true;
+      if (e.kind == LogKind::event && e.label.rfind("arrived[", 0) == 0) moving_ = false;
+      if (e.kind != LogKind::completed) continue;
+      const auto cell = grid().cell_at(e.position[0], e.position[1]);
+      const int type = std::stoi(e.label.substr(e.label.find('[') + 1));
+      if (!cell) {
+        fail("a gripper action outside the grid: " + e.label);
+      } else if (e.label.rfind("grabbed[", 0) == 0) {
+        if (*cell != kSource.at(type)) fail(e.label + " in cell " + std::to_string(*cell));
+        ++grabs_;
+      } else if (e.label.rfind("released[", 0) == 0) {
+        releases_.push_back({type, *cell, phase()});
+      }
+    }
+    const auto s = link_->state();
+    if (moving_ && !s.payload_held) fail("flying empty at t=" + std::to_string(s.time));
+    if (started_new_) max_held_new_ = std::max(max_held_new_, held());
+  }
+  template <class F>
+  bool run_until(F&& done, double timeout_s) {
+    const double until = core_->status().time + timeout_s;
+    while (core_->status().time < until) {
+      step();
+      if (done()) return true;
+    }
+    return false;
+  }
+  void run_for(double seconds) {
+    const double until = core_->status().time + seconds;
+    while (core_->status().time < until) step();
+  }
+  bool start() {
+    const auto r = core_->deploy(mission().old_controller);
+    EXPECT_TRUE(r.accepted) << r.reason;
+    return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
+  }
+
+  Phase phase() const {
+    return stopped_old_ ? Phase::new_only : started_new_ ? Phase::both : Phase::old_only;
+  }
+  /// Releases of `type` in `phase`.
+  int released(int type, Phase phase) const {
+    int n = 0;
+    for (const auto& r : releases_) n += r.type == type && r.phase == phase;
+    return n;
+  }
+  /// Boxes of `type` lying on the ground in `cell`, away from their depot's place if that is the cell.
+  int boxes_in(int type, std::uint32_t cell) const {
+    int n = 0;
+    for (const auto& o : simulation_->objects()) {
+      if (o.type != "p" + std::to_string(type) || o.position.z() != 0.0) continue;
+      const auto c = grid().cell_at(o.position.x(), o.position.y());
+      n += c && *c == cell;
+    }
+    return n;
+  }
+  int held() const {
+    int n = 0;
+    const auto p = simulation_->truth(0).position;
+    for (const auto& o : simulation_->objects())
+      n += o.kind == sim::ObjectKind::payload && o.position.z() > 0.0 &&
+           std::hypot(o.position.x() - p.x(), o.position.y() - p.y()) < 1e-6;
+    return n;
+  }
+
+  OnboardCore& core() { return *core_; }
+  const std::vector<Release>& releases() const { return releases_; }
+  const std::vector<std::string>& failures() const { return failures_; }
+  bool started_new() const { return started_new_; }
+  int grabs() const { return grabs_; }
+  int max_held_new() const { return max_held_new_; }
+  std::size_t count(LogKind kind, const std::string& label = {}) const {
+    std::size_t n = 0;
+    for (const auto& e : core_->runtime().log())
+      if (e.kind == kind && (label.empty() || e.label == label)) ++n;
+    return n;
+  }
+
+ private:
+  void fail(std::string what) {
+    if (failures_.size() < 5) failures_.push_back(std::move(what));
+  }
+
+  fs::path dir_;
+  std::unique_ptr<sim::Simulation> simulation_;
+  std::unique_ptr<sim::SimVehicleLink> link_;
+  std::unique_ptr<OnboardCore> core_;
+  std::size_t scanned_ = 0;
+  bool stopped_old_ = false;
+  bool started_new_ = false;
+  bool moving_ = false;
+  int grabs_ = 0;
+  int max_held_new_ = 0;
+  std::vector<Release> releases_;
+  std::vector<std::string> failures_;
+};
+
+std::string describe(const std::vector<std::string>& failures) {
+  std::string s;
+  for (const auto& f : failures) s += f + "; ";
+  return s;
+}
+
+/// Every release was at the destination of the specification in force: the old one before
+/// startNewSpec, both between startNewSpec and stopOldSpec, the new one after stopOldSpec.
+void expect_destinations_respected(const Delivery& d) {
+  for (const auto& r : d.releases()) {
+    if (r.phase != Phase::new_only) {
+      EXPECT_EQ(r.cell, kOldDestination.at(r.type)) << "p" << r.type << " (old mission)";
+    }
+    if (r.phase != Phase::old_only) {
+      EXPECT_EQ(r.cell, kNewDestination.at(r.type)) << "p" << r.type << " (new mission)";
+    }
+  }
+}
+
+TEST(Example1Flight, OldDeliveriesWithTheGripperLandEachPackageAtItsDestination) {
+  Delivery d("old");
+  ASSERT_TRUE(d.start());
+  ASSERT_TRUE(d.run_until(
+      [&] {
+        return d.released(1, Phase::old_only) >= 2 && d.released(2, Phase::old_only) >= 2 &&
+               d.released(3, Phase::old_only) >= 2;
+      },
+      900.0))
+      << "deliveries: p1 " << d.released(1, Phase::old_only) << ", p2 " << d.released(2, Phase::old_only) << ", p3 "
+      << d.released(3, Phase::old_only) << "; " << describe(d.failures());
+  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+  expect_destinations_respected(d);
+  // The boxes themselves: each delivered one lies in its destination cell, picked from its depot.
+  for (int type = 1; type <= 3; ++type)
+    EXPECT_EQ(d.boxes_in(type, kOldDestination.at(type)), d.released(type, Phase::old_only)) << "p" << type;
+  EXPECT_GE(d.grabs(), 6);
+  EXPECT_EQ(d.count(LogKind::fallback), 0u);
+  EXPECT_EQ(d.count(LogKind::module_fault), 0u);
+  EXPECT_EQ(d.core().status().mode, CoreMode::running);
+  // grab/release have no completion event in the model: the runtime waited for each.
+  EXPECT_EQ(d.count(LogKind::completed), static_cast<std::size_t>(d.grabs()) + d.releases().size());
+}
+
+/// Hot-swap moments [s] after the old controller started, spread over the first delivery rounds.
+std::vector<double> moments() {
+  std::vector<double> v;
+  for (int k = 0; k < 14; ++k) v.push_back(0.05 + 9.3 * k);
+  return v;
+}
+
+class Example1HotSwap : public ::testing::TestWithParam<double> {};
+
+TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepeatedly) {
+  const Mission& m = mission();
+  Delivery d("swap" + std::to_string(static_cast<int>(GetParam() * 100)));
+  ASSERT_TRUE(d.start());
+  d.run_for(GetParam());
+  const auto r = d.core().update(m.update);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  const auto new_deliveries = [&] {
+    return d.released(1, Phase::new_only) >= 2 && d.released(2, Phase::new_only) >= 2 &&
+           d.released(3, Phase::new_only) >= 2;
+  };
+  ASSERT_TRUE(d.run_until(new_deliveries, 900.0))
+      << "new deliveries: p1 " << d.released(1, Phase::new_only) << ", p2 " << d.released(2, Phase::new_only)
+      << ", p3 " << d.released(3, Phase::new_only) << "; " << describe(d.failures());
+  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+  expect_destinations_respected(d);
+  for (int type = 1; type <= 3; ++type) {
+    EXPECT_EQ(d.boxes_in(type, kOldDestination.at(type)),
+              d.released(type, Phase::old_only) + d.released(type, Phase::both))
+        << "p" << type;
+    EXPECT_EQ(d.boxes_in(type, kNewDestination.at(type)),
+              d.released(type, Phase::new_only) + d.released(type, Phase::both))
+        << "p" << type;
+  }
+  const auto st = d.core().status();
+  EXPECT_EQ(st.mode, CoreMode::running);
+  ASSERT_TRUE(st.update_phase.has_value());
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
+  EXPECT_EQ(d.count(LogKind::phase, "stopped_old"), 1u);
+  EXPECT_EQ(d.count(LogKind::phase, "started_new"), 1u);
+  EXPECT_EQ(d.count(LogKind::fallback), 0u);
+  EXPECT_EQ(d.count(LogKind::module_fault), 0u);
+  EXPECT_EQ(st.controller_id, m.update.update_controller.id().value);
+}
+
+INSTANTIATE_TEST_SUITE_P(FourteenMoments, Example1HotSwap, ::testing::ValuesIn(moments()));
+
+TEST(Example1Flight, HotSwapsFindTheOldControllerInManyStates) {
+  const Mission& m = mission();
+  std::set<StateId> swapped_from;
+  for (int k = 0; k < 16; ++k) {
+    Delivery d("states" + std::to_string(k));
+    ASSERT_TRUE(d.start());
+    d.run_for(3.7 * k);
+    const auto r = d.core().update(m.update);
+    ASSERT_TRUE(r.accepted) << r.reason;
+    swapped_from.insert(r.swap_old_state);
+    ASSERT_TRUE(d.run_until([&] { return d.started_new(); }, 300.0)) << k;
+  }
+  // The old controller waits in a different state on every leg and every gripper action.
+  EXPECT_GE(swapped_from.size(), 6u);
+}
+
+TEST(Example1Flight, UpdateWithTheCarryLimitNeverHoldsThreePackagesInTheNewMission) {
+  const Mission& m = mission();
+  const auto fly = [&](const ControllerUpdate& u, double at, const std::string& name) {
+    Delivery d(name + std::to_string(static_cast<int>(at)));
+    EXPECT_TRUE(d.start());
+    d.run_for(at);
+    EXPECT_TRUE(d.core().update(u).accepted);
+    EXPECT_TRUE(d.run_until(
+        [&] {
+          return d.released(1, Phase::new_only) >= 2 && d.released(2, Phase::new_only) >= 2 &&
+                 d.released(3, Phase::new_only) >= 2;
+        },
+        900.0))
+        << name << " at " << at << " s: " << describe(d.failures());
+    EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+    expect_destinations_respected(d);
+    return d.max_held_new();
+  };
+  int most_without_limit = 0;
+  for (const double at : {20.0, 46.55, 90.0}) {
+    EXPECT_LE(fly(m.update_limit, at, "limit"), 2) << "swap at " << at << " s";
+    most_without_limit = std::max(most_without_limit, fly(m.update, at, "nolimit"));
+  }
+  // Without the limit the new mission does carry all three at once (the gripper can).
+  EXPECT_EQ(most_without_limit, 3);
+}
+
+}  // namespace
+}  // namespace ama::test
