@@ -13,10 +13,14 @@
 # with the right column forbidden, new patrol 3 and 5 with the left column forbidden, transition on
 # the bottom row (UpdBottom). That model has no takeoff: the onboard launches (arms, climbs to the
 # grid altitude over cell 0) before it starts the controller (tests/system/data/example3_modules.json).
+# With AMA_DEMO_MISSION=example1: the paper's Example 1, a delivery service with the gripper
+# (tests/dcu/models/example1_delivery.lts, world sim/worlds/delivery_depots.json: depots of packages
+# p1, p3, p2 in A, B, C): old p1 A->C, p3 B->C, p2 C->A; the update (Upd) switches, in flight, to
+# p1 A->D, p3 B->D, p2 C->B. The gripper descends to 1 m to pick and drop each package.
 #
 # usage: deploy/demo.sh   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
-#        AMA_DEMO_MISSION (s1 or example3; default s1 when `ama-ground discretize` exists),
+#        AMA_DEMO_MISSION (s1, example3 or example1; default s1 when `ama-ground discretize` exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
@@ -53,8 +57,10 @@ wait_for() {
   done
 }
 
-# The mission: model, modules, controller names, launch point, no-fly and goal cells.
+# The mission: model, modules, controller names, launch point, no-fly and goal cells (goals are
+# the indices of $goal_event actions: arrivals at cells for the patrols, releases for the delivery).
 mission="${AMA_DEMO_MISSION:-}"
+goal_event=arrived; world=""
 if [ -z "$mission" ]; then
   if "$bin/ama-ground" discretize --help >/dev/null 2>&1 && [ -f "$root/deploy/missions/s1_patrol.json" ]; then
     mission=s1
@@ -93,7 +99,13 @@ case "$mission" in
     old_name=OldController; upd_name=UpdBottom; home="0,0"
     no_fly_old="1,3,5"; no_fly_new="0,2,4"; old_goals=(0 4); new_goals=(3 5)
     ;;
-  *) echo "demo: unknown mission '$mission' (s1 or example3)"; exit 2 ;;
+  example1)
+    model="$root/tests/dcu/models/example1_delivery.lts"; modules="$root/tests/system/data/example1_modules.json"
+    old_name=OldController; upd_name=Upd; home="-3,-3"; world="$root/sim/worlds/delivery_depots.json"
+    no_fly_old=""; no_fly_new=""; goal_event=release; old_goals=(1 2 3); new_goals=(1 2 3)
+    rate="${AMA_DEMO_RATE:-10}"
+    ;;
+  *) echo "demo: unknown mission '$mission' (s1, example3 or example1)"; exit 2 ;;
 esac
 # Whether the watch log, from the line matching $1 on, has an arrival in each comma-separated cell set of $2...
 visited_all() {
@@ -101,7 +113,7 @@ visited_all() {
   for set in "$@"; do
     hit=0
     for c in ${set//,/ }; do
-      if sed -n "/$from/,\$p" "$out/watch.log" | grep -q "arrived\[$c\]"; then hit=1; break; fi
+      if sed -n "/$from/,\$p" "$out/watch.log" | grep -q "$goal_event\[$c\]"; then hit=1; break; fi
     done
     [ "$hit" -eq 1 ] || return 1
   done
@@ -115,7 +127,9 @@ wait_visits() {
 }
 
 echo "== onboard: uav1 on the in-process simulator at ${rate}x real time, launch point ($home)"
-"$bin/ama-onboard" --vehicle uav1 --state-dir "$work/uav1" --sim --rate "$rate" --home "$home" > "$out/onboard.log" 2>&1 &
+world_args=(); [ -n "$world" ] && world_args=(--world "$world")
+"$bin/ama-onboard" --vehicle uav1 --state-dir "$work/uav1" --sim --rate "$rate" --home "$home" "${world_args[@]}" \
+  > "$out/onboard.log" 2>&1 &
 onboard_pid=$!
 wait_for "$out/onboard.log" 60 "on DDS domain"
 
@@ -130,7 +144,7 @@ echo "== ground: deploy $old_name (mission: $mission)"
 # Let it fly the old patrol: every patrol goal reached, then the first one again.
 wait_for "$out/watch.log" 60 "event "
 wait_visits 100 "event " "${old_goals[@]}"
-wait_visits 100 "arrived\[\(${old_goals[-1]//,/\\|}\)\]" "${old_goals[0]}"
+wait_visits 100 "$goal_event\[\(${old_goals[-1]//,/\\|}\)\]" "${old_goals[0]}"
 
 echo "== ground: update $upd_name in flight"
 "$bin/ama-ground" update "$model" --controller "$upd_name" --vehicle uav1 --modules "$modules"

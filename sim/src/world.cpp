@@ -65,7 +65,20 @@ Result<WorldSpec> parse_world(const std::string& json_text) {
           return Failure{"world: no_fly '" + obj.id + "' needs a polygon of at least 3 corners"};
         if (obj.kind == ObjectKind::payload && obj.size == Eigen::Vector3d(1.0, 1.0, 1.0) && !o.contains("size"))
           obj.size = Eigen::Vector3d(0.3, 0.3, 0.2);
-        w.objects.push_back(std::move(obj));
+        int count = 1;
+        read(o, "count", count);
+        if (count < 1 || count > 10000) return Failure{"world: object '" + obj.id + "': count must be in [1, 10000]"};
+        if (count > 1 && obj.kind != ObjectKind::payload)
+          return Failure{"world: object '" + obj.id + "': only payloads have a count (a depot)"};
+        if (count == 1) {
+          w.objects.push_back(std::move(obj));
+        } else {
+          for (int k = 0; k < count; ++k) {  // a depot: `count` payloads at one place, ids <id>_<k>
+            WorldObject one = obj;
+            one.id = obj.id + "_" + std::to_string(k);
+            w.objects.push_back(std::move(one));
+          }
+        }
       }
     }
     if (j.contains("vehicles")) {

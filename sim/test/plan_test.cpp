@@ -72,7 +72,8 @@ TEST(Plan, RejectedCommandStopsThePlan) {
 }
 
 TEST(Plan, WorldFilesOfTheRepositoryLoad) {
-  for (const char* f : {"/sim/worlds/default.json", "/sim/worlds/search_and_rescue.json", "/sim/worlds/fleet.json"}) {
+  for (const char* f : {"/sim/worlds/default.json", "/sim/worlds/search_and_rescue.json", "/sim/worlds/fleet.json",
+                        "/sim/worlds/delivery_depots.json"}) {
     auto w = load_world(std::string(AMA_SOURCE_DIR) + f);
     EXPECT_TRUE(w.ok()) << f << ": " << w.reason();
   }
@@ -81,6 +82,23 @@ TEST(Plan, WorldFilesOfTheRepositoryLoad) {
   Simulation sim(w.value());
   EXPECT_TRUE(sim.load_errors().empty());
   EXPECT_GE(sim.vehicle_count(), 3U);
+}
+
+TEST(Plan, APayloadCountMakesADepot) {
+  auto w = parse_world(R"({"objects": [
+    {"kind": "payload", "id": "letter", "type": "mail", "count": 3, "position": [4, 5, 0]},
+    {"kind": "payload", "id": "single", "position": [1, 1, 0]}]})");
+  ASSERT_TRUE(w.ok()) << w.reason();
+  ASSERT_EQ(w.value().objects.size(), 4U);
+  EXPECT_EQ(w.value().objects[0].id, "letter_0");
+  EXPECT_EQ(w.value().objects[2].id, "letter_2");
+  EXPECT_EQ(w.value().objects[2].type, "mail");
+  EXPECT_EQ(w.value().objects[2].position, Eigen::Vector3d(4, 5, 0));
+  EXPECT_EQ(w.value().objects[3].id, "single");
+  EXPECT_FALSE(parse_world(R"({"objects": [{"kind": "payload", "id": "x", "count": 0}]})").ok());
+  const auto r = parse_world(R"({"objects": [{"kind": "obstacle", "id": "tower", "count": 2}]})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.reason().find("only payloads"), std::string::npos) << r.reason();
 }
 
 TEST(Plan, AirframeOverridesApplyOnTopOfTheAirframe) {

@@ -34,7 +34,6 @@ const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/example1_modules
 const std::map<int, std::uint32_t> kSource{{1, 0}, {2, 2}, {3, 1}};
 const std::map<int, std::uint32_t> kOldDestination{{1, 2}, {2, 0}, {3, 2}};
 const std::map<int, std::uint32_t> kNewDestination{{1, 3}, {2, 1}, {3, 3}};
-constexpr int kBoxesPerDepot = 12;
 
 struct Mission {
   station::ModulesFile modules;
@@ -82,23 +81,12 @@ onboard::GridGeometry grid() {
   return g;
 }
 
-/// A world with a depot of kBoxesPerDepot boxes of each package type at the centre of its source.
+/// The world of the delivery: a depot of each package type at the centre of its source, the
+/// launch point in cell A off the depot (the world file the demo flies too).
 sim::WorldSpec depots() {
-  sim::WorldSpec w;
-  for (const auto& [type, cell] : kSource) {
-    const auto c = grid().centre(cell);
-    for (int k = 0; k < kBoxesPerDepot; ++k) {
-      sim::WorldObject box;
-      box.kind = sim::ObjectKind::payload;
-      box.type = "p" + std::to_string(type);
-      box.id = box.type + "_" + std::to_string(k);
-      box.position = Eigen::Vector3d(c[0], c[1], 0.0);
-      box.size = Eigen::Vector3d(0.3, 0.3, 0.2);
-      box.mass = 0.15;  // three at once (0.45 kg) are within what the autopilot compensates
-      w.objects.push_back(box);
-    }
-  }
-  return w;
+  auto w = sim::load_world(AMA_SOURCE_DIR "/sim/worlds/delivery_depots.json");
+  if (!w) throw std::runtime_error(w.reason());
+  return w.value();
 }
 
 enum class Phase : std::uint8_t { old_only, both, new_only };  // before startNew / until stopOld / after
@@ -117,10 +105,12 @@ class Delivery {
     fs::remove_all(dir_);
     auto a = sim::load_airframe("large_quad");
     if (!a) throw std::runtime_error(a.reason());
-    simulation_ = std::make_unique<sim::Simulation>(depots(), sim::SimulationOptions{240.0, 5, false});
-    sim::VehicleSpec spec;
-    spec.home = Eigen::Vector3d(-3.0, -3.0, 0.0);
-    const auto v = simulation_->add_vehicle(spec, a.value());
+    sim::WorldSpec world = depots();
+    const sim::VehicleSpec spec = world.vehicles.at(0);
+    world.vehicles.clear();  // added here, with the airframe loaded above
+    simulation_ = std::make_unique<sim::Simulation>(world, sim::SimulationOptions{240.0, 5, false});
+    vehicle_ = simulation_->add_vehicle(spec, a.value());
+    const auto v = vehicle_;
     link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
     core_ = std::make_unique<OnboardCore>(*link_, dir_);
     for (const auto& m : mission().modules.modules) {
@@ -195,7 +185,7 @@ class Delivery {
   }
   int held() const {
     int n = 0;
-    const auto p = simulation_->truth(0).position;
+    const auto p = simulation_->truth(vehicle_).position;
     for (const auto& o : simulation_->objects())
       n += o.kind == sim::ObjectKind::payload && o.position.z() > 0.0 &&
            std::hypot(o.position.x() - p.x(), o.position.y() - p.y()) < 1e-6;
@@ -222,6 +212,7 @@ class Delivery {
 
   fs::path dir_;
   std::unique_ptr<sim::Simulation> simulation_;
+  std::size_t vehicle_ = 0;
   std::unique_ptr<sim::SimVehicleLink> link_;
   std::unique_ptr<OnboardCore> core_;
   std::size_t scanned_ = 0;
@@ -251,6 +242,18 @@ void expect_destinations_respected(const Delivery& d) {
       EXPECT_EQ(r.cell, kNewDestination.at(r.type)) << "p" << r.type << " (new mission)";
     }
   }
+}
+
+TEST(Example1Flight, TheWorldHasADepotOfEachPackageAtItsSource) {
+  const auto w = depots();
+  for (const auto& [type, cell] : kSource) {
+    int n = 0;
+    for (const auto& o : w.objects)
+      n += o.type == "p" + std::to_string(type) && grid().cell_at(o.position.x(), o.position.y()) == cell;
+    EXPECT_GE(n, 10) << "p" << type;
+  }
+  ASSERT_FALSE(w.vehicles.empty());
+  EXPECT_EQ(grid().cell_at(w.vehicles[0].home.x(), w.vehicles[0].home.y()), std::optional<std::uint32_t>(0));
 }
 
 TEST(Example1Flight, OldDeliveriesWithTheGripperLandEachPackageAtItsDestination) {
