@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "ama/common/cli.hpp"
@@ -45,7 +46,7 @@ std::string join(const std::vector<std::string>& v) {
 int run_watch(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
                       {"--vehicle", "--duration", "--domain", "--png", "--modules", "--no-fly-old", "--no-fly-new",
-                       "--position-period"},
+                       "--position-period", "--marks"},
                       {"--quiet-position", "--until-done"});
   if (!args.positionals().empty()) throw ama::cli::UsageError("unexpected argument " + args.positionals()[0]);
   const std::string vehicle = args.required("--vehicle");
@@ -54,6 +55,7 @@ int run_watch(const std::vector<std::string>& argv) {
   const double position_period = args.number_or("--position-period", 1.0);
   const auto png = args.value("--png");
   ama::viewer::TrajectoryPlot plot;
+  std::set<std::string> marks;
   if (png) {
     const auto m = args.value("--modules");
     if (!m) throw ama::cli::UsageError("--png needs --modules (for the grid)");
@@ -88,6 +90,9 @@ int run_watch(const std::vector<std::string>& argv) {
     plot.no_fly_old = cell_list(args.value_or("--no-fly-old", ""));
     plot.no_fly_new = cell_list(args.value_or("--no-fly-new", ""));
     plot.title = "vehicle " + vehicle;
+    std::stringstream names(args.value_or("--marks", "grab,release,red_found"));
+    for (std::string n; std::getline(names, n, ',');)
+      if (!n.empty()) marks.insert(n);
   }
 
   ama::station::VehicleMonitor monitor(ama::cli_domain(args), vehicle);
@@ -117,6 +122,8 @@ int run_watch(const std::vector<std::string>& argv) {
   h.on_event = [&](const ama::station::VehicleEvent& e) {
     if (e.action == "beginUpdate") segment = ama::viewer::PathSegment::update;
     if (e.action == "startNewSpec") segment = ama::viewer::PathSegment::new_mission;
+    if (png && marks.count(e.action.substr(0, e.action.find_first_of("[."))))
+      plot.marks.push_back({e.position[0], e.position[1], e.action, segment});
     std::printf("%9.2f event    #%llu %-14s %s %u->%u (%s) at (%.1f, %.1f, %.1f)\n", e.time,
                 static_cast<unsigned long long>(e.number), e.action.c_str(), e.controllable ? "action" : "event ",
                 e.state_before, e.state_after, e.controller_id.c_str(), e.position[0], e.position[1], e.position[2]);
@@ -153,12 +160,15 @@ const ama::cli::Registration reg{ama::cli::Command{
     "watch", "show a vehicle's status, discrete events and position live",
     "usage: ama-ground watch --vehicle ID [--duration S] [--domain N] [--position-period S] [--quiet-position]\n"
     "                        [--until-done] [--png FILE --modules modules.json [--no-fly-old CELLS] [--no-fly-new "
-    "CELLS]]\n"
+    "CELLS]\n"
+    "                        [--marks NAMES]]\n"
     "  Prints every status change, every discrete action and event the vehicle executes, and its\n"
     "  position every S seconds of vehicle time (default 1), for --duration seconds (default: until\n"
     "  interrupted; --until-done stops when the mission is over). With --png, writes the trajectory\n"
     "  seen (old mission / update / new mission / fallback in four colours) over the grid of the\n"
-    "  grid_motion module of modules.json, with the no-fly cells (comma-separated lists) hatched.\n"
+    "  grid_motion module of modules.json, with the no-fly cells (comma-separated lists) hatched,\n"
+    "  and a square where each action named in --marks happened (comma-separated base names,\n"
+    "  default grab,release,red_found; \"\" for none), listed per cell with their counts.\n"
     "  Exit 0 when the vehicle was heard, 4 when not.",
     run_watch}};
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -113,6 +114,28 @@ Image render_trajectory(const TrajectoryPlot& plot) {
     const auto& a = plot.path[i - 1];
     const auto& b = plot.path[i];
     cv::line(img, to_px(f, a.x, a.y), to_px(f, b.x, b.y), colour(b.segment), 3, cv::LINE_AA);
+  }
+  // Marks: a square where each happened; per cell, one line per (label, segment) with a count.
+  std::map<std::pair<std::int64_t, std::pair<std::string, int>>, int> counts;  // (cell, (label, segment)) -> n
+  for (const auto& m : plot.marks) {
+    const auto p = to_px(f, m.x, m.y);
+    cv::rectangle(img, p - cv::Point(4, 4), p + cv::Point(4, 4), colour(m.segment), cv::FILLED);
+    cv::rectangle(img, p - cv::Point(4, 4), p + cv::Point(4, 4), {0, 0, 0}, 1);
+    const double cx = std::floor((m.x - g.origin_x) / g.cell_size);
+    const double cy = std::floor((m.y - g.origin_y) / g.cell_size);
+    const bool inside = cx >= 0 && cy >= 0 && cx < g.columns && cy < g.rows;
+    const std::int64_t cell = inside ? static_cast<std::int64_t>(cy) * g.columns + static_cast<std::int64_t>(cx) : -1;
+    ++counts[{cell, {m.label, static_cast<int>(m.segment)}}];
+  }
+  std::map<std::int64_t, int> lines;
+  for (const auto& [key, n] : counts) {
+    const auto cell = key.first;
+    if (cell < 0) continue;
+    const auto [tl, br] = cell_rect(static_cast<std::uint32_t>(cell));
+    const int line = lines[cell]++;
+    const std::string text = key.second.first + (n > 1 ? " x" + std::to_string(n) : std::string{});
+    cv::putText(img, text, {tl.x + 6, br.y - 8 - 16 * line}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                colour(static_cast<PathSegment>(key.second.second)), 1, cv::LINE_AA);
   }
   if (!plot.path.empty()) {
     cv::circle(img, to_px(f, plot.path.front().x, plot.path.front().y), 6, {0, 0, 0}, 2, cv::LINE_AA);

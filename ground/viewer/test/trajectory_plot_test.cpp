@@ -38,6 +38,26 @@ TEST(TrajectoryPlot, SegmentsDrawnInTheirColours) {
   EXPECT_EQ(img.at(c, r), (std::vector<std::uint8_t>{255, 255, 255}));
 }
 
+TEST(TrajectoryPlot, MarksDrawnWhereTheyHappenedAndListedInTheirCell) {
+  auto p = example();
+  const Image plain = render_trajectory(p);
+  p.marks.push_back({3.0, 3.0, "release[1]", PathSegment::old_mission});
+  p.marks.push_back({3.2, 3.0, "release[1]", PathSegment::old_mission});
+  p.marks.push_back({3.0, 13.0, "grab[2]", PathSegment::new_mission});
+  const Image img = render_trajectory(p);
+  const auto [c, r] = pixel_of(p, 3.0, 13.0);
+  EXPECT_EQ(img.at(c, r), segment_colour(PathSegment::new_mission));
+  const auto [c0, r0] = pixel_of(p, 3.0, 3.0);
+  EXPECT_EQ(img.at(c0, r0), segment_colour(PathSegment::old_mission));
+  EXPECT_NE(plain.at(c0, r0), segment_colour(PathSegment::old_mission));
+  // The label of cell 0 is written in its lower left corner, in the old mission's colour.
+  const auto [lx, ly] = pixel_of(p, -5.0, -5.0);
+  int coloured = 0;
+  for (int y = ly - 24; y < ly; ++y)
+    for (int x = lx; x < lx + 80; ++x) coloured += img.at(x, y) != plain.at(x, y);
+  EXPECT_GT(coloured, 30);
+}
+
 TEST(TrajectoryPlot, WritesAPng) {
   const auto path = std::filesystem::temp_directory_path() / "ama_viewer_test.png";
   ASSERT_TRUE(write_png(render_trajectory(example()), path).ok());

@@ -20,6 +20,14 @@ struct PathSample {
   PathSegment segment = PathSegment::old_mission;
 };
 
+/// An action worth seeing where it happened (a pickup, a drop, a detection).
+struct PlotMark {
+  double x = 0.0;  ///< ENU [m]
+  double y = 0.0;  ///< ENU [m]
+  std::string label;
+  PathSegment segment = PathSegment::old_mission;
+};
+
 struct PlotGrid {
   double origin_x = 0.0;    ///< [m] corner of cell 0
   double origin_y = 0.0;    ///< [m]
@@ -33,6 +41,9 @@ struct TrajectoryPlot {
   std::vector<std::uint32_t> no_fly_old;  ///< cells forbidden by the old mission
   std::vector<std::uint32_t> no_fly_new;  ///< cells forbidden by the new mission
   std::vector<PathSample> path;
+  /// Drawn as small squares in their segment's colour; the labels are listed in the mark's cell,
+  /// one line per (label, segment) with the number of times ("release[1] x3").
+  std::vector<PlotMark> marks;
   std::string title;
   double pixels_per_metre = 8.0;
 };
