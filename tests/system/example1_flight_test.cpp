@@ -342,6 +342,53 @@ TEST(Example1Flight, HotSwapsFindTheOldControllerInManyStates) {
   EXPECT_GE(swapped_from.size(), 6u);
 }
 
+/// Flies the old mission until it leaves B for C carrying p1 and p3 (the go[2] after grab[3]
+/// ended), plus `extra` seconds; returns false when that did not happen within 10 minutes.
+bool fly_until_heading_to_c_with_p1_and_p3(Delivery& d, double extra) {
+  std::size_t scanned = 0;
+  bool grabbed3 = false, heading = false;
+  const bool ok = d.run_until(
+      [&] {
+        const auto& log = d.core().runtime().log();
+        for (; scanned < log.size() && !heading; ++scanned) {
+          const auto& e = log[scanned];
+          if (e.kind == LogKind::completed) grabbed3 = e.label == "grabbed[3]";
+          heading = grabbed3 && e.kind == LogKind::action && e.label == "go[2]";
+        }
+        return heading;
+      },
+      600.0);
+  d.run_for(extra);
+  return ok;
+}
+
+// Hot-swapped while flying to C with p1 and p3: under the carry limit the switch must wait until
+// both are dropped at C under the old mission (after the switch, p2 could not be taken at C with
+// both still on board, and they may not be dropped at C). Without the limit either order is
+// allowed (this strategy drops them at C first too), so only the limited update is checked.
+TEST(Example1Flight, CarryLimitCompletesTheOldDropsAtCBeforeSwitching) {
+  const Mission& m = mission();
+  Delivery d("delay");
+  ASSERT_TRUE(d.start());
+  ASSERT_TRUE(fly_until_heading_to_c_with_p1_and_p3(d, 1.0));
+  const std::size_t before = d.releases().size();
+  ASSERT_TRUE(d.core().update(m.update_limit).accepted);
+  ASSERT_TRUE(d.run_until([&] { return d.released(1, Phase::new_only) >= 1 && d.released(3, Phase::new_only) >= 1; },
+                          600.0))
+      << describe(d.failures());
+  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+  expect_destinations_respected(d);
+  // The first drops of p1 and p3 after the hot swap: at C, before startNewSpec.
+  std::map<int, Release> first;
+  for (std::size_t i = before; i < d.releases().size(); ++i) first.emplace(d.releases()[i].type, d.releases()[i]);
+  ASSERT_TRUE(first.count(1) && first.count(3));
+  for (int type : {1, 3}) {
+    EXPECT_EQ(first[type].cell, 2u) << "p" << type;
+    EXPECT_EQ(first[type].phase, Phase::old_only) << "p" << type;
+  }
+  EXPECT_LE(d.max_held_new(), 2);
+}
+
 TEST(Example1Flight, UpdateWithTheCarryLimitNeverHoldsThreePackagesInTheNewMission) {
   const Mission& m = mission();
   const auto fly = [&](const ControllerUpdate& u, double at, const std::string& name) {
