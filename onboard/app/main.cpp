@@ -11,7 +11,7 @@ void on_signal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
     "usage: ama-onboard --vehicle ID --state-dir DIR [--domain N]\n"
-    "                   [--sim [--world W.json] [--seed S] [--rate X] [--home X,Y] | --vehicle-link dds "
+    "                   [--sim [--world W.json] [--seed S] [--rate X] [--home X,Y] [--no-camera] | --vehicle-link dds "
     "[--vehicle-domain N]]\n\n"
     "The AMA onboard process. Over DDS it receives, for vehicle ID, controller, update and module\n"
     "packages and operator commands, and acknowledges each one (accepted, or rejected with the reason).\n"
@@ -29,6 +29,8 @@ constexpr const char* kUsage =
     "  --seed S              simulator seed (default 1)\n"
     "  --rate X              simulated time at X times real time (default 1; 0: as fast as possible)\n"
     "  --home X,Y            launch point of the simulated vehicle, ENU [m] (default: the world's, else 0,0)\n"
+    "  --no-camera           do not render the simulated gimbal camera (faster; a red_detector then\n"
+    "                        reports a fault when asked to process an image)\n"
     "  --vehicle-link dds    fly a vehicle behind the DDS vehicle link (ama-sim serve --vehicle ID)\n"
     "  --vehicle-domain N    DDS domain of the vehicle link (default: --domain)\n";
 }  // namespace
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
     ama::cli::Args parsed(args,
                           {"--vehicle", "--state-dir", "--domain", "--world", "--seed", "--rate", "--home",
                            "--vehicle-link", "--vehicle-domain"},
-                          {"--sim"});
+                          {"--sim", "--no-camera"});
     if (!parsed.positionals().empty()) throw ama::cli::UsageError("unexpected argument " + parsed.positionals()[0]);
     ama::onboard::OnboardOptions opt;
     opt.vehicle_id = parsed.required("--vehicle");
@@ -59,9 +61,11 @@ int main(int argc, char** argv) {
     if (link && *link != "dds") throw ama::cli::UsageError("--vehicle-link takes 'dds'");
     if (parsed.flag("--sim")) opt.link = ama::onboard::VehicleLinkKind::sim;
     if (link) opt.link = ama::onboard::VehicleLinkKind::dds;
-    if ((parsed.value("--world") || parsed.value("--seed") || parsed.value("--rate") || parsed.value("--home")) &&
+    if ((parsed.value("--world") || parsed.value("--seed") || parsed.value("--rate") || parsed.value("--home") ||
+         parsed.flag("--no-camera")) &&
         !parsed.flag("--sim"))
-      throw ama::cli::UsageError("--world, --seed, --rate and --home need --sim");
+      throw ama::cli::UsageError("--world, --seed, --rate, --home and --no-camera need --sim");
+    opt.camera = !parsed.flag("--no-camera");
     if (const auto home = parsed.value("--home")) {
       double x = 0, y = 0;
       char tail = 0;

@@ -110,9 +110,10 @@ OnboardNode::OnboardNode(OnboardOptions options)
       if (options_.home) spec.home = Eigen::Vector3d((*options_.home)[0], (*options_.home)[1], 0.0);
       auto airframe = sim::load_airframe(spec.airframe);
       if (!airframe) throw std::runtime_error(airframe.reason());
+      airframe.value().camera.enabled = options_.camera;  // the gimbal camera, for image-processing modules
       sim::SimulationOptions so;
       so.seed = options_.seed;
-      so.cameras = false;
+      so.cameras = options_.camera;
       vehicle_->simulation = std::make_unique<sim::Simulation>(world, so);
       const std::size_t v = vehicle_->simulation->add_vehicle(spec, airframe.value());
       vehicle_->link = std::make_unique<sim::SimVehicleLink>(*vehicle_->simulation, v);

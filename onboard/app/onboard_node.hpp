@@ -31,6 +31,7 @@ struct OnboardOptions {
   std::uint64_t seed = 1;                     ///< --sim: simulation seed
   std::optional<std::array<double, 2>> home;  ///< --sim: launch point, ENU [m] (default: the world's)
   double rate = 1.0;                          ///< --sim: times real time; 0 = as fast as possible
+  bool camera = true;                         ///< --sim: render the gimbal camera (--no-camera: off)
   std::uint32_t vehicle_domain = 0;           ///< --vehicle-link dds: the vehicle's DDS domain
 };
 

@@ -1,5 +1,6 @@
 #include "ama/onboard/red_detector.hpp"
 
+#include <cstdio>
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -38,7 +39,16 @@ StartResult RedDetectorModule::start(std::string_view /*action*/, ModuleContext&
 }
 
 void RedDetectorModule::poll(ModuleContext& context, ModuleOutput& out) {
-  if (!waiting_since_ || !context.frame() || context.frame()->time + 1e-9 < *waiting_since_) return;
+  if (!waiting_since_) return;
+  if (!context.frame() || context.frame()->time + 1e-9 < *waiting_since_) {
+    if (context.time() > *waiting_since_ + params_.timeout_s) {
+      waiting_since_.reset();
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "process_image: no camera frame within %.1f s (is the camera on?)", params_.timeout_s);
+      out.faults.emplace_back(buf);
+    }
+    return;
+  }
   last_ = detect_red(*context.frame(), params_);
   waiting_since_.reset();
   out.events.emplace_back(last_->found ? "red_found" : "red_not_found");
@@ -53,6 +63,8 @@ void register_vision_modules(ModuleRegistry& registry) {
       if (j.contains("saturation_min")) r.saturation_min = j.at("saturation_min").get<int>();
       if (j.contains("value_min")) r.value_min = j.at("value_min").get<int>();
       if (j.contains("hue_margin")) r.hue_margin = j.at("hue_margin").get<int>();
+      if (j.contains("timeout_s")) r.timeout_s = j.at("timeout_s").get<double>();
+      if (!(r.timeout_s > 0.0)) return Failure{"red_detector: timeout_s must be positive"};
       if (r.min_fraction < 0.0 || r.min_fraction > 1.0) return Failure{"red_detector: min_fraction must be in [0, 1]"};
       return std::unique_ptr<Module>(std::make_unique<RedDetectorModule>(r));
     } catch (const nlohmann::json::exception& e) {

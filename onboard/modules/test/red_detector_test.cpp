@@ -69,5 +69,23 @@ TEST(RedDetector, ModuleReportsOnTheNextFrame) {
   EXPECT_FALSE(reg.create(ModulePackage{"red", "red_detector", {{"min_fraction", 2.0}}, {}}));
 }
 
+TEST(RedDetector, NoCameraFrameWithinTheTimeoutIsAFault) {
+  test::FakeVehicle v;
+  test::Harness h(v);
+  ModuleRegistry reg;
+  register_vision_modules(reg);
+  auto made = reg.create(ModulePackage{"red", "red_detector", {{"timeout_s", 2.0}}, {}});
+  ASSERT_TRUE(made) << made.reason();
+  auto& m = *made.value();
+  ASSERT_TRUE(m.start("process_image", h.context).ok);
+  auto o = h.run(m, 1.5);
+  EXPECT_TRUE(o.events.empty() && o.faults.empty());  // still waiting
+  o = h.run(m, 2.0);
+  EXPECT_TRUE(o.events.empty());
+  ASSERT_EQ(o.faults.size(), 1u);
+  EXPECT_NE(o.faults[0].find("no camera frame within 2.0 s"), std::string::npos) << o.faults[0];
+  EXPECT_FALSE(reg.create(ModulePackage{"red", "red_detector", {{"timeout_s", 0.0}}, {}}));
+}
+
 }  // namespace
 }  // namespace ama::onboard

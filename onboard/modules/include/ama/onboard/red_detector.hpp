@@ -14,6 +14,7 @@ struct RedDetectorParams {
   int saturation_min = 100;     ///< HSV S lower bound (0..255)
   int value_min = 70;           ///< HSV V lower bound (0..255)
   int hue_margin = 10;          ///< red hues: [0, margin] and [180 - margin, 180] (OpenCV's 0..180)
+  double timeout_s = 5.0;       ///< no camera frame this long after process_image: a module fault
 };
 
 struct RedDetection {
