@@ -84,7 +84,7 @@ int run_update(const std::vector<std::string>& argv) {
     return 1;
   }
   ama::ControllerUpdate u = *o.update;
-  u.update_controller = modules ? ama::station::with_bindings(u.update_controller, *modules)
+  u.update_controller = modules ? ama::station::with_update_bindings(u.update_controller, *modules)
                                 : bind_like(u.update_controller, running.value());
   if (modules) {
     u.modules_bind = modules->update_bind;

@@ -48,7 +48,7 @@ ControllerUpdate synthesise_update(lts::CompiledModel& model, const std::string&
   auto upd = dcu::synthesise_update_in_model(model, name, options);
   if (!upd || !upd.value().outcome.update) throw std::runtime_error(name + " not synthesised");
   ControllerUpdate u = *upd.value().outcome.update;
-  u.update_controller = station::with_bindings(u.update_controller, m.modules);
+  u.update_controller = station::with_update_bindings(u.update_controller, m.modules);
   u.modules_bind = m.modules.update_bind;
   u.modules_unbind = m.modules.update_unbind;
   return u;

@@ -51,7 +51,7 @@ const Mission& mission() {
     auto upd = dcu::synthesise_update_in_model(model, "UpdBottom", options);
     if (!upd || !upd.value().outcome.update) throw std::runtime_error("UpdBottom not synthesised");
     out.update = *upd.value().outcome.update;
-    out.update.update_controller = station::with_bindings(out.update.update_controller, out.modules);
+    out.update.update_controller = station::with_update_bindings(out.update.update_controller, out.modules);
     out.update.modules_bind = out.modules.update_bind;
     out.update.modules_unbind = out.modules.update_unbind;
     return out;

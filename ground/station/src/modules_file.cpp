@@ -78,26 +78,47 @@ bool action_matches(std::string_view pattern, std::string_view action) {
   return a == action.size();
 }
 
+namespace {
+bool matches(const ModuleSpec& m, const std::string& action) {
+  return std::any_of(m.actions.begin(), m.actions.end(), [&](const std::string& p) { return action_matches(p, action); });
+}
+
+Controller rebound(const Controller& c, std::vector<ActionBinding> bindings) {
+  auto made = Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(), std::move(bindings), c.id().value);
+  if (!made) throw std::logic_error("rebinding a valid controller failed: " + made.reason());
+  return std::move(made).value();
+}
+}  // namespace
+
 std::vector<ActionBinding> bindings_for(const Controller& c, const ModulesFile& file) {
   std::vector<ActionBinding> out;
-  const auto& names = c.alphabet().names();
-  for (const auto& name : names)
-    for (const auto& m : file.modules) {
-      const bool hit = std::any_of(m.actions.begin(), m.actions.end(),
-                                   [&](const std::string& p) { return action_matches(p, name); });
-      if (hit) {
-        out.push_back({name, m.id});
-        break;
+  const auto later = [&](const ModuleSpec& m) {
+    return std::find(file.update_bind.begin(), file.update_bind.end(), m.id) != file.update_bind.end();
+  };
+  for (const auto& name : c.alphabet().names()) {
+    const ModuleSpec* chosen = nullptr;
+    for (const auto& m : file.modules)
+      if (matches(m, name) && (!chosen || (later(*chosen) && !later(m)))) {
+        chosen = &m;
+        if (!later(m)) break;
       }
-    }
+    if (chosen) out.push_back({name, chosen->id});
+  }
   return out;
 }
 
-Controller with_bindings(const Controller& c, const ModulesFile& file) {
-  auto made =
-      Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(), bindings_for(c, file), c.id().value);
-  if (!made) throw std::logic_error("rebinding a valid controller failed: " + made.reason());
-  return std::move(made).value();
+std::vector<ActionBinding> update_bindings_for(const Controller& c, const ModulesFile& file) {
+  std::vector<ActionBinding> out;
+  for (const auto& name : c.alphabet().names())
+    for (const auto& m : file.modules)
+      if (matches(m, name)) out.push_back({name, m.id});
+  return out;
+}
+
+Controller with_bindings(const Controller& c, const ModulesFile& file) { return rebound(c, bindings_for(c, file)); }
+
+Controller with_update_bindings(const Controller& c, const ModulesFile& file) {
+  return rebound(c, update_bindings_for(c, file));
 }
 
 std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings) {

@@ -62,5 +62,19 @@ TEST(ModulesFile, BindingsFollowTheFirstMatchingModuleAndKeepTheHash) {
   EXPECT_EQ(bound_module_ids(b.bindings()), std::vector<std::string>{"motion"});
 }
 
+TEST(ModulesFile, ModulesOfTheUpdateJoinOnlyTheUpdateControllersBindings) {
+  // Two workspaces: go[*] matches both motion modules; motion_new joins at the reconfigure.
+  auto f = modules_file_from_json(R"({"modules": [
+    {"id": "motion_new", "kind": "grid_motion", "actions": ["go[*]", "arrived[*]"]},
+    {"id": "motion", "kind": "grid_motion", "actions": ["go[*]", "arrived[*]"]}],
+    "update_modules": {"bind": ["motion_new"], "unbind": ["motion"]}})").value();
+  const Controller c = test::patrol_controller(2);
+  for (const auto& b : bindings_for(c, f)) EXPECT_EQ(b.module, "motion") << b.action;
+  const auto u = update_bindings_for(c, f);
+  EXPECT_EQ(u.size(), 2 * bindings_for(c, f).size());
+  EXPECT_EQ(bound_module_ids(u), (std::vector<std::string>{"motion", "motion_new"}));
+  EXPECT_EQ(with_update_bindings(c, f).hash(), c.hash());
+}
+
 }  // namespace
 }  // namespace ama::station

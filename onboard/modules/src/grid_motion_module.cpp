@@ -5,13 +5,35 @@
 
 namespace ama::onboard {
 
+std::uint32_t GridGeometry::cells() const {
+  return explicit_centres.empty() ? columns * rows : explicit_centres.rbegin()->first + 1;
+}
+
+bool GridGeometry::has_cell(std::uint32_t cell) const {
+  return explicit_centres.empty() ? cell < columns * rows : explicit_centres.count(cell) != 0;
+}
+
 std::array<double, 3> GridGeometry::centre(std::uint32_t cell) const {
+  if (const auto it = explicit_centres.find(cell); it != explicit_centres.end())
+    return {it->second[0], it->second[1], altitude};
   const std::uint32_t row = cell / columns;
   const std::uint32_t col = cell % columns;
   return {origin_x + (col + 0.5) * cell_size, origin_y + (row + 0.5) * cell_size, altitude};
 }
 
 std::optional<std::uint32_t> GridGeometry::cell_at(double x, double y) const {
+  if (!explicit_centres.empty()) {
+    std::optional<std::uint32_t> best;
+    double best_d = cell_size;
+    for (const auto& [cell, c] : explicit_centres) {
+      const double d = std::hypot(x - c[0], y - c[1]);
+      if (d < best_d) {
+        best = cell;
+        best_d = d;
+      }
+    }
+    return best;
+  }
   const double cx = std::floor((x - origin_x) / cell_size);
   const double cy = std::floor((y - origin_y) / cell_size);
   if (cx < 0 || cy < 0 || cx >= columns || cy >= rows) return std::nullopt;
@@ -28,9 +50,26 @@ Result<GridGeometry> grid_geometry_from_json(const nlohmann::json& j) {
       g.origin_y = o[1].get<double>();
     }
     g.cell_size = j.at("cell_size").get<double>();
-    g.columns = j.at("columns").get<std::uint32_t>();
-    g.rows = j.at("rows").get<std::uint32_t>();
     g.altitude = j.at("altitude").get<double>();
+    if (j.contains("cells")) {
+      if (!j.at("cells").is_object() || j.at("cells").empty())
+        return Failure{"grid: 'cells' must map cell numbers to centres [x, y]"};
+      for (const auto& [key, xy] : j.at("cells").items()) {
+        std::size_t used = 0;
+        unsigned long n = 0;
+        try {
+          n = std::stoul(key, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != key.size() || n > 0xffffffffUL) return Failure{"grid: cell '" + key + "' is not a cell number"};
+        if (!xy.is_array() || xy.size() != 2) return Failure{"grid: cell " + key + " needs a centre [x, y]"};
+        g.explicit_centres[static_cast<std::uint32_t>(n)] = {xy[0].get<double>(), xy[1].get<double>()};
+      }
+    } else {
+      g.columns = j.at("columns").get<std::uint32_t>();
+      g.rows = j.at("rows").get<std::uint32_t>();
+    }
     if (!(g.cell_size > 0.0)) return Failure{"grid: cell_size must be positive"};
     if (g.columns == 0 || g.rows == 0) return Failure{"grid: columns and rows must be positive"};
     if (!(g.altitude > 0.0)) return Failure{"grid: altitude must be positive"};
@@ -58,10 +97,11 @@ StartResult GridMotionModule::start(std::string_view action, ModuleContext& cont
   } else {
     const auto r = detail::parse_index(n.indices[0]);
     const auto c = detail::parse_index(n.indices[1]);
-    if (!r || !c || *c >= grid_.columns) return StartResult::failed(std::string(action) + ": bad cell index");
+    if (!r || !c || *c >= grid_.columns || !grid_.explicit_centres.empty())
+      return StartResult::failed(std::string(action) + ": bad cell index");
     cell = *r * grid_.columns + *c;
   }
-  if (cell >= grid_.cells())
+  if (!grid_.has_cell(cell))
     return StartResult::failed(std::string(action) + ": cell " + std::to_string(cell) + " outside the " +
                                std::to_string(grid_.cells()) + "-cell grid");
   const auto p = grid_.centre(cell);

@@ -125,7 +125,7 @@ Module* ModuleLoader::bound_module(const std::string& id) const {
 BindingTable::BindingTable(const Controller& c) : BindingTable(c, {}) {}
 
 BindingTable::BindingTable(const Controller& c, const std::vector<ActionBinding>& inherited)
-    : module_(c.alphabet().size(), -1) {
+    : module_(c.alphabet().size()) {
   std::vector<bool> own(c.alphabet().size(), false);
   for (const auto& b : c.bindings()) {
     const auto l = c.alphabet().find(b.action);
@@ -133,19 +133,34 @@ BindingTable::BindingTable(const Controller& c, const std::vector<ActionBinding>
     own[*l] = true;
     bindings_.push_back(b);
   }
+  std::vector<bool> inherits(c.alphabet().size(), false);
   for (const auto& b : inherited) {
     const auto l = c.alphabet().find(b.action);
     if (!l || own[*l]) continue;
-    own[*l] = true;
+    inherits[*l] = true;
     bindings_.push_back(b);
   }
   for (const auto& b : bindings_) modules_.push_back(b.module);
   std::sort(modules_.begin(), modules_.end());
   modules_.erase(std::unique(modules_.begin(), modules_.end()), modules_.end());
   for (const auto& b : bindings_) {
-    const auto pos = std::lower_bound(modules_.begin(), modules_.end(), b.module) - modules_.begin();
-    module_[*c.alphabet().find(b.action)] = static_cast<int>(pos);
+    const int pos = static_cast<int>(std::lower_bound(modules_.begin(), modules_.end(), b.module) - modules_.begin());
+    auto& list = module_[*c.alphabet().find(b.action)];
+    if (std::find(list.begin(), list.end(), pos) == list.end()) list.push_back(pos);
   }
+}
+
+const std::string* BindingTable::performer_of(LabelId label, const ModuleLoader& loader) const {
+  if (label >= module_.size() || module_[label].empty()) return nullptr;
+  for (const int m : module_[label])
+    if (loader.is_bound(modules_[static_cast<std::size_t>(m)])) return &modules_[static_cast<std::size_t>(m)];
+  return &modules_[static_cast<std::size_t>(module_[label][0])];
+}
+
+bool BindingTable::binds(LabelId label, const std::string& module) const {
+  if (label >= module_.size()) return false;
+  return std::any_of(module_[label].begin(), module_[label].end(),
+                     [&](int m) { return modules_[static_cast<std::size_t>(m)] == module; });
 }
 
 }  // namespace ama::onboard

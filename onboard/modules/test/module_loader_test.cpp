@@ -139,5 +139,27 @@ TEST(BindingTable, InheritsOnlyWhatTheControllerDoesNotBind) {
   EXPECT_EQ(t.bindings().size(), 3u);
 }
 
+TEST(BindingTable, AnActionOfTwoModulesIsPerformedByTheBoundOne) {
+  auto c = test::make_controller("U", {{"go[5]", true}, {"arrived[5]", false}}, 1, 0, {},
+                                 {{"go[5]", "motion"}, {"go[5]", "motion_new"}, {"arrived[5]", "motion"},
+                                  {"arrived[5]", "motion_new"}});
+  const BindingTable t(c);
+  const LabelId go5 = *c.alphabet().find("go[5]");
+  EXPECT_TRUE(t.binds(go5, "motion"));
+  EXPECT_TRUE(t.binds(go5, "motion_new"));
+  EXPECT_FALSE(t.binds(go5, "spin"));
+  FakeVehicle v;
+  Harness h(v);
+  ModuleLoader l;
+  ASSERT_TRUE(l.store(pkg("motion", "spin")));
+  ASSERT_TRUE(l.store(pkg("motion_new", "spin")));
+  ASSERT_TRUE(l.bind_exactly({"motion"}, h.context));
+  EXPECT_EQ(*t.performer_of(go5, l), "motion");
+  ASSERT_TRUE(l.reconfigure({"motion_new"}, {"motion"}, h.context));
+  EXPECT_EQ(*t.performer_of(go5, l), "motion_new");
+  ASSERT_TRUE(l.bind_exactly({}, h.context));
+  EXPECT_EQ(*t.performer_of(go5, l), "motion");  // none bound: the first, whose absence is the fault
+}
+
 }  // namespace
 }  // namespace ama::onboard

@@ -61,6 +61,33 @@ TEST(GridGeometry, CentresAndCells) {
   EXPECT_DOUBLE_EQ(parsed.value().centre(4)[0], c4[0]);
 }
 
+TEST(GridGeometry, ExplicitCellsOfAnUnevenWorkspace) {
+  auto parsed = grid_geometry_from_json(
+      nlohmann::json::parse(R"({"cells": {"5": [20, 10], "6": [30, 10], "10": [17.5, 0], "11": [22.5, 0]},
+                                "cell_size": 5, "altitude": 6})"));
+  ASSERT_TRUE(parsed) << parsed.reason();
+  const auto& g = parsed.value();
+  EXPECT_TRUE(g.has_cell(10));
+  EXPECT_FALSE(g.has_cell(7));
+  EXPECT_EQ(g.cells(), 12u);
+  EXPECT_DOUBLE_EQ(g.centre(11)[0], 22.5);
+  EXPECT_DOUBLE_EQ(g.centre(11)[2], 6.0);
+  EXPECT_EQ(g.cell_at(18.0, 0.5), std::optional<std::uint32_t>(10));  // the nearer half
+  EXPECT_EQ(g.cell_at(21.0, -1.0), std::optional<std::uint32_t>(11));
+  EXPECT_EQ(g.cell_at(29.0, 11.0), std::optional<std::uint32_t>(6));
+  EXPECT_FALSE(g.cell_at(0.0, 0.0).has_value());  // far from every centre
+  EXPECT_FALSE(grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"x": [1, 2]}, "cell_size": 5, "altitude": 6})")));
+  EXPECT_FALSE(grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"3": [1]}, "cell_size": 5, "altitude": 6})")));
+  FakeVehicle v;
+  Harness h(v);
+  take_off(v, h);
+  GridMotionModule m(g, 0.0);
+  EXPECT_FALSE(m.start("go[7]", h.context).ok);  // not a cell of this workspace
+  ASSERT_TRUE(m.start("go[11]", h.context).ok);
+  EXPECT_EQ(h.run(m, 60.0).events, std::vector<std::string>{"arrived[11]"});
+  EXPECT_NEAR(v.state().position[0], 22.5, 2.0);
+}
+
 TEST(GridMotion, FliesToCellCentreAndReportsArrival) {
   FakeVehicle v;
   Harness h(v);

@@ -199,8 +199,7 @@ void LockstepRuntime::run_for(double seconds) {
 void LockstepRuntime::accept_event(const std::string& module, const std::string& name) {
   const Controller& c = enactor_->controller();
   const auto label = c.alphabet().find(name);
-  const std::string* owner = label ? table_.module_of(*label) : nullptr;
-  const bool modelled = owner && *owner == module;
+  const bool modelled = label && table_.binds(*label, module);
   if (const auto a = awaited_.find(module);
       a != awaited_.end() && std::find(a->second.begin(), a->second.end(), name) != a->second.end()) {
     awaited_.erase(a);
@@ -212,6 +211,7 @@ void LockstepRuntime::accept_event(const std::string& module, const std::string&
   }
   if (!modelled) {
     const StateId s = enactor_->state();
+    const std::string* owner = label ? table_.module_of(*label) : nullptr;
     add_log(LogKind::ignored_event, s, s, name, module,
             owner ? "bound to module " + *owner : "no binding in the running controller");
     return;
@@ -257,7 +257,7 @@ void LockstepRuntime::enact() {
 
 void LockstepRuntime::dispatch(const EnactorStep& s) {
   const std::string& name = enactor_->controller().alphabet().name(*s.label);
-  const std::string* module = table_.module_of(*s.label);
+  const std::string* module = table_.performer_of(*s.label, loader_);
   add_log(LogKind::action, s.from, s.to, name, module ? *module : std::string{});
   const std::size_t action_entry = log_.size() - 1;
   if (const auto phase = updates_.observe(*enactor_, s)) {
@@ -292,8 +292,7 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
     const Controller& c = enactor_->controller();
     const bool modelled = std::any_of(r.completions.begin(), r.completions.end(), [&](const std::string& e) {
       const auto label = c.alphabet().find(e);
-      const std::string* owner = label ? table_.module_of(*label) : nullptr;
-      return owner && *owner == *module;
+      return label && table_.binds(*label, *module);
     });
     if (!modelled) {
       awaited_[*module] = r.completions;

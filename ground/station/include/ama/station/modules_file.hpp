@@ -43,12 +43,21 @@ struct ModulesFile {
 /// (a non-empty run of characters other than `[`, `]` and `.`). "go[*]" matches "go[3]", not "go[3][4]".
 [[nodiscard]] bool action_matches(std::string_view pattern, std::string_view action);
 
-/// The bindings of `c`'s actions: each action goes to the first module (in file order) with a
-/// matching pattern; actions no pattern matches stay unbound (they complete at once onboard).
+/// The bindings of a deployed controller `c`: each action goes to the first module (in file
+/// order) with a matching pattern, modules that join only at an update's reconfigure
+/// (`update_modules.bind`) after the others; actions no pattern matches stay unbound (they
+/// complete at once onboard).
 [[nodiscard]] std::vector<ActionBinding> bindings_for(const Controller& c, const ModulesFile& file);
+/// The bindings of an update controller: each action goes to every module with a matching
+/// pattern, in file order. Onboard an action is performed by the first of its modules that is
+/// bound, so an action of both workspaces (go[5] in the paper's Example 2) is flown by the old
+/// motion module before the reconfigure and by the new one after.
+[[nodiscard]] std::vector<ActionBinding> update_bindings_for(const Controller& c, const ModulesFile& file);
 
 /// `c` with its bindings replaced by bindings_for(c, file); same id and hash.
 [[nodiscard]] Controller with_bindings(const Controller& c, const ModulesFile& file);
+/// `c` with its bindings replaced by update_bindings_for(c, file); same id and hash.
+[[nodiscard]] Controller with_update_bindings(const Controller& c, const ModulesFile& file);
 
 /// The modules `bindings` name, sorted and unique.
 [[nodiscard]] std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings);

@@ -23,14 +23,22 @@ struct GridGeometry {
   std::uint32_t columns = 1;
   std::uint32_t rows = 1;
   double altitude = 10.0;  ///< flight altitude above the origin [m]
+  /// Cells given one by one (cell -> centre x, y [m]) instead of a regular grid: a workspace
+  /// discretised unevenly (the paper's Example 2 splits a cell in two). Empty: the regular grid.
+  std::map<std::uint32_t, std::array<double, 2>> explicit_centres;
 
-  [[nodiscard]] std::uint32_t cells() const { return columns * rows; }
+  /// Cells of the regular grid (with explicit centres: one more than the largest cell number).
+  [[nodiscard]] std::uint32_t cells() const;
+  /// Whether `cell` is a cell of this workspace.
+  [[nodiscard]] bool has_cell(std::uint32_t cell) const;
   /// Centre of `cell` at the flight altitude, ENU [m].
   [[nodiscard]] std::array<double, 3> centre(std::uint32_t cell) const;
-  /// The cell containing (x, y), if inside the grid.
+  /// The cell containing (x, y), if inside the grid (with explicit centres: the nearest centre
+  /// closer than cell_size).
   [[nodiscard]] std::optional<std::uint32_t> cell_at(double x, double y) const;
 };
-/// Reads {origin: [x, y], cell_size, columns, rows, altitude}.
+/// Reads {origin: [x, y], cell_size, columns, rows, altitude} or, for explicit cells,
+/// {cells: {"5": [x, y], ...}, cell_size, altitude}.
 [[nodiscard]] Result<GridGeometry> grid_geometry_from_json(const nlohmann::json& j);
 
 /// grid_motion: `go[i]` (or `go[r][c]`, or `go[next]` for the iterator's next location) flies to

@@ -72,7 +72,9 @@ class ModuleLoader {
   std::map<std::string, Bound> bound_;
 };
 
-/// Action -> module table of one controller (its bindings), indexed by LabelId.
+/// Action -> module table of one controller (its bindings), indexed by LabelId. An action may be
+/// bound to several modules (an update controller whose action belongs to both workspaces): it is
+/// performed by the first of them that is bound, and its events are taken from any of them.
 class BindingTable {
  public:
   BindingTable() = default;
@@ -82,16 +84,21 @@ class BindingTable {
   BindingTable(const Controller& c, const std::vector<ActionBinding>& inherited);
   /// The bindings in force (c's own first, then the inherited ones used).
   [[nodiscard]] const std::vector<ActionBinding>& bindings() const { return bindings_; }
-  /// The module bound to `label`, or nullptr when the action has no binding.
+  /// The (first) module bound to `label`, or nullptr when the action has no binding.
   [[nodiscard]] const std::string* module_of(LabelId label) const {
-    return label < module_.size() && module_[label] >= 0 ? &modules_[static_cast<std::size_t>(module_[label])]
-                                                         : nullptr;
+    return label < module_.size() && !module_[label].empty() ? &modules_[static_cast<std::size_t>(module_[label][0])]
+                                                             : nullptr;
   }
+  /// The module that performs `label` now: the first of its modules that `loader` has bound, else
+  /// the first (whose absence is then the fault); nullptr when the action has no binding.
+  [[nodiscard]] const std::string* performer_of(LabelId label, const ModuleLoader& loader) const;
+  /// Whether `module` is one of the modules bound to `label`.
+  [[nodiscard]] bool binds(LabelId label, const std::string& module) const;
   /// Modules the bindings name, sorted, unique.
   [[nodiscard]] const std::vector<std::string>& modules() const { return modules_; }
 
  private:
-  std::vector<int> module_;
+  std::vector<std::vector<int>> module_;
   std::vector<std::string> modules_;
   std::vector<ActionBinding> bindings_;
 };
