@@ -17,10 +17,14 @@
 # (tests/dcu/models/example1_delivery.lts, world sim/worlds/delivery_depots.json: depots of packages
 # p1, p3, p2 in A, B, C): old p1 A->C, p3 B->C, p2 C->A; the update (Upd) switches, in flight, to
 # p1 A->D, p3 B->D, p2 C->B. The gripper descends to 1 m to pick and drop each package.
+# With AMA_DEMO_MISSION=example2: the paper's Example 2 (tests/dcu/models/example2_reconfiguring_delivery.lts,
+# world sim/worlds/reconfiguring_delivery.json): patrol 0 and 2 of a 3 x 2 grid, then p4 deliveries
+# from D (9) to 6 in a re-discretised workspace, its motion module and the p4 gripper bound at the
+# reconfigure in a shared cell.
 #
 # usage: deploy/demo.sh   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
-#        AMA_DEMO_MISSION (s1, example3 or example1; default s1 when `ama-ground discretize` exists),
+#        AMA_DEMO_MISSION (s1, example3, example1 or example2; default s1 when the discretizer exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
@@ -105,7 +109,13 @@ case "$mission" in
     no_fly_old=""; no_fly_new=""; goal_event=release; old_goals=(1 2 3); new_goals=(1 2 3)
     rate="${AMA_DEMO_RATE:-10}"
     ;;
-  *) echo "demo: unknown mission '$mission' (s1, example3 or example1)"; exit 2 ;;
+  example2)
+    model="$root/tests/dcu/models/example2_reconfiguring_delivery.lts"; modules="$root/tests/system/data/example2_modules.json"
+    old_name=OldController; upd_name=Upd; home="-2,-2"; world="$root/sim/worlds/reconfiguring_delivery.json"
+    no_fly_old=""; no_fly_new=""; old_goals=(0 2); new_goals=(6 9)
+    rate="${AMA_DEMO_RATE:-10}"
+    ;;
+  *) echo "demo: unknown mission '$mission' (s1, example3, example1 or example2)"; exit 2 ;;
 esac
 # Whether the watch log, from the line matching $1 on, has an arrival in each comma-separated cell set of $2...
 visited_all() {
