@@ -69,22 +69,36 @@ int run_watch(const std::vector<std::string>& argv) {
       if (mod.kind != "grid_motion") continue;
       const auto& p = mod.parameters;
       try {
-        if (p.contains("origin")) {
-          plot.grid.origin_x = p.at("origin").at(0).get<double>();
-          plot.grid.origin_y = p.at("origin").at(1).get<double>();
+        const double size = p.at("cell_size").get<double>();
+        if (p.contains("cells")) {  // a workspace of explicit cells: drawn dashed
+          for (const auto& [key, xy] : p.at("cells").items())
+            plot.other_cells.push_back({static_cast<std::uint32_t>(std::stoul(key)), xy.at(0).get<double>(),
+                                        xy.at(1).get<double>(), size});
+          continue;
         }
-        plot.grid.cell_size = p.at("cell_size").get<double>();
-        plot.grid.columns = p.at("columns").get<std::uint32_t>();
-        plot.grid.rows = p.at("rows").get<std::uint32_t>();
+        ama::viewer::PlotGrid g;
+        if (p.contains("origin")) {
+          g.origin_x = p.at("origin").at(0).get<double>();
+          g.origin_y = p.at("origin").at(1).get<double>();
+        }
+        g.cell_size = size;
+        g.columns = p.at("columns").get<std::uint32_t>();
+        g.rows = p.at("rows").get<std::uint32_t>();
+        if (!found) {
+          plot.grid = g;
+          found = true;
+        } else {  // another regular workspace: its cells dashed
+          for (std::uint32_t c = 0; c < g.columns * g.rows; ++c)
+            plot.other_cells.push_back({c, g.origin_x + (c % g.columns + 0.5) * size,
+                                        g.origin_y + (c / g.columns + 0.5) * size, size});
+        }
       } catch (const std::exception& e) {
         std::cerr << "ama-ground watch: grid of module " << mod.id << ": " << e.what() << "\n";
         return 1;
       }
-      found = true;
-      break;
     }
     if (!found) {
-      std::cerr << "ama-ground watch: " << *m << " has no grid_motion module\n";
+      std::cerr << "ama-ground watch: " << *m << " has no grid_motion module with a regular grid\n";
       return 1;
     }
     plot.no_fly_old = cell_list(args.value_or("--no-fly-old", ""));

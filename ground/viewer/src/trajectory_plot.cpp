@@ -19,6 +19,12 @@ Frame frame_of(const TrajectoryPlot& p) {
   const auto& g = p.grid;
   double min_x = g.origin_x, min_y = g.origin_y;
   double max_x = g.origin_x + g.columns * g.cell_size, max_y = g.origin_y + g.rows * g.cell_size;
+  for (const auto& c : p.other_cells) {
+    min_x = std::min(min_x, c.x - 0.5 * c.size);
+    min_y = std::min(min_y, c.y - 0.5 * c.size);
+    max_x = std::max(max_x, c.x + 0.5 * c.size);
+    max_y = std::max(max_y, c.y + 0.5 * c.size);
+  }
   for (const auto& s : p.path) {
     min_x = std::min(min_x, s.x);
     min_y = std::min(min_y, s.y);
@@ -108,6 +114,25 @@ Image render_trajectory(const TrajectoryPlot& plot) {
     const auto [tl, br] = cell_rect(cell);
     cv::rectangle(img, tl, br, {120, 120, 120}, 1);
     cv::putText(img, std::to_string(cell), tl + cv::Point(6, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, {90, 90, 90}, 1,
+                cv::LINE_AA);
+  }
+  // Other workspaces' cells: dashed, their numbers in the lower right corner.
+  for (const auto& oc : plot.other_cells) {
+    const cv::Point tl = to_px(f, oc.x - 0.5 * oc.size, oc.y + 0.5 * oc.size);
+    const cv::Point br = to_px(f, oc.x + 0.5 * oc.size, oc.y - 0.5 * oc.size);
+    const cv::Scalar grey(150, 150, 150);
+    const auto dashed = [&](cv::Point a, cv::Point b) {
+      const double length = std::hypot(b.x - a.x, b.y - a.y);
+      for (double t = 0; t < length; t += 10.0) {
+        const double u = std::min(length, t + 5.0);
+        cv::line(img, a + (b - a) * (t / length), a + (b - a) * (u / length), grey, 1);
+      }
+    };
+    dashed(tl, {br.x, tl.y});
+    dashed({br.x, tl.y}, br);
+    dashed(br, {tl.x, br.y});
+    dashed({tl.x, br.y}, tl);
+    cv::putText(img, std::to_string(oc.number), br - cv::Point(22, 6), cv::FONT_HERSHEY_SIMPLEX, 0.45, grey, 1,
                 cv::LINE_AA);
   }
   for (std::size_t i = 1; i < plot.path.size(); ++i) {

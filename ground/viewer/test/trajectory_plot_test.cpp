@@ -58,6 +58,22 @@ TEST(TrajectoryPlot, MarksDrawnWhereTheyHappenedAndListedInTheirCell) {
   EXPECT_GT(coloured, 30);
 }
 
+TEST(TrajectoryPlot, OtherWorkspacesCellsWidenThePictureAndAreDrawn) {
+  auto p = example();
+  EXPECT_GT(pixel_of(p, 45.0, 10.0).first, render_trajectory(p).width);  // outside the plain picture
+  p.other_cells.push_back({9, 40.0, 10.0, 10.0});  // well right of the 2 x 3 grid
+  const Image img = render_trajectory(p);
+  EXPECT_LT(pixel_of(p, 45.0, 10.0).first, img.width);  // the picture widened to hold it
+  // Its left edge is drawn (dashed: some pixels of the edge are grey).
+  const auto [x, top] = pixel_of(p, 35.0, 15.0);
+  const auto [x2, bottom] = pixel_of(p, 35.0, 5.0);
+  EXPECT_EQ(x, x2);
+  int grey = 0;
+  for (int y = top; y <= bottom; ++y) grey += img.at(x, y) == std::vector<std::uint8_t>{150, 150, 150};
+  EXPECT_GT(grey, 5);
+  EXPECT_LT(grey, bottom - top + 1);  // dashed, not solid
+}
+
 TEST(TrajectoryPlot, WritesAPng) {
   const auto path = std::filesystem::temp_directory_path() / "ama_viewer_test.png";
   ASSERT_TRUE(write_png(render_trajectory(example()), path).ok());

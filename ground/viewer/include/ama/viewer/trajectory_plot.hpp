@@ -28,6 +28,14 @@ struct PlotMark {
   PathSegment segment = PathSegment::old_mission;
 };
 
+/// A cell of another workspace (an update's re-discretisation), drawn dashed with its number.
+struct PlotCell {
+  std::uint32_t number = 0;
+  double x = 0.0;  ///< centre, ENU [m]
+  double y = 0.0;
+  double size = 10.0;  ///< side [m]
+};
+
 struct PlotGrid {
   double origin_x = 0.0;    ///< [m] corner of cell 0
   double origin_y = 0.0;    ///< [m]
@@ -44,6 +52,8 @@ struct TrajectoryPlot {
   /// Drawn as small squares in their segment's colour; the labels are listed in the mark's cell,
   /// one line per (label, segment) with the number of times ("release[1] x3").
   std::vector<PlotMark> marks;
+  /// Cells of other workspaces (e.g. the new mission's), drawn dashed over the grid.
+  std::vector<PlotCell> other_cells;
   std::string title;
   double pixels_per_metre = 8.0;
 };
