@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/onboard/red_detector.hpp"
 
 namespace ama::onboard {
 
@@ -73,11 +74,17 @@ class OnboardCore::LaunchLink final : public vehicle::VehicleLink {
   std::string failure_;
 };
 
+ModuleRegistry onboard_module_registry() {
+  ModuleRegistry r = builtin_module_registry();
+  register_vision_modules(r);  // red_detector
+  return r;
+}
+
 OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state_dir, CoreOptions options)
     : state_dir_(std::move(state_dir)),
       options_(std::move(options)),
       link_(std::make_unique<LaunchLink>(link)),
-      runtime_(std::make_unique<LockstepRuntime>(*link_, builtin_module_registry(), options_.runtime)),
+      runtime_(std::make_unique<LockstepRuntime>(*link_, onboard_module_registry(), options_.runtime)),
       store_(state_dir_) {
   auto loaded = store_.load();
   if (!loaded)

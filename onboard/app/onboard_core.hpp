@@ -56,6 +56,9 @@ struct CoreOptions {
   double default_launch_altitude = 10.0;
 };
 
+/// The module kinds the onboard process knows: the built-in ones and the OpenCV red detector.
+[[nodiscard]] ModuleRegistry onboard_module_registry();
+
 class OnboardCore {
  public:
   /// `state_dir` holds controller.json, the updates hot-swapped on top of it (update.json,

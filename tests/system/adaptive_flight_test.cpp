@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <regex>
 
 #include "ama/common/controller_file.hpp"
@@ -38,11 +39,11 @@ class AdaptiveFlight : public ::testing::Test {
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  std::unique_ptr<ChildProcess> start_onboard() {
-    auto p = std::make_unique<ChildProcess>(
-        std::vector<std::string>{kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(),
-                                 "--domain", std::to_string(domain_), "--sim", "--rate", "8"},
-        dir_ / "onboard.log", env_);
+  std::unique_ptr<ChildProcess> start_onboard(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(),
+                                  "--domain", std::to_string(domain_), "--sim", "--rate", "8"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto p = std::make_unique<ChildProcess>(argv, dir_ / "onboard.log", env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 30s)) << p->output();
     return p;
   }
@@ -270,6 +271,102 @@ TEST_F(AdaptiveFlight, BadModulesUpdatesAndCommandsRejectedWithReasons) {
   EXPECT_TRUE(st->controller_id.empty());
   EXPECT_TRUE(onboard->running());
   EXPECT_EQ(onboard->terminate(), 0);
+}
+
+/// A search over two cells: point the camera down, look; on red land, else fly to the other cell
+/// and look again. Bound to the gimbal, the red detector, the grid motion and the flight module.
+Controller red_search() {
+  Alphabet a;
+  std::vector<bool> ctrl;
+  for (const char* n : {"camera_down", "camera_is_down", "process_image", "red_found", "red_not_found", "go[0]",
+                        "arrived[0]", "go[1]", "arrived[1]", "land", "landed"}) {
+    a.intern(n);
+    const std::string s = n;
+    ctrl.push_back(s == "camera_down" || s == "process_image" || s.rfind("go[", 0) == 0 || s == "land");
+  }
+  const auto l = [&](const char* n) { return *a.find(n); };
+  LtsBuilder b(13);
+  b.add_transition(0, l("camera_down"), 1);
+  b.add_transition(1, l("camera_is_down"), 2);
+  b.add_transition(2, l("process_image"), 3);
+  b.add_transition(3, l("red_found"), 4);
+  b.add_transition(3, l("red_not_found"), 5);
+  b.add_transition(5, l("go[1]"), 6);
+  b.add_transition(6, l("arrived[1]"), 7);
+  b.add_transition(7, l("process_image"), 8);
+  b.add_transition(8, l("red_found"), 4);
+  b.add_transition(8, l("red_not_found"), 9);
+  b.add_transition(9, l("go[0]"), 10);
+  b.add_transition(10, l("arrived[0]"), 2);
+  b.add_transition(4, l("land"), 11);
+  b.add_transition(11, l("landed"), 12);
+  std::vector<ActionBinding> bindings;
+  for (const auto& n : a.names()) {
+    const std::string m = n.rfind("camera", 0) == 0 ? "camera"
+                          : n.find("red") != std::string::npos || n == "process_image" ? "red"
+                          : n.rfind("land", 0) == 0                                     ? "flight"
+                                                                                        : "motion";
+    bindings.push_back({n, m});
+  }
+  return Controller::make("RedSearch", std::move(a), std::move(ctrl), std::move(b).build(), std::move(bindings))
+      .value();
+}
+
+/// Publishes the modules and red_search() to uav1.
+void fly_red_search(station::Station& s, const std::vector<std::string>& modules_json) {
+  for (const auto& m : modules_json) {
+    const auto j = nlohmann::json::parse(m);
+    wire::ModuleContent c;
+    c.module_id = j.at("id").get<std::string>();
+    c.kind = j.at("kind").get<std::string>();
+    c.parameters_json = j.at("parameters").dump();
+    const auto r = s.upload_module(c, "uav1", 30s);
+    EXPECT_EQ(r.result, station::UploadResult::accepted) << r.reason;
+  }
+  const auto r = s.upload(red_search(), "uav1", 30s, {"camera", "flight", "motion", "red"});
+  EXPECT_EQ(r.result, station::UploadResult::accepted) << r.reason;
+}
+
+const std::vector<std::string> kRedSearchModules{
+    R"({"id": "motion", "kind": "grid_motion", "parameters": {"origin": [-5, -5], "cell_size": 10, "columns": 2, "rows": 1, "altitude": 8}})",
+    R"({"id": "camera", "kind": "gimbal", "parameters": {}})",
+    R"({"id": "red", "kind": "red_detector", "parameters": {"timeout_s": 3}})",
+    R"({"id": "flight", "kind": "flight", "parameters": {}})"};
+
+void write_red_world(const fs::path& path) {
+  std::ofstream(path) << R"({"objects": [{"kind": "red_object", "id": "casualty", "position": [10, 0, 0], "radius": 1.5}]})";
+}
+
+TEST_F(AdaptiveFlight, TheSimulatedCameraFeedsTheRedDetectorWhichFindsTheObjectAndLands) {
+  write_red_world(dir_ / "world.json");
+  auto onboard = start_onboard({"--world", (dir_ / "world.json").string(), "--home", "0,0"});
+  station::Station s(domain_);
+  fly_red_search(s, kRedSearchModules);
+  ASSERT_TRUE(onboard->wait_for_output("landed", 120s)) << onboard->output();
+  const std::string log = onboard->output();
+  const std::regex event(R"(event\s+(red_found|red_not_found) \d+->\d+ \(RedSearch@\S+\) at \(([-0-9.]+), ([-0-9.]+),)");
+  std::vector<std::smatch> seen;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), event); it != std::sregex_iterator(); ++it)
+    seen.push_back(*it);
+  ASSERT_EQ(seen.size(), 2u) << log;
+  EXPECT_EQ(seen[0][1], "red_not_found");  // nothing red under cell 0
+  EXPECT_NEAR(std::stod(seen[0][2]), 0.0, 2.5);
+  EXPECT_EQ(seen[1][1], "red_found");  // found over cell 1, where the object lies
+  EXPECT_NEAR(std::stod(seen[1][2]), 10.0, 2.5);
+  EXPECT_NEAR(std::stod(seen[1][3]), 0.0, 2.5);
+  EXPECT_EQ(log.find("fallback"), std::string::npos) << log;
+  onboard->terminate();
+}
+
+TEST_F(AdaptiveFlight, WithoutTheCameraTheRedDetectorFaultsAndTheFallbackLands) {
+  write_red_world(dir_ / "world.json");
+  auto onboard = start_onboard({"--world", (dir_ / "world.json").string(), "--home", "0,0", "--no-camera"});
+  station::Station s(domain_);
+  fly_red_search(s, kRedSearchModules);
+  ASSERT_TRUE(onboard->wait_for_output("no camera frame within 3.0 s", 120s)) << onboard->output();
+  ASSERT_TRUE(onboard->wait_for_output("fallback", 30s)) << onboard->output();
+  EXPECT_EQ(onboard->output().find("red_found"), std::string::npos);
+  onboard->terminate();
 }
 
 }  // namespace
