@@ -95,15 +95,12 @@ std::vector<ActionBinding> bindings_for(const Controller& c, const ModulesFile& 
   const auto later = [&](const ModuleSpec& m) {
     return std::find(file.update_bind.begin(), file.update_bind.end(), m.id) != file.update_bind.end();
   };
-  for (const auto& name : c.alphabet().names()) {
-    const ModuleSpec* chosen = nullptr;
+  for (const auto& name : c.alphabet().names())
     for (const auto& m : file.modules)
-      if (matches(m, name) && (!chosen || (later(*chosen) && !later(m)))) {
-        chosen = &m;
-        if (!later(m)) break;
+      if (!later(m) && matches(m, name)) {
+        out.push_back({name, m.id});
+        break;
       }
-    if (chosen) out.push_back({name, chosen->id});
-  }
   return out;
 }
 

@@ -44,9 +44,9 @@ struct ModulesFile {
 [[nodiscard]] bool action_matches(std::string_view pattern, std::string_view action);
 
 /// The bindings of a deployed controller `c`: each action goes to the first module (in file
-/// order) with a matching pattern, modules that join only at an update's reconfigure
-/// (`update_modules.bind`) after the others; actions no pattern matches stay unbound (they
-/// complete at once onboard).
+/// order) with a matching pattern, leaving out the modules that join only at an update's
+/// reconfigure (`update_modules.bind`): the deployed controller cannot use them. Actions no
+/// module matches stay unbound (they complete at once onboard).
 [[nodiscard]] std::vector<ActionBinding> bindings_for(const Controller& c, const ModulesFile& file);
 /// The bindings of an update controller: each action goes to every module with a matching
 /// pattern, in file order. Onboard an action is performed by the first of its modules that is

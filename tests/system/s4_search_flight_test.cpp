@@ -1,0 +1,228 @@
+// Scenario S4 (patrol -> search and rescue) flown in lockstep on the in-process simulator with its
+// camera (pointing down) and the OpenCV red-object detector. Old mission: patrol the six cells of a
+// 3 x 2 grid of 10 m cells at 20 m. The update, hot-swapped at many moments: between stopOldSpec
+// and startNewSpec only the height changes (down to 4 m); the reconfigure binds the low-height
+// motion module and the detector (the high-height motion module leaves); then every cell's image is
+// processed before moving on, and on finding the red object (lying in cell 4) the vehicle lands.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include "ama/dcu/model_update.hpp"
+#include "ama/lts/model.hpp"
+#include "ama/onboard/builtin_modules.hpp"
+#include "ama/sim/simulation.hpp"
+#include "ama/station/modules_file.hpp"
+#include "ama/synthesis/model_spec.hpp"
+#include "onboard_core.hpp"
+
+namespace ama::test {
+namespace {
+
+namespace fs = std::filesystem;
+using onboard::CoreMode;
+using onboard::LogKind;
+using onboard::OnboardCore;
+
+const std::string kModel = AMA_SOURCE_DIR "/tests/system/models/s4_search_and_rescue.lts";
+const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/s4_modules.json";
+constexpr std::uint32_t kRedCell = 4;
+
+struct Mission {
+  station::ModulesFile modules;
+  Controller old_controller;
+  ControllerUpdate update;
+  onboard::GridGeometry grid;
+};
+
+const Mission& mission() {
+  static const Mission m = [] {
+    Mission out;
+    out.modules = station::read_modules_file(kModules).value();
+    out.grid = onboard::grid_geometry_from_json(out.modules.find("motion")->parameters).value();
+    auto model = lts::compile_model_file(kModel);
+    if (!model.ok()) throw std::runtime_error("model does not compile");
+    auto old = synthesis::synthesise_in_model(model, "OldController");
+    if (!old || !old.value().controller) throw std::runtime_error("OldController not synthesised");
+    out.old_controller = station::with_bindings(*old.value().controller, out.modules);
+    dcu::ModelUpdateOptions options;
+    options.deployed = &out.old_controller;
+    auto upd = dcu::synthesise_update_in_model(model, "Upd", options);
+    if (!upd || !upd.value().outcome.update) throw std::runtime_error("Upd not synthesised");
+    out.update = *upd.value().outcome.update;
+    out.update.update_controller = station::with_update_bindings(out.update.update_controller, out.modules);
+    out.update.modules_bind = out.modules.update_bind;
+    out.update.modules_unbind = out.modules.update_unbind;
+    return out;
+  }();
+  return m;
+}
+
+class Search {
+ public:
+  explicit Search(const std::string& name)
+      : dir_(fs::temp_directory_path() / ("ama_s4_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(dir_);
+    auto a = sim::load_airframe("large_quad");
+    if (!a) throw std::runtime_error(a.reason());
+    sim::Airframe af = a.value();
+    af.camera.enabled = true;                           // a survey camera,
+    af.camera.initial_pitch = -std::numbers::pi / 2.0;  // pointing straight down
+    sim::WorldSpec w;
+    sim::WorldObject red;
+    red.id = "casualty";
+    red.kind = sim::ObjectKind::red_object;
+    const auto c = mission().grid.centre(kRedCell);
+    red.position = Eigen::Vector3d(c[0], c[1], 0.0);
+    red.radius = 1.5;
+    w.objects.push_back(red);
+    simulation_ = std::make_unique<sim::Simulation>(w, sim::SimulationOptions{240.0, 11, true});
+    sim::VehicleSpec spec;
+    spec.home = Eigen::Vector3d(-2.0, -2.0, 0.0);  // in cell 0, the initial cell
+    const auto v = simulation_->add_vehicle(spec, af);
+    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
+    core_ = std::make_unique<OnboardCore>(*link_, dir_);
+    for (const auto& m : mission().modules.modules) {
+      const auto r = core_->store_module(station::module_content(m));
+      if (!r.accepted) throw std::runtime_error(r.reason);
+    }
+  }
+  ~Search() { fs::remove_all(dir_); }
+
+  void step() {
+    core_->step();
+    const auto s = link_->state();
+    const auto& log = core_->runtime().log();
+    for (; scanned_ < log.size(); ++scanned_) {
+      const auto& e = log[scanned_];
+      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::reconfigured) bound_after_ = core_->status().bound_modules;
+      if (e.kind == LogKind::event && e.label.rfind("arrived[", 0) == 0) processed_here_ = false;
+      if (e.kind == LogKind::event && (e.label == "red_found" || e.label == "red_not_found")) {
+        processed_here_ = true;
+        const auto cell = mission().grid.cell_at(e.position[0], e.position[1]);
+        if (e.label == "red_found") found_in_.push_back(cell ? static_cast<int>(*cell) : -1);
+        if (e.label == "red_not_found" && cell == std::optional<std::uint32_t>(kRedCell))
+          fail("the red object was not seen from above it");
+      }
+      if (e.kind != LogKind::action) continue;
+      const bool go = e.label.rfind("go[", 0) == 0;
+      if (stopped_old_ != started_new_ && e.label.rfind("height[", 0) != 0 && e.label != "stopOldSpec" &&
+          e.label != "startNewSpec")
+        fail(e.label + " between stopOldSpec and startNewSpec");
+      if (!stopped_old_ && go && e.position[2] < 15.0) fail("old patrol move below the high height");
+      if (started_new_ && go) {
+        ++new_moves_;
+        if (!processed_here_) fail(e.label + " before the image of this cell was processed");
+        if (e.position[2] > 6.0) fail(e.label + " not at the low height");
+      }
+      if (started_new_ && e.label == "process_image" && e.position[2] > 6.0) {
+        fail("image processed above the low height");
+      }
+    }
+    if (!stopped_old_ && s.time > 15.0 && s.position[2] < 14.0 && !s.landed) fail("old patrol below 14 m");
+  }
+  template <class F>
+  bool run_until(F&& done, double timeout_s) {
+    const double until = core_->status().time + timeout_s;
+    while (core_->status().time < until) {
+      step();
+      if (done()) return true;
+    }
+    return false;
+  }
+  void run_for(double seconds) {
+    const double until = core_->status().time + seconds;
+    while (core_->status().time < until) step();
+  }
+  bool start() {
+    const auto r = core_->deploy(mission().old_controller);
+    EXPECT_TRUE(r.accepted) << r.reason;
+    return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
+  }
+
+  OnboardCore& core() { return *core_; }
+  const vehicle::VehicleState state() const { return link_->state(); }
+  const std::vector<std::string>& failures() const { return failures_; }
+  const std::vector<std::string>& bound_after() const { return bound_after_; }
+  const std::vector<int>& found_in() const { return found_in_; }
+  int new_moves() const { return new_moves_; }
+  std::size_t count(LogKind kind, const std::string& label = {}) const {
+    std::size_t n = 0;
+    for (const auto& e : core_->runtime().log())
+      if (e.kind == kind && (label.empty() || e.label == label)) ++n;
+    return n;
+  }
+
+ private:
+  void fail(std::string what) {
+    if (failures_.size() < 5) failures_.push_back(std::move(what));
+  }
+
+  fs::path dir_;
+  std::unique_ptr<sim::Simulation> simulation_;
+  std::unique_ptr<sim::SimVehicleLink> link_;
+  std::unique_ptr<OnboardCore> core_;
+  std::size_t scanned_ = 0;
+  bool stopped_old_ = false;
+  bool started_new_ = false;
+  bool processed_here_ = false;
+  int new_moves_ = 0;
+  std::vector<std::string> bound_after_;
+  std::vector<int> found_in_;
+  std::vector<std::string> failures_;
+};
+
+std::string describe(const std::vector<std::string>& failures) {
+  std::string s;
+  for (const auto& f : failures) s += f + "; ";
+  return s;
+}
+
+TEST(S4Search, OldPatrolStaysHighAndVisitsEveryCell) {
+  Search f("old");
+  ASSERT_TRUE(f.start());
+  f.run_for(120.0);
+  EXPECT_TRUE(f.failures().empty()) << describe(f.failures());
+  for (int c = 0; c < 6; ++c) EXPECT_GE(f.count(LogKind::event, "arrived[" + std::to_string(c) + "]"), 1u) << c;
+  EXPECT_EQ(f.count(LogKind::action, "process_image"), 0u);
+  EXPECT_EQ(f.core().status().bound_modules, (std::vector<std::string>{"flight", "motion"}));
+}
+
+std::vector<double> moments() {
+  std::vector<double> v;
+  for (int k = 0; k < 10; ++k) v.push_back(0.05 + 3.1 * k);
+  return v;
+}
+
+class S4HotSwap : public ::testing::TestWithParam<double> {};
+
+TEST_P(S4HotSwap, OnlyHeightChangesInTheTransitionThenEveryCellLookedAtAndLandsOnTheRedObject) {
+  const Mission& m = mission();
+  Search f("swap" + std::to_string(static_cast<int>(GetParam() * 100)));
+  ASSERT_TRUE(f.start());
+  f.run_for(GetParam());
+  const auto r = f.core().update(m.update);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  ASSERT_TRUE(f.run_until([&] { return f.state().landed && !f.state().armed; }, 900.0)) << describe(f.failures());
+  f.run_for(1.0);  // the landing reported
+  EXPECT_TRUE(f.failures().empty()) << describe(f.failures());
+  EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"flight", "motion_low", "red"}));
+  EXPECT_EQ(f.found_in(), std::vector<int>{static_cast<int>(kRedCell)});
+  EXPECT_EQ(f.count(LogKind::event, "landed"), 1u);
+  const auto c = m.grid.centre(kRedCell);
+  const auto s = f.state();
+  EXPECT_LT(std::hypot(s.position[0] - c[0], s.position[1] - c[1]), 3.0) << "landed away from the red object";
+  EXPECT_EQ(f.count(LogKind::fallback), 0u);
+  EXPECT_EQ(f.count(LogKind::module_fault), 0u);
+  EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(TenMoments, S4HotSwap, ::testing::ValuesIn(moments()));
+
+}  // namespace
+}  // namespace ama::test
