@@ -27,21 +27,32 @@ using onboard::CoreMode;
 using onboard::LogKind;
 using onboard::OnboardCore;
 
-const std::string kModel = AMA_SOURCE_DIR "/tests/system/models/s4_search_and_rescue.lts";
-const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/s4_modules.json";
-constexpr std::uint32_t kRedCell = 4;
+/// The 3 x 2 instance (red object in cell 4) and the paper's 8 x 6 = 48 cells (red object in 27).
+struct Setup {
+  std::string model;
+  std::string modules;
+  std::uint32_t red_cell = 0;
+  std::uint32_t cells = 0;
+};
+const Setup kSmall{AMA_SOURCE_DIR "/tests/system/models/s4_search_and_rescue.lts",
+                   AMA_SOURCE_DIR "/tests/system/data/s4_modules.json", 4, 6};
+const Setup kPaper{AMA_SOURCE_DIR "/tests/system/models/s4_search_and_rescue_48.lts",
+                   AMA_SOURCE_DIR "/tests/system/data/s4_48_modules.json", 27, 48};
 
 struct Mission {
+  Setup setup;
   station::ModulesFile modules;
   Controller old_controller;
   ControllerUpdate update;
   onboard::GridGeometry grid;
 };
 
-const Mission& mission() {
-  static const Mission m = [] {
+Mission make_mission(const Setup& setup) {
+  {
     Mission out;
-    out.modules = station::read_modules_file(kModules).value();
+    out.setup = setup;
+    const std::string kModel = setup.model;
+    out.modules = station::read_modules_file(setup.modules).value();
     out.grid = onboard::grid_geometry_from_json(out.modules.find("motion")->parameters).value();
     auto model = lts::compile_model_file(kModel);
     if (!model.ok()) throw std::runtime_error("model does not compile");
@@ -57,14 +68,19 @@ const Mission& mission() {
     out.update.modules_bind = out.modules.update_bind;
     out.update.modules_unbind = out.modules.update_unbind;
     return out;
-  }();
-  return m;
+  }
+}
+
+const Mission& mission(const Setup& setup) {
+  static const Mission small = make_mission(kSmall);
+  static const Mission paper = make_mission(kPaper);
+  return setup.cells == kSmall.cells ? small : paper;
 }
 
 class Search {
  public:
-  explicit Search(const std::string& name)
-      : dir_(fs::temp_directory_path() / ("ama_s4_" + std::to_string(::getpid()) + "_" + name)) {
+  Search(const std::string& name, const Setup& setup = kSmall)
+      : m_(mission(setup)), dir_(fs::temp_directory_path() / ("ama_s4_" + std::to_string(::getpid()) + "_" + name)) {
     fs::remove_all(dir_);
     auto a = sim::load_airframe("large_quad");
     if (!a) throw std::runtime_error(a.reason());
@@ -75,7 +91,7 @@ class Search {
     sim::WorldObject red;
     red.id = "casualty";
     red.kind = sim::ObjectKind::red_object;
-    const auto c = mission().grid.centre(kRedCell);
+    const auto c = m_.grid.centre(m_.setup.red_cell);
     red.position = Eigen::Vector3d(c[0], c[1], 0.0);
     red.radius = 1.5;
     w.objects.push_back(red);
@@ -85,7 +101,7 @@ class Search {
     const auto v = simulation_->add_vehicle(spec, af);
     link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
     core_ = std::make_unique<OnboardCore>(*link_, dir_);
-    for (const auto& m : mission().modules.modules) {
+    for (const auto& m : m_.modules.modules) {
       const auto r = core_->store_module(station::module_content(m));
       if (!r.accepted) throw std::runtime_error(r.reason);
     }
@@ -104,9 +120,9 @@ class Search {
       if (e.kind == LogKind::event && e.label.rfind("arrived[", 0) == 0) processed_here_ = false;
       if (e.kind == LogKind::event && (e.label == "red_found" || e.label == "red_not_found")) {
         processed_here_ = true;
-        const auto cell = mission().grid.cell_at(e.position[0], e.position[1]);
+        const auto cell = m_.grid.cell_at(e.position[0], e.position[1]);
         if (e.label == "red_found") found_in_.push_back(cell ? static_cast<int>(*cell) : -1);
-        if (e.label == "red_not_found" && cell == std::optional<std::uint32_t>(kRedCell))
+        if (e.label == "red_not_found" && cell == std::optional<std::uint32_t>(m_.setup.red_cell))
           fail("the red object was not seen from above it");
       }
       if (e.kind != LogKind::action) continue;
@@ -140,7 +156,7 @@ class Search {
     while (core_->status().time < until) step();
   }
   bool start() {
-    const auto r = core_->deploy(mission().old_controller);
+    const auto r = core_->deploy(m_.old_controller);
     EXPECT_TRUE(r.accepted) << r.reason;
     return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
   }
@@ -163,6 +179,7 @@ class Search {
     if (failures_.size() < 5) failures_.push_back(std::move(what));
   }
 
+  const Mission& m_;
   fs::path dir_;
   std::unique_ptr<sim::Simulation> simulation_;
   std::unique_ptr<sim::SimVehicleLink> link_;
@@ -193,6 +210,28 @@ TEST(S4Search, OldPatrolStaysHighAndVisitsEveryCell) {
   EXPECT_EQ(f.core().status().bound_modules, (std::vector<std::string>{"flight", "motion"}));
 }
 
+/// Flies the old patrol for `moment` seconds, hot-swaps the update and checks the search.
+void swap_and_search(const Setup& setup, double moment) {
+  const Mission& m = mission(setup);
+  Search f("swap" + std::to_string(setup.cells) + "_" + std::to_string(static_cast<int>(moment * 100)), setup);
+  ASSERT_TRUE(f.start());
+  f.run_for(moment);
+  const auto r = f.core().update(m.update);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  ASSERT_TRUE(f.run_until([&] { return f.state().landed && !f.state().armed; }, 1800.0)) << describe(f.failures());
+  f.run_for(1.0);  // the landing reported
+  EXPECT_TRUE(f.failures().empty()) << describe(f.failures());
+  EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"flight", "motion_low", "red"}));
+  EXPECT_EQ(f.found_in(), std::vector<int>{static_cast<int>(setup.red_cell)});
+  EXPECT_EQ(f.count(LogKind::event, "landed"), 1u);
+  const auto c = m.grid.centre(setup.red_cell);
+  const auto s = f.state();
+  EXPECT_LT(std::hypot(s.position[0] - c[0], s.position[1] - c[1]), 3.0) << "landed away from the red object";
+  EXPECT_EQ(f.count(LogKind::fallback), 0u);
+  EXPECT_EQ(f.count(LogKind::module_fault), 0u);
+  EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
+}
+
 std::vector<double> moments() {
   std::vector<double> v;
   for (int k = 0; k < 10; ++k) v.push_back(0.05 + 3.1 * k);
@@ -202,27 +241,17 @@ std::vector<double> moments() {
 class S4HotSwap : public ::testing::TestWithParam<double> {};
 
 TEST_P(S4HotSwap, OnlyHeightChangesInTheTransitionThenEveryCellLookedAtAndLandsOnTheRedObject) {
-  const Mission& m = mission();
-  Search f("swap" + std::to_string(static_cast<int>(GetParam() * 100)));
-  ASSERT_TRUE(f.start());
-  f.run_for(GetParam());
-  const auto r = f.core().update(m.update);
-  ASSERT_TRUE(r.accepted) << r.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.state().landed && !f.state().armed; }, 900.0)) << describe(f.failures());
-  f.run_for(1.0);  // the landing reported
-  EXPECT_TRUE(f.failures().empty()) << describe(f.failures());
-  EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"flight", "motion_low", "red"}));
-  EXPECT_EQ(f.found_in(), std::vector<int>{static_cast<int>(kRedCell)});
-  EXPECT_EQ(f.count(LogKind::event, "landed"), 1u);
-  const auto c = m.grid.centre(kRedCell);
-  const auto s = f.state();
-  EXPECT_LT(std::hypot(s.position[0] - c[0], s.position[1] - c[1]), 3.0) << "landed away from the red object";
-  EXPECT_EQ(f.count(LogKind::fallback), 0u);
-  EXPECT_EQ(f.count(LogKind::module_fault), 0u);
-  EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
+  swap_and_search(kSmall, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(TenMoments, S4HotSwap, ::testing::ValuesIn(moments()));
+
+// The paper's size: 48 cells, the red object in cell 27, swaps at three moments.
+class S4PaperSize : public ::testing::TestWithParam<double> {};
+
+TEST_P(S4PaperSize, FortyEightCellsSearchedUntilTheRedObjectIsFound) { swap_and_search(kPaper, GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(ThreeMoments, S4PaperSize, ::testing::Values(0.05, 23.5, 61.0));
 
 }  // namespace
 }  // namespace ama::test

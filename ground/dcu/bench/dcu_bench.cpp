@@ -110,6 +110,17 @@ int main(int argc, char** argv) {
         row(p.stem().string() + " " + u.name, measure(text.value(), p.string(), u.name, runs));
     }
   }
+  // The paper's models flown by the system tests (S4 at the paper's 48 cells; Examples 1-3).
+  for (const char* f : {"/tests/system/models/s4_search_and_rescue_48.lts", "/tests/dcu/models/example1_delivery.lts",
+                        "/tests/dcu/models/example2_reconfiguring_delivery.lts",
+                        "/tests/dcu/models/example3_surveillance.lts"}) {
+    const std::string path = std::string(AMA_SOURCE_DIR) + f;
+    auto t = ama::read_file(path);
+    if (!t) continue;
+    auto model = ama::lts::compile_model_text(t.value(), path);
+    for (const auto& u : model.updating_controllers())
+      row(fs::path(path).stem().string() + " " + u.name, measure(t.value(), path, u.name, runs));
+  }
   auto text = ama::read_file(mission_file);
   if (!text) {
     std::cerr << text.reason() << "\n";
