@@ -1,14 +1,14 @@
 // Scenario S4 (patrol -> search and rescue) flown in lockstep on the in-process simulator with its
-// camera (pointing down) and the OpenCV red-object detector. Old mission: patrol the six cells of a
+// camera and the OpenCV red-object detector. Old mission: patrol the six cells of a
 // 3 x 2 grid of 10 m cells at 20 m. The update, hot-swapped at many moments: between stopOldSpec
 // and startNewSpec only the height changes (down to 4 m); the reconfigure binds the low-height
-// motion module and the detector (the high-height motion module leaves); then every cell's image is
+// motion module, the gimbal (which points the camera down) and the detector (which looks only at
+// frames taken pointing down); the high-height motion module leaves; then every cell's image is
 // processed before moving on, and on finding the red object (lying in cell 4) the vehicle lands.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <numbers>
 #include <set>
 
 #include "ama/dcu/model_update.hpp"
@@ -85,8 +85,7 @@ class Search {
     auto a = sim::load_airframe("large_quad");
     if (!a) throw std::runtime_error(a.reason());
     sim::Airframe af = a.value();
-    af.camera.enabled = true;                           // a survey camera,
-    af.camera.initial_pitch = -std::numbers::pi / 2.0;  // pointing straight down
+    af.camera.enabled = true;  // looking forward until the update's gimbal module points it down
     sim::WorldSpec w;
     sim::WorldObject red;
     red.id = "casualty";
@@ -221,7 +220,7 @@ void swap_and_search(const Setup& setup, double moment) {
   ASSERT_TRUE(f.run_until([&] { return f.state().landed && !f.state().armed; }, 1800.0)) << describe(f.failures());
   f.run_for(1.0);  // the landing reported
   EXPECT_TRUE(f.failures().empty()) << describe(f.failures());
-  EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"flight", "motion_low", "red"}));
+  EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"camera", "flight", "motion_low", "red"}));
   EXPECT_EQ(f.found_in(), std::vector<int>{static_cast<int>(setup.red_cell)});
   EXPECT_EQ(f.count(LogKind::event, "landed"), 1u);
   const auto c = m.grid.centre(setup.red_cell);

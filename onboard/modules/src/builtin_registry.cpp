@@ -52,7 +52,10 @@ ModuleRegistry builtin_module_registry() {
   r.add("gimbal", guarded([](const nlohmann::json& j) -> Made {
           std::vector<double> angles;
           if (j.contains("angles_deg")) angles = j.at("angles_deg").get<std::vector<double>>();
-          return std::unique_ptr<Module>(std::make_unique<GimbalModule>(std::move(angles)));
+          std::optional<double> on_bind;
+          if (j.contains("on_bind_deg")) on_bind = j.at("on_bind_deg").get<double>();
+          if (on_bind && (*on_bind < -90.0 || *on_bind > 30.0)) return Failure{"gimbal: on_bind_deg must be in [-90, 30]"};
+          return std::unique_ptr<Module>(std::make_unique<GimbalModule>(std::move(angles), on_bind));
         }));
   r.add("gripper", guarded([](const nlohmann::json& j) -> Made {
           GripperOptions o;

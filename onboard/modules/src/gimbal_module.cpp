@@ -30,6 +30,10 @@ StartResult GimbalModule::start(std::string_view action, ModuleContext& context)
   return StartResult::until({pending_event_});
 }
 
+void GimbalModule::on_bind(ModuleContext& context) {
+  if (on_bind_deg_) context.send(vehicle::VehicleCommand::set_gimbal_pitch(0, *on_bind_deg_ * std::numbers::pi / 180.0));
+}
+
 void GimbalModule::poll(ModuleContext& context, ModuleOutput& out) {
   if (detail::settle(context, command_, pending_event_, "gimbal", out)) command_.reset();
 }

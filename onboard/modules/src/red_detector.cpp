@@ -1,6 +1,8 @@
 #include "ama/onboard/red_detector.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -40,11 +42,15 @@ StartResult RedDetectorModule::start(std::string_view /*action*/, ModuleContext&
 
 void RedDetectorModule::poll(ModuleContext& context, ModuleOutput& out) {
   if (!waiting_since_) return;
-  if (!context.frame() || context.frame()->time + 1e-9 < *waiting_since_) {
+  const auto& f = context.frame();
+  const bool at_pitch =
+      !params_.pitch_deg || (f && std::abs(f->camera_pitch * 180.0 / std::numbers::pi - *params_.pitch_deg) <= 3.0);
+  if (!f || f->time + 1e-9 < *waiting_since_ || !at_pitch) {
     if (context.time() > *waiting_since_ + params_.timeout_s) {
       waiting_since_.reset();
       char buf[96];
-      std::snprintf(buf, sizeof buf, "process_image: no camera frame within %.1f s (is the camera on?)", params_.timeout_s);
+      std::snprintf(buf, sizeof buf, "process_image: no camera frame%s within %.1f s (is the camera on?)",
+                    params_.pitch_deg ? " at the required pitch" : "", params_.timeout_s);
       out.faults.emplace_back(buf);
     }
     return;
@@ -64,6 +70,7 @@ void register_vision_modules(ModuleRegistry& registry) {
       if (j.contains("value_min")) r.value_min = j.at("value_min").get<int>();
       if (j.contains("hue_margin")) r.hue_margin = j.at("hue_margin").get<int>();
       if (j.contains("timeout_s")) r.timeout_s = j.at("timeout_s").get<double>();
+      if (j.contains("pitch_deg")) r.pitch_deg = j.at("pitch_deg").get<double>();
       if (!(r.timeout_s > 0.0)) return Failure{"red_detector: timeout_s must be positive"};
       if (r.min_fraction < 0.0 || r.min_fraction > 1.0) return Failure{"red_detector: min_fraction must be in [0, 1]"};
       return std::unique_ptr<Module>(std::make_unique<RedDetectorModule>(r));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "fake_vehicle.hpp"
 #include "module_harness.hpp"
 
@@ -85,6 +87,38 @@ TEST(RedDetector, NoCameraFrameWithinTheTimeoutIsAFault) {
   ASSERT_EQ(o.faults.size(), 1u);
   EXPECT_NE(o.faults[0].find("no camera frame within 2.0 s"), std::string::npos) << o.faults[0];
   EXPECT_FALSE(reg.create(ModulePackage{"red", "red_detector", {{"timeout_s", 0.0}}, {}}));
+}
+
+TEST(RedDetector, WithAPitchOnlyFramesTakenAtThatPitchCount) {
+  test::FakeVehicle v;
+  test::Harness h(v);
+  ModuleRegistry reg;
+  register_vision_modules(reg);
+  auto made = reg.create(ModulePackage{"red", "red_detector", {{"pitch_deg", -90.0}}, {}});
+  ASSERT_TRUE(made) << made.reason();
+  auto& m = *made.value();
+  ASSERT_TRUE(m.start("process_image", h.context).ok);
+  auto forward = frame_with_disk(160, 120, 50, 50, 15, {10, 10, 200});
+  forward.camera_pitch = 0.0;  // a red object ahead, seen with the camera still forward: not this cell
+  v.next_frame = forward;
+  auto o = h.run(m, 0.3);
+  EXPECT_TRUE(o.events.empty() && o.faults.empty());
+  auto down = frame_with_disk(160, 120, 50, 50, 15, {10, 200, 10});
+  down.camera_pitch = -std::numbers::pi / 2;
+  v.next_frame = down;
+  o = h.run(m, 0.3);
+  EXPECT_EQ(o.events, std::vector<std::string>{"red_not_found"});
+}
+
+TEST(Gimbal, OnBindPointsTheCamera) {
+  test::FakeVehicle v;
+  test::Harness h(v);
+  auto made = builtin_module_registry().create(ModulePackage{"camera", "gimbal", {{"on_bind_deg", -90.0}}, {}});
+  ASSERT_TRUE(made) << made.reason();
+  made.value()->on_bind(h.context);
+  for (int i = 0; i < 60; ++i) h.step();  // the gimbal slews
+  EXPECT_NEAR(v.state().gimbal_pitch, -std::numbers::pi / 2, 0.05);
+  EXPECT_FALSE(builtin_module_registry().create(ModulePackage{"camera", "gimbal", {{"on_bind_deg", -120.0}}, {}}));
 }
 
 }  // namespace

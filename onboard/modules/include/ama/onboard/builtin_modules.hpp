@@ -95,15 +95,20 @@ class SpinModule final : public Module {
 
 /// gimbal: `camera_down` -> `camera_is_down`, `camera_forward` -> `camera_is_forward`,
 /// `tilt[k]` (angles_deg[k], 0 forward, -90 down) -> `tilted[k]`.
+/// With `on_bind_deg` the camera is pointed there when the module is bound (e.g. -90 when an
+/// update's reconfigure brings in image processing), without an event.
 class GimbalModule final : public Module {
  public:
-  explicit GimbalModule(std::vector<double> angles_deg) : angles_deg_(std::move(angles_deg)) {}
+  explicit GimbalModule(std::vector<double> angles_deg, std::optional<double> on_bind_deg = std::nullopt)
+      : angles_deg_(std::move(angles_deg)), on_bind_deg_(on_bind_deg) {}
   [[nodiscard]] bool performs(std::string_view action) const override;
   StartResult start(std::string_view action, ModuleContext& context) override;
   void poll(ModuleContext& context, ModuleOutput& out) override;
+  void on_bind(ModuleContext& context) override;
 
  private:
   std::vector<double> angles_deg_;
+  std::optional<double> on_bind_deg_;
   std::optional<vehicle::CommandId> command_;
   std::string pending_event_;
 };

@@ -15,6 +15,9 @@ struct RedDetectorParams {
   int value_min = 70;           ///< HSV V lower bound (0..255)
   int hue_margin = 10;          ///< red hues: [0, margin] and [180 - margin, 180] (OpenCV's 0..180)
   double timeout_s = 5.0;       ///< no camera frame this long after process_image: a module fault
+  /// Only frames taken with the camera at this pitch (within 3 degrees) are processed, e.g. -90 for
+  /// a camera the gimbal points down; none: any frame.
+  std::optional<double> pitch_deg;
 };
 
 struct RedDetection {
