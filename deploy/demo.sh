@@ -21,10 +21,14 @@
 # world sim/worlds/reconfiguring_delivery.json): patrol 0 and 2 of a 3 x 2 grid, then p4 deliveries
 # from D (9) to 6 in a re-discretised workspace, its motion module and the p4 gripper bound at the
 # reconfigure in a shared cell.
+# With AMA_DEMO_MISSION=s4: scenario S4 (tests/system/models/s4_search_and_rescue_48.lts, 48 cells,
+# world sim/worlds/s4_search.json): patrol at 20 m, then down to 4 m, the camera pointed down and
+# the OpenCV red detector bound at the reconfigure, every cell looked at until the red object is
+# found, landing on it.
 #
 # usage: deploy/demo.sh   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
-#        AMA_DEMO_MISSION (s1, example3, example1 or example2; default s1 when the discretizer exists),
+#        AMA_DEMO_MISSION (s1, example3, example1, example2 or s4; default s1 when the discretizer exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
@@ -64,7 +68,7 @@ wait_for() {
 # The mission: model, modules, controller names, launch point, no-fly and goal cells (goals are
 # the indices of $goal_event actions: arrivals at cells for the patrols, releases for the delivery).
 mission="${AMA_DEMO_MISSION:-}"
-goal_event=arrived; world=""
+goal_event=arrived; world=""; done_event=""
 if [ -z "$mission" ]; then
   if "$bin/ama-ground" discretize --help >/dev/null 2>&1 && [ -f "$root/deploy/missions/s1_patrol.json" ]; then
     mission=s1
@@ -115,7 +119,13 @@ case "$mission" in
     no_fly_old=""; no_fly_new=""; old_goals=(0 2); new_goals=(6 9)
     rate="${AMA_DEMO_RATE:-10}"
     ;;
-  *) echo "demo: unknown mission '$mission' (s1, example3, example1 or example2)"; exit 2 ;;
+  s4)
+    model="$root/tests/system/models/s4_search_and_rescue_48.lts"; modules="$root/tests/system/data/s4_48_modules.json"
+    old_name=OldController; upd_name=Upd; home="-2,-2"; world="$root/sim/worlds/s4_search.json"
+    no_fly_old=""; no_fly_new=""; old_goals=(0 47); new_goals=(27); done_event="landed"
+    rate="${AMA_DEMO_RATE:-20}"
+    ;;
+  *) echo "demo: unknown mission '$mission' (s1, example3, example1, example2 or s4)"; exit 2 ;;
 esac
 # Whether the watch log, from the line matching $1 on, has an arrival in each comma-separated cell set of $2...
 visited_all() {
@@ -162,6 +172,7 @@ echo "== ground: update $upd_name in flight"
 # Fly the new patrol: every new goal reached after startNewSpec.
 wait_for "$out/watch.log" 100 "startNewSpec"
 wait_visits 100 "startNewSpec" "${new_goals[@]}"
+[ -n "$done_event" ] && wait_for "$out/watch.log" 100 "$done_event"
 kill -INT "$watch_pid"; wait "$watch_pid" || true; watch_pid=""
 
 echo "== event log (ground view)"

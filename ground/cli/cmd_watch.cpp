@@ -87,7 +87,9 @@ int run_watch(const std::vector<std::string>& argv) {
         if (!found) {
           plot.grid = g;
           found = true;
-        } else {  // another regular workspace: its cells dashed
+        } else if (g.origin_x != plot.grid.origin_x || g.origin_y != plot.grid.origin_y ||
+                   g.cell_size != plot.grid.cell_size || g.columns != plot.grid.columns || g.rows != plot.grid.rows) {
+          // another regular workspace (not the same grid at another height): its cells dashed
           for (std::uint32_t c = 0; c < g.columns * g.rows; ++c)
             plot.other_cells.push_back({c, g.origin_x + (c % g.columns + 0.5) * size,
                                         g.origin_y + (c / g.columns + 0.5) * size, size});
