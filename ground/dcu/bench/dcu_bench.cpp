@@ -110,8 +110,9 @@ int main(int argc, char** argv) {
         row(p.stem().string() + " " + u.name, measure(text.value(), p.string(), u.name, runs));
     }
   }
-  // The paper's models flown by the system tests (S4 at the paper's 48 cells; Examples 1-3).
-  for (const char* f : {"/tests/system/models/s4_search_and_rescue_48.lts", "/tests/dcu/models/example1_delivery.lts",
+  // The paper's models flown by the system tests (S4 at the paper's 48 cells, S3 small; Examples 1-3).
+  for (const char* f : {"/tests/system/models/s4_search_and_rescue_48.lts", "/tests/system/models/s3_lookout_to_cover.lts",
+                        "/tests/dcu/models/example1_delivery.lts",
                         "/tests/dcu/models/example2_reconfiguring_delivery.lts",
                         "/tests/dcu/models/example3_surveillance.lts"}) {
     const std::string path = std::string(AMA_SOURCE_DIR) + f;
