@@ -5,68 +5,29 @@
 // The checks read the simulator: where each package box lies, whether the vehicle carries one
 // when it travels, how many it carries.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <filesystem>
 #include <map>
 #include <set>
 
-#include "ama/dcu/model_update.hpp"
-#include "ama/lts/model.hpp"
 #include "ama/onboard/builtin_modules.hpp"
-#include "ama/sim/simulation.hpp"
-#include "ama/station/modules_file.hpp"
-#include "ama/synthesis/model_spec.hpp"
-#include "onboard_core.hpp"
+#include "lockstep_flight.hpp"
 
 namespace ama::test {
 namespace {
 
-namespace fs = std::filesystem;
 using onboard::CoreMode;
 using onboard::LogKind;
-using onboard::OnboardCore;
-
-const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example1_delivery.lts";
-const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/example1_modules.json";
 
 // Package type -> cell, as the two specifications say.
 const std::map<int, std::uint32_t> kSource{{1, 0}, {2, 2}, {3, 1}};
 const std::map<int, std::uint32_t> kOldDestination{{1, 2}, {2, 0}, {3, 2}};
 const std::map<int, std::uint32_t> kNewDestination{{1, 3}, {2, 1}, {3, 3}};
 
-struct Mission {
-  station::ModulesFile modules;
-  Controller old_controller;
-  ControllerUpdate update;        ///< Upd: the new delivery relations
-  ControllerUpdate update_limit;  ///< UpdLimit: also never all three packages at once
-};
-
-ControllerUpdate synthesise_update(lts::CompiledModel& model, const std::string& name, const Mission& m) {
-  dcu::ModelUpdateOptions options;
-  options.deployed = &m.old_controller;
-  auto upd = dcu::synthesise_update_in_model(model, name, options);
-  if (!upd || !upd.value().outcome.update) throw std::runtime_error(name + " not synthesised");
-  ControllerUpdate u = *upd.value().outcome.update;
-  u.update_controller = station::with_update_bindings(u.update_controller, m.modules);
-  u.modules_bind = m.modules.update_bind;
-  u.modules_unbind = m.modules.update_unbind;
-  return u;
-}
-
-const Mission& mission() {
-  static const Mission m = [] {
-    Mission out;
-    out.modules = station::read_modules_file(kModules).value();
-    auto model = lts::compile_model_file(kModel);
-    if (!model.ok()) throw std::runtime_error("model does not compile");
-    auto old = synthesis::synthesise_in_model(model, "OldController");
-    if (!old || !old.value().controller) throw std::runtime_error("OldController not synthesised");
-    out.old_controller = station::with_bindings(*old.value().controller, out.modules);
-    out.update = synthesise_update(model, "Upd", out);
-    out.update_limit = synthesise_update(model, "UpdLimit", out);
-    return out;
-  }();
+/// Upd: the new delivery relations; UpdLimit: also never all three packages at once.
+const LockstepMission& mission() {
+  static const LockstepMission m =
+      make_lockstep_mission(AMA_SOURCE_DIR "/tests/dcu/models/example1_delivery.lts",
+                            AMA_SOURCE_DIR "/tests/system/data/example1_modules.json", {"Upd", "UpdLimit"});
   return m;
 }
 
@@ -98,33 +59,49 @@ struct Release {
 };
 
 /// One vehicle (launched in cell A, off the depot) flying the delivery in lockstep.
-class Delivery {
+class Delivery : public LockstepFlight {
  public:
   explicit Delivery(const std::string& name)
-      : dir_(fs::temp_directory_path() / ("ama_ex1_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir_);
-    auto a = sim::load_airframe("large_quad");
-    if (!a) throw std::runtime_error(a.reason());
-    sim::WorldSpec world = depots();
-    const sim::VehicleSpec spec = world.vehicles.at(0);
-    world.vehicles.clear();  // added here, with the airframe loaded above
-    simulation_ = std::make_unique<sim::Simulation>(world, sim::SimulationOptions{240.0, 5, false});
-    vehicle_ = simulation_->add_vehicle(spec, a.value());
-    const auto v = vehicle_;
-    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
-    core_ = std::make_unique<OnboardCore>(*link_, dir_);
-    for (const auto& m : mission().modules.modules) {
-      const auto r = core_->store_module(station::module_content(m));
-      if (!r.accepted) throw std::runtime_error(r.reason);
-    }
-  }
-  ~Delivery() { fs::remove_all(dir_); }
+      : LockstepFlight("ex1_" + name, mission(), depots(), depots().vehicles.at(0), large_quad(),
+                       sim::SimulationOptions{240.0, 5, false}) {}
 
-  void step() {
-    core_->step();
-    const auto& log = core_->runtime().log();
-    for (; scanned_ < log.size(); ++scanned_) {
-      const auto& e = log[scanned_];
+  Phase phase() const {
+    return stopped_old_ ? Phase::new_only : started_new_ ? Phase::both : Phase::old_only;
+  }
+  /// Releases of `type` in `phase`.
+  int released(int type, Phase phase) const {
+    int n = 0;
+    for (const auto& r : releases_) n += r.type == type && r.phase == phase;
+    return n;
+  }
+  /// Boxes of `type` lying on the ground in `cell`, away from their depot's place if that is the cell.
+  int boxes_in(int type, std::uint32_t cell) const {
+    int n = 0;
+    for (const auto& o : simulation().objects()) {
+      if (o.type != "p" + std::to_string(type) || o.position.z() != 0.0) continue;
+      const auto c = grid().cell_at(o.position.x(), o.position.y());
+      n += c && *c == cell;
+    }
+    return n;
+  }
+  int held() const {
+    int n = 0;
+    const auto p = simulation().truth(vehicle()).position;
+    for (const auto& o : simulation().objects())
+      n += o.kind == sim::ObjectKind::payload && o.position.z() > 0.0 &&
+           std::hypot(o.position.x() - p.x(), o.position.y() - p.y()) < 1e-6;
+    return n;
+  }
+
+  const std::vector<Release>& releases() const { return releases_; }
+  bool started_new() const { return started_new_; }
+  int grabs() const { return grabs_; }
+  int max_held_new() const { return max_held_new_; }
+
+ protected:
+  void on_step() override {
+    for (; scanned < log().size(); ++scanned) {
+      const auto& e = log()[scanned];
       if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
       if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
       if (e.kind == LogKind::action && e.label.rfind("go[", 0) == 0) moving_ = true;
@@ -141,95 +118,19 @@ class Delivery {
         releases_.push_back({type, *cell, phase()});
       }
     }
-    const auto s = link_->state();
+    const auto s = state();
     if (moving_ && !s.payload_held) fail("flying empty at t=" + std::to_string(s.time));
     if (started_new_) max_held_new_ = std::max(max_held_new_, held());
   }
-  template <class F>
-  bool run_until(F&& done, double timeout_s) {
-    const double until = core_->status().time + timeout_s;
-    while (core_->status().time < until) {
-      step();
-      if (done()) return true;
-    }
-    return false;
-  }
-  void run_for(double seconds) {
-    const double until = core_->status().time + seconds;
-    while (core_->status().time < until) step();
-  }
-  bool start() {
-    const auto r = core_->deploy(mission().old_controller);
-    EXPECT_TRUE(r.accepted) << r.reason;
-    return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
-  }
-
-  Phase phase() const {
-    return stopped_old_ ? Phase::new_only : started_new_ ? Phase::both : Phase::old_only;
-  }
-  /// Releases of `type` in `phase`.
-  int released(int type, Phase phase) const {
-    int n = 0;
-    for (const auto& r : releases_) n += r.type == type && r.phase == phase;
-    return n;
-  }
-  /// Boxes of `type` lying on the ground in `cell`, away from their depot's place if that is the cell.
-  int boxes_in(int type, std::uint32_t cell) const {
-    int n = 0;
-    for (const auto& o : simulation_->objects()) {
-      if (o.type != "p" + std::to_string(type) || o.position.z() != 0.0) continue;
-      const auto c = grid().cell_at(o.position.x(), o.position.y());
-      n += c && *c == cell;
-    }
-    return n;
-  }
-  int held() const {
-    int n = 0;
-    const auto p = simulation_->truth(vehicle_).position;
-    for (const auto& o : simulation_->objects())
-      n += o.kind == sim::ObjectKind::payload && o.position.z() > 0.0 &&
-           std::hypot(o.position.x() - p.x(), o.position.y() - p.y()) < 1e-6;
-    return n;
-  }
-
-  OnboardCore& core() { return *core_; }
-  const std::vector<Release>& releases() const { return releases_; }
-  const std::vector<std::string>& failures() const { return failures_; }
-  bool started_new() const { return started_new_; }
-  int grabs() const { return grabs_; }
-  int max_held_new() const { return max_held_new_; }
-  std::size_t count(LogKind kind, const std::string& label = {}) const {
-    std::size_t n = 0;
-    for (const auto& e : core_->runtime().log())
-      if (e.kind == kind && (label.empty() || e.label == label)) ++n;
-    return n;
-  }
-
  private:
-  void fail(std::string what) {
-    if (failures_.size() < 5) failures_.push_back(std::move(what));
-  }
-
-  fs::path dir_;
-  std::unique_ptr<sim::Simulation> simulation_;
-  std::size_t vehicle_ = 0;
-  std::unique_ptr<sim::SimVehicleLink> link_;
-  std::unique_ptr<OnboardCore> core_;
-  std::size_t scanned_ = 0;
   bool stopped_old_ = false;
   bool started_new_ = false;
   bool moving_ = false;
   int grabs_ = 0;
   int max_held_new_ = 0;
   std::vector<Release> releases_;
-  std::vector<std::string> failures_;
 };
 
-std::string describe(const std::vector<std::string>& failures) {
-  std::string s;
-  for (const auto& f : failures) s += f + "; ";
-  return s;
-}
 
 /// Every release was at the destination of the specification in force: the old one before
 /// startNewSpec, both between startNewSpec and stopOldSpec, the new one after stopOldSpec.
@@ -266,8 +167,8 @@ TEST(Example1Flight, OldDeliveriesWithTheGripperLandEachPackageAtItsDestination)
       },
       900.0))
       << "deliveries: p1 " << d.released(1, Phase::old_only) << ", p2 " << d.released(2, Phase::old_only) << ", p3 "
-      << d.released(3, Phase::old_only) << "; " << describe(d.failures());
-  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+      << d.released(3, Phase::old_only) << "; " << d.describe();
+  EXPECT_TRUE(d.failures().empty()) << d.describe();
   expect_destinations_respected(d);
   // The boxes themselves: each delivered one lies in its destination cell, picked from its depot.
   for (int type = 1; type <= 3; ++type)
@@ -290,11 +191,11 @@ std::vector<double> moments() {
 class Example1HotSwap : public ::testing::TestWithParam<double> {};
 
 TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepeatedly) {
-  const Mission& m = mission();
+  const LockstepMission& m = mission();
   Delivery d("swap" + std::to_string(static_cast<int>(GetParam() * 100)));
   ASSERT_TRUE(d.start());
   d.run_for(GetParam());
-  const auto r = d.core().update(m.update);
+  const auto r = d.core().update(m.updates.at("Upd"));
   ASSERT_TRUE(r.accepted) << r.reason;
   const auto new_deliveries = [&] {
     return d.released(1, Phase::new_only) >= 2 && d.released(2, Phase::new_only) >= 2 &&
@@ -302,8 +203,8 @@ TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepe
   };
   ASSERT_TRUE(d.run_until(new_deliveries, 900.0))
       << "new deliveries: p1 " << d.released(1, Phase::new_only) << ", p2 " << d.released(2, Phase::new_only)
-      << ", p3 " << d.released(3, Phase::new_only) << "; " << describe(d.failures());
-  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+      << ", p3 " << d.released(3, Phase::new_only) << "; " << d.describe();
+  EXPECT_TRUE(d.failures().empty()) << d.describe();
   expect_destinations_respected(d);
   for (int type = 1; type <= 3; ++type) {
     EXPECT_EQ(d.boxes_in(type, kOldDestination.at(type)),
@@ -321,19 +222,19 @@ TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepe
   EXPECT_EQ(d.count(LogKind::phase, "started_new"), 1u);
   EXPECT_EQ(d.count(LogKind::fallback), 0u);
   EXPECT_EQ(d.count(LogKind::module_fault), 0u);
-  EXPECT_EQ(st.controller_id, m.update.update_controller.id().value);
+  EXPECT_EQ(st.controller_id, m.updates.at("Upd").update_controller.id().value);
 }
 
 INSTANTIATE_TEST_SUITE_P(FourteenMoments, Example1HotSwap, ::testing::ValuesIn(moments()));
 
 TEST(Example1Flight, HotSwapsFindTheOldControllerInManyStates) {
-  const Mission& m = mission();
+  const LockstepMission& m = mission();
   std::set<StateId> swapped_from;
   for (int k = 0; k < 16; ++k) {
     Delivery d("states" + std::to_string(k));
     ASSERT_TRUE(d.start());
     d.run_for(3.7 * k);
-    const auto r = d.core().update(m.update);
+    const auto r = d.core().update(m.updates.at("Upd"));
     ASSERT_TRUE(r.accepted) << r.reason;
     swapped_from.insert(r.swap_old_state);
     ASSERT_TRUE(d.run_until([&] { return d.started_new(); }, 300.0)) << k;
@@ -367,16 +268,16 @@ bool fly_until_heading_to_c_with_p1_and_p3(Delivery& d, double extra) {
 // both still on board, and they may not be dropped at C). Without the limit either order is
 // allowed (this strategy drops them at C first too), so only the limited update is checked.
 TEST(Example1Flight, CarryLimitCompletesTheOldDropsAtCBeforeSwitching) {
-  const Mission& m = mission();
+  const LockstepMission& m = mission();
   Delivery d("delay");
   ASSERT_TRUE(d.start());
   ASSERT_TRUE(fly_until_heading_to_c_with_p1_and_p3(d, 1.0));
   const std::size_t before = d.releases().size();
-  ASSERT_TRUE(d.core().update(m.update_limit).accepted);
+  ASSERT_TRUE(d.core().update(m.updates.at("UpdLimit")).accepted);
   ASSERT_TRUE(d.run_until([&] { return d.released(1, Phase::new_only) >= 1 && d.released(3, Phase::new_only) >= 1; },
                           600.0))
-      << describe(d.failures());
-  EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+      << d.describe();
+  EXPECT_TRUE(d.failures().empty()) << d.describe();
   expect_destinations_respected(d);
   // The first drops of p1 and p3 after the hot swap: at C, before startNewSpec.
   std::map<int, Release> first;
@@ -390,7 +291,7 @@ TEST(Example1Flight, CarryLimitCompletesTheOldDropsAtCBeforeSwitching) {
 }
 
 TEST(Example1Flight, UpdateWithTheCarryLimitNeverHoldsThreePackagesInTheNewMission) {
-  const Mission& m = mission();
+  const LockstepMission& m = mission();
   const auto fly = [&](const ControllerUpdate& u, double at, const std::string& name) {
     Delivery d(name + std::to_string(static_cast<int>(at)));
     EXPECT_TRUE(d.start());
@@ -402,15 +303,15 @@ TEST(Example1Flight, UpdateWithTheCarryLimitNeverHoldsThreePackagesInTheNewMissi
                  d.released(3, Phase::new_only) >= 2;
         },
         900.0))
-        << name << " at " << at << " s: " << describe(d.failures());
-    EXPECT_TRUE(d.failures().empty()) << describe(d.failures());
+        << name << " at " << at << " s: " << d.describe();
+    EXPECT_TRUE(d.failures().empty()) << d.describe();
     expect_destinations_respected(d);
     return d.max_held_new();
   };
   int most_without_limit = 0;
   for (const double at : {20.0, 46.55, 90.0}) {
-    EXPECT_LE(fly(m.update_limit, at, "limit"), 2) << "swap at " << at << " s";
-    most_without_limit = std::max(most_without_limit, fly(m.update, at, "nolimit"));
+    EXPECT_LE(fly(m.updates.at("UpdLimit"), at, "limit"), 2) << "swap at " << at << " s";
+    most_without_limit = std::max(most_without_limit, fly(m.updates.at("Upd"), at, "nolimit"));
   }
   // Without the limit the new mission does carry all three at once (the gripper can).
   EXPECT_EQ(most_without_limit, 3);

@@ -17,6 +17,7 @@
 #include "ama/sim/simulation.hpp"
 #include "ama/station/modules_file.hpp"
 #include "ama/synthesis/model_spec.hpp"
+#include "lockstep_flight.hpp"
 #include "onboard_core.hpp"
 
 namespace ama::test {
@@ -39,22 +40,8 @@ struct Mission {
 
 const Mission& mission() {
   static const Mission m = [] {
-    Mission out;
-    out.modules = station::read_modules_file(kModules).value();
-    auto model = lts::compile_model_file(kModel);
-    if (!model.ok()) throw std::runtime_error("model does not compile");
-    auto old = synthesis::synthesise_in_model(model, "OldController");
-    if (!old || !old.value().controller) throw std::runtime_error("OldController not synthesised");
-    out.old_controller = station::with_bindings(*old.value().controller, out.modules);
-    dcu::ModelUpdateOptions options;
-    options.deployed = &out.old_controller;
-    auto upd = dcu::synthesise_update_in_model(model, "UpdBottom", options);
-    if (!upd || !upd.value().outcome.update) throw std::runtime_error("UpdBottom not synthesised");
-    out.update = *upd.value().outcome.update;
-    out.update.update_controller = station::with_update_bindings(out.update.update_controller, out.modules);
-    out.update.modules_bind = out.modules.update_bind;
-    out.update.modules_unbind = out.modules.update_unbind;
-    return out;
+    auto l = make_lockstep_mission(kModel, kModules, {"UpdBottom"});
+    return Mission{std::move(l.modules), std::move(l.old_controller), std::move(l.updates.at("UpdBottom"))};
   }();
   return m;
 }
