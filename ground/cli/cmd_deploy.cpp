@@ -9,6 +9,7 @@
 #include "ama/station/station.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "domain.hpp"
+#include "refused.hpp"
 
 namespace {
 
@@ -74,19 +75,10 @@ int run_deploy(const std::vector<std::string>& argv) {
     std::cerr << "module " << m.id << " (" << m.kind << ") stored on " << vehicle << "\n";
   }
   const auto out = station.upload(c, vehicle, timeout, bound);
-  switch (out.result) {
-    case ama::station::UploadResult::accepted:
-      std::cerr << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
-      std::cout << c.id().value << "\n";
-      return 0;
-    case ama::station::UploadResult::rejected:
-      std::cout << "rejected by " << vehicle << ": " << out.reason << "\n";
-      return 3;
-    case ama::station::UploadResult::timeout:
-      std::cout << "timeout: " << out.reason << "\n";
-      return 4;
-  }
-  return 1;
+  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
+  std::cerr << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
+  std::cout << c.id().value << "\n";
+  return 0;
 }
 
 const ama::cli::Registration reg{ama::cli::Command{

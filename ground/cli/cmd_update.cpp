@@ -10,6 +10,7 @@
 #include "ama/station/modules_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
+#include "refused.hpp"
 
 namespace {
 
@@ -110,21 +111,12 @@ int run_update(const std::vector<std::string>& argv) {
       }
     }
   const auto out = station.upload_update(u, vehicle, timeout);
-  switch (out.result) {
-    case ama::station::UploadResult::accepted:
-      std::cout << "hot-swapped " << u.update_id << " on " << vehicle << ": old state " << out.swap_old_state << " of "
-                << status->controller_id << " -> f = " << u.state_map.at(out.swap_old_state) << " -> state "
-                << out.swap_new_state << " of " << u.update_controller.id().value << "\n";
-      if (!out.detail.empty()) std::cerr << "vehicle: " << out.detail << "\n";
-      return 0;
-    case ama::station::UploadResult::rejected:
-      std::cout << "rejected by " << vehicle << ": " << out.reason << "\n";
-      return 3;
-    case ama::station::UploadResult::timeout:
-      std::cout << "timeout: " << out.reason << "\n";
-      return 4;
-  }
-  return 1;
+  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
+  std::cout << "hot-swapped " << u.update_id << " on " << vehicle << ": old state " << out.swap_old_state << " of "
+            << status->controller_id << " -> f = " << u.state_map.at(out.swap_old_state) << " -> state "
+            << out.swap_new_state << " of " << u.update_controller.id().value << "\n";
+  if (!out.detail.empty()) std::cerr << "vehicle: " << out.detail << "\n";
+  return 0;
 }
 
 const ama::cli::Registration reg{ama::cli::Command{

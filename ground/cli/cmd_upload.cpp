@@ -5,6 +5,7 @@
 #include "ama/common/controller_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
+#include "refused.hpp"
 
 namespace {
 
@@ -48,18 +49,9 @@ int run_upload(const std::vector<std::string>& argv) {
     ama::station::Station station(ama::cli_domain(args));
     outcome = station.upload(c, vehicle, timeout);
   }
-  switch (outcome.result) {
-    case ama::station::UploadResult::accepted:
-      std::cout << "accepted " << id << " " << hash << " by " << vehicle << "\n";
-      return 0;
-    case ama::station::UploadResult::rejected:
-      std::cout << "rejected by " << vehicle << ": " << outcome.reason << "\n";
-      return 3;
-    case ama::station::UploadResult::timeout:
-      std::cout << "timeout: " << outcome.reason << "\n";
-      return 4;
-  }
-  return 1;
+  if (outcome.result != ama::station::UploadResult::accepted) return ama::refused_exit(outcome, vehicle);
+  std::cout << "accepted " << id << " " << hash << " by " << vehicle << "\n";
+  return 0;
 }
 
 const ama::cli::Registration reg{{"upload", "publish a controller file to a vehicle and wait for its ack",

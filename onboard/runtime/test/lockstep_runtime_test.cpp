@@ -311,6 +311,20 @@ TEST(LockstepRuntime, IteratorCoverVisitsRegionCellsInOrderThenLands) {
   EXPECT_TRUE(v.state().landed);
 }
 
+/// A controller that runs `actions` once, in order (state i -> i + 1), each bound to motion
+/// (go / arrived), the gripper (grab / release and their events) or flight (the rest).
+Controller run_once(const std::string& name, const std::vector<test::ActionSpec>& actions) {
+  std::vector<test::TransitionSpec> ts;
+  for (StateId s = 0; s < actions.size(); ++s) ts.push_back({s, actions[s].name, s + 1});
+  std::vector<ActionBinding> b;
+  for (const auto& a : actions) {
+    const auto& n = a.name;
+    const bool gripper = n.rfind("grab", 0) == 0 || n.rfind("release", 0) == 0;
+    b.push_back({n, n.rfind("go", 0) == 0 || n.rfind("arrived", 0) == 0 ? "motion" : gripper ? "gripper" : "flight"});
+  }
+  return test::make_controller(name, actions, actions.size() + 1, 0, ts, b);
+}
+
 // Delivery (Example 1 in small): pick the package in cell 1, drop it in cell 2, land at cell 0.
 TEST(LockstepRuntime, DeliveryWithTheGripper) {
   test::FakeVehicle v;
@@ -323,16 +337,7 @@ TEST(LockstepRuntime, DeliveryWithTheGripper) {
                                               {"go[2]", true},        {"arrived[2]", false},   {"release.p1", true},
                                               {"released.p1", false}, {"go[0]", true},         {"arrived[0]", false},
                                               {"land", true},         {"landed", false}};
-  std::vector<test::TransitionSpec> ts;
-  for (StateId s = 0; s < actions.size(); ++s) ts.push_back({s, actions[s].name, s + 1});
-  std::vector<ActionBinding> b;
-  for (const auto& a : actions) {
-    const std::string m = a.name.rfind("go", 0) == 0 || a.name.rfind("arrived", 0) == 0 ? "motion"
-                          : a.name.find(".p1") != std::string::npos                     ? "gripper"
-                                                                                        : "flight";
-    b.push_back({a.name, m});
-  }
-  ASSERT_TRUE(rt.deploy(test::make_controller("Delivery", actions, actions.size() + 1, 0, ts, b)));
+  ASSERT_TRUE(rt.deploy(run_once("Delivery", actions)));
   ASSERT_TRUE(rt.run_until([&] { return rt.status().finished; }, 200.0));
   EXPECT_FALSE(rt.status().fallback.has_value());
   EXPECT_EQ(rt.status().state, actions.size());
@@ -356,16 +361,7 @@ TEST(LockstepRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
                                               {"arrived[1]", false}, {"grab[1]", true},   {"go[2]", true},
                                               {"arrived[2]", false}, {"release[1]", true}, {"go[0]", true},
                                               {"arrived[0]", false}, {"land", true},      {"landed", false}};
-  std::vector<test::TransitionSpec> ts;
-  for (StateId s = 0; s < actions.size(); ++s) ts.push_back({s, actions[s].name, s + 1});
-  std::vector<ActionBinding> b;
-  for (const auto& a : actions) {
-    const std::string m = a.name.rfind("go", 0) == 0 || a.name.rfind("arrived", 0) == 0 ? "motion"
-                          : a.name.find("[1]") != std::string::npos                      ? "gripper"
-                                                                                         : "flight";
-    b.push_back({a.name, m});
-  }
-  ASSERT_TRUE(rt.deploy(test::make_controller("BareDelivery", actions, actions.size() + 1, 0, ts, b)));
+  ASSERT_TRUE(rt.deploy(run_once("BareDelivery", actions)));
   bool held_while_grabbing = false;
   ASSERT_TRUE(rt.run_until(
       [&] {
