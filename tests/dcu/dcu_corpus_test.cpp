@@ -1,5 +1,6 @@
 // The TSE case studies of MTSA's DCU corpus: old, new and update controllers synthesise, the update
-// is verified, and TEST_FORMULA1..3 hold on UPDATE_CONTROLLER where the model defines them.
+// is verified, and TEST_FORMULA1..3 hold on UPDATE_CONTROLLER where the model defines them (for
+// Industry, only MTSA's C_u with the whole old run in view exists; see hot_swap_knowledge_test).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -38,6 +39,14 @@ TEST_P(TseCaseStudy, OldNewAndUpdateControllersSynthesiseAndVerify) {
     auto r = synthesise_update_in_model(model, u.name);
     ASSERT_TRUE(r.ok()) << u.name << ": " << r.reason();
     const auto& o = r.value().outcome;
+    if (GetParam().filename() == "2017-TSE-Industry.lts") {
+      // The new mission reads NewTORDone, which the old controller does not track: only a controller
+      // that knows the whole old run (MTSA's C_u) exists (tests/dcu/hot_swap_knowledge_test.cpp).
+      EXPECT_FALSE(o.realizable);
+      EXPECT_TRUE(o.history_dependent) << o.reason();
+      EXPECT_TRUE(o.full_controller.has_value());
+      continue;
+    }
     ASSERT_TRUE(o.realizable) << u.name << ": " << o.reason();
     ASSERT_TRUE(o.verification.has_value());
     EXPECT_TRUE(o.verification->ok()) << u.name << ": " << o.verification->message;

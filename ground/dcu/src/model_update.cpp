@@ -176,7 +176,7 @@ Result<ModelUpdateOutcome> synthesise_update_in_model(lts::CompiledModel& model,
   auto solved = solve_update(problem.value().problem, options.update);
   if (!solved) return Failure{name + ": " + solved.reason()};
   result.outcome = std::move(solved).value();
-  if (result.outcome.realizable && result.outcome.full_controller) {
+  if (result.outcome.full_controller) {
     const auto& fa = result.outcome.full_alphabet;
     std::vector<LabelId> to_model(fa.size());
     for (LabelId l = 0; l < fa.size(); ++l) to_model[l] = model.alphabet().intern(fa.name(l));

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <deque>
 #include <map>
+#include <set>
+#include <span>
 
 #include "ama/common/sha256.hpp"
 #include "ama/synthesis/determinise.hpp"
@@ -86,6 +88,221 @@ struct UpdateGame {
 
 Result<UpdateGame> build_update_game(const UpdateProblem& p);
 
+/// The update game played on what the vehicle knows at the hot swap. The vehicle maps only its old
+/// controller's state c with f, so after beginUpdate the update controller must win from every state
+/// of the full game that follows beginUpdate from a reachable state with old controller state c (the
+/// fluent values and monitor states the old controller does not track may differ between them).
+/// Phase-1 states are kept as they are (the update controller commands nothing there); beginUpdate
+/// leads to the set B_c; from a set, the moves follow the subset construction: an uncontrollable label
+/// is possible when one member offers it, a controllable one only when every member offers it; a set
+/// whose members disagree on who moves loses (the controller cannot tell whether it must act). An
+/// assumption holds in a set when it holds in some member, a guarantee when it holds in every member.
+struct KnowledgeGame {
+  synthesis::BuiltGame built;
+  std::vector<std::uint32_t> phase1_of;  ///< knowledge state -> full game state (phase 1), or kNoState
+  std::size_t sets = 0;                  ///< knowledge states of phase 2 with more than one member
+  std::size_t undecided_sets = 0;        ///< sets lost because their members disagree on the owner
+  std::size_t largest_set = 0;
+  std::vector<std::vector<StateId>> swap_sets;  ///< the sets B_c the hot swap enters (full game states)
+};
+constexpr std::uint32_t kNoState = 0xFFFFFFFFU;
+
+Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std::vector<char>& phase1,
+                                     const std::vector<std::vector<StateId>>& old_states, LabelId begin,
+                                     std::size_t max_states = 20'000'000) {
+  using synthesis::Owner;
+  const synthesis::Game& g = full.game;
+  const std::size_t n = g.num_states();
+  // B_c for every old controller state c, from every reachable phase-1 state.
+  std::map<StateId, std::vector<StateId>> b_of;
+  for (StateId s = 0; s < n; ++s) {
+    if (!phase1[s]) continue;
+    for (const auto& e : g.out(s))
+      if (e.label == begin)
+        for (StateId c : old_states[s]) b_of[c].push_back(e.target);
+  }
+  KnowledgeGame kg;
+  for (auto& [c, v] : b_of) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    if (v.size() > 1) kg.swap_sets.push_back(v);
+  }
+  std::vector<bool> flags(g.alphabet().size());
+  for (LabelId l = 0; l < flags.size(); ++l) flags[l] = g.controllable(l);
+  synthesis::GameBuilder b(g.alphabet(), std::move(flags), g.assumption_names(), g.guarantee_names());
+  // Knowledge states: kind 0 = a phase-1 state of the full game, 1 = a set of phase-2 states, 2 = ERROR.
+  std::vector<std::uint8_t> kind;
+  std::vector<std::uint32_t> first, count;  // members in `arena`
+  std::vector<StateId> arena;
+  std::vector<StateId> as_phase1(n, kNoState), as_single(n, kNoState);
+  std::map<std::vector<StateId>, StateId> as_set;
+  std::optional<StateId> error;
+  auto add = [&](std::uint8_t k, std::span<const StateId> members, Owner owner, bool lost) -> Result<StateId> {
+    if (kind.size() >= max_states)
+      return Failure{"the update game on the controller's knowledge exceeds " + std::to_string(max_states) + " states"};
+    const StateId id = b.add_state(owner, lost);
+    kind.push_back(k);
+    first.push_back(static_cast<std::uint32_t>(arena.size()));
+    count.push_back(static_cast<std::uint32_t>(members.size()));
+    arena.insert(arena.end(), members.begin(), members.end());
+    kg.phase1_of.push_back(k == 0 ? members[0] : kNoState);
+    return id;
+  };
+  auto error_state = [&]() -> Result<StateId> {
+    if (!error) {
+      auto e = add(2, {}, Owner::kEnvironment, true);
+      if (!e) return e;
+      error = e.value();
+    }
+    return *error;
+  };
+  auto phase1_state = [&](StateId s) -> Result<StateId> {
+    if (g.is_error(s)) return error_state();
+    if (as_phase1[s] != kNoState) return as_phase1[s];
+    const StateId m[1] = {s};
+    auto r = add(0, m, g.owner(s), false);
+    if (r) as_phase1[s] = r.value();
+    return r;
+  };
+  auto set_state = [&](std::vector<StateId> members) -> Result<StateId> {
+    std::sort(members.begin(), members.end());
+    members.erase(std::unique(members.begin(), members.end()), members.end());
+    for (StateId m : members)
+      if (g.is_error(m)) return error_state();
+    if (members.size() == 1) {
+      if (as_single[members[0]] != kNoState) return as_single[members[0]];
+      auto r = add(1, members, g.owner(members[0]), false);
+      if (r) as_single[members[0]] = r.value();
+      return r;
+    }
+    if (auto it = as_set.find(members); it != as_set.end()) return it->second;
+    bool lost = false;
+    for (StateId m : members) lost = lost || g.owner(m) != g.owner(members[0]);
+    auto r = add(1, members, g.owner(members[0]), lost);
+    if (!r) return r;
+    ++kg.sets;
+    if (lost) ++kg.undecided_sets;
+    kg.largest_set = std::max(kg.largest_set, members.size());
+    as_set.emplace(std::move(members), r.value());
+    return r;
+  };
+  {
+    auto s0 = phase1_state(g.initial());
+    if (!s0) return Failure{s0.reason()};
+    b.set_initial(s0.value());
+  }
+  std::vector<StateId> members;
+  std::map<LabelId, std::vector<StateId>> by_label;
+  std::map<LabelId, std::size_t> offered_by;
+  for (StateId k = 0; k < kind.size(); ++k) {
+    if (kind[k] == 2) continue;
+    members.assign(arena.begin() + first[k], arena.begin() + first[k] + count[k]);
+    if (kind[k] == 0) {
+      const StateId s = members[0];
+      for (const auto& e : g.out(s)) {
+        Result<StateId> t = Failure{""};
+        if (e.label == begin) {
+          std::vector<StateId> bc;
+          for (StateId c : old_states[s]) bc.insert(bc.end(), b_of.at(c).begin(), b_of.at(c).end());
+          t = set_state(std::move(bc));
+        } else {
+          t = phase1_state(e.target);
+        }
+        if (!t) return Failure{t.reason()};
+        b.add_move(k, e.label, t.value());
+      }
+    } else if (members.size() == 1) {
+      for (const auto& e : g.out(members[0])) {
+        auto t = set_state({e.target});
+        if (!t) return Failure{t.reason()};
+        b.add_move(k, e.label, t.value());
+      }
+    } else if (!std::any_of(members.begin(), members.end(), [&](StateId m) { return g.owner(m) != g.owner(members[0]); })) {
+      const bool environment = g.owner(members[0]) == Owner::kEnvironment;
+      by_label.clear();
+      offered_by.clear();
+      for (StateId m : members)
+        for (const auto& e : g.out(m)) {  // one move per label (the full game is deterministic)
+          by_label[e.label].push_back(e.target);
+          ++offered_by[e.label];
+        }
+      for (auto& [label, targets] : by_label) {
+        if (!environment && offered_by[label] != members.size()) continue;
+        auto t = set_state(std::move(targets));
+        if (!t) return Failure{t.reason()};
+        b.add_move(k, label, t.value());
+      }
+    }
+    for (std::size_t i = 0; i < g.assumptions().size(); ++i)
+      if (std::any_of(members.begin(), members.end(), [&](StateId m) { return g.assumptions()[i].test(m); }))
+        b.mark_assumption(i, k);
+    for (std::size_t j = 0; j < g.guarantees().size(); ++j)
+      if (std::all_of(members.begin(), members.end(), [&](StateId m) { return g.guarantees()[j].test(m); }))
+        b.mark_guarantee(j, k);
+  }
+  // Tuples of a representative member, for explanations in model vocabulary.
+  const std::size_t w = full.tuple_width;
+  kg.built.tuple_width = w;
+  kg.built.tuples.assign(kind.size() * w, 0U);
+  for (StateId k = 0; k < kind.size() && w; ++k)
+    if (kind[k] != 2 && arena[first[k]] != full.error_state)
+      std::copy_n(full.tuples.data() + static_cast<std::size_t>(arena[first[k]]) * w, w, kg.built.tuples.data() + std::size_t{k} * w);
+  kg.built.error_state = error ? *error : static_cast<StateId>(kind.size());
+  kg.built.game = std::move(b).build();
+  return kg;
+}
+
+
+/// The whole update controller C_u (old part, beginUpdate, new part) with the old moves under their
+/// own names: what MTSA's `||U = UpdCont.` denotes.
+void whole_update_controller(const Controller& k, const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
+  const Lts& k_lts = k.lts();
+  std::vector<LabelId> to_full(k.alphabet().size());
+  for (LabelId l = 0; l < k.alphabet().size(); ++l) {
+    std::string n = k.alphabet().name(l);
+    if (n.rfind(kOldPrefix, 0) == 0) n = n.substr(std::char_traits<char>::length(kOldPrefix));
+    to_full[l] = out.full_alphabet.intern(n);
+  }
+  out.full_controllable.assign(out.full_alphabet.size(), false);
+  for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
+    const auto ml = alpha.find(out.full_alphabet.name(l));
+    out.full_controllable[l] = ml && spec.is_controllable(*ml);
+  }
+  LtsBuilder fb(k_lts.num_states());
+  fb.set_initial(k_lts.initial());
+  for (StateId s = 0; s < k_lts.num_states(); ++s)
+    for (const auto& edge : k_lts.out(s)) fb.add_transition(s, to_full[edge.label], edge.target);
+  out.full_controller = std::move(fb).build();
+}
+
+/// Names of the model fluents whose values differ between the full game states of one knowledge set
+/// that the hot swap enters: what the old controller's state does not tell.
+void fluents_of(const logic::Formula& f, std::set<std::uint32_t>& out, std::set<const logic::Formula*>& seen) {
+  if (!seen.insert(&f).second) return;
+  if (f.op == Op::fluent) out.insert(f.fluent_index);
+  if (f.lhs) fluents_of(*f.lhs, out, seen);
+  if (f.rhs) fluents_of(*f.rhs, out, seen);
+}
+
+std::vector<std::string> untracked_fluents(const synthesis::BuiltGame& full, const KnowledgeGame& kg,
+                                           const synthesis::GameSpec& spec, const UpdateProblem& p) {
+  std::set<std::uint32_t> relevant;
+  std::set<const logic::Formula*> seen;
+  for (const auto* list : {&p.old_safety, &p.new_safety, &p.transition})
+    for (const auto& s : *list) fluents_of(*s.formula, relevant, seen);
+  std::set<std::string> names;
+  for (const auto& members : kg.swap_sets) {
+    if (members.size() < 2) continue;
+    const auto first = full.info(spec, members[0]).fluents;
+    for (std::size_t i = 1; i < members.size(); ++i) {
+      const auto other = full.info(spec, members[i]).fluents;
+      for (std::size_t f = 0; f < first.size() && f < other.size(); ++f)
+        if (first[f] != other[f] && relevant.count(static_cast<std::uint32_t>(f)))
+          names.insert(spec.fluents[f].name);
+    }
+  }
+  return {names.begin(), names.end()};
+}
 }  // namespace
 
 std::string UpdateOutcome::reason() const {
@@ -305,20 +522,59 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   out.warnings = g.warnings;
   out.old_system_states = g.old_system_states;
   out.theta_given = g.theta_given;
-  synthesis::SynthesisOptions so;
-  so.verify = options.verify;
-  so.progress = options.progress;
-  auto solved = synthesis::synthesise(spec, so);
-  if (!solved) return Failure{solved.reason()};
-  auto& res = solved.value();
-  out.game_states = res.game_states;
-  out.game_transitions = res.game_transitions;
-  out.realizable = res.realizable;
-  out.verification = res.verification;
-  if (!res.realizable) {
-    out.explanation = res.explanation;
-    if (res.explanation) {
-      const auto& x = *res.explanation;
+  // The full-information game, then the game on the controller's knowledge at the hot swap.
+  auto full = synthesis::build_game(spec, options.progress);
+  if (!full) return Failure{full.reason()};
+  const synthesis::Game& fg = full.value().game;
+  std::vector<char> phase1(fg.num_states(), 0);
+  std::vector<std::vector<StateId>> old_states(fg.num_states());
+  for (StateId s = 0; s < fg.num_states(); ++s) {
+    if (s == full.value().error_state || fg.is_error(s)) continue;
+    const StateId plant_state = full.value().info(spec, s).plant;
+    for (StateId member : members[plant_state])
+      if (pb.keys[member].phase == 1) {
+        phase1[s] = 1;
+        old_states[s].push_back(pb.keys[member].a);
+      }
+    std::sort(old_states[s].begin(), old_states[s].end());
+    old_states[s].erase(std::unique(old_states[s].begin(), old_states[s].end()), old_states[s].end());
+  }
+  auto knowledge = knowledge_game(full.value(), phase1, old_states, begin);
+  if (!knowledge) return Failure{knowledge.reason()};
+  KnowledgeGame& kg = knowledge.value();
+  if (kg.sets > 0)
+    out.warnings.push_back("the vehicle knows only its old controller's state at the hot swap: " + std::to_string(kg.sets) +
+                           " states of the update game stand for several states of the full game (up to " +
+                           std::to_string(kg.largest_set) + ")" +
+                           (kg.undecided_sets ? "; " + std::to_string(kg.undecided_sets) +
+                                                    " of them are lost because the controller cannot tell whether it must act"
+                                              : std::string{}));
+  const synthesis::Game& game = kg.built.game;
+  out.game_states = game.num_states();
+  out.game_transitions = game.num_transitions();
+  const synthesis::Gr1Solution solution = synthesis::solve_gr1(game, options.progress);
+  out.realizable = solution.realizable(game);
+  if (!out.realizable && kg.sets > 0) {
+    // Would a controller that knew the whole old run (MTSA's C_u, fluents tracked from the start) exist?
+    const synthesis::Gr1Solution with_history = synthesis::solve_gr1(fg, options.progress);
+    if (with_history.realizable(fg)) {
+      auto kf = synthesis::extract_controller(fg, with_history, spec.name, spec.plant.alphabet());
+      if (!kf) return Failure{"internal: " + kf.reason()};
+      whole_update_controller(kf.value().controller, alpha, spec, out);
+      std::string names;
+      for (const auto& n : untracked_fluents(full.value(), kg, spec, p)) names += (names.empty() ? "" : ", ") + n;
+      out.failed_part = "no hot swap from the old controller's state";
+      out.history_dependent = true;
+      out.history_note = "no update from the old controller's state alone: that state does not determine " +
+                         (names.empty() ? std::string("the fluents the requirements depend on") : names) +
+                         ", on which the requirements depend (an update controller that tracks them over the whole old run "
+                         "exists: MTSA's C_u, defined in the model for asserts)";
+    }
+  }
+  if (!out.realizable) {
+    out.explanation = synthesis::explain_unrealizable(kg.built, solution, &spec);
+    if (out.explanation) {
+      const auto& x = *out.explanation;
       // Which of the four requirements of an update fails.
       if (x.kind == synthesis::LossKind::kSafety) {
         out.failed_part = "safety of the environment (ERROR or a dead end)";
@@ -331,38 +587,42 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
         out.failed_part = "(3) new mission liveness " + x.failed_part;
       }
     }
+    if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }
+  auto extracted = synthesis::extract_controller(game, solution, spec.name, spec.plant.alphabet());
+  if (!extracted) return Failure{"internal: " + extracted.reason()};
 
   // --- C' and f from the whole update controller K.
-  const Controller& k = *res.controller;
+  const Controller& k = extracted.value().controller;
   const Lts& k_lts = k.lts();
   auto k_id = [&](LabelId model_label) { return k.alphabet().find(alpha.name(model_label)); };
   const auto k_begin = k_id(begin);
   std::vector<std::optional<StateId>> f_k(c_lts.num_states());  // old state -> K state right after beginUpdate
   {
-    std::map<std::pair<StateId, StateId>, bool> seen;
-    std::deque<std::pair<StateId, StateId>> q;
-    q.emplace_back(spec.plant.initial(), k_lts.initial());
-    seen[{spec.plant.initial(), k_lts.initial()}] = true;
+    std::vector<char> seen_k(k_lts.num_states(), 0);
+    std::deque<std::pair<StateId, StateId>> q;  // (knowledge game state, K state); K is a strategy, so its state decides
+    q.emplace_back(game.initial(), k_lts.initial());
+    seen_k[k_lts.initial()] = 1;
     while (!q.empty()) {
       auto [s, ks] = q.front();
       q.pop_front();
-      if (members[s].empty() || pb.keys[members[s].front()].phase != 1) continue;
-      for (const auto& edge : spec.plant.out(s)) {
+      if (kg.phase1_of[s] == kNoState) continue;
+      for (const auto& edge : game.out(s)) {
         const auto kl = k.alphabet().find(alpha.name(edge.label));
         if (!kl) continue;
         const auto k2 = k_lts.successor(ks, *kl);
         if (!k2) continue;
         if (edge.label == begin) {
-          for (StateId member : members[s]) {
-            const StateId c = pb.keys[member].a;
+          for (StateId c : old_states[kg.phase1_of[s]])
             if (!f_k[c]) f_k[c] = *k2;
-          }
           continue;
         }
-        if (seen.emplace(std::make_pair(edge.target, *k2), true).second) q.emplace_back(edge.target, *k2);
+        if (!seen_k[*k2]) {
+          seen_k[*k2] = 1;
+          q.emplace_back(edge.target, *k2);
+        }
       }
     }
   }
@@ -431,26 +691,9 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   out.controller_states = u.update_controller.lts().num_states();
   out.controller_transitions = u.update_controller.lts().num_transitions();
 
-  // The whole C_u with the old moves under their own names.
-  {
-    std::vector<LabelId> to_full(k.alphabet().size());
-    for (LabelId l = 0; l < k.alphabet().size(); ++l) {
-      std::string n = k.alphabet().name(l);
-      if (n.rfind(kOldPrefix, 0) == 0) n = n.substr(std::char_traits<char>::length(kOldPrefix));
-      to_full[l] = out.full_alphabet.intern(n);
-      if (out.full_controllable.size() <= to_full[l]) out.full_controllable.resize(to_full[l] + 1, false);
-      if (n == alpha.name(l) || k.controllable(l)) out.full_controllable[to_full[l]] = k.controllable(l);
-    }
-    for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
-      const auto ml = alpha.find(out.full_alphabet.name(l));
-      out.full_controllable[l] = ml && spec.is_controllable(*ml);
-    }
-    LtsBuilder fb(k_lts.num_states());
-    fb.set_initial(k_lts.initial());
-    for (StateId s = 0; s < k_lts.num_states(); ++s)
-      for (const auto& edge : k_lts.out(s)) fb.add_transition(s, to_full[edge.label], edge.target);
-    out.full_controller = std::move(fb).build();
-  }
+  whole_update_controller(k, alpha, spec, out);
+  // The update as the vehicle runs it (C', f and the old controller), checked by the verifier.
+  if (options.verify) out.verification = verify_update(p, u);
   out.update = std::move(u);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -55,12 +55,17 @@ struct UpdateOutcome {
   bool realizable = false;
   std::optional<ControllerUpdate> update;          ///< C' and f when realizable
   /// The whole update controller C_u (old part, beginUpdate, new part) over `full_alphabet`,
-  /// with the old part's moves under their own names: what MTSA's `||U = UpdCont.` denotes.
+  /// with the old part's moves under their own names: what MTSA's `||U = UpdCont.` denotes. Set when
+  /// realizable, and when `history_dependent`.
   std::optional<Lts> full_controller;
   Alphabet full_alphabet;
   std::vector<bool> full_controllable;
   std::optional<synthesis::Unrealizability> explanation;
   std::string failed_part;                         ///< for unrealizable: which requirement fails
+  /// Unrealizable from the old controller's state, but realizable for a controller that knows the
+  /// whole old run (`full_controller` is then that controller, MTSA's C_u).
+  bool history_dependent = false;
+  std::string history_note;
   std::optional<synthesis::VerifyReport> verification;
   std::size_t game_states = 0, game_transitions = 0;
   std::size_t old_system_states = 0;               ///< states of C || E
