@@ -9,7 +9,7 @@
 
 #include "ama/common/sha256.hpp"
 #include "ama/synthesis/determinise.hpp"
-#include "ama/dcu/safety_monitor.hpp"
+#include "ama/logic/automata.hpp"
 
 namespace ama::dcu {
 namespace {
@@ -33,9 +33,10 @@ FormulaPtr fluent_atom(std::uint32_t i) {
   f->fluent_index = i;
   return f;
 }
-/// [](guard -> body), where body is phi without its outer [] (a formula that is not [] is read as [] of it).
+/// [](guard -> body), where body is phi without its leading [] (MTSA's reading of the safety goals of an
+/// update game: a formula that is not [] is read as [] of it, `[]A && []B` as `[](A && B)`).
 FormulaPtr guarded_invariant(const FormulaPtr& guard, const FormulaPtr& phi) {
-  const FormulaPtr body = phi->op == Op::always ? phi->lhs : phi;
+  const FormulaPtr body = logic::invariant_body(phi);
   return node(Op::always, guard ? node(Op::implies, guard, body) : body);
 }
 
@@ -433,7 +434,7 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   const auto f_reconf = find_or_add("Reconfigure", {reconf}, {begin});
   const auto f_hot = find_or_add("@HotSwapped", {begin}, {});
   for (const auto& f : fluents) {
-    synthesis::Fluent sf{f.name, f.initiating, f.terminating, f.initially};
+    logic::Fluent sf{f.name, f.initiating, f.terminating, f.initially};
     for (auto l : f.initiating)
       if (auto it = twin.find(l); it != twin.end()) sf.initiating.push_back(it->second);
     for (auto l : f.terminating)
@@ -446,11 +447,14 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   // --- Safety monitors over every label, the old moves read as the actions they copy.
   std::vector<LabelId> all_labels(alpha.size());
   for (LabelId l = 0; l < alpha.size(); ++l) all_labels[l] = l;
-  MonitorOptions mo;
+  logic::MonitorOptions mo;
+  mo.labels = all_labels;
   mo.meaning = all_labels;
+  mo.max_states = 1'000'000;
   for (auto [l, t] : twin) mo.meaning[t] = l;
   auto add_monitor = [&](const std::string& name, const FormulaPtr& f, bool constraint) -> Result<bool> {
-    auto m = compile_safety_monitor(*f, fluents, all_labels, mo);
+    mo.constraint = false;  // a constraint keeps its error state: the game removes the moves into it
+    auto m = logic::build_safety_monitor(*f, fluents, mo);
     if (!m) return Failure{name + ": " + m.reason()};
     spec.monitors.push_back({name, constraint ? synthesis::Monitor::Kind::kConstraint : synthesis::Monitor::Kind::kSafety,
                              std::move(m).value()});

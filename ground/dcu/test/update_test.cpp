@@ -1,5 +1,5 @@
 #include "ama/dcu/update.hpp"
-#include "ama/dcu/safety_monitor.hpp"
+#include "ama/logic/automata.hpp"
 
 #include <gtest/gtest.h>
 
@@ -94,7 +94,7 @@ TEST(SafetyMonitor, InvariantOverFluent) {
   std::vector<LabelId> labels;
   for (LabelId i = 0; i < l.alpha.size(); ++i) labels.push_back(i);
   // [] !At[2]
-  auto m = compile_safety_monitor(*unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(2))), l.at, labels);
+  auto m = logic::build_safety_monitor(*unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(2))), l.at, [&] { logic::MonitorOptions o; o.labels = labels; return o; }());
   ASSERT_TRUE(m.ok()) << m.reason();
   const Lts& lts = m.value();
   ASSERT_TRUE(lts.error_state().has_value());
@@ -127,7 +127,7 @@ TEST(SafetyMonitor, WeakUntilObligation) {
   imp->op = logic::Op::implies;
   imp->lhs = act(l.go[1]);
   imp->rhs = w;
-  auto m = compile_safety_monitor(*unary(logic::Op::always, imp), l.at, labels);
+  auto m = logic::build_safety_monitor(*unary(logic::Op::always, imp), l.at, [&] { logic::MonitorOptions o; o.labels = labels; return o; }());
   ASSERT_TRUE(m.ok()) << m.reason();
   const Lts& lts = m.value();
   auto run = [&](std::vector<LabelId> word) {

@@ -24,7 +24,7 @@ class FormulaConverter {
     auto [it, fresh] = model_index_.try_emplace(index, static_cast<std::uint32_t>(spec_.fluents.size()));
     if (fresh) {
       const auto& mf = model_.fluents().at(index);
-      spec_.fluents.push_back(Fluent{mf.name, mf.initiating, mf.terminating, mf.initially});
+      spec_.fluents.push_back(logic::Fluent{mf.name, mf.initiating, mf.terminating, mf.initially});
     }
     return it->second;
   }
@@ -32,7 +32,7 @@ class FormulaConverter {
   std::uint32_t action_fluent(const std::vector<LabelId>& labels) {
     auto [it, fresh] = action_index_.try_emplace(labels, static_cast<std::uint32_t>(spec_.fluents.size()));
     if (fresh) {
-      Fluent f;
+      logic::Fluent f;
       f.name = "after{";
       for (std::size_t i = 0; i < labels.size(); ++i) f.name += (i ? "," : "") + model_.alphabet().name(labels[i]);
       f.name += "}";

@@ -71,7 +71,7 @@ GameSpec random_spec(std::mt19937& rng) {
   }
   const auto fluents = static_cast<std::uint32_t>(rng() % 4);
   for (std::uint32_t f = 0; f < fluents; ++f) {
-    Fluent fl{"F" + std::to_string(f), {}, {}, rng() % 3 == 0};
+    logic::Fluent fl{"F" + std::to_string(f), {}, {}, rng() % 3 == 0};
     for (int l = 0; l < labels; ++l) {
       const auto r = rng() % 4;
       if (r == 0) fl.initiating.push_back(static_cast<LabelId>(l));

@@ -42,7 +42,7 @@ inline std::vector<LabelId> ids(GameSpec& spec, const std::vector<std::string>& 
 /// Adds fluent <{on}, {off}> and returns its index.
 inline std::uint32_t add_fluent(GameSpec& spec, const std::string& name, const std::vector<std::string>& on,
                                 const std::vector<std::string>& off, bool initially = false) {
-  spec.fluents.push_back(Fluent{name, ids(spec, on), ids(spec, off), initially});
+  spec.fluents.push_back(logic::Fluent{name, ids(spec, on), ids(spec, off), initially});
   return static_cast<std::uint32_t>(spec.fluents.size() - 1);
 }
 
@@ -52,7 +52,7 @@ inline std::uint32_t add_action_fluent(GameSpec& spec, const std::string& label)
   const auto on = spec.alphabet.intern(label);
   for (auto l : spec.plant.alphabet())
     if (l != on) off.push_back(l);
-  spec.fluents.push_back(Fluent{"F_" + label, {on}, off, false});
+  spec.fluents.push_back(logic::Fluent{"F_" + label, {on}, off, false});
   return static_cast<std::uint32_t>(spec.fluents.size() - 1);
 }
 
@@ -137,7 +137,7 @@ inline GameSpec patrol_grid(const GridLayout& grid) {
   spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::kSafety, std::move(monitor).build()});
   for (int k = 0; k < 2; ++k) {
     const int cell = k == 0 ? grid.patrol_a : grid.patrol_b;
-    Fluent f{cell_label("At", cell), {arrived[static_cast<std::size_t>(cell)]}, {}, false};
+    logic::Fluent f{cell_label("At", cell), {arrived[static_cast<std::size_t>(cell)]}, {}, false};
     for (auto l : go) f.terminating.push_back(l);
     spec.fluents.push_back(std::move(f));
     spec.guarantees.push_back(
@@ -188,14 +188,14 @@ inline GameSpec obstacle_grid(const GridLayout& grid) {
   }
   monitor.set_error_state(1);
   spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::kSafety, std::move(monitor).build()});
-  Fluent at_base{"ObstacleAtBase", {obs[static_cast<std::size_t>(grid.base)]}, {}, true};
+  logic::Fluent at_base{"ObstacleAtBase", {obs[static_cast<std::size_t>(grid.base)]}, {}, true};
   for (int c = 0; c < n; ++c)
     if (c != grid.base) at_base.terminating.push_back(obs[static_cast<std::size_t>(c)]);
   spec.fluents.push_back(std::move(at_base));
   spec.assumptions.push_back(NamedFormula{"ObstacleReturns", FluentFormula::fluent(0)});
   for (int k = 0; k < 2; ++k) {
     const int cell = k == 0 ? grid.patrol_a : grid.patrol_b;
-    Fluent f{cell_label("At", cell), {go[static_cast<std::size_t>(cell)]}, {}, false};
+    logic::Fluent f{cell_label("At", cell), {go[static_cast<std::size_t>(cell)]}, {}, false};
     for (int c = 0; c < n; ++c)
       if (c != cell) f.terminating.push_back(go[static_cast<std::size_t>(c)]);
     spec.fluents.push_back(std::move(f));

@@ -33,13 +33,36 @@ private:
   std::vector<std::vector<std::pair<std::uint32_t, bool>>> effects_;  // by label: (slot, value)
 };
 
-/// Deterministic safety monitor of `f` over the labels it depends on (fluent sets and action atoms),
-/// minimised. Property (constraint false): a violating action leads to the error state. Constraint:
-/// the violating transitions are left out, so composing the monitor removes that behaviour.
-/// Only the safety part is monitored (a bad prefix is one after which no continuation satisfies f;
-/// liveness obligations never fail a finite prefix). Fails above `max_states` states.
+/// How a safety monitor reads its formula.
+struct MonitorOptions {
+  /// Constraint: the violating transitions are left out, so composing the monitor removes that
+  /// behaviour. Property (false): a violating action leads to the error state.
+  bool constraint = false;
+  /// The labels the monitor reads (its alphabet); every one of them ends an action atom. Empty: the
+  /// labels the formula depends on (its fluents' sets and its action atoms), as LTSA's properties.
+  std::vector<LabelId> labels;
+  /// For each label, the label whose meaning it has in the formula (for atoms and fluents); empty or
+  /// shorter means every label stands for itself. Lets copies of actions be read as the actions they copy.
+  std::vector<LabelId> meaning;
+  bool minimise = true;
+  std::size_t max_states = 2'000'000;
+};
+
+/// Deterministic safety monitor of `f` by formula progression, minimised: a state is the residual
+/// obligation plus the values of the fluents it still depends on. Only the safety part is monitored
+/// (a bad prefix is one after which no continuation satisfies f; liveness obligations never fail a
+/// finite prefix, `a U b` has the bad prefixes of `a W b`). The formula is read at the first
+/// position as written; for an invariant reading build `[]` of `invariant_body(f)`. Fails above
+/// `max_states` states. Deterministic and complete on its labels outside the error state.
+Result<Lts> build_safety_monitor(const Formula& f, const std::vector<Fluent>& fluents, const MonitorOptions& options);
+
+/// The same, reading only the formula's own labels.
 Result<Lts> build_safety_monitor(const Formula& f, const std::vector<Fluent>& fluents, bool constraint,
                                  std::size_t max_states = 2'000'000);
+
+/// `f` without its leading always operators (also inside a top-level conjunction): MTSA reads the
+/// safety goals of an update game as invariants of this body (`[]A && []B` is `A && B` at every position).
+[[nodiscard]] FormulaPtr invariant_body(const FormulaPtr& f);
 
 /// Result of model checking.
 struct LtlCheck {

@@ -7,17 +7,10 @@
 
 #include "ama/common/alphabet.hpp"
 #include "ama/common/lts.hpp"
+#include "ama/logic/formula.hpp"
 #include "ama/synthesis/formula.hpp"
 
 namespace ama::synthesis {
-
-/// A fluent <{initiating}, {terminating}> initially `initially`. Labels are ids of GameSpec::alphabet.
-struct Fluent {
-  std::string name;
-  std::vector<LabelId> initiating;
-  std::vector<LabelId> terminating;
-  bool initially = false;
-};
 
 /// A deterministic automaton composed with the plant. It synchronises on the labels of its
 /// Lts::alphabet(); a label it does not know cannot happen while it is in a state lacking it.
@@ -44,7 +37,7 @@ struct GameSpec {
   Alphabet alphabet;  ///< names of all label ids used below
   Lts plant;          ///< its error state (if any) is ERROR
   std::vector<Monitor> monitors;
-  std::vector<Fluent> fluents;
+  std::vector<logic::Fluent> fluents;  ///< labels are ids of `alphabet`
   std::vector<bool> controllable;         ///< indexed by LabelId; missing entries are uncontrollable
   std::vector<NamedFormula> assumptions;  ///< each read as []<> A_i
   std::vector<NamedFormula> guarantees;   ///< each read as []<> G_j; none means safety only
