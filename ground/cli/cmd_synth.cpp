@@ -90,6 +90,8 @@ int run_synth(const std::vector<std::string>& argv) {
     j["reason"] = o.reason();
     if (o.verification) {
       j["verified"] = o.verification->ok();
+    j["checked"] = o.verification->checked;
+    j["verified_states"] = o.verification->product_states;
       if (!o.verification->ok()) {
         j["verification_failure"] =
             std::string(ama::synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;

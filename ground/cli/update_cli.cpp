@@ -76,6 +76,8 @@ int synth_update(lts::CompiledModel& model, const std::string& name, const std::
   int status = 0;
   if (o.verification) {
     j["verified"] = o.verification->ok();
+    j["checked"] = o.verification->checked;
+    j["verified_states"] = o.verification->product_states;
     if (!o.verification->ok()) {
       j["verification_failure"] = std::string(synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;
       status = 1;

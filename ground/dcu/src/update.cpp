@@ -10,6 +10,7 @@
 #include "ama/common/sha256.hpp"
 #include "ama/synthesis/determinise.hpp"
 #include "ama/logic/automata.hpp"
+#include "ama/verify/update_loop.hpp"
 
 namespace ama::dcu {
 namespace {
@@ -707,60 +708,30 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
 
 namespace ama::dcu {
 
+verify::UpdateRequirements update_requirements(const UpdateProblem& p) {
+  verify::UpdateRequirements r;
+  r.alphabet = p.alphabet;
+  r.fluents = p.fluents;
+  r.old_environment = p.old_environment;
+  r.mapping_environment = p.mapping_environment;
+  r.controllable = p.controllable;
+  for (const auto& [from, to] : {std::pair{&p.old_safety, &r.old_safety}, std::pair{&p.new_safety, &r.new_safety},
+                                 std::pair{&p.transition, &r.transition}})
+    for (const auto& s : *from) to->push_back({s.name, s.formula, s.constraint});
+  for (const auto& a : p.new_assumptions) r.new_assumptions.push_back({a.name, a.formula.to_formula()});
+  for (const auto& g : p.new_guarantees) r.new_guarantees.push_back({g.name, g.formula.to_formula()});
+  return r;
+}
+
 synthesis::VerifyReport verify_update(const UpdateProblem& p, const ControllerUpdate& u) {
-  synthesis::VerifyReport bad;
-  bad.failed = synthesis::VerifyCheck::kAlphabet;
-  const Controller& old_c = p.old_controller;
-  if (u.old_controller_hash != old_c.hash()) {
-    bad.message = "the update is for controller " + u.old_controller_id.value + " (" + u.old_controller_hash +
-                  "), not for " + old_c.id().value + " (" + old_c.hash() + ")";
+  auto loop = verify::update_loop(update_requirements(p), p.old_controller, u);
+  if (!loop) {
+    synthesis::VerifyReport bad;
+    bad.failed = synthesis::VerifyCheck::kAlphabet;
+    bad.message = loop.reason();
     return bad;
   }
-  const std::size_t n = old_c.lts().num_states();
-  if (u.state_map.size() != n) {
-    bad.message = "the state map has " + std::to_string(u.state_map.size()) + " entries for " + std::to_string(n) +
-                  " states of the old controller";
-    return bad;
-  }
-  auto built = build_update_game(p);
-  if (!built) {
-    bad.message = built.reason();
-    return bad;
-  }
-  UpdateGame& g = built.value();
-  const Alphabet& alpha = g.spec.alphabet;
-  const Controller& cn = u.update_controller;
-  // C_u = the old controller with its moves as the update game names them, beginUpdate into f, then C'.
-  LtsBuilder b(n + cn.lts().num_states());
-  b.set_initial(old_c.lts().initial());
-  std::vector<char> in_c(alpha.size(), 0);
-  for (auto l : g.c_label) in_c[l] = 1;
-  for (StateId c = 0; c < n; ++c) {
-    for (const auto& e : old_c.lts().out(c)) {
-      auto it = g.twin.find(g.c_label[e.label]);
-      if (it != g.twin.end()) b.add_transition(c, it->second, e.target);
-    }
-    for (auto [l, t] : g.twin)
-      if (!in_c[l]) b.add_transition(c, t, c);  // the environment's own moves, which C does not restrict
-    b.add_transition(c, g.begin, static_cast<StateId>(n + u.state_map.at(c)));
-  }
-  for (StateId s = 0; s < cn.lts().num_states(); ++s)
-    for (const auto& e : cn.lts().out(s)) {
-      const auto l = alpha.find(cn.alphabet().name(e.label));
-      if (!l) {
-        bad.message = "the update controller's action '" + cn.alphabet().name(e.label) + "' is not in the model";
-        return bad;
-      }
-      b.add_transition(static_cast<StateId>(n + s), *l, static_cast<StateId>(n + e.target));
-    }
-  std::vector<bool> flags(alpha.size());
-  for (LabelId l = 0; l < alpha.size(); ++l) flags[l] = g.spec.is_controllable(l);
-  auto whole = Controller::make(p.name, alpha, std::move(flags), std::move(b).build());
-  if (!whole) {
-    bad.message = whole.reason();
-    return bad;
-  }
-  return synthesis::verify(g.spec, whole.value());
+  return verify::verify(loop.value());
 }
 
 }  // namespace ama::dcu

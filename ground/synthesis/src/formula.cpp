@@ -139,4 +139,38 @@ std::string FluentFormula::to_string(const std::vector<std::string>& names) cons
   return node_string(static_cast<std::uint32_t>(nodes_.size() - 1), names);
 }
 
+logic::FormulaPtr FluentFormula::to_formula() const {
+  std::vector<logic::FormulaPtr> built(nodes_.size());
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    switch (n.op) {
+      case Op::kTrue:
+        built[i] = logic::make_constant(true);
+        break;
+      case Op::kFalse:
+        built[i] = logic::make_constant(false);
+        break;
+      case Op::kFluent:
+        built[i] = logic::make_fluent(n.arg);
+        break;
+      case Op::kNot:
+        built[i] = logic::make_unary(logic::Op::not_, built[n.lhs]);
+        break;
+      case Op::kAnd:
+        built[i] = logic::make_binary(logic::Op::and_, built[n.lhs], built[n.rhs]);
+        break;
+      case Op::kOr:
+        built[i] = logic::make_binary(logic::Op::or_, built[n.lhs], built[n.rhs]);
+        break;
+      case Op::kImplies:
+        built[i] = logic::make_binary(logic::Op::implies, built[n.lhs], built[n.rhs]);
+        break;
+      case Op::kIff:
+        built[i] = logic::make_binary(logic::Op::iff, built[n.lhs], built[n.rhs]);
+        break;
+    }
+  }
+  return built.back();
+}
+
 }  // namespace ama::synthesis

@@ -81,10 +81,10 @@ struct UpdateOutcome {
 /// cannot follow the old system); an unrealizable update is a definite answer.
 [[nodiscard]] Result<UpdateOutcome> solve_update(const UpdateProblem& problem, const UpdateOptions& options = {});
 
-/// Checks a given update (C' and f, e.g. read from a file) against the problem, independently of
-/// the solver: C_u is rebuilt from the old controller, f and C', and the synthesis verifier explores
-/// C_u || update environment explicitly (ERROR, deadlock, blocked uncontrollable actions, fair
-/// cycles without the update's completion or a new guarantee), from every hot-swap point.
+/// Checks a given update (C' and f, e.g. read from a file) against the problem with the independent
+/// verifier (ama/verify): the closed loop the vehicle runs (old controller with E until beginUpdate
+/// at any of its states, then C' from f's state with the mapping environment), built from the
+/// problem's parts, not from the update game; the four requirements read over the whole run.
 [[nodiscard]] synthesis::VerifyReport verify_update(const UpdateProblem& problem, const ControllerUpdate& update);
 
 /// Names used by the reduction.

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "ama/logic/formula.hpp"
+
 namespace ama::synthesis {
 
 /// A boolean formula over fluents, referred to by their index in a GameSpec's fluent list.
@@ -28,6 +30,8 @@ class FluentFormula {
   [[nodiscard]] bool evaluate(std::span<const std::uint64_t> words) const;
   /// The largest fluent index used plus one (0 when the formula names no fluent).
   [[nodiscard]] std::uint32_t fluent_bound() const;
+  /// The same formula as an FLTL formula over the same fluent indices.
+  [[nodiscard]] logic::FormulaPtr to_formula() const;
   /// Text with fluent names taken from `names`, e.g. "(F1 && !F2)".
   [[nodiscard]] std::string to_string(const std::vector<std::string>& names) const;
 

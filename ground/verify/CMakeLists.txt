@@ -1,0 +1,10 @@
+# ama_verify: the independent verifier of controllers and updates (closed loops explored explicitly).
+add_library(ama_verify STATIC src/closed_loop.cpp src/update_loop.cpp)
+target_include_directories(ama_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ama_verify PUBLIC ama_common ama_logic PRIVATE ama_warnings)
+target_link_libraries(ama_ground_all INTERFACE ama_verify)
+if(COMMAND ama_check_headers)
+  ama_check_headers(TARGET ama_verify DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
+endif()
+
+ama_add_gtest(verify_test SOURCES test/closed_loop_test.cpp LIBS ama_verify)

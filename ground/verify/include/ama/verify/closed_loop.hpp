@@ -1,0 +1,89 @@
+#pragma once
+/// The independent verifier: a controller (or an update as the vehicle runs it) closed with its
+/// environment, explored explicitly, and checked against every requirement. It shares no code with
+/// the solver (no game, no attractors, no ranks): it composes the LTSs itself, follows the
+/// controller's own moves, and looks for violations by reachability and strongly connected
+/// components.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ama/common/alphabet.hpp"
+#include "ama/common/controller.hpp"
+#include "ama/common/lts.hpp"
+#include "ama/logic/formula.hpp"
+
+namespace ama::verify {
+
+/// The checks, in the order they are made.
+enum class Check {
+  kNone,                   ///< all checks hold
+  kAlphabet,               ///< controller actions unknown to the model or with other controllable flags
+  kErrorReachable,         ///< the closed loop reaches ERROR (the environment's, or a property's)
+  kDeadlock,               ///< the closed loop reaches a state without moves
+  kUncontrollableBlocked,  ///< the controller refuses an uncontrollable action the environment offers
+  kFairCycle,              ///< a cycle visits every assumption but misses a guarantee
+};
+
+[[nodiscard]] const char* to_string(Check c);
+
+struct Report {
+  Check failed = Check::kNone;
+  std::string message;             ///< what failed, in model vocabulary
+  std::vector<std::string> trace;  ///< counterexample: actions from the initial state
+  std::vector<std::string> cycle;  ///< for kFairCycle: actions repeated forever after `trace`
+  std::size_t product_states = 0;
+  std::size_t product_transitions = 0;
+  std::vector<std::string> checked;  ///< what was checked, one line each (for reports)
+  [[nodiscard]] bool ok() const { return failed == Check::kNone; }
+};
+
+/// A safety requirement as a deterministic monitor over labels of the loop's alphabet: reaching its
+/// error state is a violation; for a constraint, moves it does not allow are not environment moves.
+struct Property {
+  std::string name;
+  bool constraint = false;
+  Lts monitor;
+};
+
+/// A state predicate over fluents and action atoms (an atom holds just after one of its actions).
+struct Condition {
+  std::string name;
+  logic::FormulaPtr formula;
+};
+
+/// What the vehicle runs after the hot swap: from old controller state c, the update controller
+/// `next` from state `state_map[c]`, against the mapping environment (E interrupted by reconfigure
+/// into E'). `begin` (beginUpdate) may happen at every state of the old closed loop.
+struct UpdatePhase {
+  LabelId begin = 0;
+  Lts mapping;
+  Controller next;
+  std::vector<StateId> state_map;
+};
+
+/// The closed loop to check. Labels of every LTS are ids of `alphabet`; controllers name actions.
+/// Before an update (or without one) the loop is controller || environment: a label the
+/// controller names happens only when it offers it, the others as the environment offers them.
+/// With an update, the mapping environment follows the old loop (it must offer the labels of its
+/// alphabet the old loop takes) and takes over after `begin`.
+struct ClosedLoop {
+  Alphabet alphabet;
+  std::vector<bool> controllable;  ///< by label; missing entries are uncontrollable
+  Lts environment;
+  Controller controller;
+  std::optional<UpdatePhase> update;
+  std::vector<Property> properties;
+  std::vector<logic::Fluent> fluents;      ///< the fluents conditions name
+  std::vector<Condition> assumptions;      ///< each read as []<> A
+  std::vector<Condition> guarantees;       ///< each read as []<> G; none means safety only
+  std::size_t max_states = 20'000'000;
+};
+
+/// Checks, in order: controller alphabets against the model, no ERROR, no deadlock, no blocked
+/// uncontrollable action (after the hot swap for an update: the old controller was checked when it
+/// was deployed), and every cycle that meets all assumptions meets every guarantee.
+[[nodiscard]] Report verify(const ClosedLoop& loop);
+
+}  // namespace ama::verify
