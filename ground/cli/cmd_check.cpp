@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ama/common/cli.hpp"
+#include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
 #include "ama/lts/operators.hpp"
 
@@ -38,6 +39,9 @@ int run_check(const std::vector<std::string>& argv) {
 
   auto model = ama::lts::compile_model_file(args.positionals()[0]);
   model.set_state_limit(static_cast<std::size_t>(limit));
+  // Composites that name controller or updatingController definitions get them synthesised (and
+  // verified) first, as in MTSA: `check M --assert TEST_FORMULA1 --on UPDATE_CONTROLLER`.
+  if (assert_name) model.set_resolver(ama::dcu::synthesising_resolver());
   nlohmann::json out;
   out["file"] = args.positionals()[0];
   out["processes"] = nlohmann::json::array();
@@ -134,6 +138,9 @@ const ama::cli::Registration kCheck{ama::cli::Command{
     "check FILE [--json] [--max-states N]\n"
     "       ama-ground check FILE --assert NAME --on COMPOSITE [--json] [--no-fair-choice]\n"
     "  (runs are fair, as in LTSA and MTSA, unless --no-fair-choice)\n"
+    "  A COMPOSITE that names `controller`, `heuristic` or `updatingController` definitions\n"
+    "  (e.g. ||Sys = (DirectedController || Plant). or ||UPDATE_CONTROLLER = UpdCont.) has them\n"
+    "  synthesised and verified first; an unrealizable one is reported instead of a verdict.\n"
     "Exit status: 0 when the model compiles (and the assert holds), 1 on model errors or a violated\n"
     "assert, 2 on usage errors.",
     run_check}};

@@ -199,6 +199,37 @@ TEST(SpecBad, MalformedModelsGiveLocatedErrors) {
   EXPECT_GE(files, 15);
 }
 
+// The names inside an updatingController block are checked when the model is read, each at its
+// own line and column (not only when the update is synthesised).
+TEST(SpecBad, UpdatingControllerNamesAreCheckedWhereTheyAreWritten) {
+  auto m = ama::lts::compile_model_file(kHere / "bad" / "update_undefined_names.lts");
+  EXPECT_FALSE(m.ok());
+  struct Want {
+    int line, column;
+    std::string text;
+  };
+  const std::vector<Want> want{{11, 21, "oldController 'OldSystm'"},
+                               {12, 15, "mapping 'NoSuchMapping'"},
+                               {14, 15, "newGoal 'Neww'"},
+                               {15, 28, "transition requirement 'Tee'"}};
+  for (const auto& w : want) {
+    bool found = false;
+    for (const auto& d : m.diagnostics())
+      found = found || (d.severity == ama::spec::Severity::error && d.location.line == w.line &&
+                        d.location.column == w.column && d.message.find(w.text) != std::string::npos);
+    EXPECT_TRUE(found) << w.text << " at " << w.line << ":" << w.column;
+  }
+  bool warned = false;
+  for (const auto& d : m.diagnostics())
+    warned = warned || (d.severity == ama::spec::Severity::warning && d.message.find("nonblockng") != std::string::npos);
+  EXPECT_TRUE(warned) << "a misspelt flag is reported";
+  // The names that exist (oldGoal Old, transition NewSafe) are not reported.
+  for (const auto& d : m.diagnostics()) {
+    EXPECT_EQ(d.message.find("'Old'"), std::string::npos) << d.message;
+    EXPECT_EQ(d.message.find("'NewSafe'"), std::string::npos) << d.message;
+  }
+}
+
 TEST(SpecCheckCommand, JsonAndExitCodes) {
   const auto good = kHere / "golden" / "semaphore.lts";
   const auto run = run_tool("check '" + good.string() + "' --json");

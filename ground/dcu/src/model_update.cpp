@@ -190,4 +190,28 @@ Result<ModelUpdateOutcome> synthesise_update_in_model(lts::CompiledModel& model,
   return result;
 }
 
+lts::Resolver synthesising_resolver() {
+  return [](lts::CompiledModel& model, const std::string& name) -> Result<Lts> {
+    if (model.find_updating_controller(name)) {
+      auto r = synthesise_update_in_model(model, name);
+      if (!r) return Failure{r.reason()};
+      const auto& o = r.value().outcome;
+      if (!o.full_controller) return Failure{"no update controller: " + o.reason()};
+      if (o.verification && !o.verification->ok())
+        return Failure{"the update fails verification: " + std::string(synthesis::to_string(o.verification->failed)) + ": " +
+                       o.verification->message};
+    } else {
+      auto r = synthesis::synthesise_in_model(model, name);
+      if (!r) return Failure{r.reason()};
+      if (!r.value().realizable) return Failure{"unrealizable: " + r.value().reason()};
+      if (r.value().verification && !r.value().verification->ok())
+        return Failure{"the controller fails verification: " + std::string(synthesis::to_string(r.value().verification->failed)) +
+                       ": " + r.value().verification->message};
+    }
+    auto defined = model.lts(name);  // defined by the synthesis above
+    if (!defined) return Failure{defined.reason()};
+    return *defined.value();
+  };
+}
+
 }  // namespace ama::dcu

@@ -277,6 +277,35 @@ void whole_update_controller(const Controller& k, const Alphabet& alpha, const s
   out.full_controller = std::move(fb).build();
 }
 
+/// The update controller as the vehicle runs it: the old controller C (its moves under their own
+/// names), beginUpdate from each of its states c to f(c), then C'. What `||U = UpdCont.` denotes for
+/// a realizable update, so that asserts check the deployed object.
+void deployed_update_controller(const Controller& old_c, const ControllerUpdate& u, LabelId begin, const Alphabet& alpha,
+                                const synthesis::GameSpec& spec, UpdateOutcome& out) {
+  out.full_alphabet = Alphabet{};
+  std::vector<LabelId> from_old(old_c.alphabet().size()), from_new(u.update_controller.alphabet().size());
+  for (LabelId l = 0; l < from_old.size(); ++l) from_old[l] = out.full_alphabet.intern(old_c.alphabet().name(l));
+  for (LabelId l = 0; l < from_new.size(); ++l) from_new[l] = out.full_alphabet.intern(u.update_controller.alphabet().name(l));
+  const LabelId b = out.full_alphabet.intern(alpha.name(begin));
+  out.full_controllable.assign(out.full_alphabet.size(), false);
+  for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
+    const auto ml = alpha.find(out.full_alphabet.name(l));
+    out.full_controllable[l] = ml && spec.is_controllable(*ml);
+  }
+  const Lts& c = old_c.lts();
+  const Lts& cn = u.update_controller.lts();
+  const auto n = static_cast<StateId>(c.num_states());
+  LtsBuilder fb(c.num_states() + cn.num_states());
+  fb.set_initial(c.initial());
+  for (StateId s = 0; s < n; ++s) {
+    for (const auto& e : c.out(s)) fb.add_transition(s, from_old[e.label], e.target);
+    fb.add_transition(s, b, n + u.state_map.at(s));
+  }
+  for (StateId s = 0; s < cn.num_states(); ++s)
+    for (const auto& e : cn.out(s)) fb.add_transition(n + s, from_new[e.label], n + e.target);
+  out.full_controller = std::move(fb).build();
+}
+
 /// Names of the model fluents whose values differ between the full game states of one knowledge set
 /// that the hot swap enters: what the old controller's state does not tell.
 void fluents_of(const logic::Formula& f, std::set<std::uint32_t>& out, std::set<const logic::Formula*>& seen) {
@@ -696,7 +725,7 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   out.controller_states = u.update_controller.lts().num_states();
   out.controller_transitions = u.update_controller.lts().num_transitions();
 
-  whole_update_controller(k, alpha, spec, out);
+  deployed_update_controller(old_c, u, begin, alpha, spec, out);
   // The update as the vehicle runs it (C', f and the old controller), checked by the verifier.
   if (options.verify) out.verification = verify_update(p, u);
   out.update = std::move(u);

@@ -800,10 +800,11 @@ struct CompiledModel::Impl {
         CompiledModel outer{std::shared_ptr<Impl>(std::shared_ptr<Impl>{}, this)};
         auto r = resolver(outer, name);
         building.erase("resolve:" + name);
-        if (r) {
-          defined[name] = std::make_unique<Lts>(std::move(*r));
-          return defined[name].get();
-        }
+        if (!r) throw CompileError{at, "controller '" + name + "': " + r.reason()};
+        auto& slot = defined[name];
+        if (slot) retired.push_back(std::move(slot));  // a define() during resolution may still be referenced
+        slot = std::make_unique<Lts>(std::move(r).value());
+        return slot.get();
       }
       throw UnresolvedController{{at, "'" + name + "' is a controller definition that has not been synthesised"}};
     }
@@ -1033,6 +1034,64 @@ struct CompiledModel::Impl {
           updating.push_back(std::move(ud));
         });
       }
+    }
+    // The names an updatingController block refers to, each at its own location.
+    for (const auto& d : module.definitions) {
+      if (!d.updating_controller) continue;
+      const auto& u = *d.updating_controller;
+      auto kind_of = [&](const std::string& n) -> std::optional<DefinitionKind> {
+        for (const auto& di : definitions)
+          if (di.name == n) return di.kind;
+        return std::nullopt;
+      };
+      auto is_spec = [&](const std::string& n) {
+        return std::any_of(controller_specs.begin(), controller_specs.end(), [&](const ControllerSpec& cs) { return cs.name == n; });
+      };
+      std::set<std::string> given;
+      for (const auto& f : u.fields) {
+        given.insert(f.name);
+        if (!f.value) {
+          if (f.name != "nonblocking")
+            report(Severity::warning, f.location, "'" + f.name + "' is not a field of an updatingController; it is ignored");
+          continue;
+        }
+        static const std::set<std::string> known{"oldController", "mapping", "oldEnvironment", "newEnvironment",
+                                                 "oldGoal",       "newGoal", "transition"};
+        if (f.name == "oldPropositions" || f.name == "newPropositions") {
+          report(Severity::warning, f.location,
+                 "'" + f.name + "' (MTSA's earlier update syntax) is not used: the state map comes from the synthesis");
+          continue;
+        }
+        if (!known.count(f.name)) {
+          report(Severity::warning, f.location, "'" + f.name + "' is not a field of an updatingController; it is ignored");
+          continue;
+        }
+        for (const auto& el : f.value->elements) {
+          if (el.parts.size() != 1 || el.parts[0].kind != spec::LabelPart::Kind::name) continue;
+          const std::string& n = el.parts[0].name;
+          const auto at = el.location.line ? el.location : f.location;
+          if (f.name == "oldGoal" || f.name == "newGoal") {
+            if (!is_spec(n))
+              report(Severity::error, at, f.name + " '" + n + "' of '" + u.name + "' is not a controllerSpec");
+          } else if (f.name == "transition") {
+            if (!formula_defs.count(n))
+              report(Severity::error, at,
+                     "transition requirement '" + n + "' of '" + u.name + "' is not an ltl_property or constraint");
+          } else {
+            const auto k = kind_of(n);
+            if (!k)
+              report(Severity::error, at, f.name + " '" + n + "' of '" + u.name + "' is not defined");
+            else if (*k == DefinitionKind::ltl_property || *k == DefinitionKind::constraint ||
+                     *k == DefinitionKind::updating_controller)
+              report(Severity::error, at, f.name + " '" + n + "' of '" + u.name + "' is not a process or composite");
+          }
+        }
+      }
+      for (const char* required : {"oldController", "oldGoal", "newGoal"})
+        if (!given.count(required)) report(Severity::error, u.location, "updatingController '" + u.name + "' has no " + required);
+      if (!given.count("mapping") && !(given.count("oldEnvironment") && given.count("newEnvironment")))
+        report(Severity::error, u.location,
+               "updatingController '" + u.name + "' needs mapping = ... (or oldEnvironment and newEnvironment)");
     }
     // Evaluate constants and sets once so that their errors are reported even when unused.
     for (const auto& entry : consts) guarded([&] { (void)const_value(entry.first, entry.second->location); });

@@ -205,11 +205,11 @@ TEST(Model, DefineResolvesControllers) {
 TEST(Model, ResolverIsConsulted) {
   auto m = compile_model_text(kSpec, "spec.lts");
   int calls = 0;
-  m.set_resolver([&](CompiledModel& model, const std::string& name) -> std::optional<ama::Lts> {
+  m.set_resolver([&](CompiledModel& model, const std::string& name) -> ama::Result<ama::Lts> {
     ++calls;
     EXPECT_EQ(name, "DirectedController");
     auto p = model.lts("Plant");
-    if (!p) return std::nullopt;
+    if (!p) return ama::Failure{p.reason()};
     return *p.value();
   });
   EXPECT_TRUE(m.lts("Sys").ok());

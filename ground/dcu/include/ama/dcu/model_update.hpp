@@ -45,4 +45,11 @@ struct ModelUpdateProblem {
 [[nodiscard]] Result<ModelUpdateOutcome> synthesise_update_in_model(lts::CompiledModel& model, const std::string& name,
                                                                     const ModelUpdateOptions& options = {});
 
+/// A model resolver that synthesises what a composite names, as MTSA does when it composes
+/// `||Sys = (DirectedController || Plant).` or `||UPDATE_CONTROLLER = UpdCont.`: `controller` and
+/// `heuristic` definitions by GR(1) synthesis, `updatingController` definitions by DCU (the update
+/// controller as the vehicle runs it). Every synthesised controller is verified; an unrealizable one,
+/// or one that fails verification, is a reason, not an Lts.
+[[nodiscard]] lts::Resolver synthesising_resolver();
+
 }  // namespace ama::dcu

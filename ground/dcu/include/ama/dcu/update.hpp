@@ -54,9 +54,9 @@ struct UpdateOptions {
 struct UpdateOutcome {
   bool realizable = false;
   std::optional<ControllerUpdate> update;          ///< C' and f when realizable
-  /// The whole update controller C_u (old part, beginUpdate, new part) over `full_alphabet`,
-  /// with the old part's moves under their own names: what MTSA's `||U = UpdCont.` denotes. Set when
-  /// realizable, and when `history_dependent`.
+  /// The whole update controller C_u over `full_alphabet`: what MTSA's `||U = UpdCont.` denotes.
+  /// When realizable, as the vehicle runs it (the old controller, beginUpdate from each of its states
+  /// c to f(c), then C'); when `history_dependent`, the controller that knows the whole old run.
   std::optional<Lts> full_controller;
   Alphabet full_alphabet;
   std::vector<bool> full_controllable;

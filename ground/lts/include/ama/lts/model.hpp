@@ -120,8 +120,9 @@ struct UpdatingControllerDefinition {
 class CompiledModel;
 
 /// Consulted when lts() meets a controller / heuristic / updatingController name that was not define()d.
-/// Return the controller's Lts (labels in model.alphabet()) or nothing when it cannot be provided.
-using Resolver = std::function<std::optional<Lts>(CompiledModel& model, const std::string& name)>;
+/// Return the controller's Lts (labels in model.alphabet()), or why it cannot be provided (e.g. the
+/// controller is unrealizable): lts() then fails with that reason at the reference.
+using Resolver = std::function<Result<Lts>(CompiledModel& model, const std::string& name)>;
 
 /// The compiled model. Cheap to move; copies share state.
 class CompiledModel {
