@@ -87,6 +87,55 @@ TEST(HotSwapKnowledge, IndustryCaseStudyNeedsTheWholeOldRun) {
   }
 }
 
+/// C' with one transition left out, or sent to another state.
+Controller mutate(const Controller& c, std::size_t which, bool redirect) {
+  const Lts& lts = c.lts();
+  LtsBuilder b(lts.num_states());
+  b.set_initial(lts.initial());
+  std::size_t k = 0;
+  for (StateId s = 0; s < lts.num_states(); ++s)
+    for (const auto& e : lts.out(s)) {
+      if (k++ != which) {
+        b.add_transition(s, e.label, e.target);
+      } else if (redirect) {
+        b.add_transition(s, e.label, static_cast<StateId>((e.target + 1) % lts.num_states()));
+      }
+    }
+  return Controller::make(c.id().value, c.alphabet(), c.controllable_flags(), std::move(b).build()).value();
+}
+
+TEST(HotSwapKnowledge, MutatedUpdatesAreCaughtWithATrace) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {kModels + "example3_surveillance.lts", "UpdBottom"},
+      {kModels + "example1_delivery.lts", "Upd"},
+      {kModels + "untracked_fluent.lts", "Upd"}};
+  for (const auto& [file, name] : cases) {
+    auto model = lts::compile_model_file(file);
+    ASSERT_TRUE(model.ok()) << file;
+    auto r = synthesise_update_in_model(model, name);
+    ASSERT_TRUE(r.ok() && r.value().outcome.realizable) << file;
+    auto problem = update_problem_from_model(model, name);
+    ASSERT_TRUE(problem.ok());
+    const auto& good = *r.value().outcome.update;
+    const std::size_t n = good.update_controller.lts().num_transitions();
+    std::size_t removed_caught = 0, redirected_caught = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      for (const bool redirect : {false, true}) {
+        ControllerUpdate mutant = good;
+        mutant.update_controller = mutate(good.update_controller, k, redirect);
+        const auto report = verify_update(problem.value().problem, mutant);
+        if (report.ok()) continue;
+        (redirect ? redirected_caught : removed_caught) += 1;
+        EXPECT_FALSE(report.trace.empty() && report.cycle.empty()) << file << ": " << report.message;
+        EXPECT_FALSE(report.message.empty());
+      }
+    // Leaving a transition out deadlocks, blocks an uncontrollable action or breaks a goal wherever
+    // the closed loop takes it; sending it elsewhere is caught unless the two states behave alike.
+    EXPECT_GT(removed_caught * 2, n) << file << ": " << removed_caught << " of " << n;
+    EXPECT_GT(redirected_caught, 0u) << file;
+  }
+}
+
 /// Every updating controller of the corpus and of our models: synthesis's own verification and the
 /// verifier run on the update as written to a file (C', f, old controller) give the same answer.
 TEST(HotSwapKnowledge, SynthesisAndVerificationAgreeOnEveryUpdate) {
