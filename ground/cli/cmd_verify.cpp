@@ -7,6 +7,7 @@
 #include "ama/lts/model.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "ama/synthesis/verify.hpp"
+#include "ama/verify/model_loop.hpp"
 #include "update_cli.hpp"
 
 namespace {
@@ -27,9 +28,9 @@ int run_verify(const std::vector<std::string>& argv) {
   if (!model.ok()) return 2;
   if (model.find_updating_controller(name))
     return ama::cli::verify_update_file(model, name, args.positionals()[1], args.value("--old-controller"));
-  auto spec = ama::synthesis::game_spec_from_model(model, name);
-  if (!spec) {
-    std::cerr << args.positionals()[0] << ": error: " << spec.reason() << "\n";
+  if (!model.find_controller(name)) {
+    std::cerr << args.positionals()[0] << ": error: no controller, heuristic or updatingController definition named "
+              << name << "\n";
     return 2;
   }
   auto text = ama::read_file(args.positionals()[1]);
@@ -42,7 +43,12 @@ int run_verify(const std::vector<std::string>& argv) {
     std::cerr << args.positionals()[1] << ": error: " << controller.reason() << "\n";
     return 2;
   }
-  const auto report = ama::synthesis::verify(spec.value(), controller.value());
+  auto loop = ama::verify::controller_loop(model, name, controller.value());
+  if (!loop) {
+    std::cerr << args.positionals()[0] << ": error: " << loop.reason() << "\n";
+    return 2;
+  }
+  const auto report = ama::verify::verify(loop.value());
   if (report.ok()) {
     std::cout << "ok: " << controller.value().id().value << " controls " << name
               << ": no ERROR, no deadlock, no blocked uncontrollable action, every fair cycle meets every guarantee ("

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ama/synthesis/model_spec.hpp"
+#include "ama/verify/model_loop.hpp"
 
 namespace ama::dcu {
 namespace {
@@ -96,9 +97,7 @@ Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, 
     if (d.hash() == old.value().controller->hash()) {
       result.deployed_identical = true;
     } else {
-      auto spec = synthesis::game_spec_from_model(model, old_def->name);
-      if (!spec) return Failure{spec.reason()};
-      const auto report = synthesis::verify(spec.value(), d);
+      const auto report = verify::verify_in_model(model, old_def->name, d);
       if (!report.ok())
         return Failure{"the deployed controller " + d.id().value + " does not match the model's " + old_def->name +
                        ": it differs from the model's synthesis, and as a controller of " + old_def->environment +

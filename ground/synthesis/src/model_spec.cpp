@@ -1,6 +1,7 @@
 #include "ama/synthesis/model_spec.hpp"
 
 #include "ama/synthesis/determinise.hpp"
+#include "ama/verify/model_loop.hpp"
 
 #include <algorithm>
 #include <map>
@@ -164,10 +165,15 @@ Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model, const st
                                              const SynthesisOptions& options) {
   auto spec = game_spec_from_model(model, controller_name);
   if (!spec) return Failure{spec.reason()};
-  auto out = synthesise(spec.value(), options);
+  SynthesisOptions solve_only = options;
+  solve_only.verify = false;
+  auto out = synthesise(spec.value(), solve_only);
   if (!out) return Failure{controller_name + ": " + out.reason()};
-  if (out.value().controller)
+  if (out.value().controller) {
+    // Checked from the model source by the independent verifier, as `ama-ground verify` does.
+    if (options.verify) out.value().verification = verify::verify_in_model(model, controller_name, *out.value().controller);
     model.define(controller_name, controller_lts_in_model(*out.value().controller, model.alphabet()));
+  }
   return out;
 }
 
