@@ -3,7 +3,7 @@
 namespace ama::dds {
 namespace detail {
 
-dds_qos_t* make_qos(Profile p) {
+dds_qos_t* make_qos(Profile p, const EndpointOptions& o) {
   dds_qos_t* q = dds_create_qos();
   switch (p) {
     case Profile::state:
@@ -28,7 +28,22 @@ dds_qos_t* make_qos(Profile p) {
       dds_qset_resource_limits(q, 4096, DDS_LENGTH_UNLIMITED, 4096);
       break;
   }
+  if (!o.partition.empty()) dds_qset_partition1(q, o.partition.c_str());
+  if (o.inbox > 0) {
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+    dds_qset_resource_limits(q, o.inbox, DDS_LENGTH_UNLIMITED, o.inbox);
+  }
   return q;
+}
+
+std::string guid_text(const dds_guid_t& g) {
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (unsigned char b : g.v) {
+    s.push_back(hex[b >> 4]);
+    s.push_back(hex[b & 15]);
+  }
+  return s;
 }
 
 dds_entity_t check(dds_entity_t e, const char* what) {

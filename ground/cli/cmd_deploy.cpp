@@ -9,12 +9,15 @@
 #include "ama/station/station.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "domain.hpp"
+#include "station_cli.hpp"
 #include "refused.hpp"
 
 namespace {
 
 int run_deploy(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}, {});
+  ama::cli::Args args(argv,
+                      ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
+                      {});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -23,7 +26,7 @@ int run_deploy(const std::vector<std::string>& argv) {
   if (timeout_s <= 0) throw ama::cli::UsageError("--timeout must be positive");
   const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   const ama::station::ControllerCache cache(args.value_or("--cache", ama::station::ControllerCache::default_dir()));
-  const std::uint32_t domain = ama::cli_domain(args);
+  const auto key = ama::cli_signing_key(args);  // before the synthesis: fail early without one
 
   ama::station::ModulesFile modules;
   if (auto m = args.value("--modules")) {
@@ -63,7 +66,7 @@ int run_deploy(const std::vector<std::string>& argv) {
     return 1;
   }
 
-  ama::station::Station station(domain);
+  ama::station::Station station(ama::cli_domain(args), key);
   for (const auto& m : modules.modules) {
     const auto out = station.upload_module(ama::station::module_content(m), vehicle, timeout);
     if (out.result != ama::station::UploadResult::accepted) {
@@ -84,12 +87,13 @@ int run_deploy(const std::vector<std::string>& argv) {
 const ama::cli::Registration reg{ama::cli::Command{
     "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
     "usage: ama-ground deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N]\n"
+    "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
     "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
     "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"
     "  every module of the file, then the controller, and waits up to S seconds (default 20) for each\n"
     "  acknowledgement. The controller is kept in the cache (--cache, $AMA_CACHE, ~/.cache/ama) under\n"
     "  its id, for `ama-ground update`. Prints the controller id.\n"
+    + std::string(ama::kSigningUsage) +
     "  Exit 0 accepted, 1 model/synthesis error, 3 rejected (reason printed), 4 no answer, 2 usage.",
     run_deploy}};
 

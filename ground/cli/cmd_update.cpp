@@ -10,6 +10,7 @@
 #include "ama/station/modules_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
+#include "station_cli.hpp"
 #include "refused.hpp"
 
 namespace {
@@ -27,7 +28,9 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
 }
 
 int run_update(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}, {});
+  ama::cli::Args args(argv,
+                      ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
+                      {});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -46,7 +49,7 @@ int run_update(const std::vector<std::string>& argv) {
     modules = std::move(f).value();
   }
 
-  ama::station::Station station(ama::cli_domain(args));
+  auto station = ama::cli_station(args);
   const auto status = station.status(vehicle, timeout);
   if (!status) {
     std::cout << "timeout: no status from vehicle '" << vehicle << "' within " << timeout_s << " s\n";
@@ -122,13 +125,14 @@ int run_update(const std::vector<std::string>& argv) {
 const ama::cli::Registration reg{ama::cli::Command{
     "update", "synthesise an update against the controller a vehicle runs, publish it, wait for the hot-swap",
     "usage: ama-ground update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N]\n"
+    "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
     "  Reads the running controller's id and hash from the vehicle's status, takes that controller\n"
     "  from the cache (written by `ama-ground deploy`; --cache, $AMA_CACHE, ~/.cache/ama), synthesises\n"
     "  the updatingController UPD of MODEL pinned to it (C' and f), verifies it, binds C' to the\n"
     "  modules of modules.json (else as the running controller binds the same actions), publishes\n"
     "  the modules and the update and waits for the vehicle's hot-swap. Prints the state mapping used:\n"
     "  old state -> f(old state) -> state after beginUpdate.\n"
+    + std::string(ama::kSigningUsage) +
     "  Exit 0 hot-swapped, 1 model/synthesis/cache error, 3 rejected (reason printed), 4 no answer, 2 usage.",
     run_update}};
 

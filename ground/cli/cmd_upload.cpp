@@ -5,12 +5,13 @@
 #include "ama/common/controller_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
+#include "station_cli.hpp"
 #include "refused.hpp"
 
 namespace {
 
 int run_upload(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--vehicle", "--timeout", "--domain"}, {"--unchecked"});
+  ama::cli::Args args(argv, ama::with_station_options({"--vehicle", "--timeout", "--domain"}), {"--unchecked", "--unsigned"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one controller FILE");
   const std::string file = args.positionals()[0];
   const std::string vehicle = args.required("--vehicle");
@@ -33,7 +34,7 @@ int run_upload(const std::vector<std::string>& argv) {
     id = raw.value().id;
     hash = raw.value().hash;
     std::cerr << "uploading " << id << " unchecked to vehicle " << vehicle << "\n";
-    ama::station::Station station(ama::cli_domain(args));
+    auto station = ama::cli_station(args, true);
     outcome = station.upload_unchecked(std::move(raw).value(), vehicle, timeout);
   } else {
     auto controller = ama::controller_from_json(text.value());
@@ -46,7 +47,7 @@ int run_upload(const std::vector<std::string>& argv) {
     hash = c.hash();
     std::cerr << "uploading " << id << " (" << c.lts().num_states() << " states, " << c.lts().num_transitions()
               << " transitions) to vehicle " << vehicle << "\n";
-    ama::station::Station station(ama::cli_domain(args));
+    auto station = ama::cli_station(args, true);
     outcome = station.upload(c, vehicle, timeout);
   }
   if (outcome.result != ama::station::UploadResult::accepted) return ama::refused_exit(outcome, vehicle);
@@ -55,10 +56,12 @@ int run_upload(const std::vector<std::string>& argv) {
 }
 
 const ama::cli::Registration reg{{"upload", "publish a controller file to a vehicle and wait for its ack",
-                                  "upload FILE --vehicle ID [--timeout S] [--domain N] [--unchecked]\n\n"
+                                  "upload FILE --vehicle ID [--timeout S] [--domain N] [--unchecked] [--signing-key KEY.pem | --unsigned]\n\n"
                                   "Publishes the controller in FILE (the format of docs/controller-format.md) to\n"
                                   "vehicle ID and waits up to S seconds (default 10) for its acknowledgement.\n"
                                   "The file is validated first; --unchecked sends it as it stands (to test a vehicle's checks).\n"
+                                  + std::string(ama::kSigningUsage) +
+                                  "  --unsigned sends it without a signature (to test that vehicles refuse it).\n"
                                   "Exit 0 accepted, 3 rejected (reason printed), 4 no answer, 1 bad file, 2 usage.",
                                   run_upload}};
 

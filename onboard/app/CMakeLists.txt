@@ -5,5 +5,11 @@ target_include_directories(ama_onboard_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ama_onboard_core PUBLIC ama_onboard_runtime ama_onboard_vision ama_onboard_store ama_dds ama_common
   PRIVATE ama_warnings)
 
+# ama_onboard_guard: who may change what the vehicle flies (signatures, sequence numbers, rate limits).
+add_library(ama_onboard_guard STATIC package_guard.cpp)
+target_include_directories(ama_onboard_guard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ama_onboard_guard PUBLIC ama_dds ama_common PRIVATE ama_warnings)
+ama_add_gtest(onboard_guard_test SOURCES package_guard_test.cpp LIBS ama_onboard_guard ama_test_support)
+
 add_executable(ama-onboard main.cpp onboard_node.cpp)
-target_link_libraries(ama-onboard PRIVATE ama_onboard_core ama_sim ama_sim_link_dds ama_dds ama_common ama_warnings)
+target_link_libraries(ama-onboard PRIVATE ama_onboard_guard ama_onboard_core ama_sim ama_sim_link_dds ama_dds ama_common ama_warnings)

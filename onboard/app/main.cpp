@@ -10,7 +10,7 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
-    "usage: ama-onboard --vehicle ID --state-dir DIR [--domain N]\n"
+    "usage: ama-onboard --vehicle ID --state-dir DIR [--domain N] [--trust-key KEY.pub ...]\n"
     "                   [--sim [--world W.json] [--seed S] [--rate X] [--home X,Y] [--no-camera] | --vehicle-link dds "
     "[--vehicle-domain N]]\n\n"
     "The AMA onboard process. Over DDS it receives, for vehicle ID, controller, update and module\n"
@@ -21,9 +21,14 @@ constexpr const char* kUsage =
     "on unexpected events; status, discrete events and telemetry are published. Without a vehicle\n"
     "it only validates and stores controllers. Runs until SIGINT or SIGTERM; then writes DIR/flight.json\n"
     "(event log and trajectory).\n\n"
+    "Only signed packages and commands are obeyed: each must be signed (Ed25519) by a ground key in\n"
+    "DIR/trusted_keys and carry a sequence number above every one accepted before (DIR/sequence);\n"
+    "others are refused with the reason in the ack. DDS Security comes from CYCLONEDDS_URI\n"
+    "(deploy/security/, docs/security.md).\n\n"
     "  --vehicle ID          vehicle id (packages for other ids are ignored)\n"
     "  --state-dir DIR       accepted controller and module packages are kept here (created if missing)\n"
     "  --domain N            DDS domain id of the fleet (default 0; env AMA_DDS_DOMAIN)\n"
+    "  --trust-key KEY.pub   trust this ground public key (PEM; copied into DIR/trusted_keys; repeatable)\n"
     "  --sim                 fly the in-process simulator (large_quad)\n"
     "  --world W.json        simulator world file (default: the empty default world)\n"
     "  --seed S              simulator seed (default 1)\n"
@@ -45,12 +50,13 @@ int main(int argc, char** argv) {
   try {
     ama::cli::Args parsed(args,
                           {"--vehicle", "--state-dir", "--domain", "--world", "--seed", "--rate", "--home",
-                           "--vehicle-link", "--vehicle-domain"},
+                           "--vehicle-link", "--vehicle-domain", "--trust-key"},
                           {"--sim", "--no-camera"});
     if (!parsed.positionals().empty()) throw ama::cli::UsageError("unexpected argument " + parsed.positionals()[0]);
     ama::onboard::OnboardOptions opt;
     opt.vehicle_id = parsed.required("--vehicle");
     opt.state_dir = parsed.required("--state-dir");
+    for (const auto& k : parsed.values("--trust-key")) opt.trust_keys.emplace_back(k);
     const char* env_domain = std::getenv("AMA_DDS_DOMAIN");
     const double domain = parsed.number_or("--domain", env_domain ? std::atof(env_domain) : 0);
     if (domain < 0 || domain > 232) throw ama::cli::UsageError("--domain must be between 0 and 232");

@@ -10,6 +10,7 @@
 #include "ama/sim/simulation.hpp"
 #include "ama/wire/adapter.hpp"
 #include "ama/wire/topics.hpp"
+#include "package_guard.hpp"
 
 namespace ama::onboard {
 namespace {
@@ -48,19 +49,26 @@ ama_wire_UpdatePhase phase_to_wire(const std::optional<UpdatePhase>& p) {
 }
 }  // namespace
 
+// Every endpoint in the vehicle's own partition; the readers keep each sample until taken (no
+// writer's sample replaces another's), bounded.
+constexpr std::int32_t kInbox = 64;
+
 struct OnboardNode::Dds {
-  explicit Dds(std::uint32_t domain)
+  Dds(std::uint32_t domain, const std::string& vehicle_id)
       : topics(domain),
-        controller_reader(topics.controller),
-        update_reader(topics.update),
-        module_reader(topics.module),
-        command_reader(topics.command),
-        ack_writer(topics.package_ack),
-        command_ack_writer(topics.command_ack),
-        status_writer(topics.status),
-        event_writer(topics.event),
-        telemetry_writer(topics.telemetry) {}
+        inbox{wire::vehicle_partition(vehicle_id), kInbox},
+        out{wire::vehicle_partition(vehicle_id), 0},
+        controller_reader(topics.controller, inbox),
+        update_reader(topics.update, inbox),
+        module_reader(topics.module, inbox),
+        command_reader(topics.command, inbox),
+        ack_writer(topics.package_ack, out),
+        command_ack_writer(topics.command_ack, out),
+        status_writer(topics.status, out),
+        event_writer(topics.event, out),
+        telemetry_writer(topics.telemetry, out) {}
   wire::FleetTopics topics;
+  dds::EndpointOptions inbox, out;
   dds::Reader<ama_wire_ControllerPackage> controller_reader;
   dds::Reader<ama_wire_UpdatePackage> update_reader;
   dds::Reader<ama_wire_ModulePackage> module_reader;
@@ -78,12 +86,32 @@ struct OnboardNode::Vehicle {
   std::unique_ptr<vehicle::VehicleLink> link;
 };
 
-OnboardNode::OnboardNode(OnboardOptions options)
-    : options_(std::move(options)), store_(options_.state_dir), start_time_(now_s()) {
+namespace {
+// Creates the state directory and installs the keys to trust before the guard reads them.
+std::filesystem::path prepared_state_dir(const OnboardOptions& o) {
   std::error_code ec;
-  std::filesystem::create_directories(options_.state_dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the state directory " + options_.state_dir.string() + ": " + ec.message());
+  std::filesystem::create_directories(o.state_dir, ec);
+  if (ec) throw std::runtime_error("cannot create the state directory " + o.state_dir.string() + ": " + ec.message());
+  for (const auto& k : o.trust_keys) {
+    auto id = signing::TrustedKeys::install(k, PackageGuard::keys_dir(o.state_dir));
+    if (!id) throw std::runtime_error("--trust-key: " + id.reason());
+  }
+  return o.state_dir;
+}
+}  // namespace
+
+OnboardNode::OnboardNode(OnboardOptions options)
+    : options_(std::move(options)),
+      store_(options_.state_dir),
+      guard_(prepared_state_dir(options_)),
+      start_time_(now_s()) {
+  if (!wire::valid_vehicle_id(options_.vehicle_id))
+    throw std::runtime_error("vehicle id '" + options_.vehicle_id + "': use 1 to 64 of A-Z a-z 0-9 _ -");
+  if (guard_.trusted().size() == 0)
+    log("no trusted ground key in " + PackageGuard::keys_dir(options_.state_dir).string() +
+        ": every package and command will be refused (add one with --trust-key KEY.pub)");
+  else
+    for (const auto& id : guard_.trusted().ids()) log("trusting ground key " + id);
   if (options_.link == VehicleLinkKind::none) {
     auto loaded = store_.load();
     if (!loaded) {
@@ -131,7 +159,7 @@ OnboardNode::OnboardNode(OnboardOptions options)
                                         " (not flying; deploy, or START to resume the update)"
                                   : std::string(" (not flying; deploy or START)")));
   }
-  dds_ = std::make_unique<Dds>(options_.domain);
+  dds_ = std::make_unique<Dds>(options_.domain, options_.vehicle_id);
 }
 
 OnboardNode::~OnboardNode() = default;
@@ -169,6 +197,7 @@ void OnboardNode::publish_status() {
   st.bound_modules = bound.seq();
   const std::string error = !last_error_.empty() ? last_error_ : s.last_error;
   st.last_error = wire::wire_str(error);
+  st.last_sequence = guard_.last_sequence();
   dds_->status_writer.write(st);
   last_published_ = s;
 }
@@ -192,8 +221,15 @@ void OnboardNode::handle_controller(const ama_wire_ControllerPackage& m) {
   if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;  // another vehicle's package
   const std::string claimed_id = wire::from_wire_str(m.controller.controller_id);
   const std::string claimed_hash = wire::from_wire_str(m.controller.hash);
-  auto received = wire::from_wire(m);
   Reply reply;
+  // Signature and sequence number first: nothing of an unauthorised package is parsed.
+  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
+    last_error_ = "refused controller '" + claimed_id + "': " + admitted.reason();
+    log(last_error_);
+    send_ack(m.sequence_number, claimed_id, claimed_hash, Reply::refused(admitted.reason()));
+    return;
+  }
+  auto received = wire::from_wire(m);
   if (!received) {
     reply = Reply::refused(received.reason());
   } else if (core_) {
@@ -221,6 +257,12 @@ void OnboardNode::handle_update(const ama_wire_UpdatePackage& m) {
   if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
   const std::string claimed_id = wire::from_wire_str(m.update_id);
   const std::string claimed_hash = wire::from_wire_str(m.update_controller.hash);
+  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
+    last_error_ = "refused update '" + claimed_id + "': " + admitted.reason();
+    log(last_error_);
+    send_ack(m.sequence_number, claimed_id, claimed_hash, Reply::refused(admitted.reason()));
+    return;
+  }
   auto received = wire::from_wire(m);
   Reply reply;
   if (!received)
@@ -242,9 +284,14 @@ void OnboardNode::handle_update(const ama_wire_UpdatePackage& m) {
 void OnboardNode::handle_module(const ama_wire_ModulePackage& m) {
   if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
   const std::string claimed_id = wire::from_wire_str(m.module_id);
-  auto received = wire::from_wire(m);
   Reply reply;
   std::string hash;
+  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
+    log("refused module '" + claimed_id + "': " + admitted.reason());
+    send_ack(m.sequence_number, claimed_id, hash, Reply::refused(admitted.reason()));
+    return;
+  }
+  auto received = wire::from_wire(m);
   if (!received) {
     reply = Reply::refused(received.reason());
   } else {
@@ -261,8 +308,18 @@ void OnboardNode::handle_module(const ama_wire_ModulePackage& m) {
 
 void OnboardNode::handle_command(const ama_wire_Command& m) {
   if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
-  if (m.command_id == last_command_id_) return;  // the sender repeats until acknowledged
+  if (m.command_id == last_command_id_ && last_command_ack_ && guard_.authentic(m)) {
+    // The sender repeats until acknowledged: the same command again, answered as before.
+    send_command_ack(m.command_id, *last_command_ack_);
+    return;
+  }
   Reply reply;
+  if (auto admitted = guard_.admit(m, m.command_id); !admitted) {
+    reply = Reply::refused(admitted.reason());
+    log(std::string("command ") + std::to_string(static_cast<int>(m.kind)) + ": refused, " + reply.reason);
+    send_command_ack(m.command_id, reply);
+    return;
+  }
   if (m.schema_version != wire::kSchemaVersion) {
     reply = Reply::refused("unknown schema version " + std::to_string(m.schema_version));
   } else if (!core_) {
@@ -293,12 +350,17 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
               : Reply::refused("unknown command kind " + std::to_string(static_cast<int>(m.kind)));
   }
   last_command_id_ = m.command_id;
+  last_command_ack_ = reply;
   log(std::string("command ") + std::to_string(static_cast<int>(m.kind)) + ": " +
       (reply.accepted ? "accepted, " + reply.detail : "rejected, " + reply.reason));
+  send_command_ack(m.command_id, reply);
+}
+
+void OnboardNode::send_command_ack(std::uint64_t id, const Reply& reply) {
   ama_wire_CommandAck ack{};
   ack.vehicle_id = wire::wire_str(options_.vehicle_id);
   ack.schema_version = wire::kSchemaVersion;
-  ack.command_id = m.command_id;
+  ack.command_id = id;
   ack.result = reply.accepted ? ama_wire_ACK_ACCEPTED : ama_wire_ACK_REJECTED;
   const std::string text = reply.accepted ? reply.detail : reply.reason;
   ack.reason = wire::wire_str(text);
@@ -307,9 +369,17 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
 
 void OnboardNode::handle_inputs() {
   // Each message is handled on its own: a bad one is reported and the others go on.
+  // Every participant has its own budget; over it, its messages are dropped unread (no ack).
   auto guarded = [this](auto&& fn) {
-    return [this, fn](const auto& m) {
+    return [this, fn](const auto& m, const dds::Publisher& from) {
       try {
+        if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;  // another vehicle's
+        if (!guard_.within_rate(from.participant, now_s())) {
+          if (dropped_[from.participant]++ % 100 == 0)
+            log("rate limit: dropping messages from participant " + from.participant + " (" +
+                std::to_string(dropped_[from.participant]) + " so far)");
+          return;
+        }
         fn(m);
       } catch (const std::exception& e) {
         last_error_ = std::string("message dropped: ") + e.what();
@@ -317,10 +387,10 @@ void OnboardNode::handle_inputs() {
       }
     };
   };
-  dds_->module_reader.take(guarded([this](const ama_wire_ModulePackage& m) { handle_module(m); }));
-  dds_->controller_reader.take(guarded([this](const ama_wire_ControllerPackage& m) { handle_controller(m); }));
-  dds_->update_reader.take(guarded([this](const ama_wire_UpdatePackage& m) { handle_update(m); }));
-  dds_->command_reader.take(guarded([this](const ama_wire_Command& m) { handle_command(m); }));
+  dds_->module_reader.take_from(guarded([this](const ama_wire_ModulePackage& m) { handle_module(m); }));
+  dds_->controller_reader.take_from(guarded([this](const ama_wire_ControllerPackage& m) { handle_controller(m); }));
+  dds_->update_reader.take_from(guarded([this](const ama_wire_UpdatePackage& m) { handle_update(m); }));
+  dds_->command_reader.take_from(guarded([this](const ama_wire_Command& m) { handle_command(m); }));
 }
 
 void OnboardNode::publish_events() {

@@ -9,14 +9,17 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ama/common/controller.hpp"
 #include "ama/onboard/controller_store.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "onboard_core.hpp"
+#include "package_guard.hpp"
 
 namespace ama::onboard {
 
@@ -33,6 +36,7 @@ struct OnboardOptions {
   double rate = 1.0;                          ///< --sim: times real time; 0 = as fast as possible
   bool camera = true;                         ///< --sim: render the gimbal camera (--no-camera: off)
   std::uint32_t vehicle_domain = 0;           ///< --vehicle-link dds: the vehicle's DDS domain
+  std::vector<std::filesystem::path> trust_keys;  ///< ground public keys to add to STATE/trusted_keys
 };
 
 class OnboardNode {
@@ -54,6 +58,7 @@ class OnboardNode {
   void handle_module(const ama_wire_ModulePackage& m);
   void handle_command(const ama_wire_Command& m);
   void send_ack(std::uint64_t seq, const std::string& id, const std::string& hash, const Reply& r);
+  void send_command_ack(std::uint64_t id, const Reply& r);
   void publish_status();
   void publish_events();
   void publish_telemetry();
@@ -64,6 +69,7 @@ class OnboardNode {
 
   OnboardOptions options_;
   ControllerStore store_;
+  PackageGuard guard_;
   std::optional<Controller> controller_;  // without a vehicle: the last accepted controller
   std::string last_error_;
   std::unique_ptr<Dds> dds_;
@@ -75,6 +81,8 @@ class OnboardNode {
   double next_telemetry_ = 0;
   std::optional<CoreStatus> last_published_;
   std::uint64_t last_command_id_ = 0;
+  std::optional<Reply> last_command_ack_;
+  std::map<std::string, std::uint64_t> dropped_;  // messages over the rate limit, by participant
   bool ground_present_ = false;
 };
 

@@ -1,9 +1,12 @@
 #include "ama/station/station.hpp"
 
-#include <random>
+#include <algorithm>
+#include <map>
+#include <stdexcept>
 #include <thread>
 
 #include "ama/wire/adapter.hpp"
+#include "ama/wire/signing.hpp"
 #include "ama/wire/topics.hpp"
 
 namespace ama::station {
@@ -52,11 +55,10 @@ std::optional<CommandKind> command_kind_from_string(const std::string& s) {
 
 namespace {
 
-// A sequence number unique to an upload, so that an older ack still held for the vehicle is not taken for ours.
-std::uint64_t fresh_sequence_number() {
-  std::random_device rd;
-  return (std::uint64_t{rd()} << 32) ^ rd() ^
-         static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+// Microseconds of the wall clock: a sequence number that grows across station runs and stations.
+std::uint64_t clock_sequence() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
 OnboardMode mode_from_wire(ama_wire_OnboardMode m) {
@@ -121,6 +123,7 @@ VehicleStatus status_from_wire(const ama_wire_OnboardStatus& s) {
     for (std::uint32_t i = 0; i < s.bound_modules._length; ++i)
       v.bound_modules.push_back(wire::from_wire_str(s.bound_modules._buffer[i]));
   v.last_error = wire::from_wire_str(s.last_error);
+  v.last_sequence = s.last_sequence;
   return v;
 }
 
@@ -130,17 +133,17 @@ std::string seconds_text(std::chrono::milliseconds t) {
 
 }  // namespace
 
-struct Station::Dds {
-  explicit Dds(std::uint32_t domain)
-      : topics(domain),
-        controller_writer(topics.controller),
-        update_writer(topics.update),
-        module_writer(topics.module),
-        command_writer(topics.command),
-        command_ack_reader(topics.command_ack),
-        ack_reader(topics.package_ack),
-        status_reader(topics.status) {}
-  wire::FleetTopics topics;
+struct Station::Endpoints {
+  Endpoints(wire::FleetTopics& t, const std::string& vehicle_id)
+      : options{wire::vehicle_partition(vehicle_id), 0},
+        controller_writer(t.controller, options),
+        update_writer(t.update, options),
+        module_writer(t.module, options),
+        command_writer(t.command, options),
+        command_ack_reader(t.command_ack, options),
+        ack_reader(t.package_ack, options),
+        status_reader(t.status, options) {}
+  dds::EndpointOptions options;
   dds::Writer<ama_wire_ControllerPackage> controller_writer;
   dds::Writer<ama_wire_UpdatePackage> update_writer;
   dds::Writer<ama_wire_ModulePackage> module_writer;
@@ -148,53 +151,90 @@ struct Station::Dds {
   dds::Reader<ama_wire_CommandAck> command_ack_reader;
   dds::Reader<ama_wire_PackageAck> ack_reader;
   dds::Reader<ama_wire_OnboardStatus> status_reader;
+  std::optional<VehicleStatus> latest_status;
+
+  dds::Writer<ama_wire_ControllerPackage>& writer_for(const ama_wire_ControllerPackage&) { return controller_writer; }
+  dds::Writer<ama_wire_UpdatePackage>& writer_for(const ama_wire_UpdatePackage&) { return update_writer; }
+  dds::Writer<ama_wire_ModulePackage>& writer_for(const ama_wire_ModulePackage&) { return module_writer; }
 };
 
-Station::Station(std::uint32_t domain) : dds_(std::make_unique<Dds>(domain)) {}
+struct Station::Dds {
+  explicit Dds(std::uint32_t domain) : topics(domain) {}
+  wire::FleetTopics topics;
+  std::map<std::string, std::unique_ptr<Endpoints>> vehicles;
+};
+
+Station::Station(std::uint32_t domain, std::shared_ptr<const signing::PrivateKey> key)
+    : dds_(std::make_unique<Dds>(domain)), key_(std::move(key)) {}
 Station::~Station() = default;
+
+Station::Endpoints& Station::endpoints(const std::string& vehicle_id) {
+  if (!wire::valid_vehicle_id(vehicle_id))
+    throw std::invalid_argument("vehicle id '" + vehicle_id + "': use 1 to 64 of A-Z a-z 0-9 _ -");
+  auto& e = dds_->vehicles[vehicle_id];
+  if (!e) e = std::make_unique<Endpoints>(dds_->topics, vehicle_id);
+  return *e;
+}
+
+std::uint64_t Station::next_sequence(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
+  // The vehicle's status says the last number it accepted; wait for it briefly (a vehicle that is
+  // not there times out on the package anyway).
+  const auto st = status(vehicle_id, std::min(timeout, std::chrono::milliseconds(3000)));
+  std::uint64_t seq = std::max(clock_sequence(), last_used_ + 1);
+  if (st) seq = std::max(seq, st->last_sequence + 1);
+  last_used_ = seq;
+  return seq;
+}
+
+template <class M>
+UploadOutcome Station::publish(M& message, const std::string& vehicle_id, std::chrono::milliseconds timeout) {
+  Endpoints& e = endpoints(vehicle_id);
+  message.sequence_number = next_sequence(vehicle_id, timeout);
+  wire::SignatureStorage signature;
+  if (key_) wire::sign_message(message, *key_, signature);
+  auto& writer = e.writer_for(message);
+  writer.write(message);
+  return wait_for_ack(e, message.sequence_number, vehicle_id, timeout, [&writer] { return writer.matched_readers() > 0; });
+}
 
 UploadOutcome Station::upload(const Controller& c, const std::string& vehicle_id, std::chrono::milliseconds timeout,
                               std::vector<std::string> modules) {
-  wire::OutgoingControllerPackage pkg(c, vehicle_id, fresh_sequence_number(), std::move(modules));
-  dds_->controller_writer.write(pkg.message());
-  return wait_for_ack(pkg.message().sequence_number, vehicle_id, timeout,
-                      [this] { return dds_->controller_writer.matched_readers() > 0; });
+  wire::OutgoingControllerPackage pkg(c, vehicle_id, 0, std::move(modules));
+  ama_wire_ControllerPackage m = pkg.message();
+  return publish(m, vehicle_id, timeout);
 }
 
 UploadOutcome Station::upload_unchecked(wire::RawBody body, const std::string& vehicle_id,
                                         std::chrono::milliseconds timeout) {
-  wire::OutgoingControllerPackage pkg(std::move(body), vehicle_id, fresh_sequence_number());
-  dds_->controller_writer.write(pkg.message());
-  return wait_for_ack(pkg.message().sequence_number, vehicle_id, timeout,
-                      [this] { return dds_->controller_writer.matched_readers() > 0; });
+  wire::OutgoingControllerPackage pkg(std::move(body), vehicle_id, 0);
+  ama_wire_ControllerPackage m = pkg.message();
+  return publish(m, vehicle_id, timeout);
 }
 
-UploadOutcome Station::upload_module(const wire::ModuleContent& m, const std::string& vehicle_id,
+UploadOutcome Station::upload_module(const wire::ModuleContent& mod, const std::string& vehicle_id,
                                      std::chrono::milliseconds timeout) {
-  wire::OutgoingModulePackage pkg(m, vehicle_id, fresh_sequence_number());
-  dds_->module_writer.write(pkg.message());
-  return wait_for_ack(pkg.message().sequence_number, vehicle_id, timeout,
-                      [this] { return dds_->module_writer.matched_readers() > 0; });
+  wire::OutgoingModulePackage pkg(mod, vehicle_id, 0);
+  ama_wire_ModulePackage m = pkg.message();
+  return publish(m, vehicle_id, timeout);
 }
 
 UploadOutcome Station::upload_update(const ControllerUpdate& u, const std::string& vehicle_id,
                                      std::chrono::milliseconds timeout) {
-  wire::OutgoingUpdatePackage pkg(u, vehicle_id, fresh_sequence_number());
-  dds_->update_writer.write(pkg.message());
-  return wait_for_ack(pkg.message().sequence_number, vehicle_id, timeout,
-                      [this] { return dds_->update_writer.matched_readers() > 0; });
+  wire::OutgoingUpdatePackage pkg(u, vehicle_id, 0);
+  ama_wire_UpdatePackage m = pkg.message();
+  return publish(m, vehicle_id, timeout);
 }
 
-UploadOutcome Station::wait_for_ack(std::uint64_t seq, const std::string& vehicle_id, std::chrono::milliseconds timeout,
-                                    const std::function<bool()>& matched) {
+UploadOutcome Station::wait_for_ack(Endpoints& e, std::uint64_t seq, const std::string& vehicle_id,
+                                    std::chrono::milliseconds timeout, const std::function<bool()>& matched) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::optional<UploadOutcome> outcome;
   while (!outcome) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
-    if (!dds_->ack_reader.wait(std::min(left, std::chrono::milliseconds(200)))) continue;
-    dds_->ack_reader.take([&](const ama_wire_PackageAck& a) {
+    if (!e.ack_reader.wait(std::min(left, std::chrono::milliseconds(200)))) continue;
+    e.ack_reader.take([&](const ama_wire_PackageAck& a) {
       if (wire::from_wire_str(a.vehicle_id) != vehicle_id || a.sequence_number != seq) return;
       UploadOutcome o;
       o.result = a.result == ama_wire_ACK_ACCEPTED ? UploadResult::accepted : UploadResult::rejected;
@@ -217,11 +257,12 @@ UploadOutcome Station::wait_for_ack(std::uint64_t seq, const std::string& vehicl
 UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, std::chrono::milliseconds timeout,
                                const std::string& argument) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  Endpoints& e = endpoints(vehicle_id);
   // Commands are volatile: wait until a vehicle listens, then send, repeating (same id) until acked.
-  if (!dds_->command_writer.wait_for_readers(1, timeout))
+  if (!e.command_writer.wait_for_readers(1, timeout))
     return UploadOutcome{
         UploadResult::timeout, "no vehicle listening for commands within " + seconds_text(timeout), {}, 0, 0};
-  const std::uint64_t id = fresh_sequence_number();
+  const std::uint64_t id = next_sequence(vehicle_id, timeout);
   const std::string vid = vehicle_id;
   ama_wire_Command c{};
   c.vehicle_id = wire::wire_str(vid);
@@ -229,15 +270,17 @@ UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, 
   c.command_id = id;
   c.kind = command_to_wire(kind);
   c.argument = wire::wire_str(argument);
+  wire::SignatureStorage signature;
+  if (key_) wire::sign_message(c, *key_, signature);
   auto next_send = std::chrono::steady_clock::now();
   std::optional<UploadOutcome> outcome;
   while (!outcome && std::chrono::steady_clock::now() < deadline) {
     if (std::chrono::steady_clock::now() >= next_send) {
-      dds_->command_writer.write(c);
+      e.command_writer.write(c);
       next_send = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     }
-    if (!dds_->command_ack_reader.wait(std::chrono::milliseconds(100))) continue;
-    dds_->command_ack_reader.take([&](const ama_wire_CommandAck& a) {
+    if (!e.command_ack_reader.wait(std::chrono::milliseconds(100))) continue;
+    e.command_ack_reader.take([&](const ama_wire_CommandAck& a) {
       if (wire::from_wire_str(a.vehicle_id) != vehicle_id || a.command_id != id) return;
       UploadOutcome o;
       o.result = a.result == ama_wire_ACK_ACCEPTED ? UploadResult::accepted : UploadResult::rejected;
@@ -255,31 +298,36 @@ UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, 
 
 std::optional<VehicleStatus> Station::status(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::optional<VehicleStatus> latest;
+  Endpoints& e = endpoints(vehicle_id);
+  bool fresh = false;
   while (true) {
-    dds_->status_reader.take([&](const ama_wire_OnboardStatus& s) {
-      if (wire::from_wire_str(s.vehicle_id) != vehicle_id) return;
-      latest = status_from_wire(s);
+    e.status_reader.take([&](const ama_wire_OnboardStatus& s) {
+      if (s.schema_version != wire::kSchemaVersion || wire::from_wire_str(s.vehicle_id) != vehicle_id) return;
+      e.latest_status = status_from_wire(s);
+      fresh = true;
     });
-    if (latest || std::chrono::steady_clock::now() >= deadline) return latest;
-    (void)dds_->status_reader.wait(std::chrono::milliseconds(100));
+    if (fresh || (e.latest_status && std::chrono::steady_clock::now() >= deadline)) return e.latest_status;
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    (void)e.status_reader.wait(std::chrono::milliseconds(100));
   }
 }
 
 struct VehicleMonitor::Dds {
-  explicit Dds(std::uint32_t domain)
+  Dds(std::uint32_t domain, const std::string& vehicle_id)
       : topics(domain),
-        status_reader(topics.status),
-        event_reader(topics.event),
-        telemetry_reader(topics.telemetry) {}
+        options{wire::vehicle_partition(vehicle_id), 0},
+        status_reader(topics.status, options),
+        event_reader(topics.event, options),
+        telemetry_reader(topics.telemetry, options) {}
   wire::FleetTopics topics;
+  dds::EndpointOptions options;
   dds::Reader<ama_wire_OnboardStatus> status_reader;
   dds::Reader<ama_wire_DiscreteEvent> event_reader;
   dds::Reader<ama_wire_Telemetry> telemetry_reader;
 };
 
 VehicleMonitor::VehicleMonitor(std::uint32_t domain, std::string vehicle_id)
-    : vehicle_id_(std::move(vehicle_id)), dds_(std::make_unique<Dds>(domain)) {}
+    : vehicle_id_(std::move(vehicle_id)), dds_(std::make_unique<Dds>(domain, vehicle_id_)) {}
 VehicleMonitor::~VehicleMonitor() = default;
 
 void VehicleMonitor::poll(std::chrono::milliseconds timeout, const Handlers& h) {

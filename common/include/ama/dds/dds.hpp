@@ -9,6 +9,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace ama::dds {
@@ -31,9 +32,20 @@ enum class Profile {
   log,      ///< reliable, volatile, keep-all bounded (4096 samples): event logs
 };
 
+/// Where and how one reader or writer is created. `partition` places it in that DDS partition
+/// (empty: the default partition); DDS Security permissions name partitions, so per-vehicle
+/// partitions let them say which vehicle an identity may speak for. `inbox` (readers): keep every
+/// sample, up to `inbox` of them, instead of the profile's history, so that samples of one
+/// writer never replace another's before the application sees them.
+struct EndpointOptions {
+  std::string partition;
+  std::int32_t inbox = 0;
+};
+
 namespace detail {
-dds_qos_t* make_qos(Profile p);  // caller deletes with dds_delete_qos
+dds_qos_t* make_qos(Profile p, const EndpointOptions& o = {});  // caller deletes with dds_delete_qos
 dds_entity_t check(dds_entity_t e, const char* what);
+std::string guid_text(const dds_guid_t& g);
 
 /// Owns one entity handle; deleting it deletes its children too.
 class Entity {
@@ -101,8 +113,8 @@ private:
 template <class T>
 class Writer {
 public:
-  explicit Writer(Topic<T>& topic) {
-    dds_qos_t* q = detail::make_qos(topic.profile_);
+  explicit Writer(Topic<T>& topic, const EndpointOptions& options = {}) {
+    dds_qos_t* q = detail::make_qos(topic.profile_, options);
     const dds_entity_t w = dds_create_writer(topic.participant_, topic.entity_.handle(), q, nullptr);
     dds_delete_qos(q);
     entity_ = detail::Entity(detail::check(w, "create writer"));
@@ -125,11 +137,16 @@ private:
   detail::Entity entity_;
 };
 
+/// Who published a sample: the publishing participant's GUID.
+struct Publisher {
+  std::string participant;
+};
+
 template <class T>
 class Reader {
 public:
-  explicit Reader(Topic<T>& topic) {
-    dds_qos_t* q = detail::make_qos(topic.profile_);
+  explicit Reader(Topic<T>& topic, const EndpointOptions& options = {}) {
+    dds_qos_t* q = detail::make_qos(topic.profile_, options);
     const dds_entity_t r = dds_create_reader(topic.participant_, topic.entity_.handle(), q, nullptr);
     dds_delete_qos(q);
     entity_ = detail::Entity(detail::check(r, "create reader"));
@@ -155,6 +172,12 @@ public:
   /// Takes up to `max` samples, calling fn(const T&) for each valid one. Returns how many were taken.
   template <class Fn>
   std::size_t take(Fn&& fn, std::size_t max = 16) {
+    return take_from(fn, max);
+  }
+
+  /// As take, calling fn(const T&, Publisher) with the participant that published each sample.
+  template <class Fn>
+  std::size_t take_from(Fn&& fn, std::size_t max = 16) {
     constexpr std::size_t kBatch = 16;
     void* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
@@ -169,8 +192,13 @@ public:
         dds_return_t n;
         ~Loan() { dds_return_loan(r, s, n); }
       } loan{entity_.handle(), samples, n};
-      for (dds_return_t i = 0; i < n; ++i)
-        if (infos[i].valid_data) fn(*static_cast<const T*>(samples[i]));
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        if constexpr (std::is_invocable_v<Fn&, const T&>)
+          fn(*static_cast<const T*>(samples[i]));
+        else
+          fn(*static_cast<const T*>(samples[i]), publisher_of(infos[i].publication_handle));
+      }
       total += static_cast<std::size_t>(n);
     }
     return total;
@@ -185,6 +213,14 @@ public:
   }
 
 private:
+  // The participant (GUID, as hex) of the writer behind `handle`; empty when it is gone.
+  Publisher publisher_of(dds_instance_handle_t handle) const {
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(entity_.handle(), handle);
+    if (ep == nullptr) return {};
+    Publisher p{detail::guid_text(ep->participant_key)};
+    dds_builtintopic_free_endpoint(ep);
+    return p;
+  }
   detail::Entity entity_;
   detail::Entity waitset_;
   dds_entity_t condition_ = 0;  // owned by the reader entity

@@ -5,6 +5,8 @@
 #include "ama.h"
 #include "ama/dds/dds.hpp"
 
+#include <string>
+
 namespace ama::wire {
 
 struct TopicSpec {
@@ -21,6 +23,21 @@ inline constexpr TopicSpec kCommandAckTopic{"ama_command_ack", dds::Profile::com
 inline constexpr TopicSpec kStatusTopic{"ama_status", dds::Profile::state};
 inline constexpr TopicSpec kEventTopic{"ama_event", dds::Profile::log};
 inline constexpr TopicSpec kTelemetryTopic{"ama_telemetry", dds::Profile::stream};
+
+/// The DDS partition of one vehicle: every topic to and from vehicle `vehicle_id` is written and
+/// read there, so that DDS Security permissions can name what each identity may publish
+/// (deploy/security/make-pki.sh).
+inline std::string vehicle_partition(const std::string& vehicle_id) { return "vehicle." + vehicle_id; }
+
+/// Whether `id` can name a vehicle: 1 to 64 of [A-Za-z0-9_-] (it becomes part of a partition name,
+/// where `*`, `?` and `.` would mean something else).
+inline bool valid_vehicle_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
+      return false;
+  return true;
+}
 
 /// Creates the topic `spec` of type T on `p`.
 template <class T>

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ama/common/controller.hpp"
+#include "ama/common/signing.hpp"
 #include "ama/wire/adapter.hpp"
 
 namespace ama::station {
@@ -43,6 +44,7 @@ struct VehicleStatus {
   UpdatePhase update_phase = UpdatePhase::none;
   std::vector<std::string> bound_modules;
   std::string last_error;
+  std::uint64_t last_sequence = 0;  ///< highest sequence number the vehicle accepted
 };
 
 /// One executed discrete action or event, as the vehicle reports it.
@@ -70,9 +72,12 @@ struct VehicleTelemetry {
 enum class CommandKind { start, abort, hold, land, rtl, resume };
 [[nodiscard]] std::optional<CommandKind> command_kind_from_string(const std::string& s);
 
+/// Every package and command is signed with `key` (none: sent unsigned, which vehicles refuse;
+/// for tests of that refusal) and numbered above the vehicle's last accepted sequence number.
+/// Endpoints live in the vehicle's partition (wire::vehicle_partition).
 class Station {
  public:
-  explicit Station(std::uint32_t domain = 0);
+  explicit Station(std::uint32_t domain = 0, std::shared_ptr<const signing::PrivateKey> key = nullptr);
   ~Station();
   Station(const Station&) = delete;
   Station& operator=(const Station&) = delete;
@@ -97,9 +102,17 @@ class Station {
 
  private:
   struct Dds;
-  UploadOutcome wait_for_ack(std::uint64_t seq, const std::string& vehicle_id, std::chrono::milliseconds timeout,
-                             const std::function<bool()>& matched);
+  struct Endpoints;
+  Endpoints& endpoints(const std::string& vehicle_id);
+  /// A sequence number above the vehicle's last accepted one and every one this station used.
+  std::uint64_t next_sequence(const std::string& vehicle_id, std::chrono::milliseconds timeout);
+  template <class M>
+  UploadOutcome publish(M& message, const std::string& vehicle_id, std::chrono::milliseconds timeout);
+  UploadOutcome wait_for_ack(Endpoints& e, std::uint64_t seq, const std::string& vehicle_id,
+                             std::chrono::milliseconds timeout, const std::function<bool()>& matched);
   std::unique_ptr<Dds> dds_;
+  std::shared_ptr<const signing::PrivateKey> key_;
+  std::uint64_t last_used_ = 0;
 };
 
 /// Live view of one vehicle: its status, discrete events and telemetry (for `ama-ground watch`).

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Writes the Cyclone DDS configuration of one participant of a fleet PKI (deploy/security/make-pki.sh)
+# on standard output:
+#   make-config.sh PARTICIPANT_DIR local                         one machine, loopback
+#   make-config.sh PARTICIPANT_DIR peers INTERFACE PEER_ADDR...  hosts without multicast (unicast peers)
+# The DDS Security plugins are taken from $AMA_DDS_SECURITY_PLUGINS, else from the directory of
+# Debian's libddsc0debian (/usr/lib/<multiarch>/libddsc0debian).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+[ $# -ge 2 ] || { echo "usage: $0 PARTICIPANT_DIR local | PARTICIPANT_DIR peers INTERFACE PEER_ADDRESS..." >&2; exit 2; }
+dir="$(cd "$1" && pwd)"; mode="$2"; shift 2
+for f in identity_ca.pem cert.pem key.pem permissions_ca.pem governance.p7s permissions.p7s; do
+  [ -f "$dir/$f" ] || { echo "make-config.sh: $dir/$f missing (make it with deploy/security/make-pki.sh)" >&2; exit 1; }
+done
+plugins="${AMA_DDS_SECURITY_PLUGINS:-}"
+if [ -z "$plugins" ]; then
+  lib="$(dpkg -L libddsc0debian 2>/dev/null | grep '/libdds_security_auth.so$' | head -n 1 || true)"
+  if [ -n "$lib" ]; then plugins="$(dirname "$lib")"
+  else plugins="/usr/lib/$(gcc -dumpmachine 2>/dev/null || echo "$(uname -m)-linux-gnu")/libddsc0debian"; fi
+fi
+[ -f "$plugins/libdds_security_auth.so" ] || echo "make-config.sh: warning: no DDS Security plugins in $plugins" >&2
+name="$(basename "$dir")"
+security="$(cat "$here/security.xml.in")"
+security="${security//@PLUGINS@/$plugins}"; security="${security//@DIR@/$dir}"; security="${security//@NAME@/$name}"
+case "$mode" in
+  local) template="$(cat "$here/secure-local.xml.in")" ;;
+  peers)
+    [ $# -ge 2 ] || { echo "usage: $0 PARTICIPANT_DIR peers INTERFACE PEER_ADDRESS..." >&2; exit 2; }
+    template="$(cat "$here/secure-peers.xml.in")"
+    template="${template//@INTERFACE@/$1}"; shift
+    peers=""
+    for p in "$@"; do peers+="        <Peer address=\"$p\"/>"$'\n'; done
+    template="${template//@PEERS@/${peers%$'\n'}}"
+    ;;
+  *) echo "make-config.sh: mode must be local or peers" >&2; exit 2 ;;
+esac
+template="${template//@NAME@/$name}"
+printf '%s\n' "${template//@SECURITY@/$security}"
