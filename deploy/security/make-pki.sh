@@ -15,7 +15,8 @@
 #   vehicles also         trusted/GROUND.pem: the package keys of every ground station of this run
 #                         (ama-onboard --trust-key OUT/uav1/trusted/ground1.pem)
 # Roles and permissions (per-vehicle partitions "vehicle.<id>", see common/include/ama/wire/topics.hpp):
-#   ground    publishes controller, update, module and command in vehicle.*; reads the rest
+#   ground    publishes controller, update, module and command in vehicle.*; reads every AMA topic
+#             there (what other stations sent included)
 #   observer  reads every AMA topic in vehicle.*; publishes nothing
 #   vehicle   publishes its own status, ack, event and telemetry in vehicle.<id> and reads its
 #             controller, update, module and command there; the vehicle link topics (ama_vehicle_*)
@@ -145,7 +146,7 @@ PERM
 }
 
 for g in "${grounds[@]}"; do
-  participant "$g" ground "$(rule publish 'vehicle.*' "${to_vehicle[@]}"; rule subscribe 'vehicle.*' "${from_vehicle[@]}")"
+  participant "$g" ground "$(rule publish 'vehicle.*' "${to_vehicle[@]}"; rule subscribe 'vehicle.*' "${to_vehicle[@]}" "${from_vehicle[@]}")"
   if [ ! -f "$out/$g/package_key.pem" ]; then
     openssl genpkey -algorithm ed25519 -out "$out/$g/package_key.pem"
     openssl pkey -in "$out/$g/package_key.pem" -pubout -out "$out/$g/package_key.pem.pub"

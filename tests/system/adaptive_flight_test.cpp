@@ -33,15 +33,19 @@ class AdaptiveFlight : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     ::setenv("CYCLONEDDS_URI", "file://" AMA_SOURCE_DIR "/deploy/cyclonedds/local.xml", 1);
+    // The station's signing key; the vehicle trusts its public half (--trust-key).
+    key_ = std::make_shared<const signing::PrivateKey>(signing::PrivateKey::generate().value());
+    ASSERT_TRUE(key_->save(dir_ / "ground.pem").ok());
     env_ = {"CYCLONEDDS_URI=file://" AMA_SOURCE_DIR "/deploy/cyclonedds/local.xml",
-            "AMA_CACHE=" + (dir_ / "cache").string()};
+            "AMA_CACHE=" + (dir_ / "cache").string(), "AMA_SIGNING_KEY=" + (dir_ / "ground.pem").string()};
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
   std::unique_ptr<ChildProcess> start_onboard(const std::vector<std::string>& extra = {}) {
     std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(),
-                                  "--domain", std::to_string(domain_), "--sim", "--rate", "8"};
+                                  "--domain", std::to_string(domain_), "--sim", "--rate", "8",
+                                  "--trust-key", (dir_ / "ground.pem.pub").string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto p = std::make_unique<ChildProcess>(argv, dir_ / "onboard.log", env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 30s)) << p->output();
@@ -70,6 +74,7 @@ class AdaptiveFlight : public ::testing::Test {
   std::uint32_t domain_ = 0;
   fs::path dir_;
   std::vector<std::string> env_;
+  std::shared_ptr<const signing::PrivateKey> key_;
 };
 
 TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
@@ -81,7 +86,7 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   const std::string old_id = out.substr(out.find("OldController@"), std::string("OldController@").size() + 12);
   EXPECT_TRUE(fs::exists(station::ControllerCache(dir_ / "cache").path_of(old_id)));
 
-  station::Station s(domain_);
+  station::Station s(domain_, key_);
   // It flies the old patrol: the state changes, the mode is RUNNING with the old controller.
   auto first = wait_status(
       s,
@@ -163,7 +168,7 @@ TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
   ASSERT_EQ(rc, 0) << out;
   double seen_time = 0;
   {
-    station::Station s(domain_);
+    station::Station s(domain_, key_);
     auto st = wait_status(
         s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 60s);
     ASSERT_TRUE(st.has_value());
@@ -195,7 +200,7 @@ TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
   EXPECT_EQ(onboard->output().find("ground link back", lost), std::string::npos) << "a ground came back unasked";
 
   // The ground is back: status resumes, newer than what was seen before, still flying the mission.
-  station::Station again(domain_);
+  station::Station again(domain_, key_);
   auto resumed = wait_status(
       again, [&](const station::VehicleStatus& v) { return v.time > seen_time; }, 60s);
   ASSERT_TRUE(resumed.has_value()) << onboard->output();
@@ -214,7 +219,8 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
                      dir_ / "serve.log", env_);
   ASSERT_TRUE(serve.wait_for_output("serving vehicle uav1", 30s)) << serve.output();
   ChildProcess onboard({kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(), "--domain",
-                        std::to_string(domain_), "--vehicle-link", "dds", "--vehicle-domain", vehicle_domain},
+                        std::to_string(domain_), "--vehicle-link", "dds", "--vehicle-domain", vehicle_domain,
+                        "--trust-key", (dir_ / "ground.pem.pub").string()},
                        dir_ / "onboard.log", env_);
   ASSERT_TRUE(onboard.wait_for_output("on DDS domain", 60s)) << onboard.output();
   auto [rc, out] =
@@ -222,7 +228,7 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   ASSERT_EQ(rc, 0) << out;
   // The old patrol is flown by the separate simulator: arrivals at 2 and then 4 come back.
   ASSERT_TRUE(onboard.wait_for_output("arrived[4]", 120s)) << onboard.output();
-  station::Station s(domain_);
+  station::Station s(domain_, key_);
   auto st = wait_status(
       s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 30s);
   ASSERT_TRUE(st.has_value());
@@ -234,7 +240,7 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
 
 TEST_F(AdaptiveFlight, BadModulesUpdatesAndCommandsRejectedWithReasons) {
   auto onboard = start_onboard();
-  station::Station s(domain_);
+  station::Station s(domain_, key_);
   const auto unknown_kind = s.upload_module({"m1", "teleporter", "{}", {}}, "uav1", 30s);
   EXPECT_EQ(unknown_kind.result, station::UploadResult::rejected);
   EXPECT_NE(unknown_kind.reason.find("teleporter"), std::string::npos) << unknown_kind.reason;
@@ -340,7 +346,7 @@ void write_red_world(const fs::path& path) {
 TEST_F(AdaptiveFlight, TheSimulatedCameraFeedsTheRedDetectorWhichFindsTheObjectAndLands) {
   write_red_world(dir_ / "world.json");
   auto onboard = start_onboard({"--world", (dir_ / "world.json").string(), "--home", "0,0"});
-  station::Station s(domain_);
+  station::Station s(domain_, key_);
   fly_red_search(s, kRedSearchModules);
   ASSERT_TRUE(onboard->wait_for_output("landed", 120s)) << onboard->output();
   const std::string log = onboard->output();
@@ -361,7 +367,7 @@ TEST_F(AdaptiveFlight, TheSimulatedCameraFeedsTheRedDetectorWhichFindsTheObjectA
 TEST_F(AdaptiveFlight, WithoutTheCameraTheRedDetectorFaultsAndTheFallbackLands) {
   write_red_world(dir_ / "world.json");
   auto onboard = start_onboard({"--world", (dir_ / "world.json").string(), "--home", "0,0", "--no-camera"});
-  station::Station s(domain_);
+  station::Station s(domain_, key_);
   fly_red_search(s, kRedSearchModules);
   ASSERT_TRUE(onboard->wait_for_output("no camera frame within 3.0 s", 120s)) << onboard->output();
   ASSERT_TRUE(onboard->wait_for_output("fallback", 30s)) << onboard->output();

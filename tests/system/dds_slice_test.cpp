@@ -26,7 +26,10 @@ protected:
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    env_ = {"CYCLONEDDS_URI=file://" AMA_SOURCE_DIR "/deploy/cyclonedds/local.xml"};
+    // The station's signing key (ama-ground keygen); vehicles trust its public half.
+    ASSERT_EQ(run_command({kBin + "ama-ground", "keygen", (dir_ / "ground.pem").string()}, dir_ / "keygen.log").first, 0);
+    env_ = {"CYCLONEDDS_URI=file://" AMA_SOURCE_DIR "/deploy/cyclonedds/local.xml",
+            "AMA_SIGNING_KEY=" + (dir_ / "ground.pem").string()};
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -34,7 +37,7 @@ protected:
   std::unique_ptr<ChildProcess> start_onboard(const std::string& id) {
     auto p = std::make_unique<ChildProcess>(
         std::vector<std::string>{kBin + "ama-onboard", "--vehicle", id, "--state-dir", (dir_ / id).string(),
-                                 "--domain", domain_},
+                                 "--domain", domain_, "--trust-key", (dir_ / "ground.pem.pub").string()},
         dir_ / (id + ".log"), env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 10s)) << p->output();
     return p;
@@ -115,7 +118,8 @@ TEST_F(DdsSlice, SurvivesMalformedMessagesAndKeepsController) {
       {"hash", "hash mismatch"},                   {"huge-actions", "listed twice"},
   };
   for (const auto& [kind, expect] : kinds) {
-    auto [rc, out] = run_command({kTools + "ama_test_publish_raw", kind, "--vehicle", "uav1", "--domain", domain_},
+    auto [rc, out] = run_command({kTools + "ama_test_publish_raw", kind, "--vehicle", "uav1", "--domain", domain_,
+                                  "--signing-key", (dir_ / "ground.pem").string()},
                                  dir_ / ("raw_" + kind + ".log"), env_);
     ASSERT_EQ(rc, 0) << out;
     EXPECT_TRUE(uav1->wait_for_output(expect, 10s)) << kind << ":\n" << uav1->output();
@@ -153,6 +157,54 @@ TEST_F(DdsSlice, RestartResumesStoredController) {
   }
   auto again = start_onboard("uav1");
   EXPECT_TRUE(again->wait_for_output("resumed with stored controller " + c.id().value, 10s)) << again->output();
+}
+
+TEST_F(DdsSlice, UnsignedTamperedForeignAndReplayedPackagesRefused) {
+  auto uav1 = start_onboard("uav1");
+  const Controller good = patrol_controller(4);
+  ASSERT_EQ(upload(write_controller(good, "good.json"), "uav1").first, 0);
+  const auto other = write_controller(patrol_controller(7), "other.json");
+  auto [rc_unsigned, out_unsigned] = upload(other, "uav1", {"--unsigned"});
+  EXPECT_EQ(rc_unsigned, 3) << out_unsigned;
+  EXPECT_NE(out_unsigned.find("rejected by uav1: unsigned"), std::string::npos) << out_unsigned;
+  ASSERT_EQ(run_command({kBin + "ama-ground", "keygen", (dir_ / "stranger.pem").string()}, dir_ / "k2.log").first, 0);
+  auto [rc_foreign, out_foreign] = upload(other, "uav1", {"--signing-key", (dir_ / "stranger.pem").string()});
+  EXPECT_EQ(rc_foreign, 3) << out_foreign;
+  EXPECT_NE(out_foreign.find("not a trusted ground key"), std::string::npos) << out_foreign;
+  const std::string key = (dir_ / "ground.pem").string();
+  auto [rc_t, out_t] = run_command({kTools + "ama_test_publish_raw", "tampered", "--vehicle", "uav1", "--domain",
+                                    domain_, "--signing-key", key}, dir_ / "tampered.log", env_);
+  EXPECT_EQ(rc_t, 0) << out_t;
+  EXPECT_NE(out_t.find("rejected: bad signature"), std::string::npos) << out_t;
+  auto [rc_r, out_r] = run_command({kTools + "ama_test_publish_raw", "replay-controller", "--vehicle", "uav1",
+                                    "--domain", domain_, "--signing-key", key}, dir_ / "replay.log", env_);
+  EXPECT_EQ(rc_r, 0) << out_r;
+  EXPECT_NE(out_r.find("answer original seq"), std::string::npos) << out_r;
+  EXPECT_NE(out_r.find(": accepted"), std::string::npos) << out_r;
+  EXPECT_NE(out_r.find("rejected: replayed or stale"), std::string::npos) << out_r;
+  // The replayed one was the last accepted; a fresh upload of the first controller goes through.
+  ASSERT_EQ(stored("uav1")->name(), "Replayed");
+  EXPECT_EQ(upload(write_controller(good, "good2.json"), "uav1").first, 0);
+  EXPECT_EQ(stored("uav1")->hash(), good.hash());
+  // Operator commands are signed too.
+  auto [rc_c, out_c] = run_command({kBin + "ama-ground", "command", "land", "--vehicle", "uav1", "--domain", domain_,
+                                    "--unsigned"}, dir_ / "land.log", env_);
+  EXPECT_EQ(rc_c, 3) << out_c;
+  EXPECT_NE(out_c.find("unsigned"), std::string::npos) << out_c;
+  EXPECT_TRUE(uav1->running());
+}
+
+TEST_F(DdsSlice, FloodFromOneParticipantDoesNotStarveAnother) {
+  auto uav1 = start_onboard("uav1");
+  ChildProcess flood({kTools + "ama_test_publish_raw", "flood", "--vehicle", "uav1", "--domain", domain_, "--count",
+                      "3000"}, dir_ / "flood.log", env_);
+  ASSERT_TRUE(uav1->wait_for_output("rate limit: dropping messages", 30s)) << uav1->output();
+  const Controller c = patrol_controller(5);
+  auto [rc, out] = upload(write_controller(c, "c.json"), "uav1");
+  EXPECT_EQ(rc, 0) << out << uav1->output();
+  ASSERT_TRUE(stored("uav1").has_value());
+  EXPECT_EQ(stored("uav1")->hash(), c.hash());
+  EXPECT_EQ(flood.wait(60s), 0) << flood.output();
 }
 
 TEST_F(DdsSlice, NoVehicleTimesOut) {

@@ -4,6 +4,8 @@
 # one rejected with its reason, and the onboard keeps running with the first one. Then the adaptive
 # flight across the two hosts: ama-onboard --sim deployed from the ground host, the link cut (veth
 # down) mid-flight while the vehicle flies on, healed (status resumes), the update hot-swapped.
+# Finally the same with DDS Security across the two hosts (tests/system/security_test.sh): only the
+# authorised station changes what the vehicle flies; strangers, another CA and an observer do not.
 # usage: netns_test.sh BIN_DIR TOOLS_DIR SOURCE_DIR
 set -euo pipefail
 bin="$1"; tools="$2"; src="$3"
@@ -40,11 +42,13 @@ ip -n "$gnd" link set "$if_g" up; ip -n "$veh" link set "$if_v" up
 "$src/deploy/cyclonedds/make-peers-config.sh" "$if_g" "$net.1" "$net.2" > "$tmp/ground.xml"
 "$src/deploy/cyclonedds/make-peers-config.sh" "$if_v" "$net.1" "$net.2" > "$tmp/vehicle.xml"
 
+"$bin/ama-ground" keygen "$tmp/ground.pem" >/dev/null 2>&1
+export AMA_SIGNING_KEY="$tmp/ground.pem"
 "$tools/ama_test_make_controller" 12 "$tmp/good.json"
 "$tools/ama_test_make_controller" 12 "$tmp/bad.json" --corrupt
 
 CYCLONEDDS_URI="file://$tmp/vehicle.xml" ip netns exec "$veh" \
-  "$bin/ama-onboard" --vehicle uav1 --state-dir "$tmp/state" --domain 5 > "$tmp/onboard.log" 2>&1 &
+  "$bin/ama-onboard" --vehicle uav1 --state-dir "$tmp/state" --domain 5 --trust-key "$tmp/ground.pem.pub" > "$tmp/onboard.log" 2>&1 &
 onboard_pid=$!
 
 ground() { CYCLONEDDS_URI="file://$tmp/ground.xml" ip netns exec "$gnd" "$bin/ama-ground" "$@"; }
@@ -71,7 +75,8 @@ model="$src/tests/dcu/models/example3_surveillance.lts"
 modules="$src/tests/system/data/example3_modules.json"
 export AMA_CACHE="$tmp/cache"
 CYCLONEDDS_URI="file://$tmp/vehicle.xml" ip netns exec "$veh" \
-  "$bin/ama-onboard" --vehicle uav2 --state-dir "$tmp/state2" --domain 5 --sim --rate 8 > "$tmp/flyer.log" 2>&1 &
+  "$bin/ama-onboard" --vehicle uav2 --state-dir "$tmp/state2" --domain 5 --sim --rate 8 \
+  --trust-key "$tmp/ground.pem.pub" > "$tmp/flyer.log" 2>&1 &
 flyer_pid=$!
 flyfail() { echo "FAIL: $*"; echo "--- flying onboard log"; tail -n 60 "$tmp/flyer.log"; exit 1; }
 # Waits up to $1 s until the flying onboard's log, from byte $2 on, has $3 matches of $4.
@@ -110,3 +115,8 @@ wait_log 120 1 1 "startNewSpec" || flyfail "the update did not start the new mis
 kill -TERM "$flyer_pid"; wait "$flyer_pid"; rc_flyer=$?; flyer_pid=""
 [ "$rc_flyer" -eq 0 ] || flyfail "flying onboard did not shut down cleanly (exit $rc_flyer)"
 echo "two-host slice: 3 passed, 0 failed"
+
+# --- DDS Security across the two hosts.
+unset AMA_SIGNING_KEY
+AMA_TEST_DOMAIN=6 VEHICLE_NS="$veh" GROUND_NS="$gnd" VEHICLE_PEERS="$if_v $net.1 $net.2" GROUND_PEERS="$if_g $net.1 $net.2" \
+  bash "$src/tests/system/security_test.sh" "$bin" "$tools" "$src"
