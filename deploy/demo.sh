@@ -26,13 +26,26 @@
 # the OpenCV red detector bound at the reconfigure, every cell looked at until the red object is
 # found, landing on it.
 #
-# usage: deploy/demo.sh   (installs what is missing and builds incrementally first)
+# Security is on: a fleet PKI is made for the run (deploy/security/make-pki.sh): the onboard, the
+# ground station and the watching observer each have their DDS Security identity (authenticated,
+# encrypted, access-controlled), and the station signs every package with its Ed25519 key, which
+# the vehicle trusts. --insecure runs without DDS Security (packages are still signed) and says so.
+#
+# usage: deploy/demo.sh [--insecure]   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
 #        AMA_DEMO_MISSION (s1, example3, example1, example2 or s4; default s1 when the discretizer exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+secure=1
+for a in "$@"; do
+  case "$a" in
+    --insecure) secure=0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "demo: unknown argument $a (--insecure, --help)"; exit 2 ;;
+  esac
+done
 if [ -n "${AMA_BIN:-}" ]; then
   bin="$AMA_BIN"   # binaries built elsewhere: no build step
 else
@@ -44,7 +57,6 @@ out="${AMA_DEMO_OUT:-$root/build/demo}"
 rate="${AMA_DEMO_RATE:-4}"
 mkdir -p "$out"
 work="$(mktemp -d)"
-export CYCLONEDDS_URI="file://$root/deploy/cyclonedds/local.xml"
 export AMA_DDS_DOMAIN="${AMA_DDS_DOMAIN:-17}"
 export AMA_CACHE="$work/cache"
 onboard_pid=""; watch_pid=""
@@ -55,6 +67,26 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+
+# Who is who on the wire: the vehicle, the ground station (also the package signer) and an observer.
+if [ "$secure" -eq 1 ]; then
+  echo "== security: fleet PKI for this run (ground1, observer1, uav1) in $work/pki"
+  "$root/deploy/security/make-pki.sh" "$work/pki" --ground ground1 --observer observer1 --vehicle uav1 2>/dev/null
+  vehicle_uri="file://$work/pki/uav1/cyclonedds.xml"
+  ground_uri="file://$work/pki/ground1/cyclonedds.xml"
+  observer_uri="file://$work/pki/observer1/cyclonedds.xml"
+  export AMA_SIGNING_KEY="$work/pki/ground1/package_key.pem"
+  trust="$work/pki/uav1/trusted/ground1.pem"
+else
+  echo "WARNING: --insecure: DDS Security is OFF. Any process that reaches this DDS domain can read"
+  echo "WARNING: the vehicle's status and telemetry and spoof what the ground sees; only the package"
+  echo "WARNING: signatures stand between it and the vehicle. Do not fly like this."
+  vehicle_uri="file://$root/deploy/cyclonedds/local.xml"; ground_uri="$vehicle_uri"; observer_uri="$vehicle_uri"
+  "$bin/ama-ground" keygen "$work/ground.pem" >/dev/null 2>&1
+  export AMA_SIGNING_KEY="$work/ground.pem"
+  trust="$work/ground.pem.pub"
+fi
+export CYCLONEDDS_URI="$ground_uri"
 
 # Waits (up to $2 s) until file $1 contains $3.
 wait_for() {
@@ -148,13 +180,13 @@ wait_visits() {
 
 echo "== onboard: uav1 on the in-process simulator at ${rate}x real time, launch point ($home)"
 world_args=(); [ -n "$world" ] && world_args=(--world "$world")
-"$bin/ama-onboard" --vehicle uav1 --state-dir "$work/uav1" --sim --rate "$rate" --home "$home" "${world_args[@]}" \
-  > "$out/onboard.log" 2>&1 &
+CYCLONEDDS_URI="$vehicle_uri" "$bin/ama-onboard" --vehicle uav1 --state-dir "$work/uav1" --sim --rate "$rate" \
+  --home "$home" --trust-key "$trust" "${world_args[@]}" > "$out/onboard.log" 2>&1 &
 onboard_pid=$!
 wait_for "$out/onboard.log" 60 "on DDS domain"
 
-echo "== ground: watching uav1 (event log in $out/watch.log)"
-"$bin/ama-ground" watch --vehicle uav1 --duration 110 --position-period 5 --png "$out/trajectory.png" \
+echo "== ground: watching uav1 as observer1 (event log in $out/watch.log)"
+CYCLONEDDS_URI="$observer_uri" "$bin/ama-ground" watch --vehicle uav1 --duration 110 --position-period 5 --png "$out/trajectory.png" \
   --modules "$modules" --no-fly-old "$no_fly_old" --no-fly-new "$no_fly_new" > "$out/watch.log" 2>&1 &
 watch_pid=$!
 

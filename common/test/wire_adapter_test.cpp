@@ -96,7 +96,7 @@ TEST(WireAdapter, ModulePackageRoundTripAndChecks) {
   other.parameters_json = R"({"cell_size": 20})";
   EXPECT_NE(module_content_hash(other), module_content_hash(m));
   auto bad = out.message();
-  bad.schema_version = 2;
+  bad.schema_version = kSchemaVersion + 1;
   EXPECT_FALSE(from_wire(bad).ok());
   ModuleContent nameless = m;
   nameless.module_id.clear();

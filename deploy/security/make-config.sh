@@ -4,7 +4,9 @@
 #   make-config.sh PARTICIPANT_DIR local                         one machine, loopback
 #   make-config.sh PARTICIPANT_DIR peers INTERFACE PEER_ADDR...  hosts without multicast (unicast peers)
 # The DDS Security plugins are taken from $AMA_DDS_SECURITY_PLUGINS, else from the directory of
-# Debian's libddsc0debian (/usr/lib/<multiarch>/libddsc0debian).
+# Debian's libddsc0debian (/usr/lib/<multiarch>/libddsc0debian). With $AMA_SECURITY_DIR_AS set, the
+# configuration names the participant's files under that directory instead (where a container or
+# another host will see PARTICIPANT_DIR, e.g. AMA_SECURITY_DIR_AS=/etc/ama/security).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 [ $# -ge 2 ] || { echo "usage: $0 PARTICIPANT_DIR local | PARTICIPANT_DIR peers INTERFACE PEER_ADDRESS..." >&2; exit 2; }
@@ -20,6 +22,7 @@ if [ -z "$plugins" ]; then
 fi
 [ -f "$plugins/libdds_security_auth.so" ] || echo "make-config.sh: warning: no DDS Security plugins in $plugins" >&2
 name="$(basename "$dir")"
+dir="${AMA_SECURITY_DIR_AS:-$dir}"
 security="$(cat "$here/security.xml.in")"
 security="${security//@PLUGINS@/$plugins}"; security="${security//@DIR@/$dir}"; security="${security//@NAME@/$name}"
 case "$mode" in

@@ -27,7 +27,14 @@ public:
                const std::vector<std::string>& extra_env = {})
       : log_(log) {
     std::vector<std::string> env;
-    for (char** e = environ; *e; ++e) env.emplace_back(*e);
+    // extra_env entries replace variables of the same name.
+    auto name_of = [](const std::string& e) { return e.substr(0, e.find('=')); };
+    for (char** e = environ; *e; ++e) {
+      const std::string entry = *e;
+      bool replaced = false;
+      for (const auto& x : extra_env) replaced = replaced || name_of(x) == name_of(entry);
+      if (!replaced) env.push_back(entry);
+    }
     for (const auto& e : extra_env) env.push_back(e);
     std::vector<char*> cargv, cenv;
     for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));

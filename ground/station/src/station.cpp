@@ -177,11 +177,16 @@ Station::Endpoints& Station::endpoints(const std::string& vehicle_id) {
 }
 
 std::uint64_t Station::next_sequence(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
-  // The vehicle's status says the last number it accepted; wait for it briefly (a vehicle that is
-  // not there times out on the package anyway).
-  const auto st = status(vehicle_id, std::min(timeout, std::chrono::milliseconds(3000)));
+  // The vehicle's status says the last number it accepted: take what has come in; wait (briefly)
+  // only for the first one (a vehicle that is not there times out on the package anyway).
+  Endpoints& e = endpoints(vehicle_id);
+  e.status_reader.take([&](const ama_wire_OnboardStatus& s) {
+    if (s.schema_version == wire::kSchemaVersion && wire::from_wire_str(s.vehicle_id) == vehicle_id)
+      e.latest_status = status_from_wire(s);
+  });
+  if (!e.latest_status) (void)status(vehicle_id, std::min(timeout, std::chrono::milliseconds(3000)));
   std::uint64_t seq = std::max(clock_sequence(), last_used_ + 1);
-  if (st) seq = std::max(seq, st->last_sequence + 1);
+  if (e.latest_status) seq = std::max(seq, e.latest_status->last_sequence + 1);
   last_used_ = seq;
   return seq;
 }
