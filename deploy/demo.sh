@@ -185,7 +185,7 @@ CYCLONEDDS_URI="$vehicle_uri" "$bin/ama-onboard" --vehicle uav1 --state-dir "$wo
 onboard_pid=$!
 wait_for "$out/onboard.log" 60 "on DDS domain"
 
-echo "== ground: watching uav1 as observer1 (event log in $out/watch.log)"
+echo "== ground: watching uav1$([ "$secure" -eq 1 ] && echo " as observer1") (event log in $out/watch.log)"
 CYCLONEDDS_URI="$observer_uri" "$bin/ama-ground" watch --vehicle uav1 --duration 110 --position-period 5 --png "$out/trajectory.png" \
   --modules "$modules" --no-fly-old "$no_fly_old" --no-fly-new "$no_fly_new" > "$out/watch.log" 2>&1 &
 watch_pid=$!
