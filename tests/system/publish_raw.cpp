@@ -11,6 +11,8 @@
 //   replay-update: waits (up to S s) for an update another station publishes to ID, waits for its
 //           ack, then publishes that very sample again; prints both answers
 //   flood: N unsigned controller packages as fast as possible (for the rate limit); prints how many
+//   spoof-status: a status of vehicle ID running controller "Evil@000000000000", for S s; prints
+//           "blocked: <why>" or "published"
 // Answers print as "answer <what> seq <n>: accepted|rejected: <reason>".
 #include <chrono>
 #include <cstring>
@@ -279,6 +281,33 @@ int flood(Wire& w, const std::string& vehicle, int count) {
   return 0;
 }
 
+int spoof_status(Wire& w, const std::string& vehicle, std::chrono::milliseconds timeout) {
+  std::unique_ptr<ama::dds::Writer<ama_wire_OnboardStatus>> writer;
+  try {
+    writer = std::make_unique<ama::dds::Writer<ama_wire_OnboardStatus>>(w.topics.status, w.options);
+  } catch (const ama::dds::DdsError& e) {
+    std::cout << "blocked: " << e.what() << std::endl;
+    return 0;
+  }
+  std::string vid = vehicle, id = "Evil@000000000000", hash = "sha256:" + std::string(64, 'e'), none;
+  ama_wire_OnboardStatus st{};
+  st.vehicle_id = ama::wire::wire_str(vid);
+  st.schema_version = ama::wire::kSchemaVersion;
+  st.mode = ama_wire_MODE_RUNNING;
+  st.controller_id = ama::wire::wire_str(id);
+  st.controller_hash = ama::wire::wire_str(hash);
+  st.update_id = ama::wire::wire_str(none);
+  st.last_error = ama::wire::wire_str(none);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    st.time = 1e6;
+    writer->write(st);
+    std::this_thread::sleep_for(100ms);
+  }
+  std::cout << "published" << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -300,6 +329,7 @@ int main(int argc, char** argv) {
     if (kind == "tampered") return tampered(w, vehicle, key, timeout);
     if (kind == "replay-controller") return replay_controller(w, vehicle, key, timeout);
     if (kind == "replay-update") return replay_update(w, timeout);
+    if (kind == "spoof-status") return spoof_status(w, vehicle, timeout);
     if (kind == "flood") return flood(w, vehicle, static_cast<int>(args.number_or("--count", 1000)));
     return malformed(kind, w, vehicle, key);
   } catch (const ama::cli::UsageError& e) {

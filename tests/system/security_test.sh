@@ -7,6 +7,8 @@
 #   command, all signed with the authorised station's package key (as if it had been stolen): none
 #   of them reaches the vehicle (its own log says nothing of them) and it flies on;
 #   the observer watches status and telemetry; the stranger and the other CA's station see nothing;
+#   another vehicle's identity cannot publish a status for this one, and a stranger's false status
+#   never shows on the ground;
 #   a tampered signature is refused with its reason; the update is hot-swapped in flight and the
 #   very same update sample, replayed by a wiretap, is refused; LAND by the authorised station is obeyed.
 # usage: security_test.sh BIN_DIR TOOLS_DIR SOURCE_DIR
@@ -31,7 +33,7 @@ vns=(); gns=()
 [ -n "${VEHICLE_NS:-}" ] && vns=(ip netns exec "$VEHICLE_NS")
 [ -n "${GROUND_NS:-}" ] && gns=(ip netns exec "$GROUND_NS")
 
-"$src/deploy/security/make-pki.sh" "$tmp/pki" --ground ground1 --observer observer1 --vehicle uav1 2>/dev/null
+"$src/deploy/security/make-pki.sh" "$tmp/pki" --ground ground1 --observer observer1 --vehicle uav1 --vehicle uav2 2>/dev/null
 "$src/deploy/security/make-pki.sh" "$tmp/rogue" --ground ground1 --vehicle uav1 2>/dev/null   # another CA, same names
 config() {  # PKI_DIR NAME SIDE -> config file
   if [ -n "${VEHICLE_PEERS:-}" ]; then
@@ -52,6 +54,7 @@ vehicle_cfg="$(config "$tmp/pki" uav1 vehicle)"
 ground_cfg="$(config "$tmp/pki" ground1 ground)"
 observer_cfg="$(config "$tmp/pki" observer1 ground)"
 rogue_cfg="$(config "$tmp/rogue" ground1 ground)"
+uav2_cfg="$(config "$tmp/pki" uav2 ground)"
 key="$tmp/pki/ground1/package_key.pem"
 
 log="$tmp/onboard.log"
@@ -125,6 +128,20 @@ grep -q "status\|position (\|event " <<<"$out_str" && fail "the stranger reads t
 [ "$rc_rog" -eq 4 ] || fail "other-CA watch: exit $rc_rog, expected 4: $out_rog"
 grep -q "status\|position (\|event " <<<"$out_rog" && fail "the other CA's station reads the vehicle: $out_rog"
 ok "observer watches status and telemetry; a stranger and another CA's station read nothing"
+
+# --- False status: another vehicle's identity, and a stranger, claim uav1 runs Evil.
+set +e
+out_uav2="$(as "$uav2_cfg" "$tools/ama_test_publish_raw" spoof-status --vehicle uav1 --domain "$domain" --timeout 3 2>&1)"
+as "$plain" "$tools/ama_test_publish_raw" spoof-status --vehicle uav1 --domain "$domain" --timeout 12 > "$tmp/spoof.log" 2>&1 &
+spoof_pid=$!
+out_watch="$(as "$ground_cfg" "$bin/ama-ground" watch --vehicle uav1 --domain "$domain" --duration 6 --quiet-position 2>&1)"
+wait "$spoof_pid"
+set -e
+grep -q "^blocked: create writer: Not Allowed By Security" <<<"$out_uav2" || fail "uav2 could publish uav1's status: $out_uav2"
+grep -q "published" "$tmp/spoof.log" || fail "the stranger's spoof did not run: $(cat "$tmp/spoof.log")"
+grep -q "status   running controller OldController@" <<<"$out_watch" || fail "ground sees no status: $out_watch"
+grep -q "Evil" <<<"$out_watch" && fail "a false status shows on the ground: $out_watch"
+ok "another vehicle cannot publish uav1's status; a stranger's false status never shows"
 
 # --- A tampered signature from an authenticated station.
 set +e
