@@ -10,6 +10,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 [ $# -ge 2 ] || { echo "usage: $0 PARTICIPANT_DIR local | PARTICIPANT_DIR peers INTERFACE PEER_ADDRESS..." >&2; exit 2; }
+[ -d "$1" ] || { echo "make-config.sh: no participant directory $1 (make it with deploy/security/make-pki.sh)" >&2; exit 1; }
 dir="$(cd "$1" && pwd)"; mode="$2"; shift 2
 for f in identity_ca.pem cert.pem key.pem permissions_ca.pem governance.p7s permissions.p7s; do
   [ -f "$dir/$f" ] || { echo "make-config.sh: $dir/$f missing (make it with deploy/security/make-pki.sh)" >&2; exit 1; }

@@ -12,7 +12,7 @@
 #                                     hosts: deploy/security/make-config.sh OUT/NAME peers IFACE ADDR...
 #   ground stations also  package_key.pem (Ed25519, signs packages and commands; keep it there) and
 #                         package_key.pem.pub
-#   vehicles also         trusted/GROUND.pem: the package keys of every ground station of this run
+#   vehicles also         trusted/GROUND.pem: the package keys of every ground station in OUT_DIR
 #                         (ama-onboard --trust-key OUT/uav1/trusted/ground1.pem)
 # Roles and permissions (per-vehicle partitions "vehicle.<id>", see common/include/ama/wire/topics.hpp):
 #   ground    publishes controller, update, module and command in vehicle.*; reads every AMA topic
@@ -20,7 +20,7 @@
 #   observer  reads every AMA topic in vehicle.*; publishes nothing
 #   vehicle   publishes its own status, ack, event and telemetry in vehicle.<id> and reads its
 #             controller, update, module and command there; the vehicle link topics (ama_vehicle_*)
-#             of its own bus in the default partition
+#             of its own bus (ama-onboard --vehicle-link dds and ama-sim serve) in any partition
 # usage: make-pki.sh OUT_DIR [--ground NAME]... [--observer NAME]... [--vehicle ID]... [--days N]
 #                    [--ca-name TEXT] [--domains MIN-MAX]
 #   default: --ground ground1 --observer observer1 --vehicle uav1, 3650 days, domains 0-230 (the most DDS Security documents allow).
