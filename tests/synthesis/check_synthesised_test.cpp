@@ -3,6 +3,8 @@
 // verified) first. Check of every gr1/realizable model on Sys, TEST_FORMULA1..3 of every TSE case
 // study on UPDATE_CONTROLLER; an unrealizable controller is reported instead of a verdict.
 #include <gtest/gtest.h>
+
+#include "run_ground.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -16,23 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int status = -1;
-  std::string out;
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string(AMA_BINARY_DIR) + "/bin/ama-ground " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using ama::test::Run;
+Run run(const std::string& args) { return ama::test::run_ground(args, "2>&1"); }
 
 std::vector<fs::path> files(const std::string& dir) {
   std::vector<fs::path> out;

@@ -1,5 +1,7 @@
 // ama-ground synth / verify on corpus models: exit codes, JSON keys, and verify on what synth wrote.
 #include <gtest/gtest.h>
+
+#include "run_ground.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,23 +13,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int status = -1;
-  std::string out;
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string(AMA_BINARY_DIR) + "/bin/ama-ground " + args + " 2>/dev/null";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using ama::test::Run;
+Run run(const std::string& args) { return ama::test::run_ground(args, "2>/dev/null"); }
 
 std::string corpus(const std::string& rel) { return std::string(AMA_SHARED_DIR) + "/corpus/mtsa/gr1/" + rel; }
 
