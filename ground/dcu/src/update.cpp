@@ -621,6 +621,18 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
         out.failed_part = "(3) new mission liveness " + x.failed_part;
       }
     }
+    if (!out.history_dependent && out.explanation && fg.num_states() <= 1'000'000) {
+      // The requirements to blame, named on the full-information game (smaller games).
+      out.explanation->culprits = synthesis::diagnose_unrealizable(spec);
+      const auto& culprits = out.explanation->culprits;
+      if (culprits.find("liveness goal") != std::string::npos &&
+          culprits.find("liveness goal " + spec.guarantees.front().name) == std::string::npos)
+        out.failed_part = "(3) new mission liveness";
+      else if (culprits.find("safety new safety") != std::string::npos)
+        out.failed_part = "(3) new mission safety from startNewSpec";
+      else if (culprits.find("safety transition requirement") != std::string::npos)
+        out.failed_part = "(2) transition requirement";
+    }
     if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;

@@ -12,12 +12,13 @@ std::string Unrealizability::summary() const {
     return out.empty() ? std::string("(no action)") : out;
   };
   if (kind == LossKind::kSafety)
-    return "safety: the environment can force " + ending + " from the initial state: " + join(trace) + " -> " + ending;
+    return (culprits.empty() ? std::string() : culprits + "; ") + "safety: the environment can force " + ending +
+           " from the initial state: " + join(trace) + " -> " + ending;
   if (kind == LossKind::kLiveness) {
     std::string play = trace.empty() ? "from the start, (" + join(cycle) + ") forever"
                                      : join(trace) + ", then (" + join(cycle) + ") forever";
-    return "liveness: the environment can avoid guarantee " + failed_part +
-           " forever while meeting the assumptions, e.g. " + play;
+    return (culprits.empty() ? std::string() : culprits + "; ") + "liveness: the environment can avoid guarantee " +
+           failed_part + " forever while meeting the assumptions, e.g. " + play;
   }
   return "realizable";
 }
@@ -142,6 +143,86 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
   }
   u.trace = steps;
   return u;
+}
+
+std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
+  std::size_t games = 0;
+  auto realizable = [&](const GameSpec& s) -> std::optional<bool> {
+    if (games++ >= max_games) return std::nullopt;
+    auto built = build_game(s);
+    if (!built) return std::nullopt;
+    return solve_gr1(built.value().game).realizable(built.value().game);
+  };
+  std::vector<std::string> fluent_names;
+  for (const auto& f : spec.fluents) fluent_names.push_back(f.name);
+  auto goal_text = [&](const NamedFormula& g) {
+    const std::string f = g.formula.to_string(fluent_names);
+    return f == g.name ? g.name : g.name + " (" + f + ")";
+  };
+  auto without_monitor = [&](const GameSpec& s, std::size_t k) {
+    GameSpec t = s;
+    t.monitors.erase(t.monitors.begin() + static_cast<std::ptrdiff_t>(k));
+    return t;
+  };
+  // The safety properties whose removal alone makes `s` realizable.
+  auto conflicting = [&](const GameSpec& s) {
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < s.monitors.size(); ++k) {
+      if (s.monitors[k].kind != Monitor::Kind::kSafety) continue;
+      const auto r = realizable(without_monitor(s, k));
+      if (r && *r) names.push_back(s.monitors[k].name);
+    }
+    return names;
+  };
+  auto join = [](const std::vector<std::string>& v, const char* last) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i == 0 ? "" : i + 1 == v.size() ? last : ", ") + v[i];
+    return out;
+  };
+  if (const auto whole = realizable(spec); !whole || *whole) return {};
+  GameSpec safety_only = spec;
+  safety_only.guarantees.clear();
+  safety_only.assumptions.clear();
+  const auto safe = realizable(safety_only);
+  if (!safe) return {};
+  if (!*safe) {
+    const auto names = conflicting(safety_only);
+    if (names.empty()) return "the safety requirements cannot be kept together";
+    return "safety " + join(names, " or ") + " cannot be kept (without it a safe controller exists)";
+  }
+  std::vector<std::string> failing;
+  for (const auto& g : spec.guarantees) {
+    GameSpec one = spec;
+    one.guarantees = {g};
+    const auto r = realizable(one);
+    if (!r) break;
+    if (*r) continue;
+    const auto names = conflicting(one);
+    std::string why = "the liveness goal " + goal_text(g) + " cannot be met";
+    if (!names.empty()) why += " under safety " + join(names, " and ") + " (without it, it can)";
+    failing.push_back(why);
+  }
+  // Each goal alone can be met: try each with the first one (in an update game, the update's own
+  // completion, which brings the new mission's safety into force).
+  for (std::size_t j = 1; failing.empty() && j < spec.guarantees.size(); ++j) {
+    GameSpec two = spec;
+    two.guarantees = {spec.guarantees[0], spec.guarantees[j]};
+    const auto r = realizable(two);
+    if (!r) break;
+    if (*r) continue;
+    const auto names = conflicting(two);
+    std::string why = "the liveness goal " + goal_text(spec.guarantees[j]) + " cannot be met together with " +
+                      spec.guarantees[0].name;
+    if (!names.empty()) why += " under safety " + join(names, " and ") + " (without it, it can)";
+    failing.push_back(why);
+  }
+  if (failing.empty()) {
+    if (spec.guarantees.size() < 2) return {};
+    std::vector<std::string> goals;
+    for (const auto& g : spec.guarantees) goals.push_back(goal_text(g));
+    return "each liveness goal can be met alone, but not all of " + join(goals, " and ") + " together";
+  }
+  return join(failing, "; ");
 }
 
 }  // namespace ama::synthesis

@@ -30,6 +30,8 @@ Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions
   out.solver_iterations = solution.inner_iterations;
   if (!out.realizable) {
     out.explanation = explain_unrealizable(built.value(), solution, &spec);
+    // Name the requirements to blame (smaller games; only for games of moderate size).
+    if (out.game_states <= 1'000'000) out.explanation->culprits = diagnose_unrealizable(spec);
     return out;
   }
   auto extracted = extract_controller(game, solution, spec.name, spec.plant.alphabet());

@@ -15,6 +15,9 @@ struct Unrealizability {
   std::vector<std::string> trace;  ///< action names from the initial state
   std::vector<std::string> cycle;  ///< for liveness: actions repeated forever after `trace`
   std::string ending;              ///< for safety: "ERROR (...)" or "dead end"
+  /// Which requirements are to blame, in model vocabulary (see diagnose_unrealizable), e.g.
+  /// "the liveness goal Visit (At[5]) cannot be met under safety NoFly"; empty when not diagnosed.
+  std::string culprits;
   /// One paragraph for people, e.g. "safety: the environment can force ERROR: a, b -> ERROR".
   [[nodiscard]] std::string summary() const;
 };
@@ -25,5 +28,13 @@ struct Unrealizability {
 /// where the game allows. `spec` (optional) names the monitor behind an ERROR.
 [[nodiscard]] Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& solution,
                                                    const GameSpec* spec = nullptr);
+
+/// Names the requirements of an unrealizable `spec` that are to blame, by solving smaller games:
+/// each guarantee alone (with every safety property), then, for a guarantee that fails alone, the
+/// game without each safety property in turn; without guarantees, each safety property's removal.
+/// Guarantees are named with their formula over fluents. Empty when `spec` is realizable or no
+/// single requirement can be named. Solves a few games per guarantee and safety property;
+/// `max_games` bounds them.
+[[nodiscard]] std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games = 64);
 
 }  // namespace ama::synthesis
