@@ -1,0 +1,238 @@
+#!/usr/bin/env bash
+# End-to-end tests in podman containers (ctest label "containers"): one fleet of a ground station and
+# two vehicles (deploy/containers/fleet.sh), brought up once and driven through the scenarios below in
+# sequence. Every flight is checked from the vehicle's own record (flight.json) against the mission
+# file (ama_test_check_flight); figures go to OUT/figures.txt.
+#
+# usage: fleet_test.sh STEP BIN_DIR TOOLS_DIR SOURCE_DIR FLEET TAG OUT
+#   images          install the host packages, write podman's configuration, build the images
+#                   (skipped, with the reason, when podman cannot run containers here)
+#   up              the fleet: ground + uav1 + uav2, S1 patrol mission
+#   flights         deploy to both, update both in flight; both records checked
+#   loss            20 % then 50 % UDP loss on the ground's link: deploy and update get through
+#   partition       uav1's link down for 15 s mid-flight: it flies on, status resumes
+#   kill            podman kill of uav2 after an update; same volume, START: controller and update resume
+#   ground_restart  the ground container killed and made again while uav1 flies: sees it, updates it
+#   down            the fleet removed with its volumes; the figures printed
+set -euo pipefail
+step="$1"; bin="$2"; tools="$3"; src="$4"; fleet="$5"; tag="$6"; out="$7"
+export AMA_FLEET="$fleet" AMA_IMAGE_TAG="$tag" AMA_FLEET_DIR="$out/fleet" AMA_DDS_DOMAIN=7 AMA_FLEET_TIMEOUT=90
+fleet_sh="$src/deploy/containers/fleet.sh"
+mission="$src/deploy/missions/s1_patrol.json"
+mkdir -p "$out"
+skip_file="$out/skipped"
+figures="$out/figures.txt"
+
+skip() { echo "SKIPPED: $*"; exit 77; }
+fail() { echo "FAIL: $*"; exit 1; }
+figure() { echo "$*" | tee -a "$figures"; }
+now() { echo "$EPOCHREALTIME"; }
+since() { awk -v a="$EPOCHREALTIME" -v b="$1" 'BEGIN { printf "%.1f", a - b }'; }
+
+if [ "$step" != images ] && [ -f "$skip_file" ]; then skip "$(cat "$skip_file")"; fi
+if [ "$step" != images ] && [ "$step" != up ] && [ "$step" != down ] && [ ! -f "$out/fleet/fleet.env" ]; then
+  fail "the fleet is not up (containers_up failed?)"
+fi
+[ "$step" = images ] || [ "$step" = down ] || . "$out/fleet/fleet.env"
+
+log_lines() { podman logs "$fleet-$1" 2>&1 | wc -l; }
+# Waits up to $2 s until vehicle $1's onboard output, from line $3 on, has $5 lines matching $4.
+wait_onboard() {
+  local v="$1" deadline=$((SECONDS + $2)) from="$3" what="$4" n="${5:-1}"
+  until [ "$(podman logs "$fleet-$v" 2>&1 | tail -n +"$from" | grep -c -- "$what" || true)" -ge "$n" ]; do
+    [ "$SECONDS" -lt "$deadline" ] || { podman logs "$fleet-$v" 2>&1 | tail -n 30; fail "$v: no $n x '$what' within $2 s"; }
+    sleep 0.5
+  done
+}
+# Cells of a region of the mission file (list of cells in the region's entry).
+region_cells() { tr -d ' \n' < "$mission" | grep -o "\"$1\":\[[0-9,]*\]" | grep -o '[0-9][0-9,]*' | tr ',' '|'; }
+goal_a="$(region_cells A1)"; goal_b="$(region_cells B1)"; goal_c="$(region_cells C1)"; goal_d="$(region_cells D1)"
+# The onboard log has the old patrol's far goal reached after line $2 (the vehicle is in flight).
+wait_old_patrol() { wait_onboard "$1" 240 "$2" "event .*arrived\[\($goal_b\)\]"; }
+# The new patrol: startNewSpec, then both of its goals, after line $2.
+wait_new_patrol() {
+  wait_onboard "$1" 240 "$2" "startNewSpec"
+  local from=$(( $2 + $(podman logs "$fleet-$1" 2>&1 | tail -n +"$2" | grep -n "startNewSpec" | head -n 1 | cut -d: -f1) ))
+  wait_onboard "$1" 240 "$from" "event .*arrived\[\($goal_c\)\]"
+  wait_onboard "$1" 240 "$from" "event .*arrived\[\($goal_d\)\]"
+}
+# deploy|update VEHICLE...: runs fleet.sh, checks every vehicle answered, figures the time to ack:
+# from the moment the ground has synthesised and verified (it then publishes) to the ack.
+send() {
+  local what="$1" label="$2"; shift 2
+  local o rc=0
+  o="$("$fleet_sh" "$what" "$@" 2>&1)" || rc=$?
+  echo "$o"
+  [ "$rc" -eq 0 ] || fail "$what $* failed"
+  local v
+  for v in "$@"; do
+    local t_ready t_done
+    t_ready="$(grep "^$v .*realizable, verified" <<<"$o" | awk '{print $2}' | head -n 1)"
+    t_done="$(grep "^$v [0-9.]* exit 0$" <<<"$o" | awk '{print $2}')"
+    [ -n "$t_ready" ] && [ -n "$t_done" ] || fail "$v: no timing in the $what output"
+    figure "ack_${what}_${label}_$v $(awk -v a="$t_done" -v b="$t_ready" 'BEGIN { printf "%.2f", a - b }') s (command $t_done s)"
+  done
+  if [ "$what" = update ]; then for v in "$@"; do grep -q "^$v .*hot-swapped .* on $v" <<<"$o" || fail "$v: not hot-swapped"; done; fi
+}
+# Stops vehicle $1 (its onboard writes flight.json), checks the record with --updates $2, starts it again.
+check_record() {
+  local v="$1" n="$2" rec="$out/$3-$1-flight.json"
+  "$fleet_sh" stop "$v"
+  "$fleet_sh" record "$v" "$rec" >/dev/null
+  "$tools/ama_test_check_flight" "$mission" "$rec" --updates "$n" || fail "$v: the flight record of $3 fails its checks ($rec)"
+  "$fleet_sh" start "$v"
+}
+
+case "$step" in
+  images)
+    rm -f "$skip_file" "$figures"
+    if [ "$(id -u)" -ne 0 ]; then echo "podman runs as root here; not root" > "$skip_file"; skip "$(cat "$skip_file")"; fi
+    if ! "$src/deploy/install-deps.sh" "$src/deploy/containers/host-packages.txt"; then
+      echo "the container host packages (deploy/containers/host-packages.txt) cannot be installed" > "$skip_file"
+      skip "$(cat "$skip_file")"
+    fi
+    "$src/deploy/containers/podman-config.sh"
+    if ! podman info >/dev/null 2>"$out/podman-info.err"; then
+      echo "podman cannot run here: $(tail -n 1 "$out/podman-info.err")" > "$skip_file"; skip "$(cat "$skip_file")"
+    fi
+    t0=$(now)
+    "$src/deploy/containers/build-images.sh" --base-only
+    if ! podman run --rm --network none localhost/ama-base:bookworm true 2>"$out/podman-run.err"; then
+      echo "podman cannot run a container here: $(tail -n 1 "$out/podman-run.err")" > "$skip_file"
+      skip "$(cat "$skip_file")"
+    fi
+    "$src/deploy/containers/build-images.sh" --bin "$bin" --tag "$tag" | tee "$out/images.txt"
+    figure "images_build $(since "$t0") s"
+    grep -E "ama-(base|runtime|ground|onboard|sim)" "$out/images.txt" | sed 's/^localhost\//image_size /' | tee -a "$figures"
+    ;;
+
+  up)
+    "$fleet_sh" down --volumes >/dev/null 2>&1 || true
+    o="$("$fleet_sh" up --vehicles 2 --mission "$mission" --rate 10)"
+    echo "$o"
+    figure "fleet_up $(sed -n 's/.* up in \([0-9.]*\) s.*/\1/p' <<<"$o") s (ground + 2 vehicles, seen by the ground)"
+    ;;
+
+  flights)
+    m1=$(log_lines uav1); m2=$(log_lines uav2)
+    send deploy loss0 uav1 uav2
+    wait_old_patrol uav1 "$m1"; wait_old_patrol uav2 "$m2"
+    send update loss0 uav1 uav2
+    wait_new_patrol uav1 "$m1"; wait_new_patrol uav2 "$m2"
+    check_record uav1 1 flights
+    check_record uav2 1 flights
+    echo "containers flights: 2 passed, 0 failed"
+    ;;
+
+  loss)
+    for pct in 20 50; do
+      "$fleet_sh" loss "$pct"
+      m1=$(log_lines uav1); m2=$(log_lines uav2)
+      send deploy "loss$pct" uav1 uav2
+      wait_old_patrol uav1 "$m1"; wait_old_patrol uav2 "$m2"
+      send update "loss$pct" uav1 uav2
+      wait_new_patrol uav1 "$m1"; wait_new_patrol uav2 "$m2"
+    done
+    "$fleet_sh" loss 0
+    check_record uav1 2 loss
+    echo "containers loss: 2 passed, 0 failed"
+    ;;
+
+  partition)
+    m1=$(log_lines uav1)
+    send deploy part uav1
+    wait_old_patrol uav1 "$m1"
+    # The ground watches uav1 throughout; each line it prints is stamped on arrival.
+    t0=$(now)
+    ( "$fleet_sh" ground watch --vehicle uav1 --duration 120 --position-period 1 2>&1 |
+        while IFS= read -r l; do printf '%s %s\n' "$EPOCHREALTIME" "$l"; done > "$out/partition-watch.log" ) &
+    watch_pid=$!
+    trap 'kill $watch_pid 2>/dev/null || true' EXIT
+    sleep 3
+    grep -q "status" "$out/partition-watch.log" || fail "the ground does not watch uav1 before the partition"
+    "$fleet_sh" link uav1 down
+    t_down=$(now); mark=$(log_lines uav1)
+    sleep 15
+    "$fleet_sh" link uav1 up
+    t_up=$(now)
+    flown="$(podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" | grep -c "event .*arrived\[" || true)"
+    podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" | grep -q "ground link lost" || fail "uav1 did not notice the partition"
+    [ "$flown" -ge 2 ] || fail "uav1 did not fly on during the partition ($flown arrivals)"
+    figure "partition_arrivals_on_board $flown (15 s link down)"
+    # Status resumes: the first line the ground prints after the link came back.
+    deadline=$((SECONDS + 60)); t_resume=""
+    while [ -z "$t_resume" ]; do
+      t_resume="$(awk -v t="$t_up" '$1 > t {print $1; exit}' "$out/partition-watch.log")"
+      [ -n "$t_resume" ] || { [ "$SECONDS" -lt "$deadline" ] || fail "status did not resume within 60 s"; sleep 0.2; }
+    done
+    gap="$(awk -v t="$t_down" -v u="$t_up" '$1 > t + 0.5 && $1 < u {n++} END {print n + 0}' "$out/partition-watch.log")"
+    [ "$gap" -eq 0 ] || echo "note: $gap lines arrived while the link was down (buffered before it went down)"
+    figure "partition_resume $(awk -v a="$t_resume" -v b="$t_up" 'BEGIN { printf "%.2f", a - b }') s (link up to the next status at the ground)"
+    wait_onboard uav1 60 "$mark" "ground link back"
+    send update part uav1
+    wait_new_patrol uav1 "$m1"
+    kill "$watch_pid" 2>/dev/null || true
+    check_record uav1 1 partition
+    echo "containers partition: 1 passed, 0 failed"
+    ;;
+
+  kill)
+    m2=$(log_lines uav2)
+    send deploy kill uav2
+    wait_old_patrol uav2 "$m2"
+    send update kill uav2
+    wait_onboard uav2 120 "$m2" "startNewSpec"
+    vol="$(podman volume inspect -f '{{.Mountpoint}}' "$fleet-uav2")/uav2"
+    (cd "$vol" && find . -type f ! -name flight.json -print0 | sort -z | xargs -0 sha256sum) > "$out/kill-before.sha256"
+    grep -q "update.json" "$out/kill-before.sha256" || fail "no stored update before the kill"
+    t0=$(now)
+    "$fleet_sh" kill uav2
+    "$fleet_sh" start uav2
+    (cd "$vol" && sha256sum --quiet -c "$out/kill-before.sha256") || fail "the state directory changed across the kill"
+    (cd "$vol" && find . -type f ! -name flight.json | sort | sed 's/^/  /')
+    o="$("$fleet_sh" ground watch --vehicle uav2 --duration 4 --quiet-position 2>&1)"
+    t_seen=$(since "$t0")
+    grep -q "status" <<<"$o" || fail "the restarted uav2 is not seen: $o"
+    grep -q "load error\|ignored" <<<"$o" && fail "the restarted onboard reports a load problem: $o"
+    m2=$(log_lines uav2)
+    grid=$(podman inspect -f '{{.State.Pid}}' "$fleet-ground")
+    ack="$(CYCLONEDDS_URI="file://$out/fleet/dds/ground.xml,file://$out/fleet/dds/tuning.xml" \
+             nsenter -t "$grid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60)" ||
+      fail "START not accepted: $ack"
+    echo "$ack"
+    grep -q "resuming update" <<<"$ack" || fail "START does not resume the stored update: $ack"
+    wait_onboard uav2 120 "$m2" "hot_swap\|hot-swap"
+    t_resumed=$(since "$t0")
+    wait_new_patrol uav2 "$m2"
+    figure "kill_recovery $t_seen s to the restarted vehicle seen by the ground, $t_resumed s to the stored update hot-swapped again after START"
+    check_record uav2 1 kill
+    echo "containers kill: 1 passed, 0 failed"
+    ;;
+
+  ground_restart)
+    m1=$(log_lines uav1)
+    send deploy ground uav1
+    wait_old_patrol uav1 "$m1"
+    t0=$(now)
+    "$fleet_sh" kill ground
+    "$fleet_sh" start ground
+    for v in $VEHICLES; do
+      deadline=$((SECONDS + 60))
+      until "$fleet_sh" ground watch --vehicle "$v" --duration 3 --quiet-position 2>&1 | grep -q "status"; do
+        [ "$SECONDS" -lt "$deadline" ] || fail "the restarted ground does not see $v"
+      done
+    done
+    figure "ground_restart $(since "$t0") s to the new ground container seeing both vehicles"
+    send update ground uav1
+    wait_new_patrol uav1 "$m1"
+    check_record uav1 1 ground_restart
+    echo "containers ground_restart: 1 passed, 0 failed"
+    ;;
+
+  down)
+    "$fleet_sh" down --volumes || true
+    [ -f "$figures" ] && { echo "== figures"; cat "$figures"; }
+    if podman ps -a --format '{{.Names}}' | grep -q "^$fleet-"; then fail "containers of $fleet left"; fi
+    ;;
+  *) echo "unknown step $step"; exit 2 ;;
+esac
