@@ -114,19 +114,18 @@ for app in ground onboard sim; do
   mkdir -p "$ctx"
   strip --strip-unneeded -o "$ctx/ama-$app" "$bin/ama-$app"
   [ "$app" != ground ] || cp -r "$root/deploy/missions" "$ctx/missions"
-  podman build --layers --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
+  # One layer on top of the runtime image (no intermediate layers: with vfs each one is a full copy).
+  podman build --layers=false --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
     > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; exit 1; }
-  # Every library the binary needs is in the image (the package list is complete).
-  missing="$(podman run --rm --network none --entrypoint /usr/bin/ldd "localhost/ama-$app:$tag" \
-    "/usr/local/bin/ama-$app" | grep 'not found' || true)"
-  if [ -n "$missing" ]; then
-    echo "build-images: ama-$app lacks libraries (add their packages to runtime-packages.txt):" >&2
-    echo "$missing" >&2
+  # Every library the binary needs is in the image (the package list is complete), and it runs.
+  if ! check="$(podman run --rm --network none --entrypoint /bin/sh "localhost/ama-$app:$tag" -c \
+      "! ldd /usr/local/bin/ama-$app | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
+    echo "build-images: ama-$app does not run in its image (missing libraries go in runtime-packages.txt):" >&2
+    echo "$check" >&2
     exit 1
   fi
-  podman run --rm --network none "localhost/ama-$app:$tag" --help > /dev/null ||
-    { echo "build-images: ama-$app --help fails in its image" >&2; exit 1; }
 done
+step "images built in $((SECONDS - t_start)) s; removing the ones they replace"
 podman image prune -f > /dev/null 2>&1 || true
 step "done in $((SECONDS - t_start)) s"
 podman image ls --format '{{.Repository}}:{{.Tag}} {{.Size}}' | grep -E '/ama-(base|runtime|ground|onboard|sim):' |

@@ -253,7 +253,7 @@ cmd_stop_kill() {
   fi
   podman rm -f "$fleet-$t" >/dev/null
   [ "$t" = ground ] || [ "$SIM_APART" != 1 ] || podman rm -f "$fleet-$t-sim" >/dev/null 2>&1 || true
-  say "$fleet-$t ${how}ed (volume $fleet-$t kept)"
+  say "$fleet-$t $([ "$how" = kill ] && echo killed || echo stopped) (volume $fleet-$t kept)"
 }
 
 cmd_start() {

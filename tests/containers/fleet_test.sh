@@ -30,10 +30,11 @@ now() { echo "$EPOCHREALTIME"; }
 since() { awk -v a="$EPOCHREALTIME" -v b="$1" 'BEGIN { printf "%.1f", a - b }'; }
 
 if [ "$step" != images ] && [ -f "$skip_file" ]; then skip "$(cat "$skip_file")"; fi
-if [ "$step" != images ] && [ "$step" != up ] && [ "$step" != down ] && [ ! -f "$out/fleet/fleet.env" ]; then
-  fail "the fleet is not up (containers_up failed?)"
-fi
-[ "$step" = images ] || [ "$step" = down ] || . "$out/fleet/fleet.env"
+case "$step" in
+  images|up|down) ;;
+  *) [ -f "$out/fleet/fleet.env" ] || fail "the fleet is not up (containers_up failed?)"
+     . "$out/fleet/fleet.env" ;;
+esac
 
 log_lines() { podman logs "$fleet-$1" 2>&1 | wc -l; }
 # Waits up to $2 s until vehicle $1's onboard output, from line $3 on, has $5 lines matching $4.
@@ -45,7 +46,7 @@ wait_onboard() {
   done
 }
 # Cells of a region of the mission file (list of cells in the region's entry).
-region_cells() { tr -d ' \n' < "$mission" | grep -o "\"$1\":\[[0-9,]*\]" | grep -o '[0-9][0-9,]*' | tr ',' '|'; }
+region_cells() { tr -d ' \n' < "$mission" | grep -o "\"$1\":\[[0-9,]*\]" | sed 's/.*:\[//; s/\]$//' | tr ',' '|'; }
 goal_a="$(region_cells A1)"; goal_b="$(region_cells B1)"; goal_c="$(region_cells C1)"; goal_d="$(region_cells D1)"
 # The onboard log has the old patrol's far goal reached after line $2 (the vehicle is in flight).
 wait_old_patrol() { wait_onboard "$1" 240 "$2" "event .*arrived\[\($goal_b\)\]"; }
