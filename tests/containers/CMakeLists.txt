@@ -39,3 +39,8 @@ endforeach()
 # The hardened systemd unit for a real vehicle, checked by systemd-analyze when it is there.
 add_test(NAME systemd_unit_verify COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/systemd/verify.sh)
 set_tests_properties(systemd_unit_verify PROPERTIES LABELS deploy SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# The flight-record checker itself, on hand-made records (no containers needed).
+add_test(NAME check_flight_records COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_flight_test.sh
+         ${CMAKE_BINARY_DIR}/tests ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_flight_records PROPERTIES TIMEOUT 60)
