@@ -80,7 +80,8 @@ run_ground() {
     -c 'mkdir -p /var/lib/ama/ground/cache; trap "exit 0" TERM INT; while :; do sleep 3600 & wait $!; done' >/dev/null
 }
 run_vehicle() {
-  local v="$1" link=(--sim --rate "$RATE" --home "$HOME_XY" --no-camera --seed "$(vehicle_index "$v")")
+  local v="$1"
+  local link=(--sim --rate "$RATE" --home "$HOME_XY" --no-camera --seed "$(vehicle_index "$v")")
   [ "$SIM_APART" != 1 ] || link=(--vehicle-link dds --vehicle-domain "$((DOMAIN + 100))")
   # shellcheck disable=SC2046
   podman run $(common_run) --name "$fleet-$v" --hostname "$v" --network "$fleet-air:ip=$(ip_of "$v")" \
@@ -96,7 +97,7 @@ run_vehicle() {
 }
 wait_log() {  # wait_log NAME SECONDS TEXT
   local deadline=$((SECONDS + $2))
-  until podman logs "$fleet-$1" 2>&1 | grep -q -- "$3"; do
+  until podman logs "$fleet-$1" 2>&1 | grep -c -- "$3" >/dev/null; do
     [ "$SECONDS" -lt "$deadline" ] || { podman logs "$fleet-$1" 2>&1 | tail -n 20 >&2; die "$fleet-$1: no '$3' within $2 s"; }
     sleep 0.2
   done
@@ -105,7 +106,7 @@ ground() { podman exec "$fleet-ground" ama-ground "$@"; }
 # Prints each line of standard input with the seconds since $1 (bash's $EPOCHREALTIME) in front.
 stamp() { local t0="$1" line; while IFS= read -r line; do printf '%8.3f %s\n' "$(bc_sub "$EPOCHREALTIME" "$t0")" "$line"; done; }
 bc_sub() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
-sees_vehicle() { ground watch --vehicle "$1" --duration "${2:-4}" --quiet-position 2>&1 | grep -q "status "; }
+sees_vehicle() { ground watch --vehicle "$1" --duration "${2:-4}" --quiet-position 2>&1 | grep -c "status " >/dev/null; }
 
 cmd_up() {
   local n=2 mission="$root/deploy/missions/s1_patrol.json" rate=10 sim_apart=0

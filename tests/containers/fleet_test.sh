@@ -75,7 +75,8 @@ send() {
   done
   if [ "$what" = update ]; then for v in "$@"; do grep -q "^$v .*hot-swapped .* on $v" <<<"$o" || fail "$v: not hot-swapped"; done; fi
 }
-# Stops vehicle $1 (its onboard writes flight.json), checks the record with --updates $2, starts it again.
+# Stops vehicle $1 (its onboard writes flight.json), checks the record with --updates $2, starts it
+# again (a fresh simulator: full battery for the next scenario; the state directory stays).
 check_record() {
   local v="$1" n="$2" rec="$out/$3-$1-flight.json"
   "$fleet_sh" stop "$v"
@@ -136,6 +137,7 @@ case "$step" in
     done
     "$fleet_sh" loss 0
     check_record uav1 2 loss
+    check_record uav2 2 loss
     echo "containers loss: 2 passed, 0 failed"
     ;;
 
@@ -157,7 +159,7 @@ case "$step" in
     "$fleet_sh" link uav1 up
     t_up=$(now)
     flown="$(podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" | grep -c "event .*arrived\[" || true)"
-    podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" | grep -q "ground link lost" || fail "uav1 did not notice the partition"
+    podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" | grep -c "ground link lost" >/dev/null || fail "uav1 did not notice the partition"
     [ "$flown" -ge 2 ] || fail "uav1 did not fly on during the partition ($flown arrivals)"
     figure "partition_arrivals_on_board $flown (15 s link down)"
     # Status resumes: the first line the ground prints after the link came back.
@@ -219,7 +221,7 @@ case "$step" in
     "$fleet_sh" start ground
     for v in $VEHICLES; do
       deadline=$((SECONDS + 60))
-      until "$fleet_sh" ground watch --vehicle "$v" --duration 3 --quiet-position 2>&1 | grep -q "status"; do
+      until "$fleet_sh" ground watch --vehicle "$v" --duration 3 --quiet-position 2>&1 | grep -c "status" >/dev/null; do
         [ "$SECONDS" -lt "$deadline" ] || fail "the restarted ground does not see $v"
       done
     done
@@ -233,7 +235,7 @@ case "$step" in
   down)
     "$fleet_sh" down --volumes || true
     [ -f "$figures" ] && { echo "== figures"; cat "$figures"; }
-    if podman ps -a --format '{{.Names}}' | grep -q "^$fleet-"; then fail "containers of $fleet left"; fi
+    if podman ps -a --format "{{.Names}}" | grep -c "^$fleet-" >/dev/null; then fail "containers of $fleet left"; fi
     ;;
   *) echo "unknown step $step"; exit 2 ;;
 esac
