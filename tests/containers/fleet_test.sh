@@ -105,7 +105,7 @@ case "$step" in
     fi
     "$src/deploy/containers/build-images.sh" --bin "$bin" --tag "$tag" | tee "$out/images.txt"
     figure "images_build $(since "$t0") s"
-    grep -E "ama-(base|runtime|ground|onboard|sim)" "$out/images.txt" | sed 's/^localhost\//image_size /' | tee -a "$figures"
+    grep -E "^localhost/ama-(base|runtime|ground|onboard|sim):" "$out/images.txt" | sed 's/^localhost\//image_size /' | tee -a "$figures"
     ;;
 
   up)
@@ -147,8 +147,8 @@ case "$step" in
     wait_old_patrol uav1 "$m1"
     # The ground watches uav1 throughout; each line it prints is stamped on arrival.
     t0=$(now)
-    ( "$fleet_sh" ground watch --vehicle uav1 --duration 120 --position-period 1 2>&1 |
-        while IFS= read -r l; do printf '%s %s\n' "$EPOCHREALTIME" "$l"; done > "$out/partition-watch.log" ) &
+    ( "$fleet_sh" ground watch --vehicle uav1 --duration 40 --position-period 1 2>&1 |
+        while IFS= read -r l; do printf '%s %s\n' "$EPOCHREALTIME" "$l"; done > "$out/partition-watch.log" ) >/dev/null 2>&1 &
     watch_pid=$!
     trap 'kill $watch_pid 2>/dev/null || true' EXIT
     sleep 3
@@ -174,7 +174,7 @@ case "$step" in
     wait_onboard uav1 60 "$mark" "ground link back"
     send update part uav1
     wait_new_patrol uav1 "$m1"
-    kill "$watch_pid" 2>/dev/null || true
+    wait "$watch_pid" || true
     check_record uav1 1 partition
     echo "containers partition: 1 passed, 0 failed"
     ;;
@@ -203,7 +203,7 @@ case "$step" in
              nsenter -t "$grid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60)" ||
       fail "START not accepted: $ack"
     echo "$ack"
-    grep -q "resuming update" <<<"$ack" || fail "START does not resume the stored update: $ack"
+    grep -q "resumed update" <<<"$ack" || fail "START does not resume the stored update: $ack"
     wait_onboard uav2 120 "$m2" "hot_swap\|hot-swap"
     t_resumed=$(since "$t0")
     wait_new_patrol uav2 "$m2"

@@ -29,7 +29,11 @@ int main(int argc, char** argv) {
     const auto out = station.command(*kind, vehicle, timeout);
     switch (out.result) {
       case ama::station::UploadResult::accepted:
-        std::cout << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
+      {
+        // A CommandAck carries what the vehicle did in its reason field, accepted or not.
+        const std::string& what = out.detail.empty() ? out.reason : out.detail;
+        std::cout << "accepted by " << vehicle << (what.empty() ? "" : ": " + what) << "\n";
+      }
         return 0;
       case ama::station::UploadResult::rejected:
         std::cout << "rejected by " << vehicle << ": " << out.reason << "\n";
