@@ -88,11 +88,14 @@ run_vehicle() {
     --volume "$fleet-$v:/var/lib/ama" $(dds_mounts) --env "CYCLONEDDS_URI=$(dds_uri "$v")" \
     "localhost/ama-onboard:$TAG" --vehicle "$v" --state-dir "/var/lib/ama/$v" --domain "$DOMAIN" "${link[@]}" >/dev/null
   if [ "$SIM_APART" = 1 ]; then
+    # The simulator beside the onboard, in its network namespace (the vehicle link stays on board),
+    # paced at the fleet's rate, with the launch point in the world file.
     podman rm -f "$fleet-$v-sim" >/dev/null 2>&1 || true
     # shellcheck disable=SC2046
     podman run $(common_run) --name "$fleet-$v-sim" --network "container:$fleet-$v" \
-      --env "CYCLONEDDS_URI=$(dds_uri "$v")" $(dds_mounts) "localhost/ama-sim:$TAG" \
-      serve --vehicle "$v" --domain "$((DOMAIN + 100))" --home "$HOME_XY" >/dev/null
+      --env "CYCLONEDDS_URI=$(dds_uri "$v")" $(dds_mounts) -v "$dir/world.json:/etc/ama/world.json:ro" \
+      "localhost/ama-sim:$TAG" serve --vehicle "$v" --domain "$((DOMAIN + 100))" --rate "$RATE" \
+      --seed "$(vehicle_index "$v")" --world /etc/ama/world.json --quiet >/dev/null
   fi
 }
 wait_log() {  # wait_log NAME SECONDS TEXT
@@ -191,6 +194,8 @@ OLD_CONTROLLER="$old"
 UPDATE_CONTROLLER="$upd"
 EOF
   load_env
+  sed "s/\"home\": *\[[^]]*\]/\"home\": [$HOME_XY, 0]/" "$root/sim/worlds/default.json" > "$dir/world.json"
+  chmod a+r "$dir/world.json"
   for v in $VEHICLES; do run_vehicle "$v"; done
   for v in $VEHICLES; do wait_log "$v" 60 "on DDS domain"; done
   for v in $VEHICLES; do

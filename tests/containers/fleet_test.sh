@@ -191,6 +191,7 @@ case "$step" in
     t0=$(now)
     "$fleet_sh" kill uav2
     "$fleet_sh" start uav2
+    t_container=$(since "$t0")
     (cd "$vol" && sha256sum --quiet -c "$out/kill-before.sha256") || fail "the state directory changed across the kill"
     (cd "$vol" && find . -type f ! -name flight.json | sort | sed 's/^/  /')
     o="$("$fleet_sh" ground watch --vehicle uav2 --duration 4 --quiet-position 2>&1)"
@@ -207,7 +208,7 @@ case "$step" in
     wait_onboard uav2 120 "$m2" "hot_swap\|hot-swap"
     t_resumed=$(since "$t0")
     wait_new_patrol uav2 "$m2"
-    figure "kill_recovery $t_seen s to the restarted vehicle seen by the ground, $t_resumed s to the stored update hot-swapped again after START"
+    figure "kill_recovery $t_container s to a new onboard container on the volume, $t_seen s to it seen by the ground, $t_resumed s to the stored update hot-swapped again after START"
     check_record uav2 1 kill
     echo "containers kill: 1 passed, 0 failed"
     ;;
