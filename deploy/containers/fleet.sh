@@ -257,8 +257,8 @@ cmd_stop_kill() {
   else
     podman stop -t 30 "$fleet-$t" >/dev/null
   fi
-  podman rm -f "$fleet-$t" >/dev/null
   [ "$t" = ground ] || [ "$SIM_APART" != 1 ] || podman rm -f "$fleet-$t-sim" >/dev/null 2>&1 || true
+  podman rm -f "$fleet-$t" >/dev/null
   say "$fleet-$t $([ "$how" = kill ] && echo killed || echo stopped) (volume $fleet-$t kept)"
 }
 
@@ -317,7 +317,8 @@ cmd_down() {
   local volumes=0
   [ "${1:-}" != --volumes ] || volumes=1
   local c
-  for c in $(podman ps -a --filter "label=ama.fleet=$fleet" --format '{{.Names}}'); do
+  # Simulators first: they live in their vehicle's network namespace.
+  for c in $(podman ps -a --filter "label=ama.fleet=$fleet" --format '{{.Names}}' | sort -r); do
     podman rm -f -t 5 "$c" >/dev/null
   done
   podman network rm -f "$fleet-air" >/dev/null 2>&1 || true
