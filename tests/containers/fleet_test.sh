@@ -35,6 +35,10 @@ case "$step" in
   images)
     rm -f "$skip_file" "$figures"
     if [ "$(id -u)" -ne 0 ]; then echo "podman runs as root here; not root" > "$skip_file"; skip "$(cat "$skip_file")"; fi
+    if ldd "$bin/ama-onboard" | grep -c 'libasan\|libubsan' >/dev/null; then
+      echo "sanitizer build: the images take binaries without the sanitizer runtimes (the default preset runs these tests)" > "$skip_file"
+      skip "$(cat "$skip_file")"
+    fi
     if ! "$src/deploy/install-deps.sh" "$src/deploy/containers/host-packages.txt"; then
       echo "the container host packages (deploy/containers/host-packages.txt) cannot be installed" > "$skip_file"
       skip "$(cat "$skip_file")"
