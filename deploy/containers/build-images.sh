@@ -107,26 +107,35 @@ cp "$here/runtime-packages.txt" "$work/runtime/"
 podman build --layers --quiet --network host -f "$here/Containerfile.runtime" -t localhost/ama-runtime:bookworm \
   "$work/runtime" > "$work/runtime.log" 2>&1 || { tail -n 30 "$work/runtime.log" >&2; exit 1; }
 
-# The application images: the stripped binaries (and, for the ground, the mission files).
-for app in ground onboard sim; do
-  step "ama-$app:$tag"
-  ctx="$work/ctx-$app"
+# The application images, one after the other (side by side is slower with vfs): the stripped binaries (and, for the ground, the
+# mission files), one layer on top of the runtime image (no intermediate layers: with vfs each one
+# is a full copy). Each is checked: every library its binary needs is there, and it runs.
+build_app() {
+  local app="$1" ctx="$work/ctx-$1" check
   mkdir -p "$ctx"
   strip --strip-unneeded -o "$ctx/ama-$app" "$bin/ama-$app"
   [ "$app" != ground ] || cp -r "$root/deploy/missions" "$ctx/missions"
-  # One layer on top of the runtime image (no intermediate layers: with vfs each one is a full copy).
   podman build --layers=false --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
-    > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; exit 1; }
-  # Every library the binary needs is in the image (the package list is complete), and it runs.
+    > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; return 1; }
   if ! check="$(podman run --rm --network none --entrypoint /bin/sh "localhost/ama-$app:$tag" -c \
       "! ldd /usr/local/bin/ama-$app | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
     echo "build-images: ama-$app does not run in its image (missing libraries go in runtime-packages.txt):" >&2
     echo "$check" >&2
-    exit 1
+    return 1
   fi
+}
+replaced=()
+for app in ground onboard sim; do
+  step "ama-$app:$tag"
+  old_id="$(podman image inspect -f '{{.Id}}' "localhost/ama-$app:$tag" 2>/dev/null || true)"
+  [ -z "$old_id" ] || replaced+=("$old_id")
+  build_app "$app"
 done
 step "images built in $((SECONDS - t_start)) s; removing the ones they replace"
-podman image prune -f > /dev/null 2>&1 || true
+for id in "${replaced[@]}"; do
+  # Only the images this run replaced, and only once nothing names them any more.
+  [ -n "$(podman image inspect -f '{{.RepoTags}}' "$id" 2>/dev/null | tr -d '[]')" ] || podman rmi -f "$id" >/dev/null 2>&1 || true
+done
 step "done in $((SECONDS - t_start)) s"
 podman image ls --format '{{.Repository}}:{{.Tag}} {{.Size}}' | grep -E '/ama-(base|runtime|ground|onboard|sim):' |
   grep -E ":bookworm |:$tag " | sort
