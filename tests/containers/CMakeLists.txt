@@ -43,4 +43,4 @@ set_tests_properties(systemd_unit_verify PROPERTIES LABELS deploy SKIP_RETURN_CO
 # The flight-record checker itself, on hand-made records (no containers needed).
 add_test(NAME check_flight_records COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_flight_test.sh
          ${CMAKE_BINARY_DIR}/tests ${PROJECT_SOURCE_DIR})
-set_tests_properties(check_flight_records PROPERTIES TIMEOUT 60)
+set_tests_properties(check_flight_records PROPERTIES LABELS deploy TIMEOUT 60)

@@ -5,8 +5,9 @@
 #   time to ack        deploy and update of both vehicles at 0, 20 and 50 % UDP loss on the ground's
 #                      link: from "synthesised and verified" (the ground starts publishing) to the ack
 #   partition resume   uav1's link down 15 s mid-flight, then up: until the next line the ground prints
+#   ground restart     the ground container killed and made again: until it hears uav1
 #   kill recovery      podman kill of uav2 after an update, new container on the same volume, START:
-#                      until the ground hears it, and until the stored update is hot-swapped again
+#                      until the ground hears it; from START to the stored update hot-swapped again
 # Prints the median, minimum and maximum of each (wall-clock seconds; CPU is shared with the host).
 # usage: tests/containers/fleet_bench.sh [RUNS] [BUILD_DIR]   (default 3, build/default; images built
 #        with deploy/containers/build-images.sh --tag bench first, from BUILD_DIR/bin)
@@ -35,6 +36,11 @@ for run in $(seq 1 "$runs"); do
     send update "loss$pct" uav1 uav2 >/dev/null
   done
   "$fleet_sh" loss 0 >/dev/null
+  # Ground container killed and made again.
+  t0=$(now)
+  "$fleet_sh" kill ground >/dev/null; "$fleet_sh" start ground >/dev/null
+  figure "ground_container $(since "$t0")"
+  figure "ground_seen_uav1 $(status_seen_after uav1 "$t0")"
   # Partition of uav1 while the ground watches it.
   ( "$fleet_sh" ground watch --vehicle uav1 --duration 30 --position-period 1 2>&1 |
       while IFS= read -r l; do printf '%s %s\n' "$EPOCHREALTIME" "$l"; done > "$out/watch.log" ) >/dev/null 2>&1 &
@@ -52,14 +58,14 @@ for run in $(seq 1 "$runs"); do
   t0=$(now)
   "$fleet_sh" kill uav2 >/dev/null; "$fleet_sh" start uav2 >/dev/null
   figure "kill_container $(since "$t0")"
-  until "$fleet_sh" ground watch --vehicle uav2 --duration 2 --quiet-position 2>&1 | grep -c "status" >/dev/null; do :; done
-  figure "kill_seen $(since "$t0")"
+  figure "kill_seen $(status_seen_after uav2 "$t0")"
   m2=$(log_lines uav2)
   pid="$(podman inspect -f '{{.State.Pid}}' "$fleet-ground")"
+  t0=$(now)
   CYCLONEDDS_URI="file://$out/fleet/dds/ground.xml,file://$out/fleet/dds/tuning.xml" \
     nsenter -t "$pid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60 >/dev/null
   wait_onboard uav2 60 "$m2" "hot_swap"
-  figure "kill_resumed $(since "$t0")"
+  figure "kill_start_to_swap $(since "$t0")"
   "$fleet_sh" down --volumes >/dev/null
 done
 

@@ -54,3 +54,14 @@ check_record() {
   "$fleet_sh" start "$v"
 }
 
+# Prints the seconds from $2 (an $EPOCHREALTIME) to the first status line of vehicle $1 that the
+# ground prints (watching again and again, up to 60 s); fails if none comes.
+status_seen_after() {
+  local v="$1" t0="$2" deadline=$((SECONDS + 60)) t=""
+  while [ -z "$t" ]; do
+    [ "$SECONDS" -lt "$deadline" ] || fail "the ground does not hear $v"
+    t="$("$fleet_sh" ground watch --vehicle "$v" --duration 5 --quiet-position 2>&1 |
+         while IFS= read -r l; do case "$l" in *status*) echo "$EPOCHREALTIME"; break ;; esac; done || true)"
+  done
+  awk -v a="$t" -v b="$t0" 'BEGIN { printf "%.1f", a - b }'
+}

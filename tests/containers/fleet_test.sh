@@ -144,21 +144,22 @@ case "$step" in
     t_container=$(since "$t0")
     (cd "$vol" && sha256sum --quiet -c "$out/kill-before.sha256") || fail "the state directory changed across the kill"
     (cd "$vol" && find . -type f ! -name flight.json | sort | sed 's/^/  /')
-    o="$("$fleet_sh" ground watch --vehicle uav2 --duration 4 --quiet-position 2>&1)"
-    t_seen=$(since "$t0")
+    t_seen=$(status_seen_after uav2 "$t0")
+    o="$("$fleet_sh" ground watch --vehicle uav2 --duration 3 --quiet-position 2>&1)"
     grep -q "status" <<<"$o" || fail "the restarted uav2 is not seen: $o"
     grep -q "load error\|ignored" <<<"$o" && fail "the restarted onboard reports a load problem: $o"
     m2=$(log_lines uav2)
     grid=$(podman inspect -f '{{.State.Pid}}' "$fleet-ground")
+    t_start=$(now)
     ack="$(CYCLONEDDS_URI="file://$out/fleet/dds/ground.xml,file://$out/fleet/dds/tuning.xml" \
              nsenter -t "$grid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60)" ||
       fail "START not accepted: $ack"
     echo "$ack"
     grep -q "resumed update" <<<"$ack" || fail "START does not resume the stored update: $ack"
     wait_onboard uav2 120 "$m2" "hot_swap\|hot-swap"
-    t_resumed=$(since "$t0")
+    t_resumed=$(since "$t_start")
     wait_new_patrol uav2 "$m2"
-    figure "kill_recovery $t_container s to a new onboard container on the volume, $t_seen s to it seen by the ground, $t_resumed s to the stored update hot-swapped again after START"
+    figure "kill_recovery $t_container s to a new onboard container on the volume, $t_seen s to it heard by the ground; START to the stored update hot-swapped again $t_resumed s"
     check_record uav2 1 kill
     echo "containers kill: 1 passed, 0 failed"
     ;;
@@ -170,13 +171,10 @@ case "$step" in
     t0=$(now)
     "$fleet_sh" kill ground
     "$fleet_sh" start ground
-    for v in $VEHICLES; do
-      deadline=$((SECONDS + 60))
-      until "$fleet_sh" ground watch --vehicle "$v" --duration 3 --quiet-position 2>&1 | grep -c "status" >/dev/null; do
-        [ "$SECONDS" -lt "$deadline" ] || fail "the restarted ground does not see $v"
-      done
-    done
-    figure "ground_restart $(since "$t0") s to the new ground container seeing both vehicles"
+    t_container=$(since "$t0")
+    seen=""
+    for v in $VEHICLES; do seen+=" $v $(status_seen_after "$v" "$t0") s"; done
+    figure "ground_restart $t_container s to a new ground container on its volume; heard again:$seen"
     send update ground uav1
     wait_new_patrol uav1 "$m1"
     check_record uav1 1 ground_restart
