@@ -10,6 +10,8 @@
 #   up              the fleet: ground + uav1 + uav2, S1 patrol mission
 #   flights         deploy to both, update both in flight; both records checked
 #   loss            20 % then 50 % UDP loss on the ground's link: deploy and update get through
+#                   (every deploy goes to a vehicle on the ground: a deploy in flight starts the
+#                   controller at its initial state wherever the vehicle is)
 #   partition       uav1's link down for 15 s mid-flight: it flies on, status resumes
 #   kill            podman kill of uav2 after an update; same volume, START: controller and update resume
 #   ground_restart  the ground container killed and made again while uav1 flies: sees it, updates it
@@ -77,6 +79,8 @@ case "$step" in
     ;;
 
   loss)
+    # Each round ends with both records checked and both vehicles started again on the ground: a
+    # deploy goes to a vehicle on the ground, never to one flying another mission.
     for pct in 20 50; do
       "$fleet_sh" loss "$pct"
       m1=$(log_lines uav1); m2=$(log_lines uav2)
@@ -84,11 +88,11 @@ case "$step" in
       wait_old_patrol uav1 "$m1"; wait_old_patrol uav2 "$m2"
       send update "loss$pct" uav1 uav2
       wait_new_patrol uav1 "$m1"; wait_new_patrol uav2 "$m2"
+      check_record uav1 1 "loss$pct"
+      check_record uav2 1 "loss$pct"
     done
     "$fleet_sh" loss 0
-    check_record uav1 2 loss
-    check_record uav2 2 loss
-    echo "containers loss: 2 passed, 0 failed"
+    echo "containers loss: 4 passed, 0 failed"
     ;;
 
   partition)
