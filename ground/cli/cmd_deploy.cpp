@@ -86,7 +86,7 @@ int run_deploy(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration reg{ama::cli::Command{
     "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
-    "usage: ama-ground deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--cache DIR]\n"
+    "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--cache DIR]\n"
     "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
     "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
     "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"

@@ -47,7 +47,7 @@ int run_discretize(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kDiscretize{ama::cli::Command{
     "discretize", "turn a mission file (grid, regions, no-fly zones, goals) into a model and its modules",
-    "usage: ama-ground discretize MISSION.json -o DIR\n"
+    "discretize MISSION.json -o DIR\n"
     "  Writes DIR/model.lts (the drone on the grid, the mission's controllerSpec and controller, and,\n"
     "  when the file has an update, the mapping environment and the updatingController) and\n"
     "  DIR/modules.json (the hybrid modules and which actions they perform). See docs/discretizer.md.",

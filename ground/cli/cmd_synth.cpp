@@ -141,7 +141,7 @@ int run_synth(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kSynth{ama::cli::Command{
     "synth", "synthesise the controllers of a model (GR(1), safety) and verify them",
-    "usage: ama-ground synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
+    "synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
     "DEPLOYED.json]\n"
     "  Synthesises every `controller` / `heuristic` definition of FILE (or only NAME), prints\n"
     "  realizable or unrealizable (with the reason), game and controller sizes, time and peak memory.\n"

@@ -124,7 +124,7 @@ int run_update(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration reg{ama::cli::Command{
     "update", "synthesise an update against the controller a vehicle runs, publish it, wait for the hot-swap",
-    "usage: ama-ground update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
+    "update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
     "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
     "  Reads the running controller's id and hash from the vehicle's status, takes that controller\n"
     "  from the cache (written by `ama-ground deploy`; --cache, $AMA_CACHE, ~/.cache/ama), synthesises\n"

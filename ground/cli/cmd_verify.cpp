@@ -63,7 +63,7 @@ int run_verify(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kVerify{ama::cli::Command{
     "verify", "check a controller file against a model's controller definition",
-    "usage: ama-ground verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
+    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
     "  Composes the controller with the environment of NAME's definition and checks: no ERROR,\n"
     "  no deadlock, no blocked uncontrollable action, every cycle that meets all assumptions meets\n"
     "  all guarantees. For an `updatingController` NAME, CONTROLLER_FILE is an update file: C_u is\n"

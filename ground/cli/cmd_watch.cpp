@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -119,7 +120,9 @@ int run_watch(const std::vector<std::string>& argv) {
   double next_position = 0.0;
   bool done = false;
   ama::station::VehicleMonitor::Handlers h;
+  bool heard = false;
   h.on_status = [&](const ama::station::VehicleStatus& s) {
+    heard = true;
     if (s.mode == ama::station::OnboardMode::fallback) segment = ama::viewer::PathSegment::fallback;
     if (s.mode == ama::station::OnboardMode::done) done = true;
     const bool changed = !last || last->mode != s.mode || last->controller_id != s.controller_id ||
@@ -136,6 +139,7 @@ int run_watch(const std::vector<std::string>& argv) {
     last = s;
   };
   h.on_event = [&](const ama::station::VehicleEvent& e) {
+    heard = true;
     if (e.action == "beginUpdate") segment = ama::viewer::PathSegment::update;
     if (e.action == "startNewSpec") segment = ama::viewer::PathSegment::new_mission;
     if (png && marks.count(e.action.substr(0, e.action.find_first_of("[."))))
@@ -146,6 +150,7 @@ int run_watch(const std::vector<std::string>& argv) {
     std::fflush(stdout);
   };
   h.on_telemetry = [&](const ama::station::VehicleTelemetry& t) {
+    heard = true;
     if (png) plot.path.push_back({t.position[0], t.position[1], segment});
     if (args.flag("--quiet-position") || t.time < next_position) return;
     next_position = t.time + position_period;
@@ -157,8 +162,13 @@ int run_watch(const std::vector<std::string>& argv) {
   // SIGINT / SIGTERM end the watch normally (the picture is still written).
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  bool told_unheard = false;
   while (!g_stop.load() && (duration == 0.0 || elapsed() < duration)) {
     monitor.poll(std::chrono::milliseconds(100), h);
+    if (!heard && !told_unheard && elapsed() >= 10.0) {  // watching until interrupted: say so once
+      std::cerr << "ama-ground watch: no vehicle " << vehicle << " heard yet (10 s); still listening\n";
+      told_unheard = true;
+    }
     if (done && args.flag("--until-done")) break;
   }
   if (png) {
@@ -169,12 +179,17 @@ int run_watch(const std::vector<std::string>& argv) {
     }
     std::cout << "trajectory picture (" << plot.path.size() << " samples): " << *png << "\n";
   }
-  return last ? 0 : 4;
+  if (!heard) {
+    std::cerr << "ama-ground watch: no vehicle " << vehicle << " heard in " << std::fixed << std::setprecision(1)
+              << elapsed() << " s (no status, event or position on domain " << ama::cli_domain(args) << ")\n";
+    return 4;
+  }
+  return 0;
 }
 
 const ama::cli::Registration reg{ama::cli::Command{
     "watch", "show a vehicle's status, discrete events and position live",
-    "usage: ama-ground watch --vehicle ID [--duration S] [--domain N] [--position-period S] [--quiet-position]\n"
+    "watch --vehicle ID [--duration S] [--domain N] [--position-period S] [--quiet-position]\n"
     "                        [--until-done] [--png FILE --modules modules.json [--no-fly-old CELLS] [--no-fly-new "
     "CELLS]\n"
     "                        [--marks NAMES]]\n"
@@ -185,7 +200,7 @@ const ama::cli::Registration reg{ama::cli::Command{
     "  grid_motion module of modules.json, with the no-fly cells (comma-separated lists) hatched,\n"
     "  and a square where each action named in --marks happened (comma-separated base names,\n"
     "  default grab,release,red_found; \"\" for none), listed per cell with their counts.\n"
-    "  Exit 0 when the vehicle was heard, 4 when not.",
+    "  Exit 0 when the vehicle was heard, 4 when not (\"no vehicle ID heard\" is printed).",
     run_watch}};
 
 }  // namespace

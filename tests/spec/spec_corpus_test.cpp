@@ -10,6 +10,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "ama/lts/model.hpp"
 #include "ama/lts/operators.hpp"
@@ -197,6 +199,29 @@ TEST(SpecBad, MalformedModelsGiveLocatedErrors) {
     EXPECT_NE(run.out.find(": error: "), std::string::npos) << run.out;
   }
   EXPECT_GE(files, 15);
+}
+
+// END, STOP and ERROR cannot name a local process: an error at the line and column of the name.
+TEST(SpecBad, ReservedLocalNamesAreLocatedErrors) {
+  struct Want {
+    std::string file;
+    int line, column;
+    std::string text;
+  };
+  const std::vector<Want> want{{"local_named_end.lts", 2, 3, "'END' is a reserved process name"},
+                               {"local_named_error.lts", 2, 3, "'ERROR' is a reserved process name"}};
+  for (const auto& w : want) {
+    auto m = ama::lts::compile_model_file(kHere / "bad" / w.file);
+    for (const auto& d : m.definitions()) (void)m.lts(d.name);
+    bool found = false;
+    std::string all;
+    for (const auto& d : m.diagnostics()) {
+      all += std::to_string(d.location.line) + ":" + std::to_string(d.location.column) + " " + d.message + "\n";
+      found = found || (d.severity == ama::spec::Severity::error && d.location.line == w.line &&
+                        d.location.column == w.column && d.message.find(w.text) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << w.file << ": want " << w.line << ":" << w.column << " " << w.text << "; got\n" << all;
+  }
 }
 
 // The names inside an updatingController block are checked when the model is read, each at its

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -64,6 +65,40 @@ TEST(SynthCli, ModelErrorsExitOne) {
   EXPECT_EQ(run("synth " + bad.string()).status, 1);
   EXPECT_EQ(run("synth " + corpus("realizable/GR1Test45.lts") + " --controller NoSuch").status, 1);
   fs::remove(bad);
+}
+
+}  // namespace
+
+namespace {
+
+// Every subcommand listed by `ama-ground --help` prints its usage once, starting "usage: ama-ground SUB ".
+TEST(GroundCli, EverySubcommandHelpPrintsUsageOnce) {
+  const auto top = ama::test::run_ground("--help", "2>&1");
+  ASSERT_EQ(top.status, 0) << top.out;
+  const auto list_at = top.out.find("commands:\n");
+  ASSERT_NE(list_at, std::string::npos) << top.out;
+  std::vector<std::string> subs;
+  std::size_t pos = list_at + 10;
+  while (pos < top.out.size() && top.out.compare(pos, 2, "  ") == 0) {
+    const auto start = pos + 2;
+    const auto end = top.out.find(' ', start);
+    subs.push_back(top.out.substr(start, end - start));
+    pos = top.out.find('\n', pos) + 1;
+  }
+  ASSERT_GE(subs.size(), 10U) << top.out;
+  for (const auto& sub : subs) {
+    const auto r = ama::test::run_ground(sub + " --help", "2>&1");
+    EXPECT_EQ(r.status, 0) << sub << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("usage: ama-ground " + sub + " ", 0), 0U) << sub << ": " << r.out;
+    EXPECT_EQ(r.out.find("usage:", 1), std::string::npos) << sub << " prints its usage twice: " << r.out;
+  }
+}
+
+// `watch` of a vehicle nobody runs says so and exits 4 when its duration is over.
+TEST(GroundCli, WatchWithNoVehicleHeardSaysSo) {
+  const auto r = ama::test::run_ground("watch --vehicle nobody-here --duration 1 --domain 217", "2>&1");
+  EXPECT_EQ(r.status, 4) << r.out;
+  EXPECT_NE(r.out.find("no vehicle nobody-here heard in"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -5,69 +5,95 @@
 #include <set>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
+
 namespace ama::discretizer {
 namespace {
 
 using nlohmann::json;
 
-struct Bad {
-  std::string why;
-};
+using ama::json_input::InputError;
+using ama::json_input::JsonAt;
 
-double number(const json& j, const char* key, double fallback) {
-  auto it = j.find(key);
-  if (it == j.end()) return fallback;
-  if (!it->is_number()) throw Bad{std::string("'") + key + "' must be a number"};
-  return it->get<double>();
-}
+std::string grid_text(const Mission& m) { return std::to_string(m.columns) + "x" + std::to_string(m.rows) + " grid"; }
 
-std::vector<std::uint32_t> cells_of(const json& v, const Mission& m, const std::string& what) {
+std::vector<std::uint32_t> cells_of(const JsonAt& v, const Mission& m) {
   std::vector<std::uint32_t> out;
-  auto add = [&](std::int64_t c) {
-    if (c < 0 || c >= static_cast<std::int64_t>(m.cells()))
-      throw Bad{what + ": cell " + std::to_string(c) + " is outside the " + std::to_string(m.columns) + "x" +
-                std::to_string(m.rows) + " grid"};
-    out.push_back(static_cast<std::uint32_t>(c));
-  };
-  if (v.is_array()) {
-    for (const auto& c : v) {
-      if (!c.is_number_integer()) throw Bad{what + ": cells must be integers"};
-      add(c.get<std::int64_t>());
+  const auto last = static_cast<std::int64_t>(m.cells()) - 1;
+  if (v.json().is_array()) {
+    for (const auto& c : v.elements()) {
+      if (!c.json().is_number_integer()) c.fail("a cell must be an integer");
+      if (c.json().get<std::int64_t>() < 0 || c.json().get<std::int64_t>() > last)
+        c.fail("cell " + std::to_string(c.json().get<std::int64_t>()) + " is outside the " + grid_text(m));
+      out.push_back(static_cast<std::uint32_t>(c.json().get<std::int64_t>()));
     }
-  } else if (v.is_object() && v.contains("rows") && v.contains("columns")) {
-    const auto& r = v.at("rows");
-    const auto& c = v.at("columns");
-    if (!r.is_array() || r.size() != 2 || !c.is_array() || c.size() != 2)
-      throw Bad{what + ": a rectangle is {\"rows\": [first, last], \"columns\": [first, last]}"};
-    for (auto row = r[0].get<std::int64_t>(); row <= r[1].get<std::int64_t>(); ++row)
-      for (auto col = c[0].get<std::int64_t>(); col <= c[1].get<std::int64_t>(); ++col) {
-        if (row < 0 || col < 0 || row >= m.rows || col >= m.columns)
-          throw Bad{what + ": rectangle leaves the grid"};
-        add(row * m.columns + col);
-      }
+  } else if (v.json().is_object()) {
+    v.keys({"rows", "columns"});
+    const auto r = v.at("rows"), c = v.at("columns");
+    r.array_size(2);
+    c.array_size(2);
+    const auto r0 = r[0].integer(0, m.rows - 1), r1 = r[1].integer(r0, m.rows - 1);
+    const auto c0 = c[0].integer(0, m.columns - 1), c1 = c[1].integer(c0, m.columns - 1);
+    for (auto row = r0; row <= r1; ++row)
+      for (auto col = c0; col <= c1; ++col) out.push_back(static_cast<std::uint32_t>(row * m.columns + col));
   } else {
-    throw Bad{what + ": a region is a list of cells or {\"rows\": [a, b], \"columns\": [c, d]}"};
+    v.fail("a region is a list of cells or {\"rows\": [first, last], \"columns\": [first, last]}");
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-MissionGoals goals_of(const json& j, const Mission& m, const std::string& what, const std::string& default_name) {
+/// Where each region name of the goals was written, for errors that name two places.
+using RegionPaths = std::map<std::string, std::string>;
+
+MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& default_name, RegionPaths& no_fly_at,
+                      RegionPaths& patrol_at) {
   MissionGoals g;
-  g.controller = j.value("controller", default_name);
+  g.controller = j.string_or("controller", default_name);
   for (const char* key : {"patrol", "no_fly"}) {
-    if (!j.contains(key)) continue;
-    if (!j.at(key).is_array()) throw Bad{what + "." + key + " must be a list of region names"};
-    for (const auto& r : j.at(key)) {
-      if (!r.is_string()) throw Bad{what + "." + key + " must be a list of region names"};
-      const auto name = r.get<std::string>();
-      if (!m.regions.count(name)) throw Bad{what + "." + key + ": unknown region '" + name + "'"};
-      (std::string(key) == "patrol" ? g.patrol : g.no_fly).push_back(name);
+    auto list = j.find(key);
+    if (!list) continue;
+    for (const auto& r : list->elements()) {
+      const auto name = r.string();
+      if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
+      if (std::string(key) == "patrol") {
+        g.patrol.push_back(name);
+        patrol_at.emplace(name, r.path());
+      } else {
+        g.no_fly.push_back(name);
+        no_fly_at.emplace(name, r.path());
+      }
     }
   }
-  if (g.patrol.empty()) throw Bad{what + ".patrol: at least one region to patrol"};
+  if (g.patrol.empty()) throw InputError("at least one region to patrol at " + j.path() + ".patrol");
   return g;
+}
+
+/// A goal region every cell of which is inside the no-fly regions of the same goals cannot be met.
+void check_goals_outside_no_fly(const Mission& m, const MissionGoals& g, const RegionPaths& patrol_at,
+                                const RegionPaths& no_fly_at) {
+  for (const auto& p : g.patrol) {
+    std::vector<std::string> covering;
+    bool all = true;
+    for (auto c : m.regions.at(p)) {
+      bool in = false;
+      for (const auto& z : g.no_fly) {
+        const auto& zc = m.regions.at(z);
+        if (std::binary_search(zc.begin(), zc.end(), c)) {
+          in = true;
+          if (std::find(covering.begin(), covering.end(), z) == covering.end()) covering.push_back(z);
+          break;
+        }
+      }
+      all = all && in;
+    }
+    if (!all) continue;
+    std::string zones;
+    for (const auto& z : covering) zones += (zones.empty() ? "" : ", ") + ("'" + z + "' (" + no_fly_at.at(z) + ")");
+    throw InputError("goal region '" + p + "' at " + patrol_at.at(p) + " lies inside no-fly region" +
+                     (covering.size() > 1 ? "s " : " ") + zones + ": it can never be visited");
+  }
 }
 
 bool is_identifier(const std::string& s) {
@@ -81,61 +107,72 @@ std::size_t Mission::free_cells() const { return static_cast<std::size_t>(std::c
 
 Result<Mission> mission_from_json(std::string_view text) {
   try {
-    const json j = json::parse(text.begin(), text.end());
-    if (!j.is_object()) throw Bad{"a mission file is a JSON object"};
+    const json parsed = json::parse(text.begin(), text.end());
+    const JsonAt j(parsed);
+    if (!parsed.is_object()) j.fail("a mission file is a JSON object");
+    j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update"});
     Mission m;
-    m.name = j.value("name", "mission");
-    if (!j.contains("grid") || !j.at("grid").is_object()) throw Bad{"missing 'grid'"};
-    const auto& g = j.at("grid");
-    if (g.contains("origin")) {
-      const auto& o = g.at("origin");
-      if (!o.is_array() || o.size() != 2) throw Bad{"grid.origin must be [x, y]"};
-      m.origin_x = o[0].get<double>();
-      m.origin_y = o[1].get<double>();
+    m.name = j.string_or("name", "mission");
+    const auto g = j.at("grid");
+    g.keys({"origin", "cell_size", "columns", "rows", "altitude", "speed"});
+    if (auto o = g.find("origin")) {
+      o->array_size(2);
+      m.origin_x = (*o)[0].number();
+      m.origin_y = (*o)[1].number();
     }
-    m.cell_size = number(g, "cell_size", 10);
-    if (m.cell_size <= 0) throw Bad{"grid.cell_size must be positive"};
-    const double cols = number(g, "columns", 0), rows = number(g, "rows", 0);
-    if (cols < 1 || rows < 1 || cols * rows > 4'000'000) throw Bad{"grid.columns and grid.rows must be 1 or more (at most 4 million cells)"};
-    m.columns = static_cast<std::uint32_t>(cols);
-    m.rows = static_cast<std::uint32_t>(rows);
-    m.altitude = number(g, "altitude", 10);
-    m.speed = number(g, "speed", 0);
+    m.cell_size = g.number_or("cell_size", 10, 1e-3, 1e6);
+    m.columns = static_cast<std::uint32_t>(g.at("columns").integer(1, 4'000'000));
+    m.rows = static_cast<std::uint32_t>(g.at("rows").integer(1, 4'000'000));
+    if (static_cast<std::uint64_t>(m.columns) * m.rows > 4'000'000)
+      g.fail("a grid has at most 4 million cells (columns x rows)");
+    m.altitude = g.number_or("altitude", 10, 0.5, 10'000);
+    m.speed = g.number_or("speed", 0, 0, 1'000);
     m.free.assign(m.cells(), true);
-    if (j.contains("blocked"))
-      for (auto c : cells_of(j.at("blocked"), m, "blocked")) m.free[c] = false;
-    m.start = static_cast<std::uint32_t>(number(j, "start", 0));
-    if (m.start >= m.cells() || !m.free[m.start]) throw Bad{"start must be a free cell of the grid"};
-    m.takeoff = j.value("takeoff", true);
-    if (j.contains("regions")) {
-      if (!j.at("regions").is_object()) throw Bad{"'regions' must map names to cells"};
-      for (const auto& [name, cells] : j.at("regions").items()) {
-        if (!is_identifier(name)) throw Bad{"region name '" + name + "' must be an identifier (letters, digits, _)"};
-        auto cs = cells_of(cells, m, "regions." + name);
+    if (auto b = j.find("blocked"))
+      for (auto c : cells_of(*b, m)) m.free[c] = false;
+    m.start = static_cast<std::uint32_t>(j.integer_or("start", 0, 0, static_cast<std::int64_t>(m.cells()) - 1));
+    if (!m.free[m.start])
+      throw InputError("start cell " + std::to_string(m.start) + " at $.start is a blocked cell ($.blocked)");
+    m.takeoff = j.boolean_or("takeoff", true);
+    if (auto rs = j.find("regions")) {
+      for (const auto& [name, cells] : rs->members()) {
+        if (!is_identifier(name)) cells.fail("region name '" + name + "' must be an identifier (letters, digits, _)");
+        auto cs = cells_of(cells, m);
         cs.erase(std::remove_if(cs.begin(), cs.end(), [&](std::uint32_t c) { return !m.free[c]; }), cs.end());
-        if (cs.empty()) throw Bad{"regions." + name + " has no free cell"};
+        if (cs.empty()) cells.fail("region '" + name + "' has no free cell (all its cells are in $.blocked)");
         m.regions[name] = std::move(cs);
       }
     }
-    if (!j.contains("mission")) throw Bad{"missing 'mission'"};
-    m.mission = goals_of(j.at("mission"), m, "mission", "Mission");
-    if (j.contains("update")) {
-      const auto& u = j.at("update");
+    RegionPaths no_fly_at, patrol_at;
+    const auto mission = j.at("mission");
+    mission.keys({"controller", "patrol", "no_fly"});
+    m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
+    for (const auto& z : m.mission.no_fly) {
+      const auto& zc = m.regions.at(z);
+      if (std::binary_search(zc.begin(), zc.end(), m.start))
+        throw InputError("start cell " + std::to_string(m.start) + " at $.start is inside no-fly region '" + z +
+                         "' (" + no_fly_at.at(z) + ")");
+    }
+    check_goals_outside_no_fly(m, m.mission, patrol_at, no_fly_at);
+    if (auto u = j.find("update")) {
+      u->keys({"name", "controller", "patrol", "no_fly", "transition_no_fly", "always_under_a_mission"});
       MissionUpdate up;
-      up.name = u.value("name", "Update");
-      up.goals = goals_of(u, m, "update", "NewMission");
-      if (u.contains("transition_no_fly"))
-        for (const auto& r : u.at("transition_no_fly")) {
-          const auto name = r.get<std::string>();
-          if (!m.regions.count(name)) throw Bad{"update.transition_no_fly: unknown region '" + name + "'"};
+      up.name = u->string_or("name", "Update");
+      RegionPaths new_no_fly_at, new_patrol_at;
+      up.goals = goals_of(*u, m, "NewMission", new_no_fly_at, new_patrol_at);
+      check_goals_outside_no_fly(m, up.goals, new_patrol_at, new_no_fly_at);
+      if (auto t = u->find("transition_no_fly"))
+        for (const auto& r : t->elements()) {
+          const auto name = r.string();
+          if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
           up.transition_no_fly.push_back(name);
         }
-      up.always_under_a_mission = u.value("always_under_a_mission", false);
+      up.always_under_a_mission = u->boolean_or("always_under_a_mission", false);
       m.update = std::move(up);
     }
     return m;
-  } catch (const Bad& b) {
-    return Failure{b.why};
+  } catch (const InputError& e) {
+    return Failure{e.what()};
   } catch (const std::exception& e) {
     return Failure{std::string("malformed mission file: ") + e.what()};
   }

@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "ama/common/controller_file.hpp"
 #include "ama/dcu/model_update.hpp"
@@ -53,6 +56,51 @@ TEST(Mission, RefusesBadFilesWithTheField) {
     ASSERT_FALSE(m.ok()) << text;
     EXPECT_NE(m.reason().find(expect), std::string::npos) << m.reason();
   }
+}
+
+// Misspelt keys, wrong types, out-of-range values, and a start or goal inside a no-fly zone or a
+// blocked cell are errors naming the JSON path(s) (and, for a key, the closest known key).
+TEST(Mission, StrictKeysTypesValuesAndGoalsWithTheirPath) {
+  const std::string grid = R"("grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [8], "Z": [4, 8]})";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "no_fyl": ["Z"]})",
+       "unknown key \"no_fyl\" at $; known keys: \"name\""},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fyl": ["Z"]}})",
+       "unknown key \"no_fyl\" at $.mission; did you mean \"no_fly\"?"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "udpate": {"patrol": ["B"]}})",
+       "unknown key \"udpate\" at $; did you mean \"update\"?"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "update": {"patrol": ["A"], "transiton_no_fly": []}})",
+       "did you mean \"transition_no_fly\"?"},
+      {R"({"grid": {"columns": 3, "rows": 3, "cellsize": 4}, "mission": {"patrol": []}})",
+       "unknown key \"cellsize\" at $.grid; did you mean \"cell_size\"?"},
+      {R"({"grid": {"columns": "3", "rows": 3}, "mission": {"patrol": []}})",
+       "expected an integer, found a string at $.grid.columns"},
+      {R"({"grid": {"columns": 3, "rows": 3, "cell_size": -2}, "mission": {"patrol": []}})",
+       "out of range [0.001, 1000000] at $.grid.cell_size"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fly": ["Z", 2]}})", "expected a string, found an integer at $.mission.no_fly[1]"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fly": ["Y"]}})", "unknown region 'Y' at $.mission.no_fly[0]"},
+      {R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0, 9]}, "mission": {"patrol": ["A"]}})",
+       "cell 9 is outside the 3x3 grid at $.regions.A[1]"},
+      {R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": {"rows": [0, 3], "columns": [0, 0]}}, "mission": {"patrol": ["A"]}})",
+       "at $.regions.A.rows[1]"},
+      {R"({"grid": {"columns": 3, "rows": 3}, "blocked": [4], "start": 4, "mission": {"patrol": []}})",
+       "start cell 4 at $.start is a blocked cell ($.blocked)"},
+      {"{" + grid + R"(, "start": 4, "mission": {"patrol": ["A"], "no_fly": ["Z"]}})",
+       "start cell 4 at $.start is inside no-fly region 'Z' ($.mission.no_fly[0])"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A", "B"], "no_fly": ["Z"]}})",
+       "goal region 'B' at $.mission.patrol[1] lies inside no-fly region 'Z' ($.mission.no_fly[0])"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "no_fly": ["Z"]}})",
+       "goal region 'B' at $.update.patrol[0] lies inside no-fly region 'Z' ($.update.no_fly[0])"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "takeoff": "yes"})", "expected a boolean, found a string at $.takeoff"},
+  };
+  for (const auto& [text, want] : cases) {
+    auto m = mission_from_json(text);
+    ASSERT_FALSE(m.ok()) << text;
+    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
+  }
+  // A goal region only partly inside a no-fly zone can still be visited.
+  EXPECT_TRUE(mission_from_json(R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [7, 8], "Z": [8]},
+      "mission": {"patrol": ["A", "B"], "no_fly": ["Z"]}})").ok());
 }
 
 /// One walk through `c` from `s`, each state's moves taken in turn.

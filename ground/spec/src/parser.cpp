@@ -628,6 +628,8 @@ private:
     while (accept(",")) {
       LocalDef ld;
       ld.location = loc();
+      if (is("END") || is("STOP") || is("ERROR"))
+        fail("'" + peek().text + "' is a reserved process name and cannot name a local process of '" + d->name + "'");
       ld.name = expect_upper("a local process name");
       while (is("[")) ld.indices.push_back(parse_index());
       expect("=", "after the local process name");

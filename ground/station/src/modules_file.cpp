@@ -4,6 +4,7 @@
 #include <set>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/common/json_input.hpp"
 
 namespace ama::station {
 
@@ -14,37 +15,44 @@ const ModuleSpec* ModulesFile::find(const std::string& id) const {
 }
 
 Result<ModulesFile> modules_file_from_json(std::string_view text) {
+  using ama::json_input::JsonAt;
   ModulesFile f;
   try {
-    const auto j = nlohmann::json::parse(text.begin(), text.end());
-    if (!j.is_object() || !j.contains("modules") || !j.at("modules").is_array())
-      return Failure{"modules file: expected an object with a 'modules' list"};
+    const auto parsed = nlohmann::json::parse(text.begin(), text.end());
+    const JsonAt j(parsed);
+    if (!parsed.is_object()) j.fail("expected an object with a 'modules' list");
+    j.keys({"modules", "update_modules"});
     std::set<std::string> ids;
-    for (const auto& m : j.at("modules")) {
+    for (const auto& m : j.at("modules").elements()) {
+      m.keys({"id", "kind", "parameters", "actions"});
       ModuleSpec s;
-      s.id = m.at("id").get<std::string>();
-      s.kind = m.at("kind").get<std::string>();
-      if (s.id.empty()) return Failure{"modules file: a module has an empty id"};
-      if (s.kind.empty()) return Failure{"modules file: module '" + s.id + "' has an empty kind"};
-      if (!ids.insert(s.id).second) return Failure{"modules file: module '" + s.id + "' listed twice"};
-      if (m.contains("parameters")) {
-        s.parameters = m.at("parameters");
-        if (!s.parameters.is_object()) return Failure{"modules file: parameters of '" + s.id + "' must be an object"};
+      s.id = m.at("id").string();
+      s.kind = m.at("kind").string();
+      if (s.id.empty()) m.at("id").fail("a module has an empty id");
+      if (s.kind.empty()) m.at("kind").fail("module '" + s.id + "' has an empty kind");
+      if (!ids.insert(s.id).second) m.at("id").fail("module '" + s.id + "' listed twice");
+      if (auto p = m.find("parameters")) {
+        if (!p->json().is_object()) p->fail("parameters of '" + s.id + "' must be an object");
+        s.parameters = p->json();
       }
-      if (m.contains("actions"))
-        for (const auto& a : m.at("actions")) s.actions.push_back(a.get<std::string>());
+      if (auto a = m.find("actions"))
+        for (const auto& pattern : a->elements()) {
+          s.actions.push_back(pattern.string());
+          if (s.actions.back().empty()) pattern.fail("an action pattern is empty");
+        }
       f.modules.push_back(std::move(s));
     }
-    if (j.contains("update_modules")) {
-      const auto& u = j.at("update_modules");
-      if (u.contains("bind"))
-        for (const auto& b : u.at("bind")) f.update_bind.push_back(b.get<std::string>());
-      if (u.contains("unbind"))
-        for (const auto& b : u.at("unbind")) f.update_unbind.push_back(b.get<std::string>());
-      for (const auto* list : {&f.update_bind, &f.update_unbind})
-        for (const auto& id : *list)
-          if (!ids.count(id)) return Failure{"modules file: update_modules names '" + id + "', which is not a module"};
+    if (auto u = j.find("update_modules")) {
+      u->keys({"bind", "unbind"});
+      for (auto [key, list] : {std::pair{"bind", &f.update_bind}, std::pair{"unbind", &f.update_unbind}})
+        if (auto l = u->find(key))
+          for (const auto& id : l->elements()) {
+            list->push_back(id.string());
+            if (!ids.count(list->back())) id.fail("update_modules names '" + list->back() + "', which is not a module");
+          }
     }
+  } catch (const ama::json_input::InputError& e) {
+    return Failure{std::string("modules file: ") + e.what()};
   } catch (const nlohmann::json::exception& e) {
     return Failure{std::string("modules file: ") + e.what()};
   }

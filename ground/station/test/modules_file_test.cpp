@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "test_controllers.hpp"
 
 namespace ama::station {
@@ -74,6 +78,34 @@ TEST(ModulesFile, ModulesOfTheUpdateJoinOnlyTheUpdateControllersBindings) {
   EXPECT_EQ(u.size(), 2 * bindings_for(c, f).size());
   EXPECT_EQ(bound_module_ids(u), (std::vector<std::string>{"motion", "motion_new"}));
   EXPECT_EQ(with_update_bindings(c, f).hash(), c.hash());
+}
+
+}  // namespace
+}  // namespace ama::station
+
+namespace ama::station {
+namespace {
+
+// Misspelt keys, wrong types and bad values are errors naming the JSON path (and the closest key).
+TEST(ModulesFile, StrictKeysTypesAndValuesWithTheirPath) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"modules": [{"id": "m", "kind": "k"}], "update_modlues": {}})",
+       "unknown key \"update_modlues\" at $; did you mean \"update_modules\"?"},
+      {R"({"modules": [{"id": "m", "kind": "k", "acitons": ["go[*]"]}]})",
+       "unknown key \"acitons\" at $.modules[0]; did you mean \"actions\"?"},
+      {R"({"modules": [{"id": "m", "kind": "k"}, {"id": 3, "kind": "k"}]})", "expected a string, found an integer at $.modules[1].id"},
+      {R"({"modules": [{"id": "m", "kind": "k", "actions": ["go[*]", 7]}]})", "at $.modules[0].actions[1]"},
+      {R"({"modules": [{"id": "m", "kind": "k", "actions": [""]}]})", "an action pattern is empty at $.modules[0].actions[0]"},
+      {R"({"modules": [{"id": "m", "kind": "k", "parameters": [1]}]})", "at $.modules[0].parameters"},
+      {R"({"modules": [{"id": "m", "kind": "k"}], "update_modules": {"bind": ["x"]}})", "at $.update_modules.bind[0]"},
+      {R"({"modules": [{"id": "m", "kind": "k"}], "update_modules": {"bnid": ["m"]}})", "did you mean \"bind\"?"},
+      {R"({"modules": {"id": "m"}})", "expected an array, found an object at $.modules"},
+  };
+  for (const auto& [text, want] : cases) {
+    const auto r = modules_file_from_json(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.reason().find(want), std::string::npos) << r.reason();
+  }
 }
 
 }  // namespace
