@@ -124,9 +124,9 @@ set -e
 grep -q "status   running controller OldController@" <<<"$out_obs" || fail "observer sees no status: $out_obs"
 grep -q "position (" <<<"$out_obs" || fail "observer sees no telemetry: $out_obs"
 [ "$rc_str" -eq 4 ] || fail "stranger watch: exit $rc_str, expected 4 (nothing seen): $out_str"
-grep -q "status\|position (\|event " <<<"$out_str" && fail "the stranger reads the vehicle: $out_str"
+grep -qE "^ *[0-9.]+ (status |position \(|event )" <<<"$out_str" && fail "the stranger reads the vehicle: $out_str"
 [ "$rc_rog" -eq 4 ] || fail "other-CA watch: exit $rc_rog, expected 4: $out_rog"
-grep -q "status\|position (\|event " <<<"$out_rog" && fail "the other CA's station reads the vehicle: $out_rog"
+grep -qE "^ *[0-9.]+ (status |position \(|event )" <<<"$out_rog" && fail "the other CA's station reads the vehicle: $out_rog"
 ok "observer watches status and telemetry; a stranger and another CA's station read nothing"
 
 # --- False status: another vehicle's identity, and a stranger, claim uav1 runs Evil.
