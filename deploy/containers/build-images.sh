@@ -109,7 +109,8 @@ podman build --layers --quiet --network host -f "$here/Containerfile.runtime" -t
 
 # The application images, one after the other (side by side is slower with vfs): the stripped binaries (and, for the ground, the
 # mission files), one layer on top of the runtime image (no intermediate layers: with vfs each one
-# is a full copy). Each is checked: every library its binary needs is there, and it runs.
+# is a full copy). Each is checked: every library its binary and the DDS Security plugins need is
+# there, and it runs.
 build_app() {
   local app="$1" ctx="$work/ctx-$1" check
   mkdir -p "$ctx"
@@ -118,7 +119,8 @@ build_app() {
   podman build --layers=false --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
     > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; return 1; }
   if ! check="$(podman run --rm --network none --entrypoint /bin/sh "localhost/ama-$app:$tag" -c \
-      "! ldd /usr/local/bin/ama-$app | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
+      "plugins=\$(ls /usr/lib/*/libddsc0debian/libdds_security_*.so) &&
+       ! ldd /usr/local/bin/ama-$app \$plugins | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
     echo "build-images: ama-$app does not run in its image (missing libraries go in runtime-packages.txt):" >&2
     echo "$check" >&2
     return 1

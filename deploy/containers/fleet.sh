@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
 # A ground station and N vehicles in podman containers, as on separate hosts (docs/deploy.md).
 #
-#   fleet.sh up [--vehicles N] [--mission FILE] [--rate X] [--sim-apart]
+#   fleet.sh up [--vehicles N] [--mission FILE] [--rate X] [--sim-apart] [--insecure]
 #       ground container on network FLEET-ground, vehicles on network FLEET-air, which the ground
 #       joins with its second interface; Cyclone DDS with unicast peers only (no multicast) and the
 #       discovery timing of cyclonedds-tuning.xml; state directories on volumes (FLEET-ground,
 #       FLEET-uavK). The mission (default deploy/missions/s1_patrol.json) is discretised on the
 #       ground; vehicles take off from its start cell. Builds the images first when they are missing.
+#       DDS Security is on: the fleet's PKI (deploy/security/make-pki.sh, participants "ground" and
+#       the vehicle ids; made once, reused) is on the host, each container gets only its own
+#       participant directory (read-only at /etc/ama/security); the ground signs packages and
+#       commands with its package key, the vehicles trust that key.
+#       --insecure: DDS Security off (anyone on the vehicles' network joins the domain, reads and
+#       publishes; a warning says so); packages and commands stay signed.
 #       --sim-apart: each vehicle's multirotor runs in its own ama-sim container (FLEET-uavK-sim,
 #       ama-sim serve) and the onboard flies it over the DDS vehicle link (real time).
 #   fleet.sh deploy [ID...]        synthesise and deploy the mission's controller (default: every vehicle)
@@ -29,13 +35,18 @@
 #      AMA_FLEET_DDS_CONFIG (a Cyclone DDS file merged after the others in every container, e.g. the
 #      DDS Security settings), AMA_FLEET_DDS_FILES (a directory mounted read-only at /etc/ama/dds in
 #      every container, e.g. certificates and governance documents the config file names),
-#      AMA_FLEET_TIMEOUT (ack timeout of deploy / update in seconds, default 60)
+#      AMA_FLEET_TIMEOUT (ack timeout of deploy / update in seconds, default 60),
+#      AMA_FLEET_PKI (the fleet's PKI on the host, default AMA_FLEET_DIR with "-pki" appended: kept by
+#      `down`, removed by `down --volumes` unless given here)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 fleet="${AMA_FLEET:-ama}"
 dir="${AMA_FLEET_DIR:-$root/build/fleet/$fleet}"
 ack_timeout="${AMA_FLEET_TIMEOUT:-60}"
+pki="${AMA_FLEET_PKI:-$dir-pki}"
+# The user the AMA processes run as in the images (Containerfile.runtime): owner of the security copies.
+ama_uid=900
 
 die() { echo "fleet: $*" >&2; exit 1; }
 say() { echo "fleet[$fleet]: $*"; }
@@ -62,8 +73,8 @@ dds_uri() {
   [ -z "${DDS_EXTRA:-}" ] || uri+=",file:///etc/ama/cyclonedds/extra.xml"
   echo "$uri"
 }
-dds_mounts() {
-  echo "-v" "$dir/dds:/etc/ama/cyclonedds:ro"
+dds_mounts() {  # dds_mounts ground|ID: the DDS configuration, and that participant's security files only
+  echo "-v" "$dir/dds:/etc/ama/cyclonedds:ro" "-v" "$dir/security/$1:/etc/ama/security:ro"
   [ -z "${DDS_FILES:-}" ] || echo "-v" "$DDS_FILES:/etc/ama/dds:ro"
 }
 common_run() {  # options every container gets
@@ -74,8 +85,9 @@ run_ground() {
   # shellcheck disable=SC2046
   podman run $(common_run) --name "$fleet-ground" --hostname ground \
     --network "$fleet-ground" --network "$fleet-air:ip=$(ip_of ground)" \
-    --volume "$fleet-ground:/var/lib/ama" $(dds_mounts) \
+    --volume "$fleet-ground:/var/lib/ama" $(dds_mounts ground) \
     --env "CYCLONEDDS_URI=$(dds_uri ground)" --env AMA_CACHE=/var/lib/ama/ground/cache \
+    --env AMA_SIGNING_KEY=/etc/ama/security/package_key.pem \
     --entrypoint /bin/sh "localhost/ama-ground:$TAG" \
     -c 'mkdir -p /var/lib/ama/ground/cache; trap "exit 0" TERM INT; while :; do sleep 3600 & wait $!; done' >/dev/null
 }
@@ -85,15 +97,16 @@ run_vehicle() {
   [ "$SIM_APART" != 1 ] || link=(--vehicle-link dds --vehicle-domain "$((DOMAIN + 100))")
   # shellcheck disable=SC2046
   podman run $(common_run) --name "$fleet-$v" --hostname "$v" --network "$fleet-air:ip=$(ip_of "$v")" \
-    --volume "$fleet-$v:/var/lib/ama" $(dds_mounts) --env "CYCLONEDDS_URI=$(dds_uri "$v")" \
-    "localhost/ama-onboard:$TAG" --vehicle "$v" --state-dir "/var/lib/ama/$v" --domain "$DOMAIN" "${link[@]}" >/dev/null
+    --volume "$fleet-$v:/var/lib/ama" $(dds_mounts "$v") --env "CYCLONEDDS_URI=$(dds_uri "$v")" \
+    "localhost/ama-onboard:$TAG" --vehicle "$v" --state-dir "/var/lib/ama/$v" --domain "$DOMAIN" \
+    --trust-key /etc/ama/security/trusted/ground.pem "${link[@]}" >/dev/null
   if [ "$SIM_APART" = 1 ]; then
     # The simulator beside the onboard, in its network namespace (the vehicle link stays on board),
     # paced at the fleet's rate, with the launch point in the world file.
     podman rm -f "$fleet-$v-sim" >/dev/null 2>&1 || true
     # shellcheck disable=SC2046
     podman run $(common_run) --name "$fleet-$v-sim" --network "container:$fleet-$v" \
-      --env "CYCLONEDDS_URI=$(dds_uri "$v")" $(dds_mounts) -v "$dir/world.json:/etc/ama/world.json:ro" \
+      --env "CYCLONEDDS_URI=$(dds_uri "$v")" $(dds_mounts "$v") -v "$dir/world.json:/etc/ama/world.json:ro" \
       "localhost/ama-sim:$TAG" serve --vehicle "$v" --domain "$((DOMAIN + 100))" --rate "$RATE" \
       --seed "$(vehicle_index "$v")" --world /etc/ama/world.json --quiet >/dev/null
   fi
@@ -111,14 +124,46 @@ stamp() { local t0="$1" line; while IFS= read -r line; do printf '%8.3f %s\n' "$
 bc_sub() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
 sees_vehicle() { ground watch --vehicle "$1" --duration "${2:-4}" --quiet-position 2>&1 | grep -c "status " >/dev/null; }
 
+# The fleet's PKI on the host (made once, then reused: make-pki.sh keeps the CA and package keys and
+# adds the participants named), and a copy of each participant's directory for its container only,
+# owned by the containers' user. With --insecure the package keys are still used (signed packages).
+make_security() {
+  local args=(--ground ground) v
+  for v in $VEHICLES; do args+=(--vehicle "$v"); done
+  "$root/deploy/security/make-pki.sh" "$pki" "${args[@]}" 2> "$dir/pki.log" || die "make-pki.sh failed: $(cat "$dir/pki.log")"
+  rm -rf "$dir/security"
+  mkdir -p "$dir/security"
+  for v in ground $VEHICLES; do
+    cp -r "$pki/$v" "$dir/security/$v"
+    rm -f "$dir/security/$v/cyclonedds.xml"   # the loopback configuration; the containers get theirs below
+  done
+  chown -R "$ama_uid:$ama_uid" "$dir/security"
+  chmod -R u=rX,go= "$dir/security"
+  if [ "$SECURE" = 1 ]; then
+    say "DDS Security on (PKI $pki; participants ground $VEHICLES)"
+  else
+    echo "fleet[$fleet]: WARNING: DDS Security is OFF (--insecure): anyone on the vehicles' network can join DDS domain $DOMAIN, read every status and telemetry and publish; packages and commands are still signed" >&2
+  fi
+}
+# peers_config NAME ADDRESS PEER...: NAME's Cyclone DDS file, with DDS Security unless --insecure.
+peers_config() {
+  local name="$1"; shift
+  if [ "$SECURE" = 1 ]; then
+    AMA_SECURITY_DIR_AS=/etc/ama/security "$root/deploy/security/make-config.sh" "$dir/security/$name" peers "$@"
+  else
+    "$root/deploy/cyclonedds/make-peers-config.sh" "$@"
+  fi
+}
+
 cmd_up() {
-  local n=2 mission="$root/deploy/missions/s1_patrol.json" rate=10 sim_apart=0
+  local n=2 mission="$root/deploy/missions/s1_patrol.json" rate=10 sim_apart=0 secure=1
   while [ $# -gt 0 ]; do
     case "$1" in
       --vehicles) n="$2"; shift 2 ;;
       --mission) mission="$2"; shift 2 ;;
       --rate) rate="$2"; shift 2 ;;
       --sim-apart) sim_apart=1; shift ;;
+      --insecure) secure=0; shift ;;
       *) die "up: unknown argument '$1'" ;;
     esac
   done
@@ -148,18 +193,20 @@ TAG="$tag"
 DOMAIN="${AMA_DDS_DOMAIN:-5}"
 RATE="$rate"
 SIM_APART="$sim_apart"
+SECURE="$secure"
 MISSION_NAME="$(basename "$mission" .json)"
 DDS_EXTRA="${AMA_FLEET_DDS_CONFIG:-}"
 DDS_FILES="${AMA_FLEET_DDS_FILES:-}"
 HOME_XY=""
 EOF
   load_env
+  make_security
   # Cyclone DDS: every container lists the ground and itself as unicast peers, the ground lists all.
   local peers=("$(ip_of ground)") v
   for v in $VEHICLES; do peers+=("$(ip_of "$v")"); done
-  "$root/deploy/cyclonedds/make-peers-config.sh" "$(ip_of ground)" "${peers[@]}" > "$dir/dds/ground.xml"
+  peers_config ground "$(ip_of ground)" "${peers[@]}" > "$dir/dds/ground.xml"
   for v in $VEHICLES; do
-    "$root/deploy/cyclonedds/make-peers-config.sh" "$(ip_of "$v")" "$(ip_of ground)" "$(ip_of "$v")" > "$dir/dds/$v.xml"
+    peers_config "$v" "$(ip_of "$v")" "$(ip_of ground)" "$(ip_of "$v")" > "$dir/dds/$v.xml"
   done
   cp "$here/cyclonedds-tuning.xml" "$dir/dds/tuning.xml"
   [ -z "$DDS_EXTRA" ] || cp "$DDS_EXTRA" "$dir/dds/extra.xml"
@@ -202,7 +249,7 @@ EOF
     local deadline=$((SECONDS + 60))
     until sees_vehicle "$v"; do [ "$SECONDS" -lt "$deadline" ] || die "the ground does not see $v"; done
   done
-  say "up in $(bc_sub "$EPOCHREALTIME" "$t0") s: mission $MISSION_NAME ($OLD_CONTROLLER, update $UPDATE_CONTROLLER), launch point $HOME_XY, $RATE x real time"
+  say "up in $(bc_sub "$EPOCHREALTIME" "$t0") s: mission $MISSION_NAME ($OLD_CONTROLLER, update $UPDATE_CONTROLLER), launch point $HOME_XY, $RATE x real time, DDS Security $([ "$SECURE" = 1 ] && echo on || echo 'OFF (--insecure)')"
 }
 
 # deploy / update: the vehicles in parallel; each line stamped with the seconds since the command began.
@@ -328,6 +375,7 @@ cmd_down() {
     for vol in $(podman volume ls -q | grep -E "^$fleet-(ground|uav[0-9]+)$" || true); do podman volume rm -f "$vol" >/dev/null; done
   fi
   rm -rf "$dir"
+  [ "$volumes" -eq 0 ] || [ -n "${AMA_FLEET_PKI:-}" ] || rm -rf "$pki"
   say "down$([ "$volumes" -eq 1 ] && echo ', volumes removed' || echo ', volumes kept')"
 }
 

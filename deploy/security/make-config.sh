@@ -2,7 +2,9 @@
 # Writes the Cyclone DDS configuration of one participant of a fleet PKI (deploy/security/make-pki.sh)
 # on standard output:
 #   make-config.sh PARTICIPANT_DIR local                         one machine, loopback
-#   make-config.sh PARTICIPANT_DIR peers INTERFACE PEER_ADDR...  hosts without multicast (unicast peers)
+#   make-config.sh PARTICIPANT_DIR peers INTERFACE PEER_ADDR...  hosts without multicast (unicast peers);
+#                                                                INTERFACE is a name or the host's IPv4
+#                                                                address on it (containers)
 # The DDS Security plugins are taken from $AMA_DDS_SECURITY_PLUGINS, else from the directory of
 # Debian's libddsc0debian (/usr/lib/<multiarch>/libddsc0debian). With $AMA_SECURITY_DIR_AS set, the
 # configuration names the participant's files under that directory instead (where a container or
@@ -31,7 +33,12 @@ case "$mode" in
   peers)
     [ $# -ge 2 ] || { echo "usage: $0 PARTICIPANT_DIR peers INTERFACE PEER_ADDRESS..." >&2; exit 2; }
     template="$(cat "$here/secure-peers.xml.in")"
-    template="${template//@INTERFACE@/$1}"; shift
+    if [[ "$1" =~ ^[0-9]+\.[0-9]+\.[0-9]+\.[0-9]+$ ]]; then   # the host's address on that interface
+      template="${template//name=\"@INTERFACE@\"/address=\"$1\"}"
+    else
+      template="${template//@INTERFACE@/$1}"
+    fi
+    shift
     peers=""
     for p in "$@"; do peers+="        <Peer address=\"$p\"/>"$'\n'; done
     template="${template//@PEERS@/${peers%$'\n'}}"
