@@ -60,10 +60,8 @@ for run in $(seq 1 "$runs"); do
   figure "kill_container $(since "$t0")"
   figure "kill_seen $(status_seen_after uav2 "$t0")"
   m2=$(log_lines uav2)
-  pid="$(podman inspect -f '{{.State.Pid}}' "$fleet-ground")"
   t0=$(now)
-  CYCLONEDDS_URI="file://$out/fleet/dds/ground.xml,file://$out/fleet/dds/tuning.xml" \
-    nsenter -t "$pid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60 >/dev/null
+  "$fleet_sh" ground command start --vehicle uav2 --timeout 60 >/dev/null
   wait_onboard uav2 60 "$m2" "hot_swap"
   figure "kill_start_to_swap $(since "$t0")"
   "$fleet_sh" down --volumes >/dev/null

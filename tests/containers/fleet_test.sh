@@ -7,7 +7,7 @@
 # usage: fleet_test.sh STEP BIN_DIR TOOLS_DIR SOURCE_DIR FLEET TAG OUT
 #   images          install the host packages, write podman's configuration, build the images
 #                   (skipped, with the reason, when podman cannot run containers here)
-#   up              the fleet: ground + uav1 + uav2, S1 patrol mission
+#   up              the fleet: ground + uav1 + uav2, S1 patrol mission, DDS Security on
 #   flights         deploy to both, update both in flight; both records checked
 #   loss            20 % then 50 % UDP loss on the ground's link: deploy and update get through
 #                   (every deploy goes to a vehicle on the ground: a deploy in flight starts the
@@ -15,8 +15,12 @@
 #   partition       uav1's link down for 15 s mid-flight: it flies on, status resumes
 #   kill            podman kill of uav2 after an update; same volume, START: controller and update resume
 #   ground_restart  the ground container killed and made again while uav1 flies: sees it, updates it
+#   stranger        a container without credentials on the vehicles' network (ground image, no DDS
+#                   Security, the ground's package key): its LAND, deploy and watch reach nothing;
+#                   uav1 flies on
 #   down            the fleet removed with its volumes; the figures printed
 set -euo pipefail
+# shellcheck disable=SC2034  # tools: used by fleet_lib.sh (check_record)
 step="$1"; bin="$2"; tools="$3"; src="$4"; fleet="$5"; tag="$6"; out="$7"
 export AMA_FLEET="$fleet" AMA_IMAGE_TAG="$tag" AMA_FLEET_DIR="$out/fleet" AMA_DDS_DOMAIN=7 AMA_FLEET_TIMEOUT=90
 fleet_sh="$src/deploy/containers/fleet.sh"
@@ -153,11 +157,8 @@ case "$step" in
     grep -q "status" <<<"$o" || fail "the restarted uav2 is not seen: $o"
     grep -q "load error\|ignored" <<<"$o" && fail "the restarted onboard reports a load problem: $o"
     m2=$(log_lines uav2)
-    grid=$(podman inspect -f '{{.State.Pid}}' "$fleet-ground")
     t_start=$(now)
-    ack="$(CYCLONEDDS_URI="file://$out/fleet/dds/ground.xml,file://$out/fleet/dds/tuning.xml" \
-             nsenter -t "$grid" -n "$tools/ama_test_command" START --vehicle uav2 --domain "$DOMAIN" --timeout 60)" ||
-      fail "START not accepted: $ack"
+    ack="$("$fleet_sh" ground command start --vehicle uav2 --timeout 60 2>&1)" || fail "START not accepted: $ack"
     echo "$ack"
     grep -q "resumed update" <<<"$ack" || fail "START does not resume the stored update: $ack"
     wait_onboard uav2 120 "$m2" "hot_swap\|hot-swap"
@@ -183,6 +184,50 @@ case "$step" in
     wait_new_patrol uav1 "$m1"
     check_record uav1 1 ground_restart
     echo "containers ground_restart: 1 passed, 0 failed"
+    ;;
+
+  stranger)
+    # A container without credentials on the vehicles' network (the ground image, a configuration
+    # without DDS Security, and the ground's package key as if it had been stolen): it cannot
+    # change what uav1 flies nor read its status or telemetry. The fleet's own ground still can.
+    [ "${SECURE:-0}" = 1 ] || fail "the fleet runs without DDS Security"
+    m1=$(log_lines uav1)
+    send deploy stranger uav1
+    wait_old_patrol uav1 "$m1"
+    sdir="$out/stranger"; rm -rf "$sdir"; mkdir -p "$sdir"
+    # Unicast peers: itself, the ground (.10) and every vehicle (.11, ...), as fleet.sh numbers them.
+    peers=("$NET_PREFIX.60" "$NET_PREFIX.10"); i=11
+    for v in $VEHICLES; do peers+=("$NET_PREFIX.$i"); i=$((i + 1)); done
+    "$src/deploy/cyclonedds/make-peers-config.sh" "$NET_PREFIX.60" "${peers[@]}" > "$sdir/plain.xml"
+    cp "$out/fleet/dds/tuning.xml" "$out/fleet/model.lts" "$out/fleet/modules.json" "$sdir/"
+    cp "$out/fleet-pki/ground/package_key.pem" "$sdir/"
+    chmod -R a+rX "$sdir"
+    stranger() {
+      podman run --rm --name "$fleet-stranger" --network "$fleet-air:ip=$NET_PREFIX.60" -v "$sdir:/etc/ama/stranger:ro" \
+        --env "AMA_DDS_DOMAIN=$DOMAIN" --env "CYCLONEDDS_URI=file:///etc/ama/stranger/plain.xml,file:///etc/ama/stranger/tuning.xml" \
+        --env AMA_SIGNING_KEY=/etc/ama/stranger/package_key.pem --env AMA_CACHE=/tmp/cache "localhost/ama-ground:$TAG" "$@" 2>&1
+    }
+    mark=$(log_lines uav1)
+    set +e
+    o_land="$(stranger command land --vehicle uav1 --timeout 8)"; rc_land=$?
+    o_deploy="$(stranger deploy /etc/ama/stranger/model.lts --controller "$OLD_CONTROLLER" --vehicle uav1 \
+                 --modules /etc/ama/stranger/modules.json --timeout 8)"; rc_deploy=$?
+    o_watch="$(stranger watch --vehicle uav1 --duration 8)"; rc_watch=$?
+    set -e
+    echo "stranger land: exit $rc_land: $o_land"; echo "stranger deploy: exit $rc_deploy: $(tail -n 3 <<<"$o_deploy")"
+    echo "stranger watch: exit $rc_watch: $o_watch"
+    [ "$rc_land" -eq 4 ] || fail "the stranger's LAND: exit $rc_land, expected 4 (no answer)"
+    [ "$rc_deploy" -eq 4 ] || fail "the stranger's deploy: exit $rc_deploy, expected 4 (no answer)"
+    [ "$rc_watch" -eq 4 ] || fail "the stranger's watch: exit $rc_watch, expected 4 (nothing seen)"
+    grep -q "status\|position (\|event " <<<"$o_watch" && fail "the stranger reads uav1"
+    podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" |
+      grep -E "(accepted|refused|rejected) (controller|update)|(stored|refused|rejected) module|\]: command |rate limit" &&
+      fail "the stranger reached uav1"
+    wait_onboard uav1 120 "$mark" "event .*arrived\[" 2
+    o="$("$fleet_sh" ground watch --vehicle uav1 --duration 4 --quiet-position 2>&1)"
+    grep -q "status   running controller $OLD_CONTROLLER@" <<<"$o" || fail "the fleet's ground does not see uav1 fly $OLD_CONTROLLER: $o"
+    check_record uav1 0 stranger
+    echo "containers stranger: 1 passed, 0 failed"
     ;;
 
   down)
