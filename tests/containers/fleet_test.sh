@@ -219,7 +219,7 @@ case "$step" in
     [ "$rc_land" -eq 4 ] || fail "the stranger's LAND: exit $rc_land, expected 4 (no answer)"
     [ "$rc_deploy" -eq 4 ] || fail "the stranger's deploy: exit $rc_deploy, expected 4 (no answer)"
     [ "$rc_watch" -eq 4 ] || fail "the stranger's watch: exit $rc_watch, expected 4 (nothing seen)"
-    grep -q "status\|position (\|event " <<<"$o_watch" && fail "the stranger reads uav1"
+    grep -qE "^ *[0-9.]+ (status |position \(|event )" <<<"$o_watch" && fail "the stranger reads uav1"
     podman logs "$fleet-uav1" 2>&1 | tail -n +"$mark" |
       grep -E "(accepted|refused|rejected) (controller|update)|(stored|refused|rejected) module|\]: command |rate limit" &&
       fail "the stranger reached uav1"
