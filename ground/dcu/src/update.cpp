@@ -255,6 +255,15 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
 }
 
 
+/// The controllable flags of `out.full_alphabet`, as the update game has them.
+void set_full_controllable(const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
+  out.full_controllable.assign(out.full_alphabet.size(), false);
+  for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
+    const auto ml = alpha.find(out.full_alphabet.name(l));
+    out.full_controllable[l] = ml && spec.is_controllable(*ml);
+  }
+}
+
 /// The whole update controller C_u (old part, beginUpdate, new part) with the old moves under their
 /// own names: what MTSA's `||U = UpdCont.` denotes.
 void whole_update_controller(const Controller& k, const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
@@ -265,11 +274,7 @@ void whole_update_controller(const Controller& k, const Alphabet& alpha, const s
     if (n.rfind(kOldPrefix, 0) == 0) n = n.substr(std::char_traits<char>::length(kOldPrefix));
     to_full[l] = out.full_alphabet.intern(n);
   }
-  out.full_controllable.assign(out.full_alphabet.size(), false);
-  for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
-    const auto ml = alpha.find(out.full_alphabet.name(l));
-    out.full_controllable[l] = ml && spec.is_controllable(*ml);
-  }
+  set_full_controllable(alpha, spec, out);
   LtsBuilder fb(k_lts.num_states());
   fb.set_initial(k_lts.initial());
   for (StateId s = 0; s < k_lts.num_states(); ++s)
@@ -287,11 +292,7 @@ void deployed_update_controller(const Controller& old_c, const ControllerUpdate&
   for (LabelId l = 0; l < from_old.size(); ++l) from_old[l] = out.full_alphabet.intern(old_c.alphabet().name(l));
   for (LabelId l = 0; l < from_new.size(); ++l) from_new[l] = out.full_alphabet.intern(u.update_controller.alphabet().name(l));
   const LabelId b = out.full_alphabet.intern(alpha.name(begin));
-  out.full_controllable.assign(out.full_alphabet.size(), false);
-  for (LabelId l = 0; l < out.full_alphabet.size(); ++l) {
-    const auto ml = alpha.find(out.full_alphabet.name(l));
-    out.full_controllable[l] = ml && spec.is_controllable(*ml);
-  }
+  set_full_controllable(alpha, spec, out);
   const Lts& c = old_c.lts();
   const Lts& cn = u.update_controller.lts();
   const auto n = static_cast<StateId>(c.num_states());
