@@ -102,6 +102,7 @@ Result<bool> LockstepRuntime::deploy(Controller controller) {
   fallback_.reset();
   updates_.clear();
   awaited_.clear();
+  burst_.clear();
   finished_ = false;
   segment_ = Segment::old_mission;
   add_log(LogKind::deployed, enactor_->state(), enactor_->state(), c->name(), {}, join(loader_.bound()));
@@ -160,11 +161,13 @@ void LockstepRuntime::add_log(LogKind kind, StateId before, StateId after, std::
 void LockstepRuntime::observe() {
   context_.observe(link_.state(), link_.take_notifications(), link_.take_frame());
   time_ = context_.time();
-  for (const auto& n : context_.notifications())
+  for (const auto& n : context_.notifications()) {
+    if (n.kind == vehicle::NotificationKind::completed) burst_.clear();  // time was spent physically
     if (n.kind == vehicle::NotificationKind::failsafe) {
       const StateId s = enactor_ ? enactor_->state() : 0;
       add_log(LogKind::vehicle_failsafe, s, s, n.reason);
     }
+  }
   if (time_ + 1e-9 >= next_sample_) {
     trajectory_.push_back({time_, context_.state().position, segment_});
     next_sample_ = time_ + options_.trajectory_period_s;
@@ -225,9 +228,11 @@ void LockstepRuntime::enact() {
     switch (s.kind) {
       case StepKind::event_taken:
         add_log(LogKind::event, s.from, s.to, enactor_->controller().alphabet().name(*s.label));
+        (void)count_step();
         break;
       case StepKind::action_issued:
         dispatch(s);
+        (void)count_step();
         break;
       case StepKind::unexpected_event: {
         add_log(LogKind::unexpected_event, s.from, s.to, s.unexpected_name);
@@ -314,6 +319,21 @@ void LockstepRuntime::engage_fallback(FallbackReason reason, std::string detail)
   segment_ = Segment::fallback;
   finished_ = false;
   add_log(LogKind::fallback, before, enactor_->state(), to_string(reason), {}, std::move(detail));
+}
+
+bool LockstepRuntime::count_step() {
+  if (options_.max_steps_per_second == 0 || fallback_.active()) return false;
+  burst_.push_back(time_);
+  const auto recent = std::lower_bound(burst_.begin(), burst_.end(), time_ - 1.0 + 1e-9);
+  burst_.erase(burst_.begin(), recent);
+  if (burst_.size() <= options_.max_steps_per_second) return false;
+  const std::size_t n = burst_.size();
+  burst_.clear();
+  const std::string last = log_.empty() ? std::string{} : log_.back().label;
+  engage_fallback(FallbackReason::zero_time_loop,
+                  std::to_string(n) + " discrete steps within 1 s of simulated time with no vehicle command "
+                  "completed (a loop through actions that take no time; last: " + last + ")");
+  return true;
 }
 
 RuntimeStatus LockstepRuntime::status() const {

@@ -415,5 +415,55 @@ TEST(LockstepRuntime, CustomFallbackLandsWhereItIs) {
   EXPECT_NEAR(v.state().position[1], where[1], 0.5);
 }
 
+// A controller that cycles through actions taking no time (here an unbound `ping` after the first
+// arrival, answered by nothing physical) would spin at the tick's full rate: the guard hands over
+// to the fallback, which lands the vehicle; a patrol of physical moves never trips it.
+TEST(LockstepRuntime, ZeroTimeLoopHandsOverToTheFallback) {
+  FakeVehicle vehicle;
+  LockstepRuntime rt(vehicle);
+  test::store_patrol_modules(rt);
+  const Controller spin = test::make_controller(
+      "Spinner", {{"takeoff", true}, {"takeoff_done", false}, {"go[1]", true}, {"arrived[1]", false}, {"ping", true}},
+      5, 0, {{0, "takeoff", 1}, {1, "takeoff_done", 2}, {2, "go[1]", 3}, {3, "arrived[1]", 4}, {4, "ping", 4}},
+      {{"takeoff", "flight"}, {"takeoff_done", "flight"}, {"go[1]", "motion"}, {"arrived[1]", "motion"}});
+  ASSERT_TRUE(rt.deploy(spin));
+  ASSERT_TRUE(rt.run_until([&] { return rt.status().fallback.has_value(); }, 120.0));
+  const auto fb = *rt.status().fallback;
+  EXPECT_EQ(fb.reason, FallbackReason::zero_time_loop);
+  EXPECT_NE(fb.detail.find("ping"), std::string::npos) << fb.detail;
+  // The burst was cut within a second of simulated time after the arrival.
+  const std::size_t arrival = test::index_of(rt, LogKind::event, "arrived[1]");
+  ASSERT_LT(arrival, rt.log().size());
+  EXPECT_LE(rt.status().time - rt.log()[arrival].time, 1.5);
+  const auto pings = labels(rt, LogKind::action);
+  const auto n = std::count(pings.begin(), pings.end(), "ping");
+  EXPECT_LE(n, 201);  // the bound (200 steps, the arrival included) and the step that crossed it
+  EXPECT_GE(n, 195);
+  ASSERT_TRUE(rt.run_until([&] { return rt.status().finished; }, 200.0));
+  EXPECT_TRUE(vehicle.state().landed);
+
+  // The guard can be configured: off, the loop runs on.
+  FakeVehicle v2;
+  RuntimeOptions o;
+  o.max_steps_per_second = 0;
+  LockstepRuntime free_rt(v2, builtin_module_registry(), o);
+  test::store_patrol_modules(free_rt);
+  ASSERT_TRUE(free_rt.deploy(spin));
+  free_rt.run_for(30.0);
+  EXPECT_FALSE(free_rt.status().fallback.has_value());
+}
+
+TEST(LockstepRuntime, PhysicalPatrolNeverTripsTheZeroTimeGuard) {
+  FakeVehicle vehicle;
+  RuntimeOptions o;
+  o.max_steps_per_second = 3;  // even a tight bound: each move ends with the vehicle's completion
+  LockstepRuntime rt(vehicle, builtin_module_registry(), o);
+  test::store_patrol_modules(rt);
+  ASSERT_TRUE(rt.deploy(test::flying_patrol(kCells)));
+  rt.run_for(60.0);
+  EXPECT_FALSE(rt.status().fallback.has_value());
+  EXPECT_GE(labels(rt, LogKind::event).size(), 7u);
+}
+
 }  // namespace
 }  // namespace ama::onboard

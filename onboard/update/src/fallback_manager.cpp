@@ -14,6 +14,8 @@ const char* to_string(FallbackReason r) {
       return "deadlock";
     case FallbackReason::operator_request:
       return "operator_request";
+    case FallbackReason::zero_time_loop:
+      return "zero_time_loop";
   }
   return "?";
 }

@@ -65,6 +65,10 @@ struct RuntimeOptions {
   double tick_s = 0.05;                       ///< simulated time per step() [s]
   std::size_t max_transitions_per_tick = 64;  ///< bound on enactor steps in one tick
   double trajectory_period_s = 0.25;          ///< [s] between trajectory samples
+  /// Zero-time loop guard: more discrete steps (actions and events) than this within one second of
+  /// simulated time, with no command completed by the vehicle in that second, hand over to the
+  /// fallback (a controller cycling through actions that take no time). 0 turns the guard off.
+  std::size_t max_steps_per_second = 200;
   EnactorOptions enactor;
   UpdateVocabulary vocabulary;
 };
@@ -135,6 +139,8 @@ class LockstepRuntime {
   void enact();
   void dispatch(const EnactorStep& s);
   void engage_fallback(FallbackReason reason, std::string detail);
+  /// Counts one discrete step for the zero-time loop guard; true when the guard engaged the fallback.
+  bool count_step();
   void add_log(LogKind kind, StateId before, StateId after, std::string label, std::string module = {},
                std::string detail = {});
 
@@ -153,6 +159,8 @@ class LockstepRuntime {
   std::vector<TrajectorySample> trajectory_;
   double time_ = 0.0;
   double next_sample_ = 0.0;
+  /// Times of the discrete steps since the vehicle last completed a command (zero-time loop guard).
+  std::vector<double> burst_;
   Segment segment_ = Segment::old_mission;
   bool finished_ = false;
   std::string last_error_;

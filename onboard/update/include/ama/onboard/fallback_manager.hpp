@@ -18,6 +18,7 @@ enum class FallbackReason : std::uint8_t {
   error_state,       ///< the controller reached its error state
   deadlock,          ///< no transition leaves the current state while airborne
   operator_request,  ///< commanded (abort)
+  zero_time_loop,    ///< too many discrete steps in one simulated second with no physical completion
 };
 
 [[nodiscard]] const char* to_string(FallbackReason r);
