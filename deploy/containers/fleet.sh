@@ -23,7 +23,7 @@
 #   fleet.sh stop ID|ground        SIGTERM (the onboard writes flight.json), container removed, volume kept
 #   fleet.sh kill ID|ground        SIGKILL (podman kill), container removed, volume kept
 #   fleet.sh start ID|ground       the container again, on the same volume
-#   fleet.sh record ID [OUT]       copy the vehicle's flight record (flight.json, written at stop)
+#   fleet.sh record ID [OUT]       copy the vehicle's latest flight record (flight.json -> flight-N.json, written at stop)
 #   fleet.sh loss PERCENT          drop PERCENT % of the UDP packets both ways on the ground's link to
 #                                  the vehicles (nftables in the ground's network namespace; 0 clears)
 #   fleet.sh link ID down|up       cut / heal a vehicle's link (its interface, in its namespace)

@@ -159,6 +159,15 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   bool swapped = false;
   for (const auto& e : j.at("log")) swapped = swapped || e.at("kind") == "hot_swap";
   EXPECT_TRUE(swapped);
+  // The record is this run's flight-1.json; a restarted onboard writes flight-2.json and leaves it.
+  EXPECT_TRUE(fs::is_symlink(dir_ / "uav1" / "flight.json"));
+  EXPECT_EQ(fs::read_symlink(dir_ / "uav1" / "flight.json"), fs::path("flight-1.json"));
+  auto again = start_onboard();
+  EXPECT_EQ(again->terminate(), 0);
+  EXPECT_EQ(read_file(dir_ / "uav1" / "flight-1.json").value(), record.value());
+  EXPECT_TRUE(fs::exists(dir_ / "uav1" / "flight-2.json")) << again->output();
+  EXPECT_EQ(fs::read_symlink(dir_ / "uav1" / "flight.json"), fs::path("flight-2.json"));
+  EXPECT_NE(again->output().find("flight-2.json"), std::string::npos) << again->output();
 }
 
 TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
