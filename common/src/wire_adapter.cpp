@@ -80,9 +80,11 @@ dds_sequence_string StringSeq::seq() const {
 }
 
 OutgoingControllerPackage::OutgoingControllerPackage(const Controller& c, std::string vehicle_id,
-                                                     std::uint64_t sequence_number, std::vector<std::string> modules)
+                                                     std::uint64_t sequence_number, std::vector<std::string> modules,
+                                                     bool replace)
     : vehicle_id_(std::move(vehicle_id)), body_(c), modules_(std::move(modules)) {
   fill(sequence_number);
+  msg_.replace = replace;
 }
 
 OutgoingControllerPackage::OutgoingControllerPackage(RawBody raw, std::string vehicle_id, std::uint64_t sequence_number)
@@ -170,6 +172,7 @@ Result<ReceivedControllerPackage> from_wire(const ama_wire_ControllerPackage& m)
   r.sequence_number = m.sequence_number;
   r.controller = std::move(c).value();
   r.modules = strings_from_wire(m.modules);
+  r.replace = m.replace;
   return r;
 }
 

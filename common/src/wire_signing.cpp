@@ -52,6 +52,7 @@ std::string signing_payload(const ama_wire_ControllerPackage& m) {
   Payload p("controller", m.vehicle_id, m.schema_version, m.sequence_number);
   p.body(m.controller);
   p.strings(m.modules);
+  p.u64(m.replace ? 1 : 0);
   return std::move(p).take();
 }
 

@@ -17,7 +17,7 @@ namespace {
 int run_deploy(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
                       ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
-                      {});
+                      {"--replace"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -77,7 +77,8 @@ int run_deploy(const std::vector<std::string>& argv) {
     }
     std::cerr << "module " << m.id << " (" << m.kind << ") stored on " << vehicle << "\n";
   }
-  const auto out = station.upload(c, vehicle, timeout, bound);
+  const bool replace = args.flag("--replace");
+  const auto out = station.upload(c, vehicle, timeout, bound, replace);
   if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
   std::cerr << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
   std::cout << c.id().value << "\n";
@@ -86,13 +87,18 @@ int run_deploy(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration reg{ama::cli::Command{
     "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
-    "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--cache DIR]\n"
+    "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--replace] [--cache DIR]\n"
     "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
     "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
     "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"
     "  every module of the file, then the controller, and waits up to S seconds (default 20) for each\n"
     "  acknowledgement. The controller is kept in the cache (--cache, $AMA_CACHE, ~/.cache/ama) under\n"
     "  its id, for `ama-ground update`. Prints the controller id.\n"
+    "  A vehicle that is flying (airborne or launching) refuses a deploy: change its mission with\n"
+    "  `ama-ground update`, or give --replace: the vehicle then hands over to its fallback (hold,\n"
+    "  return to launch, land) and starts the new controller from its initial state on the ground.\n"
+    "  A vehicle whose launch point is not the start cell of the mission (grid_motion start_cell)\n"
+    "  refuses it.\n"
     + std::string(ama::kSigningUsage) +
     "  Exit 0 accepted, 1 model/synthesis error, 3 rejected (reason printed), 4 no answer, 2 usage.",
     run_deploy}};

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/onboard/builtin_modules.hpp"
 #include "ama/onboard/red_detector.hpp"
 
 namespace ama::onboard {
@@ -146,14 +147,73 @@ double OnboardCore::launch_altitude(const Controller& c) const {
   return options_.default_launch_altitude;
 }
 
-Reply OnboardCore::deploy(Controller controller) {
+std::optional<std::string> OnboardCore::flying() const {
+  const std::string vehicle = link_->vehicle_id();
+  if (pending_launch_) return vehicle + " is launching " + pending_launch_->id().value;
+  if (link_->state().landed) return std::nullopt;
+  const RuntimeStatus r = runtime_->status();
+  if (pending_replace_)
+    return vehicle + " is handing over to " + pending_replace_->id().value + " (fallback, landing first)";
+  if (r.deployed && !r.finished && !r.fallback)
+    return vehicle + " is flying " + runtime_->enactor()->controller().id().value + " (state " +
+           std::to_string(r.state) + ")";
+  if (r.deployed && !r.finished) return vehicle + " is airborne under the fallback (" + to_string(r.fallback->reason) + ")";
+  return vehicle + " is airborne";
+}
+
+std::optional<std::string> OnboardCore::launch_point_problem(const Controller& c) const {
+  const BindingTable table(c);
+  const auto at = link_->state().position;
+  for (const auto& m : table.modules()) {
+    const auto it = modules_.find(m);
+    if (it == modules_.end() || it->second.kind != "grid_motion") continue;
+    const auto& p = it->second.parameters;
+    if (!p.contains("start_cell")) continue;
+    const auto g = grid_geometry_from_json(p);
+    if (!g || !p["start_cell"].is_number_unsigned()) continue;  // the module itself reports it when bound
+    const auto start = p["start_cell"].get<std::uint64_t>();
+    const auto cell = g.value().cell_at(at[0], at[1]);
+    char where[96];
+    std::snprintf(where, sizeof where, "launch point (%.1f, %.1f)", at[0], at[1]);
+    const std::string wants = c.id().value + " starts in cell " + std::to_string(start) + " (module '" + m + "')";
+    if (!cell) return std::string(where) + " is outside the grid of module '" + m + "'; " + wants;
+    if (*cell != start) return std::string(where) + " is in cell " + std::to_string(*cell) + "; " + wants;
+  }
+  return std::nullopt;
+}
+
+Reply OnboardCore::deploy(Controller controller, bool replace) {
   if (auto m = missing_module(controller))
     return Reply::refused("controller needs module '" + *m + "', which is not stored (publish it first)");
+  const auto in_flight = flying();
+  if (in_flight && !replace) return Reply::refused(*in_flight + "; use update, or deploy --replace");
+  if (!in_flight)
+    if (auto why = launch_point_problem(controller)) return Reply::refused(*why);
   if (auto s = store_.store(controller); !s) return Reply::refused("cannot store: " + s.reason());
   stored_ = controller;
   updates_.clear();
   const auto cleared = store_.clear_updates();
-  Reply r = start_controller(std::move(controller), false);
+  Reply r;
+  if (in_flight) {
+    const std::string id = controller.id().value;
+    pending_replace_ = std::move(controller);
+    running_updates_.reset();
+    const RuntimeStatus st = runtime_->status();
+    if (pending_launch_) {
+      pending_launch_.reset();
+      resume_after_launch_ = false;
+      link_->send(vehicle::VehicleCommand::land(0));
+    } else if (st.deployed && !st.finished && !st.fallback) {
+      runtime_->abort("replaced by " + id);
+    } else if (!st.deployed || st.finished) {
+      link_->send(vehicle::VehicleCommand::return_to_launch(0));
+    }
+    r = Reply::ok(*in_flight + "; handing over to the fallback (hold, return to launch, land), then " + id +
+                  " starts from its initial state");
+  } else {
+    pending_replace_.reset();
+    r = start_controller(std::move(controller), false);
+  }
   if (!cleared) {
     const std::string e = "stored updates of the previous controller not removed: " + cleared.reason();
     if (r.accepted)
@@ -168,6 +228,8 @@ Reply OnboardCore::deploy(Controller controller) {
 Reply OnboardCore::start_controller(Controller controller, bool resume) {
   if (auto m = missing_module(controller))
     return Reply::refused("controller needs module '" + *m + "', which is not stored (publish it first)");
+  if (link_->state().landed)
+    if (auto why = launch_point_problem(controller)) return Reply::refused(*why);
   resume = resume && !updates_.empty();
   const bool takes_off = controller.alphabet().find("takeoff").has_value();
   const auto st = link_->state();
@@ -275,6 +337,13 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
     case OperatorCommand::hold:
     case OperatorCommand::rtl:
     case OperatorCommand::land:
+      if (pending_replace_) {
+        const std::string id = pending_replace_->id().value;
+        pending_replace_.reset();
+        if (command == OperatorCommand::land) link_->send(vehicle::VehicleCommand::land(0));
+        return Reply::ok("replacement by " + id + " cancelled" +
+                         (command == OperatorCommand::land ? "; landing here" : "; the fallback flies on"));
+      }
       if (pending_launch_) {
         pending_launch_.reset();
         resume_after_launch_ = false;
@@ -291,10 +360,13 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
         return Reply::ok("fallback engaged; landing here");
       }
       return Reply::ok("fallback engaged: hold, then return to launch and land");
-    case OperatorCommand::start:
+    case OperatorCommand::start: {
       if (st.deployed && !st.finished && !st.fallback) return Reply::refused("a controller is already running");
       if (!stored_) return Reply::refused("no stored controller to start");
+      if (auto f = flying()) return Reply::refused(*f + "; START starts the stored controller on the ground (land first)");
+      pending_replace_.reset();
       return start_controller(*stored_, true);
+    }
     case OperatorCommand::resume:
       return Reply::refused("resume is not supported: deploy a controller (or START the stored one)");
   }
@@ -302,6 +374,15 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
 }
 
 void OnboardCore::step() {
+  if (pending_replace_ && link_->state().landed) {
+    const RuntimeStatus st = runtime_->status();
+    if (!st.deployed || st.finished) {
+      const std::string id = pending_replace_->id().value;
+      Reply r = start_controller(std::move(*pending_replace_), false);
+      pending_replace_.reset();
+      last_error_ = r.accepted ? std::string() : "replacement " + id + " not started: " + r.reason;
+    }
+  }
   if (pending_launch_) {
     if (!link_->failure().empty()) {
       last_error_ = link_->failure();

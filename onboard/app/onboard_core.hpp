@@ -68,11 +68,14 @@ class OnboardCore {
   OnboardCore(const OnboardCore&) = delete;
   OnboardCore& operator=(const OnboardCore&) = delete;
 
-  /// A validated controller: every module its bindings name must be stored. Stored durably and
-  /// started: at once when airborne or when it takes off by itself (has a `takeoff` action),
-  /// otherwise after a launch (arm, take off to the altitude of its grid_motion module). The stored
-  /// updates, which belong to the controller it replaces, are removed.
-  Reply deploy(Controller controller);
+  /// A validated controller: every module its bindings name must be stored. Refused while the
+  /// vehicle is flying (airborne, or launching) unless `replace`: then it is stored and the vehicle
+  /// hands over to the fallback (hold, return to launch, land) and starts it once on the ground.
+  /// On the ground it is stored durably and started: at once when it takes off by itself (has a
+  /// `takeoff` action), otherwise after a launch (arm, take off to the altitude of its grid_motion
+  /// module); a grid_motion module with a `start_cell` refuses a launch point outside that cell.
+  /// The stored updates, which belong to the controller it replaces, are removed.
+  Reply deploy(Controller controller, bool replace = false);
   /// An update package: accepted only against the running controller (id, hash, f total); then
   /// hot-swapped between two events and stored durably after the updates the running controller
   /// already has (a failure to store is reported; the swap stands). A rejected update keeps the
@@ -106,6 +109,10 @@ class OnboardCore {
  private:
   class LaunchLink;
   std::optional<std::string> missing_module(const Controller& c) const;
+  /// What the vehicle is flying ("flying X (state s)", "launching X", ...), if it is airborne or launching.
+  std::optional<std::string> flying() const;
+  /// Why `c` cannot start from where the vehicle is (its grid_motion module's start_cell), if so.
+  std::optional<std::string> launch_point_problem(const Controller& c) const;
   double launch_altitude(const Controller& c) const;
   /// Starts `c` (after a launch when it is on the ground and does not take off by itself); with
   /// `resume`, hot-swaps the stored updates once it runs.
@@ -126,6 +133,8 @@ class OnboardCore {
   bool resume_after_launch_ = false;
   std::map<std::string, ModulePackage> modules_;
   std::optional<Controller> pending_launch_;
+  /// Deployed with replace while flying: started once the fallback has landed the vehicle.
+  std::optional<Controller> pending_replace_;
   std::vector<std::string> load_errors_;
   std::string last_error_;
 };

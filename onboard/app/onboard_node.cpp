@@ -255,7 +255,7 @@ void OnboardNode::handle_controller(const ama_wire_ControllerPackage& m) {
   if (!received) {
     reply = Reply::refused(received.reason());
   } else if (core_) {
-    reply = core_->deploy(received.value().controller);
+    reply = core_->deploy(received.value().controller, received.value().replace);
   } else if (auto stored = store_.store(received.value().controller); !stored) {
     reply = Reply::refused("cannot store: " + stored.reason());
   } else {

@@ -455,11 +455,42 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   f.run_for(6.0);
   ASSERT_TRUE(f.core().update(m.update).accepted);
   ASSERT_TRUE(f.core().stored_update().has_value());
-  // A deploy in flight (the old controller again, from its initial state) replaces the mission.
-  const auto r = f.core().deploy(m.old_controller);
+  // A deploy in flight is refused: the vehicle is not where the controller's initial state says.
+  const auto refused = f.core().deploy(m.old_controller);
+  EXPECT_FALSE(refused.accepted);
+  EXPECT_NE(refused.reason.find("is flying " + m.update.update_controller.id().value), std::string::npos)
+      << refused.reason;
+  EXPECT_NE(refused.reason.find("use update, or deploy --replace"), std::string::npos) << refused.reason;
+  EXPECT_TRUE(f.core().stored_update().has_value());
+  EXPECT_EQ(f.core().status().controller_id, m.update.update_controller.id().value);
+  // With replace (the old controller again) the vehicle goes home under the fallback, lands, and
+  // only then starts the controller from its initial state.
+  const auto r = f.core().deploy(m.old_controller, true);
   ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_NE(r.detail.find("handing over to the fallback"), std::string::npos) << r.detail;
+  EXPECT_EQ(f.core().status().mode, CoreMode::fallback);
   EXPECT_FALSE(f.core().stored_update().has_value());
   EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
+  const auto again = f.core().deploy(m.old_controller);
+  EXPECT_FALSE(again.accepted);
+  EXPECT_NE(again.reason.find("handing over to"), std::string::npos) << again.reason;
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running &&
+                                       f.core().status().controller_id == m.old_controller.id().value; },
+                          200.0));
+  // The new start came after the fallback had landed the vehicle at its launch point.
+  const auto& log = f.core().runtime().log();
+  std::size_t fallback = log.size(), finished = log.size(), deployed = log.size();
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    if (log[i].kind == LogKind::fallback && fallback == log.size()) fallback = i;
+    if (log[i].kind == LogKind::finished && i > fallback && finished == log.size()) finished = i;
+    if (log[i].kind == LogKind::deployed && i > finished) deployed = i;
+  }
+  ASSERT_LT(fallback, finished);
+  ASSERT_LT(finished, deployed);
+  EXPECT_NE(log[fallback].detail.find("replaced by " + m.old_controller.id().value), std::string::npos);
+  EXPECT_LT(std::hypot(log[finished].position[0], log[finished].position[1]), 2.0);
+  f.run_for(20.0);
+  EXPECT_EQ(f.violations(), 0) << f.first_violation();
   f.restart();
   EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
   ASSERT_TRUE(f.core().stored_controller().has_value());
@@ -474,6 +505,29 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   EXPECT_EQ(f.core().status().controller_id, m.old_controller.id().value);
   EXPECT_FALSE(f.core().status().update_phase.has_value());
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
+}
+
+// A launch point outside the controller's start cell (grid_motion start_cell) is refused, with
+// where the vehicle is and where the controller starts; in the start cell it launches.
+TEST(Example3Flight, LaunchPointOutsideTheStartCellIsRefused) {
+  const Mission& m = mission();
+  Flight f("launchpoint");
+  station::ModulesFile modules = m.modules;
+  for (auto& mod : modules.modules)
+    if (mod.kind == "grid_motion") mod.parameters["start_cell"] = 3;
+  f.store_modules(modules);
+  const auto r = f.core().deploy(m.old_controller);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("launch point (0.0, 0.0) is in cell 0; " + m.old_controller.id().value +
+                          " starts in cell 3 (module 'motion')"),
+            std::string::npos)
+      << r.reason;
+  EXPECT_EQ(f.core().status().mode, CoreMode::idle);
+  EXPECT_FALSE(f.core().stored_controller().has_value());
+  for (auto& mod : modules.modules)
+    if (mod.kind == "grid_motion") mod.parameters["start_cell"] = 0;
+  f.store_modules(modules);
+  EXPECT_TRUE(f.start(m.old_controller));
 }
 
 /// After a restart with a bad update.json: reported, ignored, and the old patrol still starts.

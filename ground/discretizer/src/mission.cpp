@@ -303,7 +303,8 @@ std::string mission_modules(const Mission& m) {
                    {"columns", m.columns},
                    {"rows", m.rows},
                    {"altitude", m.altitude},
-                   {"speed", m.speed}}},
+                   {"speed", m.speed},
+                   {"start_cell", m.start}}},
                  {"actions", {"go[*]", "arrived[*]"}}};
   json flight = {{"id", "flight"},
                  {"kind", "flight"},

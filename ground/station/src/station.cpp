@@ -203,8 +203,8 @@ UploadOutcome Station::publish(M& message, const std::string& vehicle_id, std::c
 }
 
 UploadOutcome Station::upload(const Controller& c, const std::string& vehicle_id, std::chrono::milliseconds timeout,
-                              std::vector<std::string> modules) {
-  wire::OutgoingControllerPackage pkg(c, vehicle_id, 0, std::move(modules));
+                              std::vector<std::string> modules, bool replace) {
+  wire::OutgoingControllerPackage pkg(c, vehicle_id, 0, std::move(modules), replace);
   ama_wire_ControllerPackage m = pkg.message();
   return publish(m, vehicle_id, timeout);
 }

@@ -71,7 +71,7 @@ private:
 class OutgoingControllerPackage {
 public:
   OutgoingControllerPackage(const Controller& c, std::string vehicle_id, std::uint64_t sequence_number,
-                            std::vector<std::string> modules = {});
+                            std::vector<std::string> modules = {}, bool replace = false);
   OutgoingControllerPackage(RawBody raw, std::string vehicle_id, std::uint64_t sequence_number);
   [[nodiscard]] const ama_wire_ControllerPackage& message() const { return msg_; }
 
@@ -88,6 +88,9 @@ struct ReceivedControllerPackage {
   std::uint64_t sequence_number = 0;
   Controller controller;
   std::vector<std::string> modules;
+  /// Replace the controller in flight: the vehicle hands over to the fallback (hold, return to
+  /// launch, land) and starts this one from its initial state on the ground.
+  bool replace = false;
 };
 
 /// Validates a received controller package: schema version, sizes, every index in range,

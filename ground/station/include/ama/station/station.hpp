@@ -83,9 +83,10 @@ class Station {
   Station& operator=(const Station&) = delete;
 
   /// Publishes `c` (with the ids of the modules to bind at start) to `vehicle_id` and waits for its
-  /// acknowledgement.
+  /// acknowledgement. A vehicle in flight refuses it unless `replace` (then it hands over to the
+  /// fallback, lands at its launch point and starts `c` from there).
   UploadOutcome upload(const Controller& c, const std::string& vehicle_id, std::chrono::milliseconds timeout,
-                       std::vector<std::string> modules = {});
+                       std::vector<std::string> modules = {}, bool replace = false);
   /// Publishes a controller document as it stands, unvalidated (the vehicle's checks decide).
   UploadOutcome upload_unchecked(wire::RawBody body, const std::string& vehicle_id, std::chrono::milliseconds timeout);
   /// Publishes a hybrid module package and waits for its acknowledgement.
