@@ -22,6 +22,7 @@ ama_wire_OnboardMode mode_to_wire(CoreMode m) {
     case CoreMode::idle:
       return ama_wire_MODE_IDLE;
     case CoreMode::launching:
+      return ama_wire_MODE_LAUNCHING;
     case CoreMode::running:
       return ama_wire_MODE_RUNNING;
     case CoreMode::updating:

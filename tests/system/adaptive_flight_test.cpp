@@ -247,6 +247,47 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   EXPECT_NE(serve.output().find("commands"), std::string::npos) << serve.output();
 }
 
+// Over DDS with the CLI: a deploy onto the flying vehicle is refused with the reason (exit 3, the
+// mission flies on); with --replace the vehicle returns under the fallback, lands and starts again.
+TEST_F(AdaptiveFlight, DeployOntoAFlyingVehicleIsRefusedAndReplaceLandsFirst) {
+  auto onboard = start_onboard();
+  auto [rc, out] =
+      ground({"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules}, "deploy");
+  ASSERT_EQ(rc, 0) << out;
+  station::Station s(domain_, key_);
+  auto flying = wait_status(
+      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running && v.time > 10.0; }, 60s);
+  ASSERT_TRUE(flying.has_value()) << onboard->output();
+  auto [rc2, out2] =
+      ground({"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules}, "again");
+  EXPECT_EQ(rc2, 3) << out2;
+  EXPECT_NE(out2.find("uav1 is flying " + flying->controller_id), std::string::npos) << out2;
+  EXPECT_NE(out2.find("use update, or deploy --replace"), std::string::npos) << out2;
+  auto still = s.status("uav1", 5s);
+  ASSERT_TRUE(still.has_value());
+  EXPECT_EQ(still->mode, station::OnboardMode::running);
+
+  auto [rc3, out3] = ground(
+      {"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules, "--replace"},
+      "replace");
+  ASSERT_EQ(rc3, 0) << out3;
+  EXPECT_NE(out3.find("handing over to the fallback"), std::string::npos) << out3;
+  const auto handing = wait_status(
+      s, [](const station::VehicleStatus& v) { return v.mode != station::OnboardMode::running; }, 60s);
+  ASSERT_TRUE(handing.has_value()) << onboard->output();
+  const auto back = wait_status(
+      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 120s);
+  ASSERT_TRUE(back.has_value()) << onboard->output();
+  EXPECT_EQ(onboard->terminate(), 0);
+  // Between the two runs: the fallback (replaced by ...), on the ground, deployed again.
+  const auto j = nlohmann::json::parse(read_file(dir_ / "uav1" / "flight.json").value());
+  std::vector<std::string> kinds;
+  for (const auto& e : j.at("log"))
+    if (e.at("kind") == "fallback" || e.at("kind") == "finished" || e.at("kind") == "deployed")
+      kinds.push_back(e.at("kind").get<std::string>());
+  EXPECT_EQ(kinds, (std::vector<std::string>{"deployed", "fallback", "finished", "deployed"}));
+}
+
 TEST_F(AdaptiveFlight, BadModulesUpdatesAndCommandsRejectedWithReasons) {
   auto onboard = start_onboard();
   station::Station s(domain_, key_);

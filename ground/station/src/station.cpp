@@ -23,6 +23,8 @@ const char* to_string(OnboardMode m) {
       return "fallback";
     case OnboardMode::done:
       return "done";
+    case OnboardMode::launching:
+      return "launching";
   }
   return "?";
 }
@@ -71,6 +73,8 @@ OnboardMode mode_from_wire(ama_wire_OnboardMode m) {
       return OnboardMode::fallback;
     case ama_wire_MODE_DONE:
       return OnboardMode::done;
+    case ama_wire_MODE_LAUNCHING:
+      return OnboardMode::launching;
     default:
       return OnboardMode::idle;
   }

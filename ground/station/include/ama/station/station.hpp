@@ -28,7 +28,7 @@ struct UploadOutcome {
 };
 
 /// The onboard's mode and update phase as the status topic gives them.
-enum class OnboardMode { idle, running, updating, fallback, done };
+enum class OnboardMode { idle, running, updating, fallback, done, launching };
 enum class UpdatePhase { none, hot_swapped, old_stopped, reconfigured, new_started };
 [[nodiscard]] const char* to_string(OnboardMode m);
 [[nodiscard]] const char* to_string(UpdatePhase p);
