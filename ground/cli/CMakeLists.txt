@@ -1,5 +1,5 @@
 # ama-ground: one executable, one file per subcommand (each cmd_*.cpp registers itself).
 file(GLOB AMA_GROUND_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(ama-ground main.cpp update_cli.cpp ${AMA_GROUND_COMMANDS})
+add_executable(ama-ground main.cpp update_cli.cpp plot_setup.cpp ${AMA_GROUND_COMMANDS})
 target_include_directories(ama-ground PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ama-ground PRIVATE ama_ground_all ama_dds ama_common ama_warnings)

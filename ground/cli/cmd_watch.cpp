@@ -11,32 +11,15 @@
 #include <sstream>
 
 #include "ama/common/cli.hpp"
-#include "ama/station/modules_file.hpp"
 #include "ama/station/station.hpp"
 #include "ama/viewer/trajectory_plot.hpp"
 #include "domain.hpp"
+#include "plot_setup.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
-
-std::vector<std::uint32_t> cell_list(const std::string& text) {
-  std::vector<std::uint32_t> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    try {
-      const long v = std::stol(item);
-      if (v < 0) throw std::out_of_range("negative");
-      out.push_back(static_cast<std::uint32_t>(v));
-    } catch (const std::exception&) {
-      throw ama::cli::UsageError("bad cell list '" + text + "'");
-    }
-  }
-  return out;
-}
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -60,56 +43,13 @@ int run_watch(const std::vector<std::string>& argv) {
   if (png) {
     const auto m = args.value("--modules");
     if (!m) throw ama::cli::UsageError("--png needs --modules (for the grid)");
-    auto f = ama::station::read_modules_file(*m);
-    if (!f) {
-      std::cerr << "ama-ground watch: " << f.reason() << "\n";
+    auto set = ama::cli::setup_plot(args, *m, plot);
+    if (!set) {
+      std::cerr << "ama-ground watch: " << set.reason() << "\n";
       return 1;
     }
-    bool found = false;
-    for (const auto& mod : f.value().modules) {
-      if (mod.kind != "grid_motion") continue;
-      const auto& p = mod.parameters;
-      try {
-        const double size = p.at("cell_size").get<double>();
-        if (p.contains("cells")) {  // a workspace of explicit cells: drawn dashed
-          for (const auto& [key, xy] : p.at("cells").items())
-            plot.other_cells.push_back({static_cast<std::uint32_t>(std::stoul(key)), xy.at(0).get<double>(),
-                                        xy.at(1).get<double>(), size});
-          continue;
-        }
-        ama::viewer::PlotGrid g;
-        if (p.contains("origin")) {
-          g.origin_x = p.at("origin").at(0).get<double>();
-          g.origin_y = p.at("origin").at(1).get<double>();
-        }
-        g.cell_size = size;
-        g.columns = p.at("columns").get<std::uint32_t>();
-        g.rows = p.at("rows").get<std::uint32_t>();
-        if (!found) {
-          plot.grid = g;
-          found = true;
-        } else if (g.origin_x != plot.grid.origin_x || g.origin_y != plot.grid.origin_y ||
-                   g.cell_size != plot.grid.cell_size || g.columns != plot.grid.columns || g.rows != plot.grid.rows) {
-          // another regular workspace (not the same grid at another height): its cells dashed
-          for (std::uint32_t c = 0; c < g.columns * g.rows; ++c)
-            plot.other_cells.push_back({c, g.origin_x + (c % g.columns + 0.5) * size,
-                                        g.origin_y + (c / g.columns + 0.5) * size, size});
-        }
-      } catch (const std::exception& e) {
-        std::cerr << "ama-ground watch: grid of module " << mod.id << ": " << e.what() << "\n";
-        return 1;
-      }
-    }
-    if (!found) {
-      std::cerr << "ama-ground watch: " << *m << " has no grid_motion module with a regular grid\n";
-      return 1;
-    }
-    plot.no_fly_old = cell_list(args.value_or("--no-fly-old", ""));
-    plot.no_fly_new = cell_list(args.value_or("--no-fly-new", ""));
+    marks = std::move(set).value();
     plot.title = "vehicle " + vehicle;
-    std::stringstream names(args.value_or("--marks", "grab,release,red_found"));
-    for (std::string n; std::getline(names, n, ',');)
-      if (!n.empty()) marks.insert(n);
   }
 
   ama::station::VehicleMonitor monitor(ama::cli_domain(args), vehicle);
@@ -142,7 +82,7 @@ int run_watch(const std::vector<std::string>& argv) {
     heard = true;
     if (e.action == "beginUpdate") segment = ama::viewer::PathSegment::update;
     if (e.action == "startNewSpec") segment = ama::viewer::PathSegment::new_mission;
-    if (png && marks.count(e.action.substr(0, e.action.find_first_of("[."))))
+    if (png && marks.count(ama::cli::mark_base(e.action)))
       plot.marks.push_back({e.position[0], e.position[1], e.action, segment});
     std::printf("%9.2f event    #%llu %-14s %s %u->%u (%s) at (%.1f, %.1f, %.1f)\n", e.time,
                 static_cast<unsigned long long>(e.number), e.action.c_str(), e.controllable ? "action" : "event ",

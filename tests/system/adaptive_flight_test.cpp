@@ -168,6 +168,28 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   EXPECT_TRUE(fs::exists(dir_ / "uav1" / "flight-2.json")) << again->output();
   EXPECT_EQ(fs::read_symlink(dir_ / "uav1" / "flight.json"), fs::path("flight-2.json"));
   EXPECT_NE(again->output().find("flight-2.json"), std::string::npos) << again->output();
+
+  // The first record drawn after the fact: the path, the hot-swap and the update's phases marked.
+  const auto png = dir_ / "flight-1.png";
+  auto [rrc, rout] = run_command({kBin + "ama-ground", "render", (dir_ / "uav1" / "flight-1.json").string(), "--modules", kModules, "-o",
+                                  png.string(), "--no-fly-old", "1,3,5", "--no-fly-new", "0,2,4"},
+                                 dir_ / "render.log", env_, 60s);
+  EXPECT_EQ(rrc, 0) << rout;
+  EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 1000) << rout;
+  EXPECT_NE(rout.find(std::to_string(j.at("trajectory").size()) + " samples"), std::string::npos) << rout;
+  EXPECT_NE(rout.find(" 5 marks"), std::string::npos) << rout;  // hot-swap, 3 phases, fallback (the abort)
+  // A damaged record is refused with the JSON path of the fault.
+  auto damaged = j;
+  damaged["trajectory"][3]["segment"] = "sideways";
+  {
+    std::ofstream(dir_ / "damaged.json") << damaged.dump();
+  }
+  auto [brc, bout] = run_command({kBin + "ama-ground", "render", (dir_ / "damaged.json").string(), "--modules",
+                                  kModules, "-o", (dir_ / "damaged.png").string()},
+                                 dir_ / "render-bad.log", env_, 60s);
+  EXPECT_EQ(brc, 1) << bout;
+  EXPECT_NE(bout.find("$.trajectory[3].segment"), std::string::npos) << bout;
+  EXPECT_FALSE(fs::exists(dir_ / "damaged.png"));
 }
 
 TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {

@@ -1,0 +1,123 @@
+// ama-ground render FLIGHT.json --modules modules.json -o OUT.png: the trajectory picture of a
+// vehicle's flight record (written by ama-onboard at exit), after the fact.
+#include <iostream>
+
+#include "ama/common/cli.hpp"
+#include "ama/common/controller_file.hpp"
+#include "ama/common/json_input.hpp"
+#include "ama/viewer/trajectory_plot.hpp"
+#include "plot_setup.hpp"
+
+namespace {
+
+using ama::json_input::InputError;
+using ama::json_input::JsonAt;
+using ama::viewer::PathSegment;
+
+PathSegment segment_of(const JsonAt& j) {
+  const std::string s = j.string();
+  if (s == "old") return PathSegment::old_mission;
+  if (s == "update") return PathSegment::update;
+  if (s == "new") return PathSegment::new_mission;
+  if (s == "fallback") return PathSegment::fallback;
+  j.fail("unknown segment '" + s + "' (old, update, new or fallback)");
+}
+
+std::array<double, 2> xy_of(const JsonAt& j) {
+  j.array_size(3);
+  return {j[0].number(), j[1].number()};
+}
+
+/// The log entries the picture marks besides the --marks actions: the hot-swap, the update's
+/// phases and the fallback, named as the operator knows them.
+std::string phase_mark(const std::string& kind, const std::string& label) {
+  if (kind == "hot_swap") return "hot-swap";
+  if (kind == "fallback") return "fallback";
+  if (kind != "phase") return {};
+  if (label == "stopped_old") return "stopOldSpec";
+  if (label == "reconfigured") return "reconfigure";
+  if (label == "started_new") return "startNewSpec";
+  return {};
+}
+
+int run_render(const std::vector<std::string>& argv) {
+  std::vector<std::string> options = ama::cli::kPlotOptions;
+  options.push_back("-o");
+  ama::cli::Args args(argv, options, {});
+  if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one FLIGHT.json");
+  const std::string record_file = args.positionals()[0];
+  const std::string out = args.required("-o");
+  const std::string modules = args.required("--modules");
+
+  ama::viewer::TrajectoryPlot plot;
+  auto marks = ama::cli::setup_plot(args, modules, plot);
+  if (!marks) {
+    std::cerr << "ama-ground render: " << marks.reason() << "\n";
+    return 1;
+  }
+  auto text = ama::read_file(record_file);
+  if (!text) {
+    std::cerr << record_file << ": error: " << text.reason() << "\n";
+    return 1;
+  }
+  std::size_t events = 0;
+  try {
+    const nlohmann::json doc = ama::json_input::parse(text.value());
+    const JsonAt root(doc);
+    root.keys({"vehicle", "log", "trajectory"});
+    const std::string vehicle = root.at("vehicle").string();
+    for (const auto& s : root.at("trajectory").elements()) {
+      s.keys({"time", "position", "segment"});
+      const auto p = xy_of(s.at("position"));
+      plot.path.push_back({p[0], p[1], segment_of(s.at("segment"))});
+    }
+    PathSegment segment = PathSegment::old_mission;
+    for (const auto& e : root.at("log").elements()) {
+      e.keys({"time", "kind", "controller", "from", "to", "label", "position", "module", "detail"});
+      const std::string kind = e.at("kind").string();
+      const std::string label = e.at("label").string();
+      if (kind == "hot_swap") segment = PathSegment::update;
+      if (kind == "phase" && label == "started_new") segment = PathSegment::new_mission;
+      if (kind == "fallback") segment = PathSegment::fallback;
+      if (kind == "deployed") segment = PathSegment::old_mission;
+      std::string mark = phase_mark(kind, label);
+      if (mark.empty() && (kind == "action" || kind == "event") && marks.value().count(ama::cli::mark_base(label)))
+        mark = label;
+      if (kind == "action" || kind == "event") ++events;
+      if (mark.empty()) continue;
+      const auto p = xy_of(e.at("position"));
+      plot.marks.push_back({p[0], p[1], mark, segment});
+    }
+    plot.title = "vehicle " + vehicle + " (" + record_file + ")";
+  } catch (const InputError& e) {
+    std::cerr << record_file << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  if (plot.path.empty()) {
+    std::cerr << record_file << ": error: the record has no trajectory sample (was the vehicle ever stepped?)\n";
+    return 1;
+  }
+  auto w = ama::viewer::write_png(ama::viewer::render_trajectory(plot), out);
+  if (!w) {
+    std::cerr << "ama-ground render: " << w.reason() << "\n";
+    return 1;
+  }
+  std::cout << "trajectory picture (" << plot.path.size() << " samples, " << events << " discrete steps, "
+            << plot.marks.size() << " marks): " << out << "\n";
+  return 0;
+}
+
+const ama::cli::Registration reg{ama::cli::Command{
+    "render", "draw the trajectory picture of a vehicle's flight record",
+    "render FLIGHT.json --modules modules.json -o OUT.png [--no-fly-old CELLS] [--no-fly-new CELLS]\n"
+    "                         [--marks NAMES]\n"
+    "  Reads a flight record (DIR/flight-N.json, or DIR/flight.json for the latest, written by\n"
+    "  ama-onboard at exit) and draws what `watch --png` draws live: the path seen from above in its\n"
+    "  segments (old mission / update / new mission / fallback in four colours) over the grid of the\n"
+    "  grid_motion module of modules.json, the no-fly cells (comma-separated lists) hatched, and a\n"
+    "  square where the hot-swap, stopOldSpec, reconfigure, startNewSpec, the fallback and each\n"
+    "  action named in --marks (default grab,release,red_found) happened.\n"
+    "  Exit 0 written, 1 bad record / modules file / cannot write, 2 usage.",
+    run_render}};
+
+}  // namespace
