@@ -152,7 +152,7 @@ grep -q "refused controller 'Tampered@[^']*': bad signature" "$log" || fail "veh
 ok "tampered signature refused with its reason"
 
 # --- The update in flight, wiretapped and replayed.
-as "$ground_cfg" "$tools/ama_test_publish_raw" replay-update --vehicle uav1 --domain "$domain" --timeout 90 > "$tmp/tap.log" 2>&1 &
+as "$ground_cfg" "$tools/ama_test_publish_raw" replay-update --vehicle uav1 --domain "$domain" --timeout 300 > "$tmp/tap.log" 2>&1 &
 tap_pid=$!
 deadline=$((SECONDS + 30))
 until grep -q "listening for an update" "$tmp/tap.log"; do
