@@ -87,6 +87,8 @@ OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state
       link_(std::make_unique<LaunchLink>(link)),
       runtime_(std::make_unique<LockstepRuntime>(*link_, onboard_module_registry(), options_.runtime)),
       store_(state_dir_) {
+  for (const auto& f : remove_interrupted_writes(state_dir_))
+    load_notes_.push_back("removed " + f + " (a write interrupted before it completed; the file it was for is intact)");
   auto loaded = store_.load();
   if (!loaded)
     load_errors_.push_back("stored controller ignored: " + loaded.reason());
@@ -96,6 +98,12 @@ OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state
     auto updates = store_.load_updates(*stored_);
     updates_ = std::move(updates.chain);
     for (const auto& e : updates.errors) load_errors_.push_back("stored update " + e);
+    if (!updates.removed.empty()) {
+      std::string files;
+      for (std::size_t i = 1; i < updates.removed.size(); ++i) files += (i > 1 ? ", " : " ") + updates.removed[i];
+      load_notes_.push_back("removed the stored" + files + " (" + updates.removed[0] +
+                            " a deploy of the stored controller was interrupted before it removed them)");
+    }
   } else {
     std::error_code ec;
     if (std::filesystem::exists(store_.update_path(1), ec))

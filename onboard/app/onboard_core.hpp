@@ -105,6 +105,9 @@ class OnboardCore {
   /// Why the stored controller, a stored update or a stored module could not be loaded at start-up
   /// (empty if fine).
   [[nodiscard]] const std::vector<std::string>& load_errors() const { return load_errors_; }
+  /// What start-up cleaned away (not errors): temporary files of writes a kill interrupted, and the
+  /// previous controller's updates left by an interrupted deploy.
+  [[nodiscard]] const std::vector<std::string>& load_notes() const { return load_notes_; }
 
  private:
   class LaunchLink;
@@ -136,6 +139,7 @@ class OnboardCore {
   /// Deployed with replace while flying: started once the fallback has landed the vehicle.
   std::optional<Controller> pending_replace_;
   std::vector<std::string> load_errors_;
+  std::vector<std::string> load_notes_;
   std::string last_error_;
 };
 

@@ -136,6 +136,8 @@ OnboardNode::OnboardNode(OnboardOptions options)
   else
     for (const auto& id : guard_.trusted().ids()) log("trusting ground key " + id);
   if (options_.link == VehicleLinkKind::none) {
+    for (const auto& f : remove_interrupted_writes(options_.state_dir))
+      log("removed " + f + " (a write interrupted before it completed)");
     auto loaded = store_.load();
     if (!loaded) {
       last_error_ = "stored controller ignored: " + loaded.reason();
@@ -176,6 +178,7 @@ OnboardNode::OnboardNode(OnboardOptions options)
     }
     core_ = std::make_unique<OnboardCore>(*vehicle_->link, options_.state_dir);
     for (const auto& e : core_->load_errors()) log(e);
+    for (const auto& n : core_->load_notes()) log(n);
     if (core_->stored_controller())
       log("resumed with stored controller " + core_->stored_controller()->id().value +
           (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +

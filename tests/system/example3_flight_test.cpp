@@ -564,12 +564,24 @@ TEST(Example3Flight, CorruptOrMismatchedStoredUpdateIsReportedAndIgnored) {
   f.restart();
   expect_update_ignored_and_old_patrol_starts(f, "malformed");
   if (HasFatalFailure()) return;
-  // Mismatched: a well-formed update pinned to another hash of the old controller.
+  // Mismatched: a well-formed update of another controller (what a deploy interrupted between
+  // storing its controller and removing the previous updates leaves): removed, said, not an error.
   ControllerUpdate other = m.update;
   other.old_controller_hash = "sha256:" + std::string(64, '0');
   ASSERT_TRUE(write_file_atomic(f.dir() / "update.json", update_to_json(other)).ok());
+  std::ofstream(f.dir() / "controller.json.tmp.4242") << "{ half written";
   f.restart();
-  expect_update_ignored_and_old_patrol_starts(f, "update " + m.update.update_id + " replaces");
+  EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
+  ASSERT_EQ(f.core().load_notes().size(), 2u);
+  EXPECT_NE(f.core().load_notes()[0].find("removed controller.json.tmp.4242"), std::string::npos)
+      << f.core().load_notes()[0];
+  EXPECT_NE(f.core().load_notes()[1].find("removed the stored update.json (update " + m.update.update_id),
+            std::string::npos)
+      << f.core().load_notes()[1];
+  EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
+  EXPECT_FALSE(fs::exists(f.dir() / "controller.json.tmp.4242"));
+  EXPECT_FALSE(f.core().stored_update().has_value());
+  EXPECT_TRUE(f.start(m.old_controller));
 }
 
 /// A hand-made second update on top of UpdBottom, back to the old patrol: direct (the old

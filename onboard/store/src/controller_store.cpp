@@ -3,9 +3,49 @@
 #include <algorithm>
 #include <charconv>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "ama/common/controller_file.hpp"
 
 namespace ama::onboard {
+namespace {
+
+bool is_interrupted_write(const std::string& name) {
+  if (name == "flight.json.link-tmp") return true;
+  const auto at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return false;
+  const std::string pid = name.substr(at + 5);
+  return !pid.empty() && pid.size() <= 10 && pid.find_first_not_of("0123456789") == std::string::npos;
+}
+
+/// Makes the removal or renaming of entries of `dir` durable.
+void sync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+std::vector<std::string> remove_interrupted_writes(const std::filesystem::path& dir) {
+  std::vector<std::string> removed;
+  for (const auto& d : {dir, dir / "modules"}) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(d, ec)) continue;
+    std::vector<std::filesystem::path> found;
+    for (const auto& e : std::filesystem::directory_iterator(d, ec))
+      if (is_interrupted_write(e.path().filename().string())) found.push_back(e.path());
+    std::sort(found.begin(), found.end());
+    for (const auto& p : found) {
+      std::error_code rm;
+      if (std::filesystem::remove(p, rm)) removed.push_back(std::filesystem::relative(p, dir, rm).string());
+    }
+    if (!found.empty()) sync_directory(d);
+  }
+  return removed;
+}
 
 ControllerStore::ControllerStore(std::filesystem::path dir) : dir_(std::move(dir)) {}
 
@@ -74,6 +114,15 @@ StoredUpdates ControllerStore::load_updates(const Controller& base) const {
       broken = name + " was ignored";
       continue;
     }
+    if (index == 1 && (u.value().old_controller_id != previous_id || u.value().old_controller_hash != previous_hash)) {
+      // The previous controller's updates, left by a deploy interrupted after storing the new one.
+      for (const std::size_t i : update_indices()) out.removed.push_back(update_path(i).filename().string());
+      if (auto r = remove_updates_from(1); !r) out.errors.push_back(r.reason());
+      out.removed.insert(out.removed.begin(), "update " + u.value().update_id + " of " +
+                                                  u.value().old_controller_id.value + ", not of the stored " +
+                                                  previous_id.value + ":");
+      return out;
+    }
     if (u.value().old_controller_id != previous_id || u.value().old_controller_hash != previous_hash) {
       out.errors.push_back(name + " ignored: update " + u.value().update_id + " replaces " +
                            u.value().old_controller_id.value + " (" + u.value().old_controller_hash +
@@ -105,6 +154,7 @@ Result<bool> ControllerStore::remove_updates_from(std::size_t first) const {
     std::filesystem::remove(update_path(index), ec);
     if (ec) return Failure{"cannot remove " + update_path(index).string() + ": " + ec.message()};
   }
+  sync_directory(dir_);
   return true;
 }
 

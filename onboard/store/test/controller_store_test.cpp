@@ -114,15 +114,40 @@ TEST_F(ControllerStoreTest, ClearUpdatesRemovesTheChainAndKeepsTheController) {
   EXPECT_TRUE(s.clear_updates().ok());  // nothing left to remove
 }
 
-TEST_F(ControllerStoreTest, UpdateForAnotherControllerIsReportedNotUsed) {
+// update.json of another controller is what a deploy interrupted after storing its controller
+// leaves: the previous controller's chain, removed and reported, never used.
+TEST_F(ControllerStoreTest, UpdatesOfAnotherControllerAreRemovedAndReported) {
   ControllerStore s(dir_);
   const Controller c = test::patrol_controller(2);
-  ASSERT_TRUE(s.store_update(update_of(test::patrol_controller(2, "Other"), "U1", 3, "First"), 1).ok());
+  const Controller other = test::patrol_controller(2, "Other");
+  const ControllerUpdate u1 = update_of(other, "U1", 3, "First");
+  ASSERT_TRUE(s.store_update(u1, 1).ok());
+  ASSERT_TRUE(s.store_update(update_of(u1.update_controller, "U2", 3, "Second"), 2).ok());
   const auto r = s.load_updates(c);
   EXPECT_TRUE(r.chain.empty());
-  ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_NE(r.errors[0].find("update.json ignored"), std::string::npos) << r.errors[0];
-  EXPECT_NE(r.errors[0].find(c.id().value), std::string::npos) << r.errors[0];
+  EXPECT_TRUE(r.errors.empty());
+  ASSERT_EQ(r.removed.size(), 3u);
+  EXPECT_NE(r.removed[0].find(other.id().value), std::string::npos) << r.removed[0];
+  EXPECT_NE(r.removed[0].find(c.id().value), std::string::npos) << r.removed[0];
+  EXPECT_EQ(r.removed[1], "update.json");
+  EXPECT_EQ(r.removed[2], "update-2.json");
+  EXPECT_FALSE(std::filesystem::exists(s.update_path(1)));
+  EXPECT_FALSE(std::filesystem::exists(s.update_path(2)));
+}
+
+TEST_F(ControllerStoreTest, InterruptedWritesAreRemovedAndNamed) {
+  std::filesystem::create_directories(dir_ / "modules");
+  for (const auto& name : {"controller.json.tmp.123", "update.json.tmp.9", "flight.json.link-tmp",
+                           "modules/motion.json.tmp.77"})
+    std::ofstream(dir_ / name) << "{";
+  for (const auto& name : {"controller.json", "notes.tmp.txt", "x.tmp.", "modules/motion.json"})
+    std::ofstream(dir_ / name) << "{}";
+  const auto removed = remove_interrupted_writes(dir_);
+  EXPECT_EQ(removed, (std::vector<std::string>{"controller.json.tmp.123", "flight.json.link-tmp", "update.json.tmp.9",
+                                               "modules/motion.json.tmp.77"}));
+  for (const auto& name : {"controller.json", "notes.tmp.txt", "x.tmp.", "modules/motion.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / name)) << name;
+  EXPECT_TRUE(remove_interrupted_writes(dir_).empty());
 }
 
 TEST_F(ControllerStoreTest, UpdateChainStopsAtACorruptOrMismatchedLink) {

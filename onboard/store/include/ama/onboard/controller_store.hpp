@@ -18,7 +18,14 @@ namespace ama::onboard {
 struct StoredUpdates {
   std::vector<ControllerUpdate> chain;
   std::vector<std::string> errors;
+  /// update.json names another controller than the stored one: a deploy stored its controller and
+  /// was interrupted before it removed the previous controller's updates. They were removed.
+  std::vector<std::string> removed;
 };
+
+/// Removes what an interrupted write leaves behind in `dir` and `dir`/modules: the temporary files
+/// of write_file_atomic (NAME.tmp.PID) and of the flight record's link. Returns their names.
+[[nodiscard]] std::vector<std::string> remove_interrupted_writes(const std::filesystem::path& dir);
 
 /// Keeps the last accepted controller as DIR/controller.json (written atomically) so that a
 /// restarted onboard resumes with what it had. The updates accepted in flight on top of it are kept
@@ -38,6 +45,9 @@ public:
   /// Loads the stored update chain on top of `base`: update.json, update-2.json, ... up to the
   /// first missing file. The chain stops at the first file that is corrupt or does not name the
   /// controller before it (id and hash); that file and every later one are reported in `errors`.
+  /// When update.json is a valid update of another controller (the previous one: its deploy was
+  /// interrupted between storing the controller and removing the updates), every update file is
+  /// removed and listed in `removed`.
   [[nodiscard]] StoredUpdates load_updates(const Controller& base) const;
   /// Stores `u` atomically as the `index`-th update of the chain (1-based; 1 is update.json) and
   /// removes every stored update after it.
