@@ -164,7 +164,7 @@ std::vector<std::string> JsonAt::strings_or_empty(const std::string& key) const 
 nlohmann::json parse(std::string_view text) {
   try {
     return nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number too large for a double
     throw InputError(std::string("not valid JSON: ") + e.what());
   }
 }

@@ -13,14 +13,14 @@
 namespace ama::sim {
 namespace {
 
+using detail::JsonAt;
+using detail::kDeg;
+using detail::kMaxCoordinate;
+using detail::kMaxSize;
 using detail::read;
-using detail::read_deg;
-using detail::read_vec3;
 using vehicle::CommandKind;
 using vehicle::NotificationKind;
 using vehicle::VehicleCommand;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -29,10 +29,41 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, c
   return (p - (a + t * ab)).norm();
 }
 
-Result<PlanStep> parse_step(const nlohmann::json& c, vehicle::CommandId id) {
+/// The fields of each plan command besides "cmd" and "timeout".
+const std::vector<std::pair<std::string, std::vector<std::string>>>& command_fields() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> k{
+      {"arm", {}},          {"disarm", {}},
+      {"takeoff", {"altitude"}},
+      {"goto", {"x", "y", "z", "speed"}},
+      {"set_yaw", {"yaw_deg", "rate_deg_s", "turns"}},
+      {"hold", {}},         {"land", {}},
+      {"rtl", {}},          {"gimbal", {"pitch_deg"}},
+      {"grab", {}},         {"release", {}},
+      {"wait", {"seconds"}}, {"set_consumption", {"factor"}},
+      {"set_battery", {"pct"}}};
+  return k;
+}
+
+PlanStep parse_step(const JsonAt& c, vehicle::CommandId id) {
   PlanStep s;
-  s.name = c.at("cmd").get<std::string>();
-  read(c, "timeout", s.timeout);
+  const auto cmd = c.at("cmd");
+  s.name = cmd.string();
+  const std::vector<std::string>* fields = nullptr;
+  std::vector<std::string> names;
+  for (const auto& [name, f] : command_fields()) {
+    names.push_back(name);
+    if (name == s.name) fields = &f;
+  }
+  if (!fields) {
+    const auto near = json_input::closest_key(s.name, names);
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    cmd.fail("unknown command '" + s.name + "'" + (near ? "; did you mean '" + *near + "'?" : " (" + all + ")"));
+  }
+  std::vector<std::string> keys{"cmd", "timeout"};
+  keys.insert(keys.end(), fields->begin(), fields->end());
+  c.keys(keys);
+  read(c, "timeout", s.timeout, 1e-3, 1e7);
   VehicleCommand& k = s.command;
   k.id = id;
   const std::string& n = s.name;
@@ -42,18 +73,23 @@ Result<PlanStep> parse_step(const nlohmann::json& c, vehicle::CommandId id) {
     k.kind = CommandKind::disarm;
   else if (n == "takeoff") {
     k.kind = CommandKind::takeoff;
-    k.altitude = c.at("altitude").get<double>();
+    k.altitude = c.at("altitude").number(0.1, kMaxSize);
   } else if (n == "goto") {
     k.kind = CommandKind::go_to;
-    k.target = {c.at("x").get<double>(), c.at("y").get<double>(), c.at("z").get<double>()};
-    read(c, "speed", k.speed);
+    k.target = {c.at("x").number(-kMaxCoordinate, kMaxCoordinate), c.at("y").number(-kMaxCoordinate, kMaxCoordinate),
+                c.at("z").number(0.0, kMaxSize)};
+    read(c, "speed", k.speed, 0.0, 100.0);
   } else if (n == "set_yaw") {
     k.kind = CommandKind::set_yaw;
-    if (c.contains("rate_deg_s")) {
-      k.yaw_rate = c.at("rate_deg_s").get<double>() * kDeg;
-      k.turns = c.value("turns", 1.0);
+    if (c.has("rate_deg_s") == c.has("yaw_deg")) c.fail("set_yaw takes either yaw_deg or rate_deg_s (with turns)");
+    if (auto r = c.find("rate_deg_s")) {
+      const double rate = r->number(-3600.0, 3600.0);
+      if (rate == 0.0) r->fail("a spin rate is not zero");
+      k.yaw_rate = rate * kDeg;
+      k.turns = c.number_or("turns", 1.0, 1e-3, 1000.0);
     } else {
-      k.yaw = c.at("yaw_deg").get<double>() * kDeg;
+      if (c.has("turns")) c.at("turns").fail("turns go with rate_deg_s");
+      k.yaw = c.at("yaw_deg").number(-360.0, 360.0) * kDeg;
     }
   } else if (n == "hold")
     k.kind = CommandKind::hold;
@@ -63,22 +99,20 @@ Result<PlanStep> parse_step(const nlohmann::json& c, vehicle::CommandId id) {
     k.kind = CommandKind::return_to_launch;
   else if (n == "gimbal") {
     k.kind = CommandKind::set_gimbal_pitch;
-    k.gimbal_pitch = c.at("pitch_deg").get<double>() * kDeg;
+    k.gimbal_pitch = c.at("pitch_deg").number(-90.0, 30.0) * kDeg;
   } else if (n == "grab")
     k.kind = CommandKind::gripper_grab;
   else if (n == "release")
     k.kind = CommandKind::gripper_release;
   else if (n == "wait") {
     s.kind = PlanStepKind::wait;
-    s.value = c.at("seconds").get<double>();
+    s.value = c.at("seconds").number(0.0, 1e7);
   } else if (n == "set_consumption") {
     s.kind = PlanStepKind::set_consumption;
-    s.value = c.at("factor").get<double>();
+    s.value = c.at("factor").number(0.0, 1000.0);
   } else if (n == "set_battery") {
     s.kind = PlanStepKind::set_battery;
-    s.value = c.at("pct").get<double>();
-  } else {
-    return Failure{"unknown command '" + n + "'"};
+    s.value = c.at("pct").number(0.0, 100.0);
   }
   return s;
 }
@@ -87,41 +121,43 @@ Result<PlanStep> parse_step(const nlohmann::json& c, vehicle::CommandId id) {
 
 Result<Plan> parse_plan(const std::string& json_text) {
   try {
-    const auto j = nlohmann::json::parse(json_text);
+    const auto parsed = json_input::parse(json_text);
+    const JsonAt j(parsed);
+    j.keys({"airframe", "vehicle", "home", "home_yaw_deg", "airframe_overrides", "physics_rate", "battery_pct", "wind",
+            "camera", "commands"});
     Plan p;
     read(j, "airframe", p.airframe);
     read(j, "vehicle", p.vehicle_id);
-    read_vec3(j, "home", p.home);
-    read_deg(j, "home_yaw_deg", p.home_yaw);
-    if (j.contains("airframe_overrides")) p.airframe_overrides = j.at("airframe_overrides").dump();
-    if (j.contains("physics_rate")) p.physics_rate = j.at("physics_rate").get<double>();
-    if (j.contains("battery_pct")) p.battery_pct = j.at("battery_pct").get<double>();
-    if (j.contains("wind")) {
+    if (p.vehicle_id.empty()) j.at("vehicle").fail("a vehicle id is not empty");
+    detail::read_position(j, "home", p.home);
+    detail::read_deg(j, "home_yaw_deg", p.home_yaw, -360.0, 360.0);
+    if (auto o = j.find("airframe_overrides")) {
+      if (!o->json().is_object()) o->fail("airframe_overrides is an object in the airframe file format");
+      Airframe checked;
+      detail::apply_airframe(checked, *o);  // the fields and their ranges; the whole airframe is checked at fly time
+      p.airframe_overrides = o->json().dump();
+    }
+    if (auto r = j.find("physics_rate")) p.physics_rate = r->number(10.0, 100'000.0);
+    if (auto b = j.find("battery_pct")) p.battery_pct = b->number(0.0, 100.0);
+    if (auto wd = j.find("wind")) {
       WindSpec w;
-      read_vec3(j.at("wind"), "mean", w.mean);
-      read(j.at("wind"), "gust_std", w.gust_std);
-      read(j.at("wind"), "gust_time_constant", w.gust_time_constant);
+      detail::read_wind(*wd, w);
       p.wind = w;
     }
-    if (j.contains("camera")) {
+    if (auto cj = j.find("camera")) {
+      cj->keys({"enabled", "width", "height", "horizontal_fov_deg", "rate", "pitch_deg"});
       CameraSpec c;
       c.enabled = true;
-      const auto& cj = j.at("camera");
-      read(cj, "enabled", c.enabled);
-      read(cj, "width", c.width);
-      read(cj, "height", c.height);
-      read_deg(cj, "horizontal_fov_deg", c.horizontal_fov);
-      read(cj, "rate", c.rate);
-      read_deg(cj, "pitch_deg", c.initial_pitch);
+      read(*cj, "enabled", c.enabled);
+      read(*cj, "width", c.width, 8, 8192);
+      read(*cj, "height", c.height, 8, 8192);
+      detail::read_deg(*cj, "horizontal_fov_deg", c.horizontal_fov, 1.0, 179.0);
+      read(*cj, "rate", c.rate, 1e-3, 1000.0);
+      detail::read_deg(*cj, "pitch_deg", c.initial_pitch, -90.0, 30.0);
       p.camera = c;
     }
-    if (!j.contains("commands") || !j.at("commands").is_array()) return Failure{"plan: 'commands' array missing"};
     vehicle::CommandId id = 1;
-    for (const auto& c : j.at("commands")) {
-      auto s = parse_step(c, id++);
-      if (!s) return Failure{"plan: command " + std::to_string(id - 1) + ": " + s.reason()};
-      p.steps.push_back(std::move(s).value());
-    }
+    for (const auto& c : j.at("commands").elements()) p.steps.push_back(parse_step(c, id++));
     return p;
   } catch (const std::exception& e) {
     return Failure{std::string("plan: ") + e.what()};

@@ -5,6 +5,7 @@
 
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
+#include "module_parameters.hpp"
 
 namespace ama::station {
 
@@ -35,6 +36,7 @@ Result<ModulesFile> modules_file_from_json(std::string_view text) {
         if (!p->json().is_object()) p->fail("parameters of '" + s.id + "' must be an object");
         s.parameters = p->json();
       }
+      check_module_parameters(s.kind, m.at("kind"), m.find("parameters").value_or(JsonAt(s.parameters, m.path() + ".parameters")));
       if (auto a = m.find("actions"))
         for (const auto& pattern : a->elements()) {
           s.actions.push_back(pattern.string());

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -12,7 +14,7 @@ namespace ama::station {
 namespace {
 
 constexpr const char* kFile = R"({"modules": [
-  {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10}, "actions": ["go[*]", "arrived[*]"]},
+  {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 3, "rows": 2, "altitude": 8}, "actions": ["go[*]", "arrived[*]"]},
   {"id": "flight", "kind": "flight", "actions": ["takeoff", "takeoff_done", "land", "landed"]},
   {"id": "camera", "kind": "gimbal"}],
   "update_modules": {"bind": ["camera"], "unbind": []}})";
@@ -69,8 +71,10 @@ TEST(ModulesFile, BindingsFollowTheFirstMatchingModuleAndKeepTheHash) {
 TEST(ModulesFile, ModulesOfTheUpdateJoinOnlyTheUpdateControllersBindings) {
   // Two workspaces: go[*] matches both motion modules; motion_new joins at the reconfigure.
   auto f = modules_file_from_json(R"({"modules": [
-    {"id": "motion_new", "kind": "grid_motion", "actions": ["go[*]", "arrived[*]"]},
-    {"id": "motion", "kind": "grid_motion", "actions": ["go[*]", "arrived[*]"]}],
+    {"id": "motion_new", "kind": "grid_motion", "parameters": {"cell_size": 5, "cells": {"7": [1, 2]}, "altitude": 4},
+     "actions": ["go[*]", "arrived[*]"]},
+    {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 3, "rows": 2, "altitude": 8},
+     "actions": ["go[*]", "arrived[*]"]}],
     "update_modules": {"bind": ["motion_new"], "unbind": ["motion"]}})").value();
   const Controller c = test::patrol_controller(2);
   for (const auto& b : bindings_for(c, f)) EXPECT_EQ(b.module, "motion") << b.action;
@@ -106,6 +110,78 @@ TEST(ModulesFile, StrictKeysTypesAndValuesWithTheirPath) {
     ASSERT_FALSE(r.ok()) << text;
     EXPECT_NE(r.reason().find(want), std::string::npos) << r.reason();
   }
+}
+
+/// A modules file with one module of `kind` and `parameters`.
+std::string one_module(const std::string& kind, const std::string& parameters) {
+  return R"({"modules": [{"id": "m", "kind": ")" + kind + R"(", "parameters": )" + parameters + "}]}";
+}
+
+TEST(ModulesFile, ParametersOfTheBuiltInKindsAreChecked) {
+  const std::vector<std::tuple<const char*, const char*, const char*>> cases{
+      {"grid_motion", R"({"cell_size": 0, "columns": 2, "rows": 2, "altitude": 5})",
+       "cell_size must be positive at $.modules[0].parameters.cell_size"},
+      {"grid_motion", R"({"cell_size": -3, "columns": 2, "rows": 2, "altitude": 5})", "at $.modules[0].parameters.cell_size"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 2, "rows": 2, "altitude": 0})",
+       "altitude must be positive at $.modules[0].parameters.altitude"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 70000, "rows": 70000, "altitude": 5})",
+       "a grid has at most 4000000 cells (columns x rows = 4900000000) at $.modules[0].parameters"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 4294967297, "rows": 1, "altitude": 5})",
+       "at $.modules[0].parameters.columns"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 0, "rows": 2, "altitude": 5})", "at $.modules[0].parameters.columns"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 2.5, "rows": 2, "altitude": 5})",
+       "expected an integer, found a number at $.modules[0].parameters.columns"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 2, "rows": 2, "altitude": 5, "speed": -1})",
+       "at $.modules[0].parameters.speed"},
+      {"grid_motion", R"({"cell_size": 10, "colums": 2, "rows": 2, "altitude": 5})", "did you mean \"columns\"?"},
+      {"grid_motion", R"({"cell_size": 10, "rows": 2, "altitude": 5})", "missing key \"columns\" at $.modules[0].parameters"},
+      {"grid_motion", R"({"cell_size": 10, "altitude": 5, "cells": {"x": [0, 0]}})",
+       "'x' is not a cell number at $.modules[0].parameters.cells.x"},
+      {"grid_motion", R"({"cell_size": 10, "altitude": 5, "cells": {"3": [0]}})", "at $.modules[0].parameters.cells.3"},
+      {"grid_motion", R"({"cell_size": 10, "altitude": 5, "origin": [0, 1e300], "columns": 1, "rows": 1})",
+       "at $.modules[0].parameters.origin[1]"},
+      {"flight", R"({"heights": [4, 0]})", "a height must be positive at $.modules[0].parameters.heights[1]"},
+      {"flight", R"({"takeoff_altitude": 0})", "at $.modules[0].parameters.takeoff_altitude"},
+      {"flight", R"({"takeof_altitude": 10})", "did you mean \"takeoff_altitude\"?"},
+      {"spin", R"({"rate_deg_s": 0})", "rate_deg_s must not be zero at $.modules[0].parameters.rate_deg_s"},
+      {"spin", R"({"turns": -1})", "at $.modules[0].parameters.turns"},
+      {"gimbal", R"({"angles_deg": [-90, 45]})", "at $.modules[0].parameters.angles_deg[1]"},
+      {"gimbal", R"({"on_bind_deg": "down"})", "expected a number, found a string at $.modules[0].parameters.on_bind_deg"},
+      {"gripper", R"({"types": {"1": 7}})", "at $.modules[0].parameters.types.1"},
+      {"gripper", R"({"types": {"1": "a-type-name-longer-than-thirty-two-chars"}})", "at most 32 characters"},
+      {"gripper", R"({"grid": {"cell_size": 10, "columns": 2, "rows": 2}})", "missing key \"altitude\" at $.modules[0].parameters.grid"},
+      {"gripper", R"({"pick_height": 0})", "at $.modules[0].parameters.pick_height"},
+      {"iterator", R"({"locations": [1, -2]})", "at $.modules[0].parameters.locations[1]"},
+      {"iterator", R"({"location": [1]})", "did you mean \"locations\"?"},
+      {"region_sensor", R"({"cells": [1]})", "missing key \"region\" at $.modules[0].parameters"},
+      {"battery_monitor", R"({"threshold_pct": 130})", "at $.modules[0].parameters.threshold_pct"},
+      {"safety", R"({"hold_time_s": -1})", "at $.modules[0].parameters.hold_time_s"},
+      {"red_detector", R"({"saturation_min": 300})", "at $.modules[0].parameters.saturation_min"},
+      {"grid_motoin", R"({})", "unknown module kind 'grid_motoin'; did you mean 'grid_motion'? at $.modules[0].kind"},
+      {"spin", R"({"names": {"spin": 3}})", "at $.modules[0].parameters.names.spin"},
+  };
+  for (const auto& [kind, parameters, want] : cases) {
+    const auto r = modules_file_from_json(one_module(kind, parameters));
+    ASSERT_FALSE(r.ok()) << kind << " " << parameters;
+    EXPECT_NE(r.reason().find(want), std::string::npos) << r.reason() << "\n  expected: " << want;
+  }
+  // A missing parameters object is an empty one: grid_motion needs its grid.
+  const auto bare = modules_file_from_json(R"({"modules": [{"id": "m", "kind": "grid_motion"}]})");
+  ASSERT_FALSE(bare.ok());
+  EXPECT_NE(bare.reason().find("missing key \"cell_size\" at $.modules[0].parameters"), std::string::npos) << bare.reason();
+  // Kinds the ground does not know keep whatever parameters they have.
+  EXPECT_TRUE(modules_file_from_json(one_module("lidar", R"({"range": -1})")).ok());
+}
+
+TEST(ModulesFile, TheModulesFilesOfTheRepositoryAreValid) {
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(AMA_SOURCE_DIR "/tests/system/data")) {
+    if (e.path().string().find("modules") == std::string::npos) continue;
+    const auto f = read_modules_file(e.path());
+    EXPECT_TRUE(f.ok()) << e.path() << ": " << f.reason();
+    ++files;
+  }
+  EXPECT_GE(files, 6U);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 /// {"modules": [{"id": "motion", "kind": "grid_motion", "parameters": {...}, "actions": ["go[*]", "arrived[*]"]}],
 ///  "update_modules": {"bind": ["camera"], "unbind": []}}
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,6 +18,10 @@
 #include "ama/wire/adapter.hpp"
 
 namespace ama::station {
+
+/// The most cells a grid of a modules file may have (columns x rows; cell numbers below it), as
+/// for a mission's grid: cell numbers stay far from 32-bit overflow.
+inline constexpr std::uint32_t kMaxGridCells = 4'000'000;
 
 /// One hybrid module of the mission.
 struct ModuleSpec {
@@ -35,7 +40,9 @@ struct ModulesFile {
 };
 
 /// Parses a modules file: every module has a unique non-empty id and a kind; update modules name
-/// modules of the file.
+/// modules of the file; the parameters of the built-in kinds (grid_motion, flight, spin, gimbal,
+/// gripper, iterator, region_sensor, battery_monitor, safety, red_detector) are checked (keys,
+/// types, ranges; docs/onboard.md lists them). Errors name the JSON path.
 [[nodiscard]] Result<ModulesFile> modules_file_from_json(std::string_view text);
 [[nodiscard]] Result<ModulesFile> read_modules_file(const std::filesystem::path& path);
 
