@@ -5,6 +5,7 @@
 #include "ama/common/cli.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
+#include "model_cli.hpp"
 #include "ama/lts/operators.hpp"
 
 namespace {
@@ -28,7 +29,7 @@ const char* severity_name(ama::spec::Severity s) {
 }
 
 int run_check(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--assert", "--on", "--max-states"}, {"--json", "--no-fair-choice"});
+  ama::cli::Args args(argv, {"--assert", "--on", "--max-states"}, {"--json", "--no-fair-choice", ama::cli::kUndefinedAsStop});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one model file");
   const bool json = args.flag("--json");
   const auto assert_name = args.value("--assert");
@@ -37,7 +38,7 @@ int run_check(const std::vector<std::string>& argv) {
   const double limit = args.number_or("--max-states", 20'000'000);
   if (limit < 1) throw ama::cli::UsageError("--max-states must be positive");
 
-  auto model = ama::lts::compile_model_file(args.positionals()[0]);
+  auto model = ama::cli::compile_model(args, args.positionals()[0]);
   model.set_state_limit(static_cast<std::size_t>(limit));
   // Composites that name controller or updatingController definitions get them synthesised (and
   // verified) first, as in MTSA: `check M --assert TEST_FORMULA1 --on UPDATE_CONTROLLER`.
@@ -135,12 +136,13 @@ int run_check(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kCheck{ama::cli::Command{
     "check", "compile an MTSA/FSP model and report each process, or model-check an assert",
-    "check FILE [--json] [--max-states N]\n"
+    "check FILE [--json] [--max-states N] [--undefined-as-stop]\n"
     "       ama-ground check FILE --assert NAME --on COMPOSITE [--json] [--no-fair-choice]\n"
     "  (runs are fair, as in LTSA and MTSA, unless --no-fair-choice)\n"
     "  A COMPOSITE that names `controller`, `heuristic` or `updatingController` definitions\n"
     "  (e.g. ||Sys = (DirectedController || Plant). or ||UPDATE_CONTROLLER = UpdCont.) has them\n"
     "  synthesised and verified first; an unrealizable one is reported instead of a verdict.\n"
+    + std::string(ama::cli::kModelUsage) +
     "Exit status: 0 when the model compiles (and the assert holds), 1 on model errors or a violated\n"
     "assert, 2 on usage errors.",
     run_check}};

@@ -5,6 +5,7 @@
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/lts/model.hpp"
+#include "model_cli.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "ama/synthesis/verify.hpp"
 #include "ama/verify/model_loop.hpp"
@@ -20,10 +21,10 @@ void print_actions(const char* title, const std::vector<std::string>& v) {
 }
 
 int run_verify(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "--old-controller"}, {});
+  ama::cli::Args args(argv, {"--controller", "--old-controller"}, {ama::cli::kUndefinedAsStop});
   if (args.positionals().size() != 2) throw ama::cli::UsageError("expected MODEL and CONTROLLER_FILE");
   const std::string name = args.required("--controller");
-  auto model = ama::lts::compile_model_file(args.positionals()[0]);
+  auto model = ama::cli::compile_model(args, args.positionals()[0]);
   for (const auto& d : model.diagnostics()) std::cerr << ama::spec::format(d) << "\n";
   if (!model.ok()) return 2;
   if (model.find_updating_controller(name))
@@ -63,11 +64,12 @@ int run_verify(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kVerify{ama::cli::Command{
     "verify", "check a controller file against a model's controller definition",
-    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
+    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json] [--undefined-as-stop]\n"
     "  Composes the controller with the environment of NAME's definition and checks: no ERROR,\n"
     "  no deadlock, no blocked uncontrollable action, every cycle that meets all assumptions meets\n"
     "  all guarantees. For an `updatingController` NAME, CONTROLLER_FILE is an update file: C_u is\n"
     "  rebuilt from the old controller, f and C' and checked from every hot-swap point.\n"
+    + std::string(ama::cli::kModelUsage) +
     "  Exit status: 0 when every check holds, 1 naming the failed check with a\n"
     "  counterexample, 2 when the model or the file cannot be read.",
     run_verify}};

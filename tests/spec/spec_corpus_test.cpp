@@ -67,9 +67,11 @@ TEST(SpecCorpus, EveryModelCompiles) {
   const auto files = corpus_files();
   ASSERT_GE(files.size(), 90u);
   std::size_t built = 0;
+  ama::lts::CompileOptions options;
+  options.undefined_as_stop = true;  // the MTSA test models that refer to undefined local processes
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
-    auto m = ama::lts::compile_model_file(f);
+    auto m = ama::lts::compile_model_file(f, options);
     m.set_state_limit(5'000'000);
     if (is_template(f)) {
       ASSERT_FALSE(m.ok());
@@ -101,6 +103,50 @@ TEST(SpecCorpus, EveryModelCompiles) {
     }
   }
   EXPECT_GT(built, 300u);
+}
+
+// A reference to an undefined local process is an error at the reference by default (as LTSA
+// with warnings as errors); --undefined-as-stop (CompileOptions::undefined_as_stop) reads it as
+// STOP with a warning. 17 of MTSA's GR(1) test models rely on it; they build with the option.
+// References outside the defined indices (BAT[-1] of the DCU case studies) stay warnings.
+TEST(SpecCorpus, UndefinedLocalProcessesAreErrorsUnlessReadAsStop) {
+  std::size_t undefined = 0, outside = 0;
+  for (const auto& f : corpus_files()) {
+    if (is_template(f)) continue;
+    SCOPED_TRACE(f.string());
+    auto strict = ama::lts::compile_model_file(f);
+    strict.set_state_limit(5'000'000);
+    for (const auto& d : strict.definitions()) (void)strict.lts(d.name);
+    bool refused = false;
+    for (const auto& d : strict.diagnostics()) {
+      if (d.message.find("is outside the defined indices") != std::string::npos) {
+        EXPECT_EQ(d.severity, ama::spec::Severity::warning);
+        ++outside;
+      }
+      if (d.message.find("is not defined in") == std::string::npos) continue;
+      EXPECT_EQ(d.severity, ama::spec::Severity::error) << d.message;
+      EXPECT_NE(d.message.find("--undefined-as-stop"), std::string::npos) << d.message;
+      EXPECT_EQ(d.location.file, f.string());
+      EXPECT_GE(d.location.line, 1);
+      EXPECT_GE(d.location.column, 1);
+      refused = true;
+    }
+    if (!refused) continue;
+    ++undefined;
+    EXPECT_NE(f.string().find("/gr1/"), std::string::npos) << "only MTSA's GR(1) test models use them";
+    ama::lts::CompileOptions options;
+    options.undefined_as_stop = true;
+    auto lenient = ama::lts::compile_model_file(f, options);
+    for (const auto& d : lenient.definitions()) (void)lenient.lts(d.name);
+    EXPECT_TRUE(lenient.ok()) << diags(lenient);
+    bool warned = false;
+    for (const auto& d : lenient.diagnostics())
+      warned = warned || (d.severity == ama::spec::Severity::warning &&
+                          d.message.find("treated as STOP") != std::string::npos);
+    EXPECT_TRUE(warned);
+  }
+  EXPECT_EQ(undefined, 17u);
+  EXPECT_GE(outside, 4u);
 }
 
 // Hand-computed state counts (see the comments in each golden model).

@@ -40,7 +40,7 @@ TEST(CheckSynthesised, CheckHoldsOnSysOfEveryRealizableModel) {
   const auto models = files(AMA_SHARED_DIR "/corpus/mtsa/gr1/realizable");
   ASSERT_GE(models.size(), 30u);
   for (const auto& m : models) {
-    const auto r = run("check " + m.string() + " --assert Check --on Sys");
+    const auto r = run("check " + m.string() + " --assert Check --on Sys --undefined-as-stop");
     EXPECT_EQ(r.status, 0) << m.filename() << ": " << r.out;
     EXPECT_NE(r.out.find("Check on Sys: holds"), std::string::npos) << m.filename() << ": " << r.out;
   }
@@ -51,7 +51,7 @@ TEST(CheckSynthesised, UnrealizableControllersAreReportedNotChecked) {
   ASSERT_GE(models.size(), 20u);
   for (const auto& m : models) {
     if (!defines(m, "assert Check")) continue;
-    const auto r = run("check " + m.string() + " --assert Check --on Sys");
+    const auto r = run("check " + m.string() + " --assert Check --on Sys --undefined-as-stop");
     EXPECT_EQ(r.status, 1) << m.filename() << ": " << r.out;
     EXPECT_NE(r.out.find("cannot check"), std::string::npos) << m.filename() << ": " << r.out;
     EXPECT_NE(r.out.find("unrealizable"), std::string::npos) << m.filename() << ": " << r.out;

@@ -29,7 +29,11 @@ std::string name_of(const testing::TestParamInfo<std::string>& info) {
 }
 
 lts::CompiledModel load(const char* folder, const std::string& file) {
-  auto model = lts::compile_model_file(fs::path(AMA_SHARED_DIR) / "corpus/mtsa/gr1" / folder / file);
+  // Some of MTSA's test models refer to local processes they never define (GR1Test25's `b -> D`);
+  // their known answers are those of reading them as STOP.
+  lts::CompileOptions options;
+  options.undefined_as_stop = true;
+  auto model = lts::compile_model_file(fs::path(AMA_SHARED_DIR) / "corpus/mtsa/gr1" / folder / file, options);
   std::string diags;
   for (const auto& d : model.diagnostics()) diags += spec::format(d) + "\n";
   EXPECT_TRUE(model.ok()) << diags;

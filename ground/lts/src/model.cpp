@@ -53,6 +53,7 @@ struct CompiledModel::Impl {
   LabelId tau = 0;
   std::vector<Diagnostic> diags;
   std::size_t max_states = 20'000'000;
+  CompileOptions options;
 
   std::map<std::string, const spec::ConstDef*> consts;
   std::map<std::string, std::int64_t> const_values;
@@ -468,6 +469,10 @@ struct CompiledModel::Impl {
           }
         }
         if (!body) {
+          if (!any && !m.options.undefined_as_stop)
+            throw CompileError{at, "process '" + key + "' is not defined in '" + def.name +
+                                       "' (define it, or use --undefined-as-stop to read it as STOP as older MTSA "
+                                       "models expect)"};
           m.report(Severity::warning, at,
                    any ? "'" + key + "' is outside the defined indices of '" + name + "'; treated as STOP"
                        : "process '" + key + "' is not defined in '" + def.name + "'; treated as STOP");
@@ -1197,8 +1202,9 @@ void CompiledModel::define(const std::string& name, Lts lts) {
 void CompiledModel::set_resolver(Resolver resolver) { impl_->resolver = std::move(resolver); }
 void CompiledModel::set_state_limit(std::size_t max_states) { impl_->max_states = max_states; }
 
-CompiledModel compile_model_text(std::string_view text, const std::string& file_name) {
+CompiledModel compile_model_text(std::string_view text, const std::string& file_name, const CompileOptions& options) {
   auto impl = std::make_shared<CompiledModel::Impl>();
+  impl->options = options;
   impl->tau = impl->alphabet.intern("tau");
   impl->file = file_name;
   {
@@ -1219,16 +1225,16 @@ CompiledModel compile_model_text(std::string_view text, const std::string& file_
   return CompiledModel(impl);
 }
 
-CompiledModel compile_model_file(const std::filesystem::path& path) {
+CompiledModel compile_model_file(const std::filesystem::path& path, const CompileOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    auto m = compile_model_text("", path.string());
+    auto m = compile_model_text("", path.string(), options);
     m.impl_->diags.push_back({Severity::error, {path.string(), 1, 1}, "cannot read file", {}});
     return m;
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  return compile_model_text(ss.str(), path.string());
+  return compile_model_text(ss.str(), path.string(), options);
 }
 
 AssertCheck check_assert(CompiledModel& model, const std::string& assert_name, const std::string& composite_name,

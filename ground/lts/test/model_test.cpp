@@ -46,7 +46,6 @@ X = (a -> X) + {z}.
 Z = (z -> Z | a -> Z).
 Chain = ({x, y} -> w -> Chain).
 Bind = (pick[i:0..1] -> put[i] -> Bind).
-Undefined = (a -> Missing).
 ||PQ = (P || Q).
 ||AB = (A || B).
 minimal ||M = P\{b}.
@@ -86,7 +85,6 @@ TEST(Model, GoldenStateCounts) {
   check("XZ", 1, 1, 2, false);      // z is in X's alphabet but X never offers it
   check("Chain", 2, 3, 3, false);   // {x,y} share one successor state
   check("Bind", 3, 4, 4, false);    // the bound index keeps two successors apart
-  check("Undefined", 2, 1, 1, false);
   check("Iface", 4, 5, 1, false);
 }
 
@@ -102,13 +100,38 @@ TEST(Model, RelabelledAndInterfaceLabels) {
   EXPECT_TRUE(two.value()->has_label(*m.alphabet().find("p.a")));
 }
 
-TEST(Model, UndefinedLocalIsAWarning) {
-  auto m = compile_model_text(kModel, "golden.lts");
-  (void)m.lts("Undefined");
+// A reference to an undefined local process: an error at the reference (LTSA's "definition not
+// found"), or with undefined_as_stop a warning and STOP. Outside the defined indices: a warning.
+TEST(Model, UndefinedLocalIsAnErrorUnlessReadAsStop) {
+  const char* text = "const N = 2\nUndefined = (a -> Missing | b -> Undefined).\n"
+                     "Outside = B[0],\n  B[i:0..N] = (down -> B[i-1] | up -> B[i]).\n";
+  auto strict = compile_model_text(text, "undefined.lts");
+  const auto r = strict.lts("Undefined");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.reason().find("undefined.lts:2:19: process 'Missing' is not defined in 'Undefined'"), std::string::npos)
+      << r.reason();
+  EXPECT_FALSE(strict.ok());
+  const auto outside = strict.lts("Outside");
+  ASSERT_TRUE(outside.ok()) << outside.reason();
+  EXPECT_EQ(outside.value()->num_states(), 2u);  // B[0] (up stays there) and the STOP of B[-1]
+  bool warned_outside = false;
+  for (const auto& d : strict.diagnostics())
+    warned_outside = warned_outside || (d.severity == ama::spec::Severity::warning &&
+                                        d.message.find("'B[-1]' is outside the defined indices") != std::string::npos);
+  EXPECT_TRUE(warned_outside) << diags(strict);
+
+  ama::lts::CompileOptions options;
+  options.undefined_as_stop = true;
+  auto lenient = compile_model_text(text, "undefined.lts", options);
+  const auto z = size_of(lenient, "Undefined");
+  EXPECT_EQ(z.states, 2u);
+  EXPECT_EQ(z.transitions, 2u);
+  EXPECT_TRUE(lenient.ok()) << diags(lenient);
   bool warned = false;
-  for (const auto& d : m.diagnostics())
-    warned = warned || (d.severity == ama::spec::Severity::warning && d.message.find("Missing") != std::string::npos);
-  EXPECT_TRUE(warned) << diags(m);
+  for (const auto& d : lenient.diagnostics())
+    warned = warned || (d.severity == ama::spec::Severity::warning && d.message.find("Missing") != std::string::npos &&
+                        d.message.find("treated as STOP") != std::string::npos);
+  EXPECT_TRUE(warned) << diags(lenient);
 }
 
 TEST(Model, SemanticErrorsAreLocated) {

@@ -124,6 +124,16 @@ class CompiledModel;
 /// controller is unrealizable): lts() then fails with that reason at the reference.
 using Resolver = std::function<Result<Lts>(CompiledModel& model, const std::string& name)>;
 
+/// How the compiler reads what LTSA leaves to an option.
+struct CompileOptions {
+  /// A reference to a local process that is not defined (`b -> D` with no `D = ...`) is an error
+  /// at the reference, as in LTSA with "warnings are errors". When true it is read as STOP with a
+  /// warning instead, which older MTSA test models (GR1Test25 and others of the corpus) rely on.
+  /// (MTSA itself warns "D defined to be ERROR".) A reference outside the defined indices of a
+  /// local process (`BAT[-1]` with `BAT[i:0..N]`) is always a warning and STOP.
+  bool undefined_as_stop = false;
+};
+
 /// The compiled model. Cheap to move; copies share state.
 class CompiledModel {
 public:
@@ -180,15 +190,16 @@ public:
 
 private:
   explicit CompiledModel(std::shared_ptr<Impl> impl);
-  friend CompiledModel compile_model_text(std::string_view, const std::string&);
-  friend CompiledModel compile_model_file(const std::filesystem::path&);
+  friend CompiledModel compile_model_text(std::string_view, const std::string&, const CompileOptions&);
+  friend CompiledModel compile_model_file(const std::filesystem::path&, const CompileOptions&);
   std::shared_ptr<Impl> impl_;
 };
 
 /// Reads, parses and compiles a file; I/O and syntax problems are diagnostics, never exceptions.
-CompiledModel compile_model_file(const std::filesystem::path& path);
+CompiledModel compile_model_file(const std::filesystem::path& path, const CompileOptions& options = {});
 /// The same for text; `file_name` appears in diagnostics.
-CompiledModel compile_model_text(std::string_view text, const std::string& file_name = "<input>");
+CompiledModel compile_model_text(std::string_view text, const std::string& file_name = "<input>",
+                                 const CompileOptions& options = {});
 
 /// Outcome of model checking an FLTL assert on a composite.
 struct AssertCheck {
