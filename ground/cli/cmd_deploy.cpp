@@ -4,8 +4,10 @@
 
 #include "ama/common/cli.hpp"
 #include "ama/lts/model.hpp"
+#include "model_cli.hpp"
 #include "ama/station/controller_cache.hpp"
 #include "ama/station/modules_file.hpp"
+#include "ama/station/zero_time.hpp"
 #include "ama/station/station.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "domain.hpp"
@@ -17,7 +19,7 @@ namespace {
 int run_deploy(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
                       ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
-                      {});
+                      {ama::cli::kUndefinedAsStop, "--strict"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -38,12 +40,14 @@ int run_deploy(const std::vector<std::string>& argv) {
     modules = std::move(f).value();
   }
 
-  auto model = ama::lts::compile_model_file(model_file);
-  for (const auto& d : model.diagnostics()) std::cerr << ama::spec::format(d) << "\n";
+  auto model = ama::cli::compile_model(args, model_file);
+  std::size_t printed = 0;
+  ama::cli::print_new_diagnostics(model, printed);
   if (!model.ok()) return 1;
   auto r = ama::synthesis::synthesise_in_model(model, name, {});
+  const bool located = ama::cli::print_new_diagnostics(model, printed);
   if (!r) {
-    std::cerr << model_file << ": error: " << r.reason() << "\n";
+    if (!located) std::cerr << model_file << ": error: " << r.reason() << "\n";
     return 1;
   }
   const auto& o = r.value();
@@ -57,6 +61,18 @@ int run_deploy(const std::vector<std::string>& argv) {
     return 1;
   }
   const ama::Controller c = ama::station::with_bindings(*o.controller, modules);
+  if (const auto missing = ama::station::unperformed_actions(c, modules); !missing.empty()) {
+    std::cerr << "ama-ground deploy: refused: "
+              << ama::station::unperformed_message("controller " + name, missing, args.value("--modules").has_value())
+              << "\n";
+    return 1;
+  }
+  if (const auto loop = ama::station::zero_time_loop(c, &modules)) {
+    const bool strict = args.flag("--strict");
+    std::cerr << "ama-ground deploy: " << (strict ? "refused: " : "warning: ")
+              << ama::station::zero_time_message("controller " + name, *loop) << "\n";
+    if (strict) return 1;
+  }
   const auto bound = ama::station::bound_module_ids(c.bindings());
   std::cerr << name << ": realizable, verified; controller " << c.id().value << " (" << c.lts().num_states()
             << " states, " << c.lts().num_transitions() << " transitions), " << c.bindings().size()
@@ -87,14 +103,22 @@ int run_deploy(const std::vector<std::string>& argv) {
 const ama::cli::Registration reg{ama::cli::Command{
     "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
     "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
+    "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
+    "                         [--undefined-as-stop]\n"
     "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
     "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"
     "  every module of the file, then the controller, and waits up to S seconds (default 20) for each\n"
     "  acknowledgement. The controller is kept in the cache (--cache, $AMA_CACHE, ~/.cache/ama) under\n"
     "  its id, for `ama-ground update`. Prints the controller id.\n"
-    + std::string(ama::kSigningUsage) +
-    "  Exit 0 accepted, 1 model/synthesis error, 3 rejected (reason printed), 4 no answer, 2 usage.",
+    + std::string(ama::kSigningUsage) + ama::cli::kModelUsage +
+    "  Every controllable action the controller takes must be performed by a module of the file, or\n"
+    "  be listed in its \"logical\" patterns (bookkeeping actions; the DCU actions beginUpdate,\n"
+    "  stopOldSpec, reconfigure, startNewSpec always are): otherwise deploy refuses, listing them.\n"
+    "  Without --modules only logical actions may be controllable.\n"
+    "  A controller that can cycle forever through actions that take no time on board (bound to no\n"
+    "  module, or only to iterator / region_sensor modules) gets a warning; --strict refuses it.\n"
+    "  Exit 0 accepted, 1 model/synthesis error or an action no module performs, 3 rejected (reason\n"
+    "  printed), 4 no answer, 2 usage.",
     run_deploy}};
 
 }  // namespace

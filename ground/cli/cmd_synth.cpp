@@ -10,6 +10,9 @@
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/lts/model.hpp"
+#include "model_cli.hpp"
+#include "ama/station/modules_file.hpp"
+#include "ama/station/zero_time.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "update_cli.hpp"
 
@@ -28,12 +31,24 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 int run_synth(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "-o", "--out", "--old-controller"}, {"--json", "--no-verify"});
+  ama::cli::Args args(argv, {"--controller", "-o", "--out", "--old-controller", "--modules"},
+                      {"--json", "--no-verify", "--strict", ama::cli::kUndefinedAsStop});
+  const bool strict = args.flag("--strict");
+  std::optional<ama::station::ModulesFile> modules;
+  if (auto m = args.value("--modules")) {
+    auto f = ama::station::read_modules_file(*m);
+    if (!f) {
+      std::cerr << "ama-ground synth: " << f.reason() << "\n";
+      return 1;
+    }
+    modules = std::move(f).value();
+  }
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one model file");
   const bool json = args.flag("--json");
   const auto out_path = args.value("-o") ? args.value("-o") : args.value("--out");
-  auto model = ama::lts::compile_model_file(args.positionals()[0]);
-  for (const auto& d : model.diagnostics()) std::cerr << ama::spec::format(d) << "\n";
+  auto model = ama::cli::compile_model(args, args.positionals()[0]);
+  std::size_t printed = 0;
+  ama::cli::print_new_diagnostics(model, printed);
   if (!model.ok()) return 1;
 
   std::vector<std::string> names;
@@ -66,6 +81,7 @@ int run_synth(const std::vector<std::string>& argv) {
         file = (std::filesystem::path(*file) / (name + ".json")).string();
       }
       status |= ama::cli::synth_update(model, name, args.value("--old-controller"), file, json, j);
+      ama::cli::print_new_diagnostics(model, printed);
       if (!j.contains("result")) return 1;
       results.push_back(std::move(j));
       continue;
@@ -73,8 +89,9 @@ int run_synth(const std::vector<std::string>& argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto r = ama::synthesis::synthesise_in_model(model, name, options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const bool located = ama::cli::print_new_diagnostics(model, printed);
     if (!r) {
-      std::cerr << args.positionals()[0] << ": error: " << r.reason() << "\n";
+      if (!located) std::cerr << args.positionals()[0] << ": error: " << r.reason() << "\n";
       return 1;
     }
     const auto& o = r.value();
@@ -102,7 +119,20 @@ int run_synth(const std::vector<std::string>& argv) {
       j["trace"] = o.explanation->trace;
       j["cycle"] = o.explanation->cycle;
     }
-    if (o.controller && out_path) {
+    bool refused = false;
+    if (o.controller) {
+      const ama::Controller bound = modules ? ama::station::with_bindings(*o.controller, *modules) : *o.controller;
+      if (const auto loop = ama::station::zero_time_loop(bound, modules ? &*modules : nullptr)) {
+        std::cerr << args.positionals()[0] << ": " << (strict ? "error: " : "warning: ")
+                  << ama::station::zero_time_message("controller " + name, *loop) << "\n";
+        j["zero_time_loop"] = *loop;
+        if (strict) {
+          refused = true;
+          status = 1;
+        }
+      }
+    }
+    if (o.controller && out_path && !refused) {
       std::filesystem::path p(*out_path);
       if (names.size() > 1) {
         std::filesystem::create_directories(p);
@@ -143,13 +173,21 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "synth", "synthesise the controllers of a model (GR(1), safety) and verify them",
     "synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
     "DEPLOYED.json]\n"
+    "            [--modules modules.json] [--strict] [--undefined-as-stop]\n"
     "  Synthesises every `controller` / `heuristic` definition of FILE (or only NAME), prints\n"
     "  realizable or unrealizable (with the reason), game and controller sizes, time and peak memory.\n"
     "  -o OUT writes the controller file (a folder of NAME.json when there are several).\n"
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"
     "  vehicle (f is then in that file's states; a controller that does not fit the model is refused).\n"
-    "  Exit status: 0 on definite answers, 1 on model errors or a failed verification.",
+    "  A controller that can cycle forever through actions that take no time on board (logical\n"
+    "  actions and the iterator's and region sensors' questions and answers, e.g. has_next, no_next,\n"
+    "  has_next, ...) gets a warning naming the cycle; --strict makes it an error (exit 1, no file\n"
+    "  written). --modules decides by the bindings: actions bound to no module or only to iterator /\n"
+    "  region_sensor modules take no time; without it, by those actions' names (docs/synthesis.md).\n"
+    + std::string(ama::cli::kModelUsage) +
+    "  Exit status: 0 on definite answers, 1 on model errors, a failed verification or (--strict) a\n"
+    "  zero-time loop.",
     run_synth}};
 
 }  // namespace

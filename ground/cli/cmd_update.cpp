@@ -6,8 +6,10 @@
 #include "ama/common/cli.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
+#include "model_cli.hpp"
 #include "ama/station/controller_cache.hpp"
 #include "ama/station/modules_file.hpp"
+#include "ama/station/zero_time.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
 #include "station_cli.hpp"
@@ -30,7 +32,7 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
 int run_update(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
                       ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
-                      {});
+                      {ama::cli::kUndefinedAsStop, "--strict"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -67,14 +69,16 @@ int run_update(const std::vector<std::string>& argv) {
     return 1;
   }
 
-  auto model = ama::lts::compile_model_file(model_file);
-  for (const auto& d : model.diagnostics()) std::cerr << ama::spec::format(d) << "\n";
+  auto model = ama::cli::compile_model(args, model_file);
+  std::size_t printed = 0;
+  ama::cli::print_new_diagnostics(model, printed);
   if (!model.ok()) return 1;
   ama::dcu::ModelUpdateOptions options;
   options.deployed = &running.value();
   auto r = ama::dcu::synthesise_update_in_model(model, name, options);
+  const bool located = ama::cli::print_new_diagnostics(model, printed);
   if (!r) {
-    std::cerr << model_file << ": error: " << r.reason() << "\n";
+    if (!located) std::cerr << model_file << ": error: " << r.reason() << "\n";
     return 1;
   }
   const auto& o = r.value().outcome;
@@ -90,6 +94,29 @@ int run_update(const std::vector<std::string>& argv) {
   ama::ControllerUpdate u = *o.update;
   u.update_controller = modules ? ama::station::with_update_bindings(u.update_controller, *modules)
                                 : bind_like(u.update_controller, running.value());
+  {
+    // Every controllable action C' takes must be performed by a module, or be logical: those of the
+    // modules file, or without one those the running controller takes unbound (accepted when it
+    // was deployed).
+    ama::station::ModulesFile logical;
+    if (modules) logical = *modules;
+    else
+      logical.logical = ama::station::unperformed_actions(running.value(), ama::station::ModulesFile{});
+    const auto missing = ama::station::unperformed_actions(u.update_controller, logical);
+    if (!missing.empty()) {
+      std::cerr << "ama-ground update: refused: "
+                << ama::station::unperformed_message("update controller " + u.update_controller.name(), missing,
+                                                     modules.has_value())
+                << "\n";
+      return 1;
+    }
+  }
+  if (const auto loop = ama::station::zero_time_loop(u.update_controller, modules ? &*modules : nullptr)) {
+    const bool strict = args.flag("--strict");
+    std::cerr << "ama-ground update: " << (strict ? "refused: " : "warning: ")
+              << ama::station::zero_time_message("update controller " + u.update_controller.name(), *loop) << "\n";
+    if (strict) return 1;
+  }
   if (modules) {
     u.modules_bind = modules->update_bind;
     u.modules_unbind = modules->update_unbind;
@@ -125,15 +152,22 @@ int run_update(const std::vector<std::string>& argv) {
 const ama::cli::Registration reg{ama::cli::Command{
     "update", "synthesise an update against the controller a vehicle runs, publish it, wait for the hot-swap",
     "update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N] [--signing-key KEY.pem]\n"
+    "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
+    "                         [--undefined-as-stop]\n"
     "  Reads the running controller's id and hash from the vehicle's status, takes that controller\n"
     "  from the cache (written by `ama-ground deploy`; --cache, $AMA_CACHE, ~/.cache/ama), synthesises\n"
     "  the updatingController UPD of MODEL pinned to it (C' and f), verifies it, binds C' to the\n"
     "  modules of modules.json (else as the running controller binds the same actions), publishes\n"
     "  the modules and the update and waits for the vehicle's hot-swap. Prints the state mapping used:\n"
     "  old state -> f(old state) -> state after beginUpdate.\n"
-    + std::string(ama::kSigningUsage) +
-    "  Exit 0 hot-swapped, 1 model/synthesis/cache error, 3 rejected (reason printed), 4 no answer, 2 usage.",
+    + std::string(ama::kSigningUsage) + ama::cli::kModelUsage +
+    "  Every controllable action of C' must be performed by a module (bound) or be logical (the modules\n"
+    "  file's \"logical\" patterns; without --modules, those the running controller takes unbound; the\n"
+    "  DCU actions beginUpdate, stopOldSpec, reconfigure, startNewSpec always are), else it is refused.\n"
+    "  A C' that can cycle forever through actions that take no time on board gets a warning;\n"
+    "  --strict refuses it (as for deploy).\n"
+    "  Exit 0 hot-swapped, 1 model/synthesis/cache error or an action no module performs, 3 rejected\n"
+    "  (reason printed), 4 no answer, 2 usage.",
     run_update}};
 
 }  // namespace

@@ -54,6 +54,92 @@ TEST(SynthCli, UnrealizableIsADefiniteAnswer) {
   EXPECT_NE(text.out.find("unrealizable"), std::string::npos);
 }
 
+// `b -> D` with no local process D (GR1Test25): an error at the reference by default, naming the
+// option; with --undefined-as-stop it is read as STOP (a warning) and the known answer holds.
+TEST(SynthCli, AnUndefinedLocalProcessIsAnErrorUnlessReadAsStop) {
+  const std::string model = corpus("realizable/GR1Test25.lts");
+  const auto strict = ama::test::run_ground("synth " + model, "2>&1");
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find("GR1Test25.lts:3:22: error: process 'D' is not defined in 'Ejemplo'"), std::string::npos)
+      << strict.out;
+  EXPECT_NE(strict.out.find("--undefined-as-stop"), std::string::npos) << strict.out;
+  const auto check = ama::test::run_ground("check " + model, "2>&1");
+  EXPECT_EQ(check.status, 1) << check.out;
+  EXPECT_NE(check.out.find("3:22"), std::string::npos) << check.out;
+  const auto lenient = ama::test::run_ground("synth " + model + " --undefined-as-stop", "2>&1");
+  EXPECT_EQ(lenient.status, 0) << lenient.out;
+  EXPECT_NE(lenient.out.find("warning: process 'D' is not defined in 'Ejemplo'; treated as STOP"), std::string::npos)
+      << lenient.out;
+  EXPECT_NE(lenient.out.find("DirectedController: realizable"), std::string::npos) << lenient.out;
+}
+
+// deploy refuses, before anything is sent, a controller whose controllable actions no module
+// performs: with no --modules, and with a pattern that binds nothing ("goto[*]" for go[i]).
+TEST(DeployCli, AControllableActionNoModulePerformsIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "ama_deploy_unbound_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string key = (dir / "key.pem").string();
+  ASSERT_EQ(ama::test::run_ground("keygen " + key, "2>&1").status, 0);
+  const std::string model = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillance.lts";
+  const std::string common = " --controller OldController --vehicle uav1 --timeout 1 --domain 231 --signing-key " + key +
+                             " --cache " + (dir / "cache").string();
+  const auto bare = ama::test::run_ground("deploy " + model + common, "2>&1");
+  EXPECT_EQ(bare.status, 1) << bare.out;
+  EXPECT_NE(bare.out.find("refused: controller OldController: no module performs the controllable actions go["),
+            std::string::npos)
+      << bare.out;
+  EXPECT_NE(bare.out.find("Give --modules"), std::string::npos) << bare.out;
+  EXPECT_FALSE(fs::exists(dir / "cache")) << "nothing cached for a refused controller";
+
+  const fs::path typo = dir / "modules.json";
+  {
+    std::FILE* f = std::fopen(typo.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(R"({"modules": [{"id": "motion", "kind": "grid_motion",
+      "parameters": {"origin": [-5, -5], "cell_size": 10, "columns": 2, "rows": 3, "altitude": 10},
+      "actions": ["goto[*]", "arrived[*]"]}]})", f);
+    std::fclose(f);
+  }
+  const auto wrong = ama::test::run_ground("deploy " + model + common + " --modules " + typo.string(), "2>&1");
+  EXPECT_EQ(wrong.status, 1) << wrong.out;
+  EXPECT_NE(wrong.out.find("no module performs the controllable actions go["), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("\"logical\": [\"go[0]\", ...]"), std::string::npos) << wrong.out;
+  fs::remove_all(dir);
+}
+
+// A controller that can loop has_next, no_next, ... (answered at once by the iterator) is warned
+// about; --strict refuses it; one whose every cycle flies is not.
+TEST(SynthCli, ZeroTimeLoopsAreWarnedAboutAndRefusedWhenStrict) {
+  const std::string model = AMA_SOURCE_DIR "/tests/synthesis/models/iterator_zero_time.lts";
+  const fs::path out = fs::temp_directory_path() / "ama_zero_time_test.json";
+  fs::remove(out);
+  const auto warned = ama::test::run_ground("synth " + model + " --controller ZeroController -o " + out.string(), "2>&1");
+  EXPECT_EQ(warned.status, 0) << warned.out;
+  EXPECT_NE(warned.out.find("ZeroController: realizable"), std::string::npos) << warned.out;
+  EXPECT_NE(warned.out.find("warning: controller ZeroController can cycle forever through actions that take no time "
+                            "on board: has_next, no_next, has_next"),
+            std::string::npos)
+      << warned.out;
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+
+  const auto strict =
+      ama::test::run_ground("synth " + model + " --controller ZeroController --strict -o " + out.string(), "2>&1");
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find("error: controller ZeroController can cycle forever"), std::string::npos) << strict.out;
+  EXPECT_FALSE(fs::exists(out)) << "no controller file for a refused controller";
+
+  const auto json = ama::test::run_ground("synth " + model + " --controller ZeroController --json", "2>/dev/null");
+  ASSERT_EQ(json.status, 0) << json.out;
+  EXPECT_EQ(nlohmann::json::parse(json.out).at("zero_time_loop"), (nlohmann::json{"has_next", "no_next"}));
+
+  const auto flies = ama::test::run_ground("synth " + model + " --controller FliesController --strict", "2>&1");
+  EXPECT_EQ(flies.status, 0) << flies.out;
+  EXPECT_NE(flies.out.find("FliesController: realizable"), std::string::npos) << flies.out;
+  EXPECT_EQ(flies.out.find("cycle forever"), std::string::npos) << flies.out;
+}
+
 TEST(SynthCli, ModelErrorsExitOne) {
   const fs::path bad = fs::temp_directory_path() / "ama_synth_cli_bad.lts";
   {

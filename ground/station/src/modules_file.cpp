@@ -22,7 +22,7 @@ Result<ModulesFile> modules_file_from_json(std::string_view text) {
     const auto parsed = nlohmann::json::parse(text.begin(), text.end());
     const JsonAt j(parsed);
     if (!parsed.is_object()) j.fail("expected an object with a 'modules' list");
-    j.keys({"modules", "update_modules"});
+    j.keys({"modules", "update_modules", "logical"});
     std::set<std::string> ids;
     for (const auto& m : j.at("modules").elements()) {
       m.keys({"id", "kind", "parameters", "actions"});
@@ -44,6 +44,11 @@ Result<ModulesFile> modules_file_from_json(std::string_view text) {
         }
       f.modules.push_back(std::move(s));
     }
+    if (auto l = j.find("logical"))
+      for (const auto& pattern : l->elements()) {
+        f.logical.push_back(pattern.string());
+        if (f.logical.back().empty()) pattern.fail("a logical action pattern is empty");
+      }
     if (auto u = j.find("update_modules")) {
       u->keys({"bind", "unbind"});
       for (auto [key, list] : {std::pair{"bind", &f.update_bind}, std::pair{"unbind", &f.update_unbind}})
@@ -126,6 +131,40 @@ Controller with_bindings(const Controller& c, const ModulesFile& file) { return 
 
 Controller with_update_bindings(const Controller& c, const ModulesFile& file) {
   return rebound(c, update_bindings_for(c, file));
+}
+
+std::vector<std::string> unperformed_actions(const Controller& c, const ModulesFile& file) {
+  std::vector<bool> taken(c.alphabet().size(), false);
+  for (const auto& e : c.lts().edges()) taken[e.label] = true;
+  std::set<std::string> bound;
+  for (const auto& b : c.bindings()) bound.insert(b.action);
+  std::vector<std::string> out;
+  for (LabelId l = 0; l < c.alphabet().size(); ++l) {
+    if (!taken[l] || !c.controllable(l)) continue;
+    const auto& name = c.alphabet().name(l);
+    if (bound.count(name)) continue;
+    if (std::find(kDcuLogicalActions.begin(), kDcuLogicalActions.end(), name) != kDcuLogicalActions.end()) continue;
+    if (std::any_of(file.logical.begin(), file.logical.end(), [&](const std::string& p) { return action_matches(p, name); }))
+      continue;
+    out.push_back(name);
+  }
+  return out;
+}
+
+std::string unperformed_message(const std::string& what, const std::vector<std::string>& actions,
+                                bool have_modules_file) {
+  std::string list;
+  for (std::size_t i = 0; i < actions.size() && i < 20; ++i) list += (i ? ", " : "") + actions[i];
+  if (actions.size() > 20) list += ", ... (" + std::to_string(actions.size()) + " in all)";
+  std::string msg = what + ": no module performs the controllable action" + (actions.size() == 1 ? " " : "s ") + list +
+                    " (on board " + (actions.size() == 1 ? "it" : "they") + " would complete at once, doing nothing). ";
+  msg += have_modules_file
+             ? "Add to the modules file a module whose \"actions\" patterns match them (e.g. \"go[*]\" for go[3]), or "
+               "list them as bookkeeping actions: \"logical\": [\"" +
+                   actions.front() + "\", ...]"
+             : "Give --modules with the modules that perform them (the Discretizer writes one), or list them in its "
+               "\"logical\": [...]";
+  return msg;
 }
 
 std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings) {

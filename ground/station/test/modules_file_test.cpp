@@ -184,5 +184,68 @@ TEST(ModulesFile, TheModulesFilesOfTheRepositoryAreValid) {
   EXPECT_GE(files, 6U);
 }
 
+/// A patrol over 2 cells that also takes `extra` (controllable) actions and a never-taken `idle`.
+Controller patrol_with(const std::vector<std::string>& extra) {
+  Alphabet alpha;
+  std::vector<bool> ctrl;
+  for (const char* n : {"go[0]", "arrived[0]", "go[1]", "arrived[1]", "idle"}) {
+    alpha.intern(n);
+    ctrl.push_back(std::string(n).rfind("arrived", 0) != 0);
+  }
+  for (const auto& e : extra) {
+    alpha.intern(e);
+    ctrl.push_back(true);
+  }
+  // 0 -go[1]-> 1 -arrived[1]-> 2 -go[0]-> 3 -arrived[0]-> 4 -extra...-> 0
+  LtsBuilder b(5 + extra.size());
+  b.add_transition(0, 2, 1);
+  b.add_transition(1, 3, 2);
+  b.add_transition(2, 0, 3);
+  b.add_transition(3, 1, 4);
+  StateId at = 4;
+  for (std::size_t i = 0; i < extra.size(); ++i) {
+    const StateId next = i + 1 == extra.size() ? 0 : static_cast<StateId>(5 + i);
+    b.add_transition(at, static_cast<LabelId>(5 + i), next);
+    at = next;
+  }
+  if (extra.empty()) b.add_transition(4, 2, 1);
+  return Controller::make("P", std::move(alpha), std::move(ctrl), std::move(b).build()).value();
+}
+
+TEST(ModulesFile, EveryControllableActionIsPerformedOrLogical) {
+  const Controller c = patrol_with({"beginUpdate", "reset_iterator", "log[1]"});
+  const auto good = modules_file_from_json(R"({"modules": [
+      {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 2, "rows": 1, "altitude": 5},
+       "actions": ["go[*]", "arrived[*]"]}], "logical": ["reset_iterator", "log[*]"]})");
+  ASSERT_TRUE(good.ok()) << good.reason();
+  EXPECT_EQ(good.value().logical, (std::vector<std::string>{"reset_iterator", "log[*]"}));
+  // go[*] bound, beginUpdate a DCU action, the others logical; `idle` is never taken.
+  EXPECT_TRUE(unperformed_actions(with_bindings(c, good.value()), good.value()).empty());
+
+  // The issue's typo: "goto[*]" binds nothing, so go[0] and go[1] are performed by nothing.
+  const auto typo = modules_file_from_json(R"({"modules": [
+      {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 2, "rows": 1, "altitude": 5},
+       "actions": ["goto[*]", "arrived[*]"]}]})");
+  ASSERT_TRUE(typo.ok()) << typo.reason();
+  const auto missing = unperformed_actions(with_bindings(c, typo.value()), typo.value());
+  EXPECT_EQ(missing, (std::vector<std::string>{"go[0]", "go[1]", "reset_iterator", "log[1]"}));
+  const auto msg = unperformed_message("controller P", missing, true);
+  EXPECT_NE(msg.find("controller P: no module performs the controllable actions go[0], go[1], reset_iterator, log[1]"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("\"logical\": [\"go[0]\", ...]"), std::string::npos) << msg;
+
+  // No modules file: only the DCU actions are logical.
+  EXPECT_EQ(unperformed_actions(c, ModulesFile{}), (std::vector<std::string>{"go[0]", "go[1]", "reset_iterator", "log[1]"}));
+  EXPECT_NE(unperformed_message("controller P", {"go[0]"}, false).find("Give --modules"), std::string::npos);
+  // Uncontrollable actions (arrived[i]) never need a module here.
+  EXPECT_TRUE(unperformed_actions(patrol_with({}), ModulesFile{{}, {"go[*]"}, {}, {}}).empty());
+
+  EXPECT_FALSE(modules_file_from_json(R"({"modules": [], "logical": [""]})").ok());
+  const auto typo_key = modules_file_from_json(R"({"modules": [], "logicl": ["x"]})");
+  ASSERT_FALSE(typo_key.ok());
+  EXPECT_NE(typo_key.reason().find("did you mean \"logical\"?"), std::string::npos) << typo_key.reason();
+}
+
 }  // namespace
 }  // namespace ama::station

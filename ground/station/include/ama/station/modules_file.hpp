@@ -31,8 +31,14 @@ struct ModuleSpec {
   std::vector<std::string> actions;  ///< action name patterns
 };
 
+/// The DCU's own actions: logical (no module performs them) in every modules file.
+inline const std::vector<std::string> kDcuLogicalActions{"beginUpdate", "stopOldSpec", "reconfigure", "startNewSpec"};
+
 struct ModulesFile {
   std::vector<ModuleSpec> modules;
+  /// Patterns of the controllable actions that no module performs (bookkeeping actions that
+  /// complete at once on board); the DCU actions (kDcuLogicalActions) are logical in any case.
+  std::vector<std::string> logical;
   std::vector<std::string> update_bind;    ///< bound at an update's reconfigure
   std::vector<std::string> update_unbind;  ///< unbound at an update's reconfigure
   /// The module with id `id`, or nullptr.
@@ -65,6 +71,16 @@ struct ModulesFile {
 [[nodiscard]] Controller with_bindings(const Controller& c, const ModulesFile& file);
 /// `c` with its bindings replaced by update_bindings_for(c, file); same id and hash.
 [[nodiscard]] Controller with_update_bindings(const Controller& c, const ModulesFile& file);
+
+/// The controllable actions that `c` takes (label a transition) but that no binding of `c`
+/// names and that are not logical (kDcuLogicalActions, or a pattern of `file.logical`), in
+/// alphabet order. On board such an action would "complete" at once with nothing done.
+[[nodiscard]] std::vector<std::string> unperformed_actions(const Controller& c, const ModulesFile& file);
+
+/// The refusal for unperformed actions: lists them and says how to fix the modules file
+/// (`what` names the controller, e.g. "controller OldController").
+[[nodiscard]] std::string unperformed_message(const std::string& what, const std::vector<std::string>& actions,
+                                              bool have_modules_file);
 
 /// The modules `bindings` name, sorted and unique.
 [[nodiscard]] std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings);
