@@ -105,6 +105,32 @@ TEST(DeployCli, AControllableActionNoModulePerformsIsRefused) {
   EXPECT_EQ(wrong.status, 1) << wrong.out;
   EXPECT_NE(wrong.out.find("no module performs the controllable actions go["), std::string::npos) << wrong.out;
   EXPECT_NE(wrong.out.find("\"logical\": [\"go[0]\", ...]"), std::string::npos) << wrong.out;
+
+  // Every action performed, but has_next / no_next (the iterator answers at once) can loop:
+  // --strict refuses the controller before anything is sent.
+  const fs::path loop_modules = dir / "loop_modules.json";
+  {
+    std::FILE* f = std::fopen(loop_modules.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(R"({"modules": [{"id": "motion", "kind": "grid_motion",
+      "parameters": {"origin": [0, 0], "cell_size": 10, "columns": 2, "rows": 1, "altitude": 10},
+      "actions": ["go[*]", "arrived[*]"]},
+      {"id": "it", "kind": "iterator", "parameters": {"locations": [1]}, "actions": ["has_next", "yes_next", "no_next"]}]})",
+               f);
+    std::fclose(f);
+  }
+  const auto strict = ama::test::run_ground("deploy " AMA_SOURCE_DIR "/tests/synthesis/models/iterator_zero_time.lts" +
+                                                std::string(" --controller ZeroController --vehicle uav1 --timeout 1 "
+                                                            "--domain 231 --strict --signing-key ") +
+                                                key + " --cache " + (dir / "cache").string() + " --modules " +
+                                                loop_modules.string(),
+                                            "2>&1");
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find("ama-ground deploy: refused: controller ZeroController can cycle forever through actions "
+                            "that take no time on board: has_next, no_next"),
+            std::string::npos)
+      << strict.out;
+  EXPECT_FALSE(fs::exists(dir / "cache"));
   fs::remove_all(dir);
 }
 

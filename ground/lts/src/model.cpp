@@ -470,9 +470,7 @@ struct CompiledModel::Impl {
         }
         if (!body) {
           if (!any && !m.options.undefined_as_stop)
-            throw CompileError{at, "process '" + key + "' is not defined in '" + def.name +
-                                       "' (define it, or use --undefined-as-stop to read it as STOP as older MTSA "
-                                       "models expect)"};
+            throw CompileError{at, Impl::undefined_process_message(key, def.name)};
           m.report(Severity::warning, at,
                    any ? "'" + key + "' is outside the defined indices of '" + name + "'; treated as STOP"
                        : "process '" + key + "' is not defined in '" + def.name + "'; treated as STOP");
@@ -875,6 +873,53 @@ struct CompiledModel::Impl {
       report(Severity::error, e.location, e.message);
     }
   }
+  /// Every reference inside a process body names the process itself or one of its local
+  /// processes: otherwise an error (or, with undefined_as_stop, a warning) at the reference, for
+  /// every process of the model whether it is built or not.
+  void check_local_references() {
+    for (const auto& [name, def] : processes) {
+      std::set<std::string> known{def->name};
+      for (const auto& l : def->locals) known.insert(l.name);
+      std::vector<const spec::ProcExpr*> todo;
+      const auto push = [&](const spec::ProcExprPtr& e) {
+        if (e) todo.push_back(e.get());
+      };
+      std::vector<const std::vector<spec::Branch>*> branch_lists;
+      push(def->body);
+      for (const auto& l : def->locals) push(l.body);
+      while (!todo.empty() || !branch_lists.empty()) {
+        if (!branch_lists.empty()) {
+          const auto* bs = branch_lists.back();
+          branch_lists.pop_back();
+          for (const auto& b : *bs) {
+            push(b.next);
+            if (!b.foreach_branches.empty()) branch_lists.push_back(&b.foreach_branches);
+          }
+          continue;
+        }
+        const auto* e = todo.back();
+        todo.pop_back();
+        using K = spec::ProcExpr::Kind;
+        if (e->kind == K::ref && !known.count(e->name)) {
+          if (options.undefined_as_stop)
+            report(Severity::warning, e->location,
+                   "process '" + e->name + "' is not defined in '" + def->name + "'; treated as STOP");
+          else
+            report(Severity::error, e->location, undefined_process_message(e->name, def->name));
+        }
+        if (e->kind == K::choice) branch_lists.push_back(&e->branches);
+        if (e->kind == K::conditional) {
+          push(e->then_branch);
+          push(e->else_branch);
+        }
+        // A sequence `P;Q` names top-level processes; it is refused where it is compiled.
+      }
+    }
+  }
+  static std::string undefined_process_message(const std::string& ref, const std::string& process) {
+    return "process '" + ref + "' is not defined in '" + process +
+           "' (define it, or use --undefined-as-stop to read it as STOP as older MTSA models expect)";
+  }
   void build_tables() {
     auto add_def = [&](const std::string& name, DefinitionKind k, std::size_t params, const SourceLocation& l) {
       for (const auto& d : definitions)
@@ -1222,6 +1267,7 @@ CompiledModel compile_model_text(std::string_view text, const std::string& file_
   impl->module = std::move(parsed.module);
   impl->diags = std::move(parsed.diagnostics);
   impl->build_tables();
+  impl->check_local_references();
   return CompiledModel(impl);
 }
 

@@ -134,6 +134,21 @@ TEST(Model, UndefinedLocalIsAnErrorUnlessReadAsStop) {
   EXPECT_TRUE(warned) << diags(lenient);
 }
 
+// Every process is checked when the model is compiled, built or not, in every branch.
+TEST(Model, UndefinedLocalsAreFoundWithoutBuildingTheProcess) {
+  auto m = compile_model_text("const C = 1\nUsed = (a -> Used).\nUnused = (b -> if C > 0 then Unused else Nowhere).\n",
+                              "eager.lts");
+  EXPECT_FALSE(m.ok());
+  bool located = false;
+  for (const auto& d : m.diagnostics())
+    located = located || (d.severity == ama::spec::Severity::error && d.location.line == 3 &&
+                          d.location.column == 42 && d.message.find("'Nowhere' is not defined in 'Unused'") != std::string::npos);
+  EXPECT_TRUE(located) << diags(m);
+  ama::lts::CompileOptions options;
+  options.undefined_as_stop = true;
+  EXPECT_TRUE(compile_model_text("Unused = (b -> Nowhere).\n", "eager.lts", options).ok());
+}
+
 TEST(Model, SemanticErrorsAreLocated) {
   auto m = compile_model_text("const N = M + 1\nP = (a[N] -> P).\n||C = (Q || Nope).\nQ = (b -> Q).\n", "bad.lts");
   EXPECT_FALSE(m.ok());
