@@ -6,6 +6,7 @@
 /// {"modules": [{"id": "motion", "kind": "grid_motion", "parameters": {...}, "actions": ["go[*]", "arrived[*]"]}],
 ///  "update_modules": {"bind": ["camera"], "unbind": []}}
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -18,6 +19,10 @@
 
 namespace ama::station {
 
+/// The most cells a grid of a modules file may have (columns x rows; cell numbers below it), as
+/// for a mission's grid: cell numbers stay far from 32-bit overflow.
+inline constexpr std::uint32_t kMaxGridCells = 4'000'000;
+
 /// One hybrid module of the mission.
 struct ModuleSpec {
   std::string id;
@@ -26,8 +31,14 @@ struct ModuleSpec {
   std::vector<std::string> actions;  ///< action name patterns
 };
 
+/// The DCU's own actions: logical (no module performs them) in every modules file.
+inline const std::vector<std::string> kDcuLogicalActions{"beginUpdate", "stopOldSpec", "reconfigure", "startNewSpec"};
+
 struct ModulesFile {
   std::vector<ModuleSpec> modules;
+  /// Patterns of the controllable actions that no module performs (bookkeeping actions that
+  /// complete at once on board); the DCU actions (kDcuLogicalActions) are logical in any case.
+  std::vector<std::string> logical;
   std::vector<std::string> update_bind;    ///< bound at an update's reconfigure
   std::vector<std::string> update_unbind;  ///< unbound at an update's reconfigure
   /// The module with id `id`, or nullptr.
@@ -35,7 +46,9 @@ struct ModulesFile {
 };
 
 /// Parses a modules file: every module has a unique non-empty id and a kind; update modules name
-/// modules of the file.
+/// modules of the file; the parameters of the built-in kinds (grid_motion, flight, spin, gimbal,
+/// gripper, iterator, region_sensor, battery_monitor, safety, red_detector) are checked (keys,
+/// types, ranges; docs/onboard.md lists them). Errors name the JSON path.
 [[nodiscard]] Result<ModulesFile> modules_file_from_json(std::string_view text);
 [[nodiscard]] Result<ModulesFile> read_modules_file(const std::filesystem::path& path);
 
@@ -58,6 +71,16 @@ struct ModulesFile {
 [[nodiscard]] Controller with_bindings(const Controller& c, const ModulesFile& file);
 /// `c` with its bindings replaced by update_bindings_for(c, file); same id and hash.
 [[nodiscard]] Controller with_update_bindings(const Controller& c, const ModulesFile& file);
+
+/// The controllable actions that `c` takes (label a transition) but that no binding of `c`
+/// names and that are not logical (kDcuLogicalActions, or a pattern of `file.logical`), in
+/// alphabet order. On board such an action would "complete" at once with nothing done.
+[[nodiscard]] std::vector<std::string> unperformed_actions(const Controller& c, const ModulesFile& file);
+
+/// The refusal for unperformed actions: lists them and says how to fix the modules file
+/// (`what` names the controller, e.g. "controller OldController").
+[[nodiscard]] std::string unperformed_message(const std::string& what, const std::vector<std::string>& actions,
+                                              bool have_modules_file);
 
 /// The modules `bindings` name, sorted and unique.
 [[nodiscard]] std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings);
