@@ -40,7 +40,8 @@ int run_discretize(const std::vector<std::string>& argv) {
   std::cout << m.name << ": " << m.free_cells() << " cells (" << m.columns << " x " << m.rows << ", " << m.cell_size
             << " m), " << m.regions.size() << " regions\n";
   std::cout << "  model:   " << model_path.string() << " (controller " << m.mission.controller;
-  if (m.update) std::cout << ", update " << m.update->name;
+  for (std::size_t i = 0; i < m.updates.size(); ++i)
+    std::cout << (i == 0 ? ", update " : ", then ") << m.updates[i].name;
   std::cout << ")\n  modules: " << modules_path.string() << "\n";
   return 0;
 }
@@ -49,8 +50,11 @@ const ama::cli::Registration kDiscretize{ama::cli::Command{
     "discretize", "turn a mission file (grid, regions, no-fly zones, goals) into a model and its modules",
     "discretize MISSION.json -o DIR\n"
     "  Writes DIR/model.lts (the drone on the grid, the mission's controllerSpec and controller, and,\n"
-    "  when the file has an update, the mapping environment and the updatingController) and\n"
-    "  DIR/modules.json (the hybrid modules and which actions they perform). See docs/discretizer.md.",
+    "  when the file has updates, the mapping environment and one updatingController per update) and\n"
+    "  DIR/modules.json (the hybrid modules and which actions they perform). See docs/discretizer.md.\n"
+    "  \"update\": {...} is one mission change; \"updates\": [{...}, {...}] a chain flown in order, each\n"
+    "  an update of the one before (oldController = the previous update; `ama-ground update` it\n"
+    "  while that update's new mission runs).",
     run_discretize}};
 
 }  // namespace

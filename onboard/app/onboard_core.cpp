@@ -185,6 +185,7 @@ Reply OnboardCore::start_controller(Controller controller, bool resume) {
   }
   pending_launch_.reset();
   resume_after_launch_ = false;
+  resume_waiting_ = false;
   auto r = runtime_->deploy(std::move(controller));
   if (!r) return Reply::refused(r.reason());
   running_updates_ = 0;
@@ -196,8 +197,15 @@ Reply OnboardCore::start_controller(Controller controller, bool resume) {
 
 std::string OnboardCore::resume_updates() {
   std::string done;
-  for (std::size_t i = 0; i < updates_.size(); ++i) {
+  resume_waiting_ = false;
+  for (std::size_t i = running_updates_.value_or(0); i < updates_.size(); ++i) {
     const std::string id = updates_[i].update_id;
+    // An update of an update is flown once that one completed, as it was the first time.
+    if (const auto st = runtime_->status(); i > 0 && st.update && !st.update->complete()) {
+      resume_waiting_ = true;
+      const std::string wait = "update " + id + " resumes once " + st.update->update_id + " completed";
+      return done.empty() ? wait : done + "; " + wait;
+    }
     const UpdateDecision d = runtime_->submit_update(updates_[i]);
     if (!d.accepted()) {
       last_error_ = "stored update " + id + " not resumed: " + to_string(d.status) + ": " + d.reason;
@@ -218,6 +226,7 @@ Reply OnboardCore::update(ControllerUpdate update) {
   const ControllerUpdate package = update;
   const UpdateDecision d = runtime_->submit_update(std::move(update));
   if (!d.accepted()) return Reply::refused(std::string(to_string(d.status)) + ": " + d.reason);
+  resume_waiting_ = false;  // the stored updates after the running one are replaced by this one
   Reply r = Reply::ok();
   r.swap_old_state = d.old_state;
   r.swap_new_state = d.new_state;
@@ -319,6 +328,13 @@ void OnboardCore::step() {
     }
   }
   runtime_->step();
+  if (resume_waiting_) {
+    if (const auto st = runtime_->status(); !st.deployed || st.fallback || st.finished) {
+      resume_waiting_ = false;
+    } else if (st.update && st.update->complete()) {
+      (void)resume_updates();
+    }
+  }
 }
 
 CoreStatus OnboardCore::status() const {

@@ -124,6 +124,8 @@ class OnboardCore {
   /// controller is not stored (nothing runs, or an update could not be stored).
   std::optional<std::size_t> running_updates_;
   bool resume_after_launch_ = false;
+  /// The next stored update of the chain waits until the update before it completed.
+  bool resume_waiting_ = false;
   std::map<std::string, ModulePackage> modules_;
   std::optional<Controller> pending_launch_;
   std::vector<std::string> load_errors_;

@@ -88,14 +88,14 @@ int main(int argc, char** argv) {
     std::cerr << "ama_test_check_flight: " << e.what() << "\n";
     return 2;
   }
-  if (!m.update) {
+  if (m.updates.empty()) {
     std::cerr << "ama_test_check_flight: the mission has no update\n";
     return 2;
   }
   const std::map<InForce, std::set<std::uint32_t>> no_fly{
       {InForce::old_mission, cells_of(m, m.mission.no_fly)},
-      {InForce::transition, cells_of(m, m.update->transition_no_fly)},
-      {InForce::new_mission, cells_of(m, m.update->goals.no_fly)}};
+      {InForce::transition, cells_of(m, m.updates.front().transition_no_fly)},
+      {InForce::new_mission, cells_of(m, m.updates.front().goals.no_fly)}};
 
   // The timeline of the mission in force, from the log.
   std::vector<std::pair<double, InForce>> timeline{{-1e300, InForce::none}};
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
     failures.push_back("only " + std::to_string(updates_started) + " update(s) started a new mission, expected " +
                        std::to_string(want_updates));
   } else if (want_updates > 0) {
-    for (const auto& region : m.update->goals.patrol) {
+    for (const auto& region : m.updates.front().goals.patrol) {
       const auto goal = cells_of(m, {region});
       bool reached = false;
       for (const auto& [t, c] : arrivals) reached = reached || (t >= last_start_new && goal.count(c));

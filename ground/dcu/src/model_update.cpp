@@ -67,14 +67,15 @@ Lts identity_mapping(const Lts& e, LabelId reconfigure) {
 
 }  // namespace
 
-Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, const std::string& name,
-                                                     const ModelUpdateOptions& options) {
-  const auto* def = model.find_updating_controller(name);
-  if (!def) return Failure{"no updatingController named '" + name + "'"};
-  const auto* old_spec = model.find_controller_spec(def->old_goal);
-  if (!old_spec) return Failure{name + ": oldGoal '" + def->old_goal + "' is not a controllerSpec"};
-  const auto* new_spec = model.find_controller_spec(def->new_goal);
-  if (!new_spec) return Failure{name + ": newGoal '" + def->new_goal + "' is not a controllerSpec"};
+namespace {
+
+/// The deployed controller is an update controller (it performs the update's own actions).
+bool is_update_controller(const Controller& c) { return c.alphabet().find(kStartNewSpec).has_value(); }
+
+Result<ModelUpdateProblem> single_old_run(lts::CompiledModel& model, const lts::UpdatingControllerDefinition& update,
+                                          const ModelUpdateOptions& options) {
+  const auto* def = &update;
+  const std::string& name = def->name;
   const lts::ControllerDefinition* old_def = nullptr;
   for (const auto& c : model.controllers())
     if (c.spec == def->old_goal) {
@@ -85,6 +86,10 @@ Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, 
 
   ModelUpdateProblem result;
   result.old_controller_name = old_def->name;
+  if (options.deployed && is_update_controller(*options.deployed))
+    return Failure{name + ": the vehicle runs " + options.deployed->id().value +
+                   ", the controller of an update; an update of it names that updatingController as its oldController "
+                   "(oldController = ..., docs/dcu.md), not " + def->old_controller};
   synthesis::SynthesisOptions so;
   so.verify = true;
   so.progress = options.update.progress;
@@ -112,11 +117,23 @@ Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, 
     result.old_controller = *old.value().controller;
   }
 
-  UpdateProblem& p = result.problem;
-  p.name = name;
   auto env = model.lts(old_def->environment);
   if (!env) return Failure{env.reason()};
-  p.old_environment = *env.value();
+  result.problem.old_environment = *env.value();
+  result.problem.old_controller = result.old_controller;
+  return result;
+}
+
+/// The parts of the problem every update has: the mapping environment, the goals and Theta.
+Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts::UpdatingControllerDefinition& update,
+                                            const lts::ControllerSpec& old_spec_def,
+                                            const lts::ControllerSpec& new_spec_def, ModelUpdateProblem result) {
+  const auto* def = &update;
+  const auto* old_spec = &old_spec_def;
+  const auto* new_spec = &new_spec_def;
+  const std::string& name = def->name;
+  UpdateProblem& p = result.problem;
+  p.name = name;
   if (!def->mapping.empty()) {
     auto m = model.lts(def->mapping);
     if (!m) return Failure{m.reason()};
@@ -135,7 +152,6 @@ Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, 
   }
   p.alphabet = model.alphabet();
   p.fluents = model.fluents();
-  p.old_controller = result.old_controller;
   p.controllable = old_spec->controllable;
   p.controllable.insert(p.controllable.end(), new_spec->controllable.begin(), new_spec->controllable.end());
   std::sort(p.controllable.begin(), p.controllable.end());
@@ -161,6 +177,103 @@ Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, 
     }
 
   return result;
+}
+
+
+
+Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name, const ModelUpdateOptions& options,
+                                      std::vector<std::string>& visiting);
+
+/// An update of a running update: the old run is the chain of `previous` (synthesised, or the one
+/// the vehicle flew, verified), the old controller its C', the old environment its mapping environment.
+Result<ModelUpdateProblem> chained_old_run(lts::CompiledModel& model, const lts::UpdatingControllerDefinition& def,
+                                           const lts::UpdatingControllerDefinition& previous,
+                                           const ModelUpdateOptions& options, std::vector<std::string>& visiting) {
+  const std::string& name = def.name;
+  if (def.old_goal != previous.new_goal)
+    return Failure{name + ": oldController " + previous.name + " is an update to " + previous.new_goal +
+                   ", so its oldGoal must be " + previous.new_goal + " (it is " + def.old_goal + ")"};
+  ModelUpdateOptions before = options;
+  const ControllerUpdate* flown = nullptr;
+  if (options.deployed) {
+    if (options.flown.empty())
+      return Failure{name + " updates the running update " + previous.name + ", but the updates the vehicle flew are not known" +
+                     (is_update_controller(*options.deployed)
+                          ? std::string(" (give the controller first deployed and the updates since)")
+                          : ": the vehicle runs " + options.deployed->id().value + ", which is not an update controller; " +
+                                "update it with an updatingController whose oldController is its controller")};
+    flown = &options.flown.back();
+    if (flown->update_controller.hash() != options.deployed->hash())
+      return Failure{name + ": the last update flown (" + flown->update_id + ") is not the one the vehicle runs (" +
+                     options.deployed->id().value + ")"};
+    before.flown.pop_back();
+    before.deployed = before.flown.empty() ? options.first : &before.flown.back().update_controller;
+  }
+  auto prev = problem_of(model, previous.name, before, visiting);
+  if (!prev) return Failure{prev.reason()};
+  ModelUpdateProblem result;
+  ControllerUpdate running;
+  if (flown) {
+    const auto report = verify_update(prev.value().problem, *flown);
+    if (!report.ok())
+      return Failure{"the update the vehicle flew, " + flown->update_id + ", is not a correct update " + previous.name +
+                     " of the model: " + synthesis::to_string(report.failed) + ": " + report.message};
+    running = *flown;
+  } else {
+    auto solved = solve_update(prev.value().problem, options.update);
+    if (!solved) return Failure{previous.name + ": " + solved.reason()};
+    const auto& o = solved.value();
+    if (!o.update) return Failure{name + ": the update it updates, " + previous.name + ", is unrealizable: " + o.reason()};
+    if (o.verification && !o.verification->ok())
+      return Failure{name + ": the update it updates, " + previous.name + ", fails verification: " +
+                     synthesis::to_string(o.verification->failed) + ": " + o.verification->message};
+    running = *o.update;
+  }
+  UpdateProblem& p = result.problem;
+  p.earlier = prev.value().problem.earlier;
+  p.earlier.push_back({prev.value().problem.old_controller, prev.value().problem.old_environment, running.state_map});
+  p.old_controller = running.update_controller;
+  p.old_environment = prev.value().problem.mapping_environment;
+  result.old_controller_name = previous.name;
+  result.old_controller = running.update_controller;
+  result.note = prev.value().note;
+  if (flown)
+    result.note += (result.note.empty() ? "" : "; ") + std::string("the vehicle runs update ") + flown->update_id +
+                   ", verified as " + previous.name + " of the model";
+  return result;
+}
+
+Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name, const ModelUpdateOptions& options,
+                                      std::vector<std::string>& visiting) {
+  const auto* def = model.find_updating_controller(name);
+  if (!def) return Failure{"no updatingController named '" + name + "'"};
+  if (std::find(visiting.begin(), visiting.end(), name) != visiting.end())
+    return Failure{name + ": its oldController chain leads back to itself"};
+  visiting.push_back(name);
+  const auto* old_spec = model.find_controller_spec(def->old_goal);
+  if (!old_spec) return Failure{name + ": oldGoal '" + def->old_goal + "' is not a controllerSpec"};
+  const auto* new_spec = model.find_controller_spec(def->new_goal);
+  if (!new_spec) return Failure{name + ": newGoal '" + def->new_goal + "' is not a controllerSpec"};
+  ModelUpdateProblem result;
+  if (const auto* previous = model.find_updating_controller(def->old_controller)) {
+    auto chained = chained_old_run(model, *def, *previous, options, visiting);
+    if (!chained) return Failure{chained.reason()};
+    result = std::move(chained).value();
+  } else {
+    auto single = single_old_run(model, *def, options);
+    if (!single) return Failure{single.reason()};
+    result = std::move(single).value();
+  }
+  return complete_problem(model, *def, *old_spec, *new_spec, std::move(result));
+}
+
+
+}  // namespace
+
+Result<ModelUpdateProblem> update_problem_from_model(lts::CompiledModel& model, const std::string& name,
+                                                     const ModelUpdateOptions& options) {
+  std::vector<std::string> visiting;
+  return problem_of(model, name, options, visiting);
 }
 
 Result<ModelUpdateOutcome> synthesise_update_in_model(lts::CompiledModel& model, const std::string& name,

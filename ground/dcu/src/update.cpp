@@ -44,7 +44,7 @@ FormulaPtr guarded_invariant(const FormulaPtr& guard, const FormulaPtr& phi) {
 bool sorted_contains(const std::vector<LabelId>& v, LabelId l) { return std::binary_search(v.begin(), v.end(), l); }
 
 struct PlantBuilder {
-  // Phase 1: (c, e, m); phase 2: (m, stop_old done, start_new done).
+  // Phase 1: (old system state, m); phase 2: (m, stop_old done, start_new done).
   struct Key {
     std::uint8_t phase;
     StateId a, b, c;
@@ -75,13 +75,170 @@ struct PlantBuilder {
   }
 };
 
+constexpr StateId kNoSwap = 0xFFFFFFFFU;
+
+/// The old run the update game follows before the hot swap (H): C || E for an update of the first
+/// controller; for an update of a running update, the whole chain: the first controller with E,
+/// then each earlier update hot-swapped at any state (the second and later ones once the update
+/// before completed), its C' from f's state in its mapping environment, which has followed the run
+/// from the start (but not an earlier update's own actions). Labels are model labels.
+struct OldSystem {
+  Lts lts;
+  std::vector<StateId> swap_from;  ///< per state: the running controller's state when this update may be hot-swapped there, or kNoSwap
+};
+
+Result<OldSystem> build_old_system(const UpdateProblem& p, Alphabet& alpha, const std::vector<LabelId>& dcu,
+                                   std::vector<std::string>& warnings) {
+  const auto stages = p.earlier.size() + 1;
+  auto controller = [&](std::size_t s) -> const Controller& {
+    return s < p.earlier.size() ? p.earlier[s].controller : p.old_controller;
+  };
+  auto environment = [&](std::size_t s) -> const Lts& {
+    return s < p.earlier.size() ? p.earlier[s].environment : p.old_environment;
+  };
+  const LabelId begin = dcu[0];
+  std::vector<std::vector<LabelId>> c_label(stages);
+  std::vector<std::map<LabelId, LabelId>> c_local(stages);
+  for (std::size_t s = 0; s < stages; ++s) {
+    const auto& a = controller(s).alphabet();
+    for (LabelId l = 0; l < a.size(); ++l) {
+      c_label[s].push_back(alpha.intern(a.name(l)));
+      c_local[s].emplace(c_label[s].back(), l);
+    }
+  }
+  auto is_dcu = [&](LabelId l) { return std::find(dcu.begin(), dcu.end(), l) != dcu.end(); };
+  // Key: stage, controller state, completion flags of the stage's update (stop, reconfigure, start),
+  // then the states of the environments of this stage and the later ones.
+  using Key = std::vector<StateId>;
+  std::map<Key, StateId> index;
+  std::vector<Key> keys;
+  std::deque<StateId> queue;
+  LtsBuilder b;
+  std::optional<StateId> error;
+  OldSystem out;
+  auto get = [&](Key k) {
+    auto [it, fresh] = index.emplace(std::move(k), static_cast<StateId>(keys.size()));
+    if (fresh) {
+      keys.push_back(it->first);
+      b.add_state();
+      queue.push_back(it->second);
+    }
+    return it->second;
+  };
+  auto error_state = [&]() {
+    if (!error) {
+      error = static_cast<StateId>(keys.size());
+      keys.push_back({});
+      b.add_state();
+    }
+    return *error;
+  };
+  {
+    Key k0{0, controller(0).lts().initial(), 0};
+    for (std::size_t s = 0; s < stages; ++s) k0.push_back(environment(s).initial());
+    b.set_initial(get(std::move(k0)));
+  }
+  std::vector<LabelId> labels;
+  std::vector<std::vector<StateId>> options;
+  while (!queue.empty()) {
+    const StateId h = queue.front();
+    queue.pop_front();
+    const Key key = keys[h];
+    const std::size_t stage = key[0];
+    const StateId c = key[1], flags = key[2];
+    const Lts& c_lts = controller(stage).lts();
+    const Lts& e_lts = environment(stage);
+    // envs: key[3 + j - stage] is the state of environment(j), j >= stage.
+    labels.clear();
+    for (const auto& edge : c_lts.out(c)) labels.push_back(c_label[stage][edge.label]);
+    for (const auto& edge : e_lts.out(key[3])) labels.push_back(edge.label);
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    for (const LabelId l : labels) {
+      std::vector<StateId> cs;
+      if (auto it = c_local[stage].find(l); it != c_local[stage].end()) {
+        for (const auto& edge : c_lts.out(c))
+          if (edge.label == it->second) cs.push_back(edge.target);
+      } else if (!sorted_contains(p.controllable, l) && !is_dcu(l)) {
+        cs.push_back(c);  // an action the controller does not name happens freely, unless only controllers issue it
+      }
+      options.assign(stages - stage, {});
+      bool enabled = !cs.empty();
+      for (std::size_t j = stage; j < stages && enabled; ++j) {
+        const Lts& ej = environment(j);
+        auto& o = options[j - stage];
+        const StateId e = key[3 + j - stage];
+        const bool follows = sorted_contains(ej.alphabet(), l) && (j == stage || !is_dcu(l));
+        if (!follows) {
+          o.push_back(e);
+          continue;
+        }
+        for (const auto& edge : ej.out(e))
+          if (edge.label == l) o.push_back(edge.target);
+        if (o.empty()) {
+          if (j == stage) {
+            enabled = false;  // not enabled in the running controller || its environment
+          } else {
+            return Failure{"the mapping environment of the update that follows controller " + controller(j - 1).id().value +
+                           " cannot follow the old run: '" + alpha.name(l) + "' is possible there but not in it (state " +
+                           std::to_string(e) + ")"};
+          }
+        }
+      }
+      if (!enabled) continue;
+      if (cs.size() > 1 || options[0].size() > 1)
+        warnings.push_back("nondeterministic move '" + alpha.name(l) + "' in the old system: the state map takes the first");
+      StateId f2 = flags;
+      if (stage > 0) {
+        if (l == dcu[1]) f2 |= 1U;
+        if (l == dcu[3]) f2 |= 2U;
+        if (l == dcu[2]) f2 |= 4U;
+      }
+      // Every combination of the environments' targets.
+      std::vector<std::size_t> pick(options.size(), 0);
+      for (StateId c2 : cs)
+        while (true) {
+          Key next{static_cast<StateId>(stage), c2, f2};
+          bool err = false;
+          for (std::size_t j = 0; j < options.size(); ++j) {
+            const StateId e2 = options[j][pick[j]];
+            err = err || environment(stage + j).is_error(e2);
+            next.push_back(e2);
+          }
+          b.add_transition(h, l, err ? error_state() : get(std::move(next)));
+          std::size_t j = 0;
+          for (; j < pick.size(); ++j) {
+            if (++pick[j] < options[j].size()) break;
+            pick[j] = 0;
+          }
+          if (j == pick.size()) break;
+        }
+    }
+    const bool complete = stage == 0 || flags == 7U;
+    // An earlier update, hot-swapped here: its C' continues from f's state in its mapping environment.
+    if (stage + 1 < stages && complete) {
+      const auto& f = p.earlier[stage].to_next;
+      if (c >= f.size()) return Failure{"the state map of the update after " + controller(stage).id().value + " has no entry for state " + std::to_string(c)};
+      Key next{static_cast<StateId>(stage + 1), f.at(c), 0};
+      next.insert(next.end(), key.begin() + 4, key.end());
+      b.add_transition(h, begin, get(std::move(next)));
+    }
+  }
+  if (error) b.set_error_state(*error);
+  out.lts = std::move(b).build();
+  out.swap_from.assign(keys.size(), kNoSwap);
+  for (StateId h = 0; h < keys.size(); ++h)
+    if (!keys[h].empty() && keys[h][0] == stages - 1 && (stages == 1 || keys[h][2] == 7U)) out.swap_from[h] = keys[h][1];
+  return out;
+}
+
 struct UpdateGame {
   using Warnings = std::vector<std::string>;
   synthesis::GameSpec spec;
   PlantBuilder pb;                           // plant states' keys (phase, components)
   std::vector<std::vector<StateId>> members; // game plant state -> plant states
   std::map<LabelId, LabelId> twin;           // model label -> its copy for the old controller's moves
-  std::vector<LabelId> c_label;              // old controller label -> game label
+  OldSystem old;                             // the old run (H): phase 1 follows it
   LabelId begin = 0;
   std::size_t old_system_states = 0;
   bool theta_given = false;
@@ -357,19 +514,14 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   const LabelId start = alpha.intern(kStartNewSpec);
   const LabelId reconf = alpha.intern(kReconfigure);
 
-  const Controller& old_c = p.old_controller;
-  const Lts& c_lts = old_c.lts();
-  const Lts& e_lts = p.old_environment;
   const Lts& m_lts = p.mapping_environment;
-  std::vector<LabelId> c_label(old_c.alphabet().size());
-  for (LabelId l = 0; l < c_label.size(); ++l) c_label[l] = alpha.intern(old_c.alphabet().name(l));
-  std::vector<LabelId> c_alpha = c_label;
-  std::sort(c_alpha.begin(), c_alpha.end());
-  const auto& e_alpha = e_lts.alphabet();
   const auto& m_alpha = m_lts.alphabet();
-  // Controller-local label of each model label (for C's moves).
-  std::map<LabelId, LabelId> c_local;
-  for (LabelId l = 0; l < c_label.size(); ++l) c_local.emplace(c_label[l], l);
+  const std::vector<LabelId> dcu_labels = {begin, stop, start, reconf};
+  auto is_dcu = [&](LabelId l) { return std::find(dcu_labels.begin(), dcu_labels.end(), l) != dcu_labels.end(); };
+  auto old_system = build_old_system(p, alpha, dcu_labels, warnings);
+  if (!old_system) return Failure{old_system.reason()};
+  g.old = std::move(old_system).value();
+  const Lts& h_lts = g.old.lts;
 
   auto& twin = g.twin;
   auto twin_of = [&](LabelId l) {
@@ -380,42 +532,30 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
     return t;
   };
 
-  // --- The plant of the update game.
+  // --- The plant of the update game: the old system H followed by M, then M after beginUpdate.
   PlantBuilder& pb = g.pb;
-  const StateId init = pb.get({1, c_lts.initial(), e_lts.initial(), m_lts.initial()});
+  const StateId init = pb.get({1, h_lts.initial(), m_lts.initial(), 0});
   pb.lts.set_initial(init);
-  std::vector<std::vector<StateId>> targets_c, targets_e;
+  std::vector<StateId> ms;
   while (!pb.queue.empty()) {
     const StateId s = pb.queue.front();
     pb.queue.pop_front();
     const auto key = pb.keys[s];
     if (key.phase == 1) {
       ++g.old_system_states;
-      const StateId c = key.a, e = key.b, m = key.c;
-      std::vector<LabelId> labels;
-      for (const auto& edge : c_lts.out(c)) labels.push_back(c_label[edge.label]);
-      for (const auto& edge : e_lts.out(e)) labels.push_back(edge.label);
-      std::sort(labels.begin(), labels.end());
-      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-      for (const LabelId l : labels) {
-        std::vector<StateId> cs, es, ms;
-        if (sorted_contains(c_alpha, l)) {
-          const LabelId local = c_local.at(l);
-          for (const auto& edge : c_lts.out(c))
-            if (edge.label == local) cs.push_back(edge.target);
-        } else {
-          cs.push_back(c);
+      const StateId h = key.a, m = key.b;
+      for (const auto& edge : h_lts.out(h)) {
+        const LabelId l = edge.label;
+        const LabelId t = twin_of(l);
+        if (h_lts.is_error(edge.target)) {
+          pb.lts.add_transition(s, t, pb.error_state());
+          continue;
         }
-        if (sorted_contains(e_alpha, l)) {
-          for (const auto& edge : e_lts.out(e))
-            if (edge.label == l) es.push_back(edge.target);
-        } else {
-          es.push_back(e);
-        }
-        if (cs.empty() || es.empty()) continue;  // not enabled in C || E
-        if (sorted_contains(m_alpha, l)) {
-          for (const auto& edge : m_lts.out(m))
-            if (edge.label == l) ms.push_back(edge.target);
+        ms.clear();
+        // M follows the old run; an earlier update's own actions are not its moves.
+        if (sorted_contains(m_alpha, l) && !is_dcu(l)) {
+          for (const auto& me : m_lts.out(m))
+            if (me.label == l) ms.push_back(me.target);
           if (ms.empty())
             return Failure{"the mapping environment cannot follow the old system: '" + alpha.name(l) +
                            "' is possible in the old controlled system but not in the mapping environment (state " +
@@ -423,22 +563,12 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
         } else {
           ms.push_back(m);
         }
-        if (cs.size() > 1 || ms.size() > 1)
+        if (ms.size() > 1)
           warnings.push_back("nondeterministic move '" + alpha.name(l) + "' in the old system: the state map takes the first");
-        const LabelId t = twin_of(l);
-        for (auto c2 : cs)
-          for (auto e2 : es) {
-            if (e_lts.is_error(e2)) {
-              pb.lts.add_transition(s, t, pb.error_state());
-              continue;
-            }
-            for (auto m2 : ms) {
-              const StateId target = m_lts.is_error(m2) ? pb.error_state() : pb.get({1, c2, e2, m2});
-              pb.lts.add_transition(s, t, target);
-            }
-          }
+        for (auto m2 : ms)
+          pb.lts.add_transition(s, t, m_lts.is_error(m2) ? pb.error_state() : pb.get({1, edge.target, m2, 0}));
       }
-      pb.lts.add_transition(s, begin, pb.get({2, m, 0, 0}));
+      if (g.old.swap_from[h] != kNoSwap) pb.lts.add_transition(s, begin, pb.get({2, m, 0, 0}));
     } else if (key.phase == 2) {
       const StateId m = key.a;
       for (const auto& edge : m_lts.out(m)) {
@@ -466,10 +596,12 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   const auto f_hot = find_or_add("@HotSwapped", {begin}, {});
   for (const auto& f : fluents) {
     logic::Fluent sf{f.name, f.initiating, f.terminating, f.initially};
+    // The old run's moves count as the actions they copy, except an earlier update's own actions:
+    // this update's fluents (StopOldSpec, ...) start from beginUpdate.
     for (auto l : f.initiating)
-      if (auto it = twin.find(l); it != twin.end()) sf.initiating.push_back(it->second);
+      if (auto it = twin.find(l); it != twin.end() && !is_dcu(l)) sf.initiating.push_back(it->second);
     for (auto l : f.terminating)
-      if (auto it = twin.find(l); it != twin.end()) sf.terminating.push_back(it->second);
+      if (auto it = twin.find(l); it != twin.end() && !is_dcu(l)) sf.terminating.push_back(it->second);
     std::sort(sf.initiating.begin(), sf.initiating.end());
     std::sort(sf.terminating.begin(), sf.terminating.end());
     spec.fluents.push_back(std::move(sf));
@@ -482,7 +614,8 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   mo.labels = all_labels;
   mo.meaning = all_labels;
   mo.max_states = 1'000'000;
-  for (auto [l, t] : twin) mo.meaning[t] = l;
+  for (auto [l, t] : twin)
+    if (!is_dcu(l)) mo.meaning[t] = l;
   auto add_monitor = [&](const std::string& name, const FormulaPtr& f, bool constraint) -> Result<bool> {
     mo.constraint = false;  // a constraint keeps its error state: the game removes the moves into it
     auto m = logic::build_safety_monitor(*f, fluents, mo);
@@ -491,12 +624,17 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
                              std::move(m).value()});
     return true;
   };
-  const FormulaPtr not_stopped = node(Op::not_, fluent_atom(f_stop));
+  // For an update of a running update the old run began with other missions: the old goals and
+  // Theta are read from this update's hot swap on (the old run was checked by the earlier updates).
+  const bool chained = !p.earlier.empty();
+  const FormulaPtr swapped = chained ? fluent_atom(f_hot) : nullptr;
+  const FormulaPtr not_stopped =
+      chained ? node(Op::and_, swapped, node(Op::not_, fluent_atom(f_stop))) : node(Op::not_, fluent_atom(f_stop));
   for (const auto& s : p.old_safety)
     if (auto r = add_monitor("old safety " + s.name + " (until stopOldSpec)", guarded_invariant(not_stopped, s.formula), s.constraint); !r)
       return Failure{r.reason()};
   for (const auto& s : p.transition)
-    if (auto r = add_monitor("transition requirement " + s.name, guarded_invariant(nullptr, s.formula), s.constraint); !r)
+    if (auto r = add_monitor("transition requirement " + s.name, guarded_invariant(swapped, s.formula), s.constraint); !r)
       return Failure{r.reason()};
   for (const auto& s : p.new_safety)
     if (auto r = add_monitor("new safety " + s.name + " (from startNewSpec)", guarded_invariant(fluent_atom(f_start), s.formula), s.constraint); !r)
@@ -536,7 +674,6 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   for (const auto& ng : p.new_guarantees) spec.guarantees.push_back({ng.name, ng.formula});
 
   g.begin = begin;
-  g.c_label = std::move(c_label);
   return g;
 }
 }  // namespace
@@ -569,7 +706,7 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
     for (StateId member : members[plant_state])
       if (pb.keys[member].phase == 1) {
         phase1[s] = 1;
-        old_states[s].push_back(pb.keys[member].a);
+        if (const StateId c = g.old.swap_from[pb.keys[member].a]; c != kNoSwap) old_states[s].push_back(c);
       }
     std::sort(old_states[s].begin(), old_states[s].end());
     old_states[s].erase(std::unique(old_states[s].begin(), old_states[s].end()), old_states[s].end());
@@ -674,13 +811,21 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
     }
   }
   if (!k_begin) return Failure{"internal: the update controller has no beginUpdate"};
-  // States of C never reached with E are mapped like the initial state.
+  // States of C never reached with E are mapped like the initial state; for an update of a running
+  // update, the states where it may not be hot-swapped like the first state where it may.
+  std::optional<StateId> like = f_k[c_lts.initial()];
+  if (!p.earlier.empty())
+    for (const auto& t : f_k)
+      if (!like && t) like = t;
+  if (!like)
+    return Failure{p.earlier.empty() ? std::string("internal: no hot swap from the initial state")
+                                     : "the running update " + p.old_controller.id().value + " never completes (stopOldSpec, reconfigure and "
+                                       "startNewSpec), so it cannot be updated"};
   for (auto& t : f_k)
     if (!t) {
-      ++out.unreachable_old_states;
-      t = f_k[c_lts.initial()];
+      ++(p.earlier.empty() ? out.unreachable_old_states : out.not_swappable_states);
+      t = like;
     }
-  if (!f_k[c_lts.initial()]) return Failure{"internal: no hot swap from the initial state"};
 
   // Renumber the new part breadth-first from f's images, in old-state order.
   std::map<StateId, StateId> renumber;
@@ -766,7 +911,26 @@ verify::UpdateRequirements update_requirements(const UpdateProblem& p) {
 }
 
 synthesis::VerifyReport verify_update(const UpdateProblem& p, const ControllerUpdate& u) {
-  auto loop = verify::update_loop(update_requirements(p), p.old_controller, u);
+  auto r = update_requirements(p);
+  std::vector<verify::FlownUpdate> flown;
+  const Controller* first = &p.old_controller;
+  if (!p.earlier.empty()) {
+    // The chain as the vehicle flew it: the first controller in E, then each update's C' in its mapping.
+    first = &p.earlier.front().controller;
+    r.old_environment = p.earlier.front().environment;
+    for (std::size_t i = 0; i < p.earlier.size(); ++i) {
+      const bool last = i + 1 == p.earlier.size();
+      verify::FlownUpdate f;
+      f.mapping = last ? p.old_environment : p.earlier[i + 1].environment;
+      f.update.update_controller = last ? p.old_controller : p.earlier[i + 1].controller;
+      f.update.old_controller_id = p.earlier[i].controller.id();
+      f.update.old_controller_hash = p.earlier[i].controller.hash();
+      f.update.state_map = p.earlier[i].to_next;
+      f.update.update_id = f.update.update_controller.id().value;
+      flown.push_back(std::move(f));
+    }
+  }
+  auto loop = verify::update_loop(r, *first, flown, u);
   if (!loop) {
     synthesis::VerifyReport bad;
     bad.failed = synthesis::VerifyCheck::kAlphabet;

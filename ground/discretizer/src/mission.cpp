@@ -110,7 +110,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     const json parsed = json::parse(text.begin(), text.end());
     const JsonAt j(parsed);
     if (!parsed.is_object()) j.fail("a mission file is a JSON object");
-    j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update"});
+    j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update", "updates"});
     Mission m;
     m.name = j.string_or("name", "mission");
     const auto g = j.at("grid");
@@ -154,21 +154,40 @@ Result<Mission> mission_from_json(std::string_view text) {
                          "' (" + no_fly_at.at(z) + ")");
     }
     check_goals_outside_no_fly(m, m.mission, patrol_at, no_fly_at);
-    if (auto u = j.find("update")) {
-      u->keys({"name", "controller", "patrol", "no_fly", "transition_no_fly", "always_under_a_mission"});
+    const auto single = j.find("update"), list = j.find("updates");
+    if (single && list) throw InputError("give either $.update or $.updates, not both");
+    std::vector<JsonAt> updates;
+    if (single) updates.push_back(*single);
+    if (list) {
+      if (!list->json().is_array() || list->json().empty()) list->fail("a non-empty list of updates");
+      for (const auto& u : list->elements()) updates.push_back(u);
+    }
+    std::map<std::string, std::string> named_at{{m.mission.controller, mission.path() + ".controller"}};
+    for (std::size_t i = 0; i < updates.size(); ++i) {
+      const JsonAt& u = updates[i];
+      if (!u.json().is_object()) u.fail("an update is an object");
+      u.keys({"name", "controller", "patrol", "no_fly", "transition_no_fly", "always_under_a_mission"});
+      const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
-      up.name = u->string_or("name", "Update");
+      up.name = u.string_or("name", "Update" + suffix);
+      if (!is_identifier(up.name)) u.fail("update name '" + up.name + "' must be an identifier (letters, digits, _)");
       RegionPaths new_no_fly_at, new_patrol_at;
-      up.goals = goals_of(*u, m, "NewMission", new_no_fly_at, new_patrol_at);
+      up.goals = goals_of(u, m, "NewMission" + suffix, new_no_fly_at, new_patrol_at);
+      if (!is_identifier(up.goals.controller))
+        u.fail("controller name '" + up.goals.controller + "' must be an identifier (letters, digits, _)");
+      for (const auto& [name, key] : {std::pair{up.name, "name"}, std::pair{up.goals.controller, "controller"}}) {
+        const auto [it, fresh] = named_at.emplace(name, u.path() + "." + key);
+        if (!fresh) throw InputError("name '" + name + "' at " + u.path() + "." + key + " is already used at " + it->second);
+      }
       check_goals_outside_no_fly(m, up.goals, new_patrol_at, new_no_fly_at);
-      if (auto t = u->find("transition_no_fly"))
+      if (auto t = u.find("transition_no_fly"))
         for (const auto& r : t->elements()) {
           const auto name = r.string();
           if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
           up.transition_no_fly.push_back(name);
         }
-      up.always_under_a_mission = u->boolean_or("always_under_a_mission", false);
-      m.update = std::move(up);
+      up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
+      m.updates.push_back(std::move(up));
     }
     return m;
   } catch (const InputError& e) {
@@ -261,11 +280,8 @@ std::string mission_model(const Mission& m) {
   spec(o, m.mission, "OldSpec");
   o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
   o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
-  if (m.update) {
-    const auto& u = *m.update;
-    o << "\n// The update: the new mission, and the drone interrupted by reconfigure into the same drone.\n";
-    spec(o, u.goals, "NewSpec");
-    o << "controller ||" << u.goals.controller << " = Drone~{NewSpec}.\n\n";
+  if (!m.updates.empty()) {
+    o << "\n// The mapping environment of every update: the drone interrupted by reconfigure into the same drone.\n";
     o << "MAP = " << (m.takeoff ? "GROUND" : "AT" + std::to_string(m.start)) << ",\n";
     drone_process(o, m, "", "N_");
     o << ",\n";
@@ -274,22 +290,33 @@ std::string mission_model(const Mission& m) {
     o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
     o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
     o << "fluent Reconfigure = <reconfigure, beginUpdate>\n";
+  }
+  for (std::size_t i = 0; i < m.updates.size(); ++i) {
+    const auto& u = m.updates[i];
+    const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
+    const std::string spec_name = "NewSpec" + suffix;
+    o << "\n// Update " << i + 1 << " (" << u.name << "): the new mission"
+      << (i == 0 ? std::string(", replacing the mission") : ", replacing the mission of " + m.updates[i - 1].name) << ".\n";
+    spec(o, u.goals, spec_name);
+    o << "controller ||" << u.goals.controller << " = Drone~{" << spec_name << "}.\n";
     std::string theta;
+    const std::string t_name = "Transition" + suffix;
     for (const auto& r : u.transition_no_fly) {
-      o << "ltl_property Transition_NoFly_" << r << " = []((StopOldSpec && !StartNewSpec) -> !In_" << r << ")\n";
-      theta += (theta.empty() ? "" : ", ") + ("Transition_NoFly_" + r);
+      o << "ltl_property " << t_name << "_NoFly_" << r << " = []((StopOldSpec && !StartNewSpec) -> !In_" << r << ")\n";
+      theta += (theta.empty() ? "" : ", ") + (t_name + "_NoFly_" + r);
     }
     if (u.always_under_a_mission) {
-      o << "ltl_property Transition_Empty = [](!StopOldSpec || StartNewSpec)\n";
-      theta += (theta.empty() ? "" : ", ") + std::string("Transition_Empty");
+      o << "ltl_property " << t_name << "_Empty = [](!StopOldSpec || StartNewSpec)\n";
+      theta += (theta.empty() ? "" : ", ") + t_name + "_Empty";
     }
     o << "updatingController " << u.name << " = {\n";
-    o << "    oldController = " << m.mission.controller << "System,\n";
+    o << "    oldController = " << (i == 0 ? m.mission.controller + "System" : m.updates[i - 1].name) << ",\n";
     o << "    mapping = MapEnvironment,\n";
-    o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
+    o << "    oldGoal = " << (i == 0 ? std::string("OldSpec") : "NewSpec" + (i == 1 ? std::string() : std::to_string(i)))
+      << ",\n    newGoal = " << spec_name << ",\n";
     if (!theta.empty()) o << "    transition = {" << theta << "},\n";
     o << "    nonblocking\n}\n";
-    o << "||UPDATE = " << u.name << ".\n";
+    o << "||UPDATE" << suffix << " = " << u.name << ".\n";
   }
   return o.str();
 }

@@ -38,8 +38,8 @@ TEST(Mission, ReadsGridRegionsAndGoals) {
   EXPECT_EQ(m.value().free_cells(), 19u);
   EXPECT_EQ(m.value().regions.at("OldNoFly"), (std::vector<std::uint32_t>{8, 9, 13, 14}));
   EXPECT_EQ(m.value().regions.at("NewNoFly"), (std::vector<std::uint32_t>{5, 6, 10, 11}));
-  ASSERT_TRUE(m.value().update.has_value());
-  EXPECT_EQ(m.value().update->transition_no_fly, (std::vector<std::string>{"Mid"}));
+  ASSERT_EQ(m.value().updates.size(), 1u);
+  EXPECT_EQ(m.value().updates[0].transition_no_fly, (std::vector<std::string>{"Mid"}));
 }
 
 TEST(Mission, RefusesBadFilesWithTheField) {

@@ -1082,7 +1082,7 @@ struct CompiledModel::Impl {
             if (!k)
               report(Severity::error, at, f.name + " '" + n + "' of '" + u.name + "' is not defined");
             else if (*k == DefinitionKind::ltl_property || *k == DefinitionKind::constraint ||
-                     *k == DefinitionKind::updating_controller)
+                     (*k == DefinitionKind::updating_controller && f.name != "oldController"))  // an update of an update
               report(Severity::error, at, f.name + " '" + n + "' of '" + u.name + "' is not a process or composite");
           }
         }

@@ -126,8 +126,20 @@ class ConditionEval {
 
 class Explorer {
  public:
-  explicit Explorer(const ClosedLoop& loop) : loop_(loop), eval_(loop), np_(loop.properties.size()) {
-    width_ = 4 + np_ + eval_.slots();
+  explicit Explorer(const ClosedLoop& loop)
+      : loop_(loop), eval_(loop), np_(loop.properties.size()), stages_(loop.earlier.size() + 1), nenv_(stages_ + 1) {
+    base_ = 3 + nenv_;
+    width_ = base_ + np_ + eval_.slots();
+    names_ = loop.alphabet.names();
+    for (const char* n : {"beginUpdate", "stopOldSpec", "reconfigure", "startNewSpec"})
+      if (const auto id = loop.alphabet.find(n)) dcu_.push_back(*id);
+    // The earlier updates' own actions, under names of their own.
+    renamed_.assign(stages_, {});
+    for (std::size_t s = 1; s < stages_; ++s)
+      for (LabelId l : dcu_) {
+        renamed_[s].emplace(l, static_cast<LabelId>(names_.size()));
+        names_.push_back(loop.alphabet.name(l) + "#" + std::to_string(s));
+      }
   }
 
   Report run() {
@@ -181,40 +193,67 @@ class Explorer {
     return true;
   }
 
+  /// The updates in order: the earlier ones, then the one checked.
+  [[nodiscard]] const UpdatePhase& phase_of(std::size_t i) const {
+    return i < loop_.earlier.size() ? loop_.earlier[i] : *loop_.update;
+  }
+
   bool map_controllers(Report& report) {
+    if (!loop_.earlier.empty() && !loop_.update) {
+      report.failed = Check::kAlphabet;
+      report.message = "earlier updates without an update to check";
+      return false;
+    }
     if (!map_controller(loop_.controller, old_, !loop_.update, report)) return false;
+    auto in_alphabet = [&](const Lts& lts) {
+      std::vector<char> v(loop_.alphabet.size(), 0);
+      for (LabelId l : lts.alphabet())
+        if (l < v.size()) v[l] = 1;
+      for (const auto& e : lts.edges())
+        if (e.label < v.size()) v[e.label] = 1;
+      return v;
+    };
+    ctl_.assign(stages_ + 1, {});
+    env_.assign(nenv_, nullptr);
+    env_alpha_.assign(nenv_, {});
+    ctl_[0] = old_;
+    env_[0] = &loop_.environment;
+    env_alpha_[0] = in_alphabet(loop_.environment);
     if (loop_.update) {
-      const auto& u = *loop_.update;
-      if (!map_controller(u.next, next_, true, report)) return false;
-      if (u.state_map.size() != loop_.controller.lts().num_states()) {
-        report.failed = Check::kAlphabet;
-        report.message = "the state map has " + std::to_string(u.state_map.size()) + " entries for " +
-                         std::to_string(loop_.controller.lts().num_states()) + " states of the old controller";
-        return false;
-      }
-      for (StateId t : u.state_map)
-        if (t >= u.next.lts().num_states()) {
+      const Controller* before = &loop_.controller;
+      for (std::size_t i = 0; i < stages_; ++i) {
+        const auto& u = phase_of(i);
+        if (!map_controller(u.next, ctl_[i + 1], i + 1 == stages_, report)) return false;
+        if (u.state_map.size() != before->lts().num_states()) {
           report.failed = Check::kAlphabet;
-          report.message = "the state map names state " + std::to_string(t) + " of an update controller with " +
-                           std::to_string(u.next.lts().num_states()) + " states";
+          report.message = "the state map has " + std::to_string(u.state_map.size()) + " entries for " +
+                           std::to_string(before->lts().num_states()) + " states of the old controller";
           return false;
         }
-      auto in_alphabet = [&](const Lts& lts) {
-        std::vector<char> v(loop_.alphabet.size(), 0);
-        for (LabelId l : lts.alphabet())
-          if (l < v.size()) v[l] = 1;
-        for (const auto& e : lts.edges())
-          if (e.label < v.size()) v[e.label] = 1;
-        return v;
-      };
-      mapping_alpha_ = in_alphabet(u.mapping);
+        for (StateId t : u.state_map)
+          if (t >= u.next.lts().num_states()) {
+            report.failed = Check::kAlphabet;
+            report.message = "the state map names state " + std::to_string(t) + " of an update controller with " +
+                             std::to_string(u.next.lts().num_states()) + " states";
+            return false;
+          }
+        env_[i + 1] = &u.mapping;
+        env_alpha_[i + 1] = in_alphabet(u.mapping);
+        before = &u.next;
+      }
+    } else {
+      env_[1] = &loop_.environment;  // unused: no mapping environment
+      env_alpha_[1].assign(loop_.alphabet.size(), 0);
     }
-    env_alpha_.assign(loop_.alphabet.size(), 0);
-    for (LabelId l : loop_.environment.alphabet())
-      if (l < env_alpha_.size()) env_alpha_[l] = 1;
-    for (const auto& e : loop_.environment.edges())
-      if (e.label < env_alpha_.size()) env_alpha_[e.label] = 1;
     return true;
+  }
+
+  [[nodiscard]] bool is_dcu(LabelId l) const { return std::find(dcu_.begin(), dcu_.end(), l) != dcu_.end(); }
+  /// The label a move of `stage` is observed and traced under (an earlier update's own actions renamed).
+  [[nodiscard]] LabelId observed(std::size_t stage, LabelId l) const {
+    if (stage == 0 || stage >= stages_) return l;
+    const auto it = renamed_[stage].find(l);
+    return it == renamed_[stage].end() ? l : it->second;
   }
 
   [[nodiscard]] const std::uint32_t* at(std::uint32_t s) const { return words_.data() + std::size_t{s} * width_; }
@@ -248,7 +287,7 @@ class Explorer {
   std::vector<std::string> path_to(std::uint32_t s) const {
     std::vector<std::string> out;
     while (parent_[s] != kNone) {
-      out.push_back(loop_.alphabet.name(parent_label_[s]));
+      out.push_back(names_[parent_label_[s]]);
       s = parent_[s];
     }
     std::reverse(out.begin(), out.end());
@@ -258,7 +297,7 @@ class Explorer {
   void fail(Report& report, Check check, std::uint32_t s, std::string message, std::optional<LabelId> last = {}) {
     report.failed = check;
     report.trace = path_to(s);
-    if (last) report.trace.push_back(loop_.alphabet.name(*last));
+    if (last) report.trace.push_back(names_[*last]);
     report.message = std::move(message);
   }
 
@@ -285,38 +324,46 @@ class Explorer {
 
   void explore(Report& report) {
     const ClosedLoop& L = loop_;
+    const bool has_update = L.update.has_value();
+    // Key: stage (0 the first controller, n after the n-th hot swap), controller state, completion
+    // flags of the stage's update, the state of every environment, monitor states, condition slots.
     std::vector<std::uint32_t> key(width_, 0), next(width_);
-    key[0] = 1;
+    key[0] = 0;
     key[1] = L.controller.lts().initial();
-    key[2] = L.environment.initial();
-    key[3] = L.update ? L.update->mapping.initial() : 0;
-    for (std::size_t k = 0; k < np_; ++k) key[4 + k] = L.properties[k].monitor.initial();
+    for (std::size_t j = 0; j < nenv_; ++j) key[3 + j] = (j == 0 || has_update) ? env_[j]->initial() : 0;
+    for (std::size_t k = 0; k < np_; ++k) key[base_ + k] = L.properties[k].monitor.initial();
     const auto v0 = eval_.initial();
-    for (std::size_t i = 0; i < v0.size(); ++i) key[4 + np_ + i] = v0[i];
+    for (std::size_t i = 0; i < v0.size(); ++i) key[base_ + np_ + i] = v0[i];
     bool fresh = false;
     intern(key, kNone, 0, fresh);
     if (L.environment.is_error(L.environment.initial())) {
       fail(report, Check::kErrorReachable, 0, "the initial state of the environment is ERROR");
       return;
     }
+    auto flag_of = [&](LabelId l) -> std::uint32_t {
+      for (std::size_t i = 1; i < dcu_.size(); ++i)
+        if (dcu_[i] == l) return 1U << (i - 1);
+      return 0;
+    };
     std::vector<LabelId> labels;
-    std::vector<StateId> cs, es, ms;
-    std::vector<std::vector<StateId>> options(np_);
+    std::vector<StateId> cs, es, envs(nenv_);
+    std::vector<std::vector<StateId>> options(np_), follow(nenv_);
     std::vector<char> values(eval_.slots());
     for (std::uint32_t s = 0; s < parent_.size() && parent_.size() <= L.max_states; ++s) {
       moves_.emplace_back();
       const std::vector<std::uint32_t> cur(at(s), at(s) + width_);
-      const bool phase1 = cur[0] == 1;
-      const Mapped& ctl = phase1 ? old_ : next_;
-      const Lts& env = phase1 ? L.environment : L.update->mapping;
-      const std::vector<char>& env_alpha = phase1 ? env_alpha_ : mapping_alpha_;
-      const bool check_blocking = !phase1 || !L.update;
+      const std::size_t stage = cur[0];
+      const bool old_stage = has_update && stage < stages_;
+      const Mapped& ctl = ctl_[stage];
+      const Lts& env = *env_[stage];
+      const std::size_t last_follower = old_stage ? nenv_ - 1 : stage;
+      const bool check_blocking = !old_stage;
       labels.clear();
       for (const auto& e : ctl.lts->out(cur[1])) labels.push_back(ctl.to_loop[e.label]);
-      for (const auto& e : env.out(cur[2])) labels.push_back(e.label);
+      for (const auto& e : env.out(cur[3 + stage])) labels.push_back(e.label);
       std::sort(labels.begin(), labels.end());
       labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-      auto step = [&](LabelId l, std::uint32_t phase, StateId c2, StateId e2, StateId m2) -> bool {
+      auto step = [&](LabelId l, std::uint32_t to_stage, StateId c2, std::uint32_t flags) -> bool {
         // Properties observe every move; a constraint removes what it does not allow.
         bool error = false, removed = false;
         std::string violated;
@@ -324,10 +371,10 @@ class Explorer {
           options[k].clear();
           const Lts& mon = L.properties[k].monitor;
           if (!mon.has_label(l)) {
-            options[k].push_back(cur[4 + k]);
+            options[k].push_back(cur[base_ + k]);
             continue;
           }
-          for (const auto& me : mon.out(cur[4 + k]))
+          for (const auto& me : mon.out(cur[base_ + k]))
             if (me.label == l) options[k].push_back(me.target);
           if (options[k].empty()) removed = true;
         }
@@ -335,14 +382,14 @@ class Explorer {
         std::vector<std::size_t> pick(np_, 0);
         while (true) {
           next = cur;
-          next[0] = phase;
+          next[0] = to_stage;
           next[1] = c2;
-          next[2] = e2;
-          next[3] = m2;
+          next[2] = flags;
+          for (std::size_t j = 0; j < nenv_; ++j) next[3 + j] = envs[j];
           bool gone = false;
           for (std::size_t k = 0; k < np_; ++k) {
             const StateId t = options[k][pick[k]];
-            next[4 + k] = t;
+            next[base_ + k] = t;
             if (L.properties[k].monitor.is_error(t)) {
               if (L.properties[k].constraint) {
                 gone = true;
@@ -357,9 +404,9 @@ class Explorer {
               fail(report, Check::kErrorReachable, s, "ERROR is reachable (property " + violated + " violated)", l);
               return false;
             }
-            for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<char>(cur[4 + np_ + i]);
+            for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<char>(cur[base_ + np_ + i]);
             eval_.step(values, l);
-            for (std::size_t i = 0; i < values.size(); ++i) next[4 + np_ + i] = static_cast<std::uint32_t>(values[i]);
+            for (std::size_t i = 0; i < values.size(); ++i) next[base_ + np_ + i] = static_cast<std::uint32_t>(values[i]);
             const auto t = intern(next, s, l, fresh);
             moves_[s].push_back({l, t});
             ++edges_;
@@ -380,7 +427,7 @@ class Explorer {
           const Lts& mon = L.properties[k].monitor;
           if (!mon.has_label(l)) continue;
           bool any = false, all_forbidden = true;
-          for (const auto& me : mon.out(cur[4 + k]))
+          for (const auto& me : mon.out(cur[base_ + k]))
             if (me.label == l) {
               any = true;
               all_forbidden = all_forbidden && L.properties[k].constraint && mon.is_error(me.target);
@@ -391,9 +438,10 @@ class Explorer {
       };
       for (const LabelId l : labels) {
         targets(ctl, cur[1], l, cs);
-        env_targets(env, env_alpha, cur[2], l, es);
+        env_targets(env, env_alpha_[stage], cur[3 + stage], l, es);
         if (es.empty()) continue;  // the environment does not offer it
-        if (!allowed(l)) continue;
+        const LabelId seen = observed(stage, l);
+        if (!allowed(seen)) continue;
         if (cs.empty()) {
           if (check_blocking && !is_controllable(l) && ctl.named[l]) {
             fail(report, Check::kUncontrollableBlocked, s,
@@ -402,33 +450,51 @@ class Explorer {
           }
           continue;
         }
-        ms.clear();
-        if (phase1 && L.update) {
-          env_targets(L.update->mapping, mapping_alpha_, cur[3], l, ms);
-          if (ms.empty()) {
+        // The later environments follow the old run (not an earlier update's own actions).
+        bool follower_error = false;
+        for (std::size_t j = stage + 1; j <= last_follower; ++j) {
+          if (is_dcu(l)) {
+            follow[j] = {cur[3 + j]};
+            continue;
+          }
+          env_targets(*env_[j], env_alpha_[j], cur[3 + j], l, follow[j]);
+          if (follow[j].empty()) {
             fail(report, Check::kAlphabet, s,
                  "the mapping environment cannot follow the old system: it does not offer " + L.alphabet.name(l) +
                      " after the trace");
             return;
           }
-        } else {
-          ms.push_back(0);
+          for (StateId m : follow[j]) follower_error = follower_error || env_[j]->is_error(m);
         }
+        std::uint32_t flags = cur[2];
+        if (old_stage && stage > 0) flags |= flag_of(l);
         for (StateId e2 : es) {
-          if (env.is_error(e2) || (phase1 && L.update && std::any_of(ms.begin(), ms.end(), [&](StateId m) {
-                                                   return L.update->mapping.is_error(m);
-                                                 }))) {
-            fail(report, Check::kErrorReachable, s, "ERROR is reachable (the environment)", l);
+          if (env.is_error(e2) || follower_error) {
+            fail(report, Check::kErrorReachable, s, "ERROR is reachable (the environment)", seen);
             return;
           }
-          for (StateId c2 : cs)
-            for (StateId m2 : ms)
-              if (!step(l, cur[0], c2, e2, m2)) return;
+          for (StateId c2 : cs) {
+            // Every combination of the followers' targets.
+            std::vector<std::size_t> pick(nenv_, 0);
+            while (true) {
+              for (std::size_t j = 0; j < nenv_; ++j)
+                envs[j] = j == stage ? e2 : (j > stage && j <= last_follower) ? follow[j][pick[j]] : cur[3 + j];
+              if (!step(seen, static_cast<std::uint32_t>(stage), c2, flags)) return;
+              std::size_t j = stage + 1;
+              for (; j <= last_follower; ++j) {
+                if (++pick[j] < follow[j].size()) break;
+                pick[j] = 0;
+              }
+              if (j > last_follower) break;
+            }
+          }
         }
       }
-      if (phase1 && L.update) {
-        const StateId c2 = L.update->state_map[cur[1]];
-        if (!step(L.update->begin, 2, c2, cur[3], 0)) return;
+      // The next hot swap: the first update at any state, a later one once the one before completed.
+      if (old_stage && (stage == 0 || cur[2] == 7U)) {
+        const auto& u = phase_of(stage);
+        for (std::size_t j = 0; j < nenv_; ++j) envs[j] = cur[3 + j];
+        if (!step(observed(stage + 1, u.begin), static_cast<std::uint32_t>(stage + 1), u.state_map[cur[1]], 0)) return;
       }
       if (moves_[s].empty()) {
         fail(report, Check::kDeadlock, s, "the closed loop deadlocks after the trace");
@@ -459,7 +525,7 @@ class Explorer {
     std::vector<char> out(n, 0);
     std::vector<char> v(eval_.slots());
     for (std::uint32_t s = 0; s < n; ++s) {
-      for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<char>(at(s)[4 + np_ + i]);
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<char>(at(s)[base_ + np_ + i]);
       out[s] = eval_.holds(*cond.formula, v) ? 1 : 0;
     }
     return out;
@@ -477,8 +543,8 @@ class Explorer {
       for (const auto& m : moves_[v]) {
         if (!member[m.target]) continue;
         if (goal[m.target]) {
-          std::vector<std::string> rev{loop_.alphabet.name(m.label)};
-          for (auto u = v; u != from; u = back.at(u).first) rev.push_back(loop_.alphabet.name(back.at(u).second));
+          std::vector<std::string> rev{names_[m.label]};
+          for (auto u = v; u != from; u = back.at(u).first) rev.push_back(names_[back.at(u).second]);
           labels.insert(labels.end(), rev.rbegin(), rev.rend());
           return m.target;
         }
@@ -529,9 +595,14 @@ class Explorer {
 
   const ClosedLoop& loop_;
   ConditionEval eval_;
-  std::size_t np_, width_ = 0;
-  Mapped old_, next_;
-  std::vector<char> env_alpha_, mapping_alpha_;
+  std::size_t np_, stages_, nenv_, base_ = 0, width_ = 0;
+  Mapped old_;
+  std::vector<Mapped> ctl_;                  ///< by stage: the first controller, then each update's C'
+  std::vector<const Lts*> env_;              ///< by stage: E, then each update's mapping environment
+  std::vector<std::vector<char>> env_alpha_;
+  std::vector<LabelId> dcu_;                 ///< beginUpdate, stopOldSpec, reconfigure, startNewSpec
+  std::vector<std::map<LabelId, LabelId>> renamed_;  ///< by stage: an earlier update's own actions
+  std::vector<std::string> names_;           ///< label names, renamed ones included
   std::vector<std::uint32_t> words_;
   std::vector<std::uint32_t> parent_;
   std::vector<LabelId> parent_label_;

@@ -19,6 +19,19 @@ logic::FormulaPtr both(logic::FormulaPtr a, logic::FormulaPtr b) {
 }  // namespace
 
 Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& old, const ControllerUpdate& update) {
+  return update_loop(r, old, {}, update);
+}
+
+Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& first, const std::vector<FlownUpdate>& flown,
+                               const ControllerUpdate& update) {
+  const Controller* running = &first;
+  for (const auto& u : flown) {
+    if (u.update.old_controller_hash != running->hash())
+      return Failure{"the earlier update " + u.update.update_id + " is for controller " + u.update.old_controller_id.value +
+                     ", not for " + running->id().value};
+    running = &u.update.update_controller;
+  }
+  const Controller& old = *running;
   if (update.old_controller_hash != old.hash())
     return Failure{"the update is for controller " + update.old_controller_id.value + " (" + update.old_controller_hash +
                    "), not for " + old.id().value + " (" + old.hash() + ")"};
@@ -28,7 +41,9 @@ Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& ol
   const LabelId stop = loop.alphabet.intern("stopOldSpec");
   const LabelId start = loop.alphabet.intern("startNewSpec");
   const LabelId reconf = loop.alphabet.intern("reconfigure");
-  for (const Controller* c : {&old, &update.update_controller})
+  std::vector<const Controller*> controllers{&first, &update.update_controller};
+  for (const auto& u : flown) controllers.push_back(&u.update.update_controller);
+  for (const Controller* c : controllers)
     for (LabelId l = 0; l < c->alphabet().size(); ++l) loop.alphabet.intern(c->alphabet().name(l));
   loop.controllable.assign(loop.alphabet.size(), false);
   for (LabelId l : r.controllable)
@@ -60,14 +75,21 @@ Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& ol
     loop.properties.push_back({name, constraint, std::move(m).value()});
     return true;
   };
-  const auto not_stopped = logic::make_unary(logic::Op::not_, fluent(f_stop));
+  // After earlier updates, (1) and (2) are read from this update's hot swap on.
+  const bool chained = !flown.empty();
+  const auto not_stopped = chained ? both(fluent(f_swapped), logic::make_unary(logic::Op::not_, fluent(f_stop)))
+                                   : logic::make_unary(logic::Op::not_, fluent(f_stop));
   for (const auto& s : r.old_safety)
     if (auto a = add("(1) old safety " + s.name + " until stopOldSpec",
                      always(implies(not_stopped, logic::invariant_body(s.formula))), s.constraint);
         !a)
       return Failure{a.reason()};
   for (const auto& s : r.transition)
-    if (auto a = add("(2) transition requirement " + s.name, always(logic::invariant_body(s.formula)), s.constraint); !a)
+    if (auto a = add("(2) transition requirement " + s.name,
+                     always(chained ? implies(fluent(f_swapped), logic::invariant_body(s.formula))
+                                    : logic::invariant_body(s.formula)),
+                     s.constraint);
+        !a)
       return Failure{a.reason()};
   for (const auto& s : r.new_safety)
     if (auto a = add("(3) new safety " + s.name + " from startNewSpec",
@@ -83,7 +105,9 @@ Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& ol
   for (const auto& g : r.new_guarantees) loop.guarantees.push_back({"(3) new liveness " + g.name, g.formula});
 
   loop.environment = r.old_environment;
-  loop.controller = old;
+  loop.controller = first;
+  for (const auto& u : flown)
+    loop.earlier.push_back({begin, u.mapping, u.update.update_controller, u.update.state_map.targets()});
   UpdatePhase phase;
   phase.begin = begin;
   phase.mapping = r.mapping_environment;

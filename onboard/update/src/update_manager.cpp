@@ -24,6 +24,8 @@ const char* to_string(UpdateStatus s) {
       return "no_running_controller";
     case UpdateStatus::fallback_active:
       return "fallback_active";
+    case UpdateStatus::update_in_transition:
+      return "update_in_transition";
   }
   return "?";
 }
@@ -101,6 +103,16 @@ UpdateDecision validate_update(const Controller& running, const ControllerUpdate
 UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate update) {
   UpdateDecision d = validate_update(enactor.controller(), update, vocabulary_);
   if (!d.accepted()) return d;
+  if (progress_ && !progress_->complete() && progress_->update_controller_id == enactor.controller().id()) {
+    std::string missing;
+    for (const auto& [done, name] : {std::pair{progress_->stopped_old, &vocabulary_.stop_old},
+                                     std::pair{progress_->reconfigured, &vocabulary_.reconfigure},
+                                     std::pair{progress_->started_new, &vocabulary_.start_new}})
+      if (!done) missing += (missing.empty() ? "" : ", ") + *name;
+    return reject(UpdateStatus::update_in_transition,
+                  "the running update " + progress_->update_id + " has not completed (" + missing +
+                      " not yet issued); an update of it is accepted once it has");
+  }
   UpdateProgress p;
   p.update_id = std::move(update.update_id);
   p.old_controller_id = enactor.controller().id();

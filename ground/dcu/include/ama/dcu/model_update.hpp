@@ -2,6 +2,7 @@
 /// DCU from a compiled MTSA model: `updatingController U = {...}` to an update problem, solved.
 
 #include <string>
+#include <vector>
 
 #include "ama/dcu/update.hpp"
 #include "ama/lts/model.hpp"
@@ -12,6 +13,12 @@ struct ModelUpdateOptions {
   /// The controller running on the vehicle; when null, the model's old controller is synthesised
   /// (as MTSA does) and the state map refers to its states.
   const Controller* deployed = nullptr;
+  /// An update of a running update (its oldController names an updatingController): the controller
+  /// first deployed and the updates hot-swapped since, first one first (`deployed` is then the last
+  /// one's C'). Each is checked by the verifier against the model's updatingController it stands
+  /// for. Without them the chain is synthesised from the model.
+  const Controller* first = nullptr;
+  std::vector<ControllerUpdate> flown;
   UpdateOptions update;
 };
 

@@ -30,6 +30,14 @@ struct NamedSafety {
   bool constraint = false;    ///< a `constraint`: violating behaviour is removed instead of losing
 };
 
+/// A controller the vehicle ran before the running one, in a chain of updates (docs/dcu.md,
+/// "Chained updates").
+struct EarlierController {
+  Controller controller;  ///< as the vehicle ran it
+  Lts environment;        ///< E for the first; then the mapping environment of the update that started it
+  StateMap to_next;       ///< the state map of the update that replaced it (into the next controller's states)
+};
+
 /// An update problem over explicit LTSs (labels of `alphabet`, formulas over `fluents`).
 struct UpdateProblem {
   std::string name;                         ///< e.g. "UpdCont"
@@ -44,6 +52,13 @@ struct UpdateProblem {
   std::vector<NamedSafety> transition;      ///< Theta; empty means true
   std::vector<synthesis::NamedFormula> new_assumptions;  ///< over `fluents` (fluent-only)
   std::vector<synthesis::NamedFormula> new_guarantees;
+  /// An update of a running update: the controllers run before `old_controller`, first one first.
+  /// `old_controller` is then the last update's C' and `old_environment` that update's mapping
+  /// environment. The old run is the whole chain (each update hot-swapped at any moment, the next
+  /// one only once the one before completed), this update is hot-swapped only once the last one
+  /// completed (stopOldSpec, reconfigure and startNewSpec done), and the old safety goals and the
+  /// transition requirement are read from this update's beginUpdate on.
+  std::vector<EarlierController> earlier;
 };
 
 struct UpdateOptions {
@@ -70,6 +85,10 @@ struct UpdateOutcome {
   std::size_t game_states = 0, game_transitions = 0;
   std::size_t old_system_states = 0;               ///< states of C || E
   std::size_t unreachable_old_states = 0;          ///< states of C never reached with E (mapped like the initial one)
+  /// For an update of a running update: states of the running C' where it may not be hot-swapped
+  /// (the previous update's transition, or never reached once it completed); f maps them like the
+  /// first state where it may.
+  std::size_t not_swappable_states = 0;
   std::size_t controller_states = 0, controller_transitions = 0;  ///< of C'
   bool theta_given = false;
   std::vector<std::string> warnings;

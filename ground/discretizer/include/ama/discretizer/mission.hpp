@@ -1,11 +1,10 @@
 #pragma once
 /// The Discretizer: a mission file (map, cell size, regions, no-fly zones, goals) to an MTSA model
 /// of the drone on a grid of cells, with the mission's controller and, when the file has one, the
-/// update of the mission as an `updatingController` (docs/discretizer.md).
+/// updates of the mission as `updatingController`s, each chained on the one before (docs/discretizer.md).
 
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,7 +41,9 @@ struct Mission {
   std::vector<bool> free;                 ///< per cell: part of the workspace (default all)
   std::map<std::string, std::vector<std::uint32_t>> regions;
   MissionGoals mission;
-  std::optional<MissionUpdate> update;
+  /// The mission changes, in the order they are flown: each an update of the one before (the
+  /// first of the mission). `"update": {...}` in the file is a list of one.
+  std::vector<MissionUpdate> updates;
 
   [[nodiscard]] std::uint32_t cells() const { return columns * rows; }
   [[nodiscard]] std::size_t free_cells() const;
@@ -52,7 +53,9 @@ struct Mission {
 [[nodiscard]] Result<Mission> mission_from_json(std::string_view text);
 
 /// The MTSA model of the mission (FSP with fluents, ltl_property, controllerSpec, controller and,
-/// with an update, the mapping environment and the updatingController).
+/// with updates, the mapping environment and one updatingController per update: the first with
+/// oldController the mission's controlled system, each later one with oldController the update
+/// before it and oldGoal that update's newGoal).
 [[nodiscard]] std::string mission_model(const Mission& m);
 
 /// The hybrid modules the model's actions need, with their bindings (patterns), as JSON text:

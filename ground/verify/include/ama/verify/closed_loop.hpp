@@ -74,6 +74,13 @@ struct ClosedLoop {
   Lts environment;
   Controller controller;
   std::optional<UpdatePhase> update;
+  /// An update of a running update: the updates the vehicle flew before `update`, first one first.
+  /// earlier[0] replaces `controller` at any state; each later one, and then `update`, replaces the
+  /// controller before it at any state where the update before completed (stopOldSpec, reconfigure
+  /// and startNewSpec happened). Each mapping environment follows the run from the start, except an
+  /// earlier update's own actions (beginUpdate, stopOldSpec, reconfigure, startNewSpec): properties
+  /// and fluents do not read those either; traces name them `<action>#<n>` for the n-th update.
+  std::vector<UpdatePhase> earlier;
   std::vector<Property> properties;
   std::vector<logic::Fluent> fluents;      ///< the fluents conditions name
   std::vector<Condition> assumptions;      ///< each read as []<> A

@@ -37,4 +37,18 @@ struct UpdateRequirements {
 [[nodiscard]] Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& old,
                                              const ControllerUpdate& update);
 
+/// An update the vehicle flew before the one checked, with the mapping environment its C' runs in.
+struct FlownUpdate {
+  Lts mapping;
+  ControllerUpdate update;
+};
+
+/// An update of a running update: the vehicle ran `first` in r.old_environment, then each of
+/// `flown` in order (each hot-swapped at any moment, the second and later ones once the one before
+/// completed), and `update` replaces the last one's C' once that update completed. The old safety
+/// goals and the transition requirement are read from this update's beginUpdate on (the earlier
+/// missions were checked with their own updates).
+[[nodiscard]] Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& first,
+                                             const std::vector<FlownUpdate>& flown, const ControllerUpdate& update);
+
 }  // namespace ama::verify

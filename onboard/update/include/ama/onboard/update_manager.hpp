@@ -34,6 +34,7 @@ enum class UpdateStatus : std::uint8_t {
   begin_update_not_enabled,  ///< C_u has beginUpdate, but not at some f(s)
   no_running_controller,     ///< nothing deployed yet (reported by the runtime)
   fallback_active,           ///< the fallback controller flies; updates need a new deployment
+  update_in_transition,      ///< the running controller is an update that has not completed yet
 };
 
 [[nodiscard]] const char* to_string(UpdateStatus s);
@@ -83,6 +84,8 @@ class UpdateManager {
 
   /// Validates `update` against the enactor's controller; when accepted, atomically maps the
   /// current state through f, fires beginUpdate and continues with C_u. Rejected: nothing changes.
+  /// An update of a running update is accepted only once that update completed (stopOldSpec,
+  /// reconfigure and startNewSpec issued): its state map is defined for those states only.
   UpdateDecision try_hot_swap(Enactor& enactor, ControllerUpdate update);
 
   /// Reports the phase an enactor step completes (call it for every step after a hot-swap).
