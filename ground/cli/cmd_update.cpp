@@ -72,6 +72,20 @@ int run_update(const std::vector<std::string>& argv) {
   if (!model.ok()) return 1;
   ama::dcu::ModelUpdateOptions options;
   options.deployed = &running.value();
+  // An update of a running update: the chain the vehicle flew, from the cache.
+  auto chain = cache.chain_of(running.value());
+  if (!chain) {
+    std::cerr << "ama-ground update: " << chain.reason() << "\n";
+    return 1;
+  }
+  if (!chain.value().second.empty()) {
+    options.first = &chain.value().first;
+    options.flown = chain.value().second;
+    std::cerr << vehicle << " runs update " << options.flown.back().update_id << " (" << options.flown.size()
+              << " update(s) since " << options.first->id().value << " was deployed)\n";
+    if (status->update_phase != ama::station::UpdatePhase::new_started)
+      std::cerr << "note: that update has not completed yet; the vehicle accepts an update of it once it has\n";
+  }
   auto r = ama::dcu::synthesise_update_in_model(model, name, options);
   if (!r) {
     std::cerr << model_file << ": error: " << r.reason() << "\n";
@@ -105,6 +119,10 @@ int run_update(const std::vector<std::string>& argv) {
     std::cerr << "ama-ground update: cannot cache the update controller: " << w.reason() << "\n";
     return 1;
   }
+  if (auto w = cache.store_update(u); !w) {
+    std::cerr << "ama-ground update: cannot cache the update: " << w.reason() << "\n";
+    return 1;
+  }
   if (modules)
     for (const auto& m : modules->modules) {
       const auto out = station.upload_module(ama::station::module_content(m), vehicle, timeout);
@@ -132,6 +150,10 @@ const ama::cli::Registration reg{ama::cli::Command{
     "  modules of modules.json (else as the running controller binds the same actions), publishes\n"
     "  the modules and the update and waits for the vehicle's hot-swap. Prints the state mapping used:\n"
     "  old state -> f(old state) -> state after beginUpdate.\n"
+    "  When the vehicle runs an update's C', UPD names that update as oldController (a chain, see\n"
+    "  docs/dcu.md): the chain the vehicle flew is taken from the cache (every update published is\n"
+    "  cached), checked against the model, and the vehicle accepts the update once the running one\n"
+    "  completed (else it refuses: update_in_transition).\n"
     + std::string(ama::kSigningUsage) +
     "  Exit 0 hot-swapped, 1 model/synthesis/cache error, 3 rejected (reason printed), 4 no answer, 2 usage.",
     run_update}};

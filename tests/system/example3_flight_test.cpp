@@ -539,6 +539,12 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(0.05);
   ASSERT_TRUE(f.core().update(m.update).accepted);
+  // An update of the running update is refused until that one completed.
+  const auto early = f.core().update(back_to_old_patrol());
+  EXPECT_FALSE(early.accepted);
+  EXPECT_NE(early.reason.find("update_in_transition"), std::string::npos) << early.reason;
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_phase == onboard::UpdatePhase::started_new; }, 120.0));
+  f.run_for(0.5);
   const auto r2 = f.core().update(back_to_old_patrol());
   ASSERT_TRUE(r2.accepted) << r2.reason;
   EXPECT_EQ(r2.detail.find("not stored"), std::string::npos) << r2.detail;
@@ -550,7 +556,9 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   EXPECT_EQ(f.core().stored_update()->update_id, "BackToOld");
   const auto r = f.core().command(onboard::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.count(LogKind::hot_swap) == 2u; }, 60.0));
+  // The second update of the chain is swapped in once the first completed, as in flight.
+  ASSERT_TRUE(f.run_until([&] { return f.count(LogKind::hot_swap) == 2u; }, 120.0));
+  EXPECT_EQ(f.count(LogKind::phase, "started_new"), 1u);
   EXPECT_EQ(f.count(LogKind::update_rejected), 0u);
   EXPECT_TRUE(f.core().status().last_error.empty()) << f.core().status().last_error;
   const auto st = f.core().status();

@@ -105,9 +105,10 @@ UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate up
   if (!d.accepted()) return d;
   if (progress_ && !progress_->complete() && progress_->update_controller_id == enactor.controller().id()) {
     std::string missing;
-    for (const auto& [done, name] : {std::pair{progress_->stopped_old, &vocabulary_.stop_old},
-                                     std::pair{progress_->reconfigured, &vocabulary_.reconfigure},
-                                     std::pair{progress_->started_new, &vocabulary_.start_new}})
+    const auto& q = *progress_;
+    for (const auto& [done, name] : {std::pair{q.stopped_old || !q.has_stop_old, &vocabulary_.stop_old},
+                                     std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
+                                     std::pair{q.started_new || !q.has_start_new, &vocabulary_.start_new}})
       if (!done) missing += (missing.empty() ? "" : ", ") + *name;
     return reject(UpdateStatus::update_in_transition,
                   "the running update " + progress_->update_id + " has not completed (" + missing +
@@ -119,6 +120,10 @@ UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate up
   p.update_controller_id = update.update_controller.id();
   p.modules_bind = std::move(update.modules_bind);
   p.modules_unbind = std::move(update.modules_unbind);
+  const auto& a = update.update_controller.alphabet();
+  p.has_stop_old = a.find(vocabulary_.stop_old).has_value();
+  p.has_reconfigure = a.find(vocabulary_.reconfigure).has_value();
+  p.has_start_new = a.find(vocabulary_.start_new).has_value();
   d.old_state = enactor.state();
   d.mapped_state = update.state_map.at(d.old_state);
   auto cu = std::make_shared<const Controller>(std::move(update.update_controller));

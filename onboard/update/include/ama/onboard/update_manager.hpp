@@ -75,7 +75,11 @@ struct UpdateProgress {
   bool stopped_old = false;
   bool reconfigured = false;
   bool started_new = false;
-  [[nodiscard]] bool complete() const { return stopped_old && reconfigured && started_new; }
+  /// Which of the phases the update controller can perform (an action it does not have is no phase of it).
+  bool has_stop_old = true, has_reconfigure = true, has_start_new = true;
+  [[nodiscard]] bool complete() const {
+    return (stopped_old || !has_stop_old) && (reconfigured || !has_reconfigure) && (started_new || !has_start_new);
+  }
 };
 
 class UpdateManager {
