@@ -166,6 +166,46 @@ TEST(Mission, ModelSynthesisesAndTheUpdateKeepsEveryRule) {
   }
 }
 
+// "updates": a chain, each update an updatingController of the one before; strict as "update".
+TEST(Mission, AListOfUpdatesIsAChainOfUpdatingControllers) {
+  std::string text = kSmall;
+  const auto at = text.find("\"update\":");
+  text = text.substr(0, at) + R"("updates": [{"name": "First", "controller": "NewPatrol", "patrol": ["C", "D"],
+     "no_fly": ["NewNoFly"], "transition_no_fly": ["Mid"]},
+    {"name": "Second", "controller": "BackPatrol", "patrol": ["A", "B"], "no_fly": ["OldNoFly"]}]
+})";
+  auto m = mission_from_json(text);
+  ASSERT_TRUE(m.ok()) << m.reason();
+  ASSERT_EQ(m.value().updates.size(), 2u);
+  EXPECT_EQ(m.value().updates[1].name, "Second");
+  const std::string model_text = mission_model(m.value());
+  EXPECT_NE(model_text.find("updatingController Second = {\n    oldController = First,"), std::string::npos) << model_text;
+  EXPECT_NE(model_text.find("oldGoal = NewSpec,\n    newGoal = NewSpec2,"), std::string::npos);
+  auto model = lts::compile_model_text(model_text, "chain.lts");
+  for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
+  ASSERT_TRUE(model.ok());
+  auto second = dcu::synthesise_update_in_model(model, "Second");
+  ASSERT_TRUE(second.ok()) << second.reason();
+  ASSERT_TRUE(second.value().outcome.realizable) << second.value().outcome.reason();
+  EXPECT_TRUE(second.value().outcome.verification && second.value().outcome.verification->ok());
+  EXPECT_EQ(second.value().old_controller_name, "First");
+
+  const std::string grid = R"("grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [8]}, "mission": {"patrol": ["A"]})";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{" + grid + R"(, "update": {"patrol": ["B"]}, "updates": [{"patrol": ["B"]}]})", "either $.update or $.updates"},
+      {"{" + grid + R"(, "updates": []})", "a non-empty list of updates at $.updates"},
+      {"{" + grid + R"(, "updates": [{"patrol": ["B"]}, {"patrol": ["A"], "no_fyl": []}]})",
+       "unknown key \"no_fyl\" at $.updates[1]; did you mean \"no_fly\"?"},
+      {"{" + grid + R"(, "updates": [{"name": "U", "patrol": ["B"]}, {"name": "U", "patrol": ["A"]}]})",
+       "name 'U' at $.updates[1].name is already used at $.updates[0].name"},
+  };
+  for (const auto& [bad, expect] : cases) {
+    auto r = mission_from_json(bad);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.reason().find(expect), std::string::npos) << r.reason();
+  }
+}
+
 TEST(Mission, ModulesBindEveryActionOfTheModel) {
   auto m = mission_from_json(kSmall);
   ASSERT_TRUE(m.ok());
