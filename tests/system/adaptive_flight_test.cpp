@@ -161,6 +161,53 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   EXPECT_TRUE(swapped);
 }
 
+// Two mission changes of one mission file over DDS: `ama-ground update` of the running update takes
+// the chain the vehicle flew from the ground's cache.
+TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
+  const auto mission_dir = dir_ / "mission";
+  auto [drc, dout] = run_command({kBin + "ama-ground", "discretize", AMA_SOURCE_DIR "/tests/system/data/chain_mission.json",
+                                  "-o", mission_dir.string()},
+                                 dir_ / "discretize.log", env_, 60s);
+  ASSERT_EQ(drc, 0) << dout;
+  EXPECT_NE(dout.find("update ToBottom, then ToLeft"), std::string::npos) << dout;
+  const std::string model = (mission_dir / "model.lts").string(), modules = (mission_dir / "modules.json").string();
+  auto onboard = start_onboard();
+  auto [rc, out] = ground({"deploy", model, "--controller", "Patrol", "--vehicle", "uav1", "--modules", modules}, "deploy");
+  ASSERT_EQ(rc, 0) << out;
+  station::Station s(domain_, key_);
+  ASSERT_TRUE(wait_status(
+                  s, [](const station::VehicleStatus& st) { return st.mode == station::OnboardMode::running; }, 60s)
+                  .has_value())
+      << onboard->output();
+  const std::regex mapping(R"(hot-swapped \S+ on uav1: old state (\d+) of (\S+) -> f = (\d+) -> state (\d+) of (\S+))");
+  std::string running;
+  for (const char* update : {"ToBottom", "ToLeft"}) {
+    auto [urc, uout] = ground({"update", model, "--controller", update, "--vehicle", "uav1", "--modules", modules}, update);
+    ASSERT_EQ(urc, 0) << update << ": " << uout;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(uout, m, mapping)) << uout;
+    if (!running.empty()) {
+      EXPECT_EQ(m[2].str(), running) << "ToLeft replaces ToBottom's C'";
+    }
+    running = m[5];
+    EXPECT_EQ(running.rfind(update, 0), 0u) << running;
+    auto done = wait_status(
+        s,
+        [&](const station::VehicleStatus& st) {
+          return st.controller_id == running && st.update_phase == station::UpdatePhase::new_started &&
+                 st.mode == station::OnboardMode::running;
+        },
+        120s);
+    ASSERT_TRUE(done.has_value()) << update << ": " << onboard->output();
+  }
+  // The final mission: arrivals at 0 and 6, never in the right column.
+  auto [wrc, wout] = ground({"watch", "--vehicle", "uav1", "--duration", "8", "--quiet-position"}, "watch");
+  EXPECT_EQ(wrc, 0) << wout;
+  EXPECT_TRUE(wout.find("arrived[0]") != std::string::npos || wout.find("arrived[6]") != std::string::npos) << wout;
+  for (const char* c : {"arrived[2]", "arrived[5]", "arrived[8]"}) EXPECT_EQ(wout.find(c), std::string::npos) << wout;
+  EXPECT_EQ(onboard->terminate(), 0);
+}
+
 TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
   auto onboard = start_onboard();
   auto [rc, out] =
