@@ -67,6 +67,7 @@ int synth_update(lts::CompiledModel& model, const std::string& name, const std::
   j["controller_transitions"] = o.controller_transitions;
   j["state_map_size"] = o.update ? o.update->state_map.size() : 0;
   j["unreachable_old_states"] = o.unreachable_old_states;
+  j["not_swappable_states"] = o.not_swappable_states;
   j["theta_given"] = o.theta_given;
   j["seconds"] = seconds;
   j["peak_rss_mb"] = peak_rss_mb();
@@ -110,6 +111,9 @@ int synth_update(lts::CompiledModel& model, const std::string& name, const std::
       std::cout << "  update controller C': " << o.controller_states << " states, " << o.controller_transitions
                 << " transitions; state map f: " << o.update->state_map.size() << " old states"
                 << (o.unreachable_old_states ? " (" + std::to_string(o.unreachable_old_states) + " never reached)" : "")
+                << (o.not_swappable_states ? " (" + std::to_string(o.not_swappable_states) +
+                                                 " where the running update has not completed: not hot-swapped there)"
+                                           : "")
                 << "; transition requirement " << (o.theta_given ? "given" : "none (true)")
                 << (j.contains("file") ? " -> " + j["file"].get<std::string>() : "") << "\n";
     } else {

@@ -175,8 +175,14 @@ TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
   auto [rc, out] = ground({"deploy", model, "--controller", "Patrol", "--vehicle", "uav1", "--modules", modules}, "deploy");
   ASSERT_EQ(rc, 0) << out;
   station::Station s(domain_, key_);
+  // Flying the mission (launched, the controller past its initial state).
   ASSERT_TRUE(wait_status(
-                  s, [](const station::VehicleStatus& st) { return st.mode == station::OnboardMode::running; }, 60s)
+                  s,
+                  [](const station::VehicleStatus& st) {
+                    return st.mode == station::OnboardMode::running && st.controller_id.rfind("Patrol@", 0) == 0 &&
+                           st.controller_state != 0;
+                  },
+                  60s)
                   .has_value())
       << onboard->output();
   const std::regex mapping(R"(hot-swapped \S+ on uav1: old state (\d+) of (\S+) -> f = (\d+) -> state (\d+) of (\S+))");
