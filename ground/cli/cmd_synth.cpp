@@ -149,6 +149,8 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"
     "  vehicle (f is then in that file's states; a controller that does not fit the model is refused).\n"
+    "  An updatingController whose oldController is another one is an update of that update: the\n"
+    "  chain is synthesised from the model and f is over the earlier update's C' (docs/dcu.md).\n"
     "  Exit status: 0 on definite answers, 1 on model errors or a failed verification.",
     run_synth}};
 
