@@ -83,8 +83,6 @@ int run_update(const std::vector<std::string>& argv) {
     options.flown = chain.value().second;
     std::cerr << vehicle << " runs update " << options.flown.back().update_id << " (" << options.flown.size()
               << " update(s) since " << options.first->id().value << " was deployed)\n";
-    if (status->update_phase != ama::station::UpdatePhase::new_started)
-      std::cerr << "note: that update has not completed yet; the vehicle accepts an update of it once it has\n";
   }
   auto r = ama::dcu::synthesise_update_in_model(model, name, options);
   if (!r) {
