@@ -185,6 +185,8 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  has_next, ...) gets a warning naming the cycle; --strict makes it an error (exit 1, no file\n"
     "  written). --modules decides by the bindings: actions bound to no module or only to iterator /\n"
     "  region_sensor modules take no time; without it, by those actions' names (docs/synthesis.md).\n"
+    "  An updatingController whose oldController is another one is an update of that update: the\n"
+    "  chain is synthesised from the model and f is over the earlier update's C' (docs/dcu.md).\n"
     + std::string(ama::cli::kModelUsage) +
     "  Exit status: 0 on definite answers, 1 on model errors, a failed verification or (--strict) a\n"
     "  zero-time loop.",

@@ -24,6 +24,8 @@ const char* to_string(UpdateStatus s) {
       return "no_running_controller";
     case UpdateStatus::fallback_active:
       return "fallback_active";
+    case UpdateStatus::update_in_transition:
+      return "update_in_transition";
   }
   return "?";
 }
@@ -101,12 +103,27 @@ UpdateDecision validate_update(const Controller& running, const ControllerUpdate
 UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate update) {
   UpdateDecision d = validate_update(enactor.controller(), update, vocabulary_);
   if (!d.accepted()) return d;
+  if (progress_ && !progress_->complete() && progress_->update_controller_id == enactor.controller().id()) {
+    std::string missing;
+    const auto& q = *progress_;
+    for (const auto& [done, name] : {std::pair{q.stopped_old || !q.has_stop_old, &vocabulary_.stop_old},
+                                     std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
+                                     std::pair{q.started_new || !q.has_start_new, &vocabulary_.start_new}})
+      if (!done) missing += (missing.empty() ? "" : ", ") + *name;
+    return reject(UpdateStatus::update_in_transition,
+                  "the running update " + progress_->update_id + " has not completed (" + missing +
+                      " not yet issued); an update of it is accepted once it has");
+  }
   UpdateProgress p;
   p.update_id = std::move(update.update_id);
   p.old_controller_id = enactor.controller().id();
   p.update_controller_id = update.update_controller.id();
   p.modules_bind = std::move(update.modules_bind);
   p.modules_unbind = std::move(update.modules_unbind);
+  const auto& a = update.update_controller.alphabet();
+  p.has_stop_old = a.find(vocabulary_.stop_old).has_value();
+  p.has_reconfigure = a.find(vocabulary_.reconfigure).has_value();
+  p.has_start_new = a.find(vocabulary_.start_new).has_value();
   d.old_state = enactor.state();
   d.mapped_state = update.state_map.at(d.old_state);
   auto cu = std::make_shared<const Controller>(std::move(update.update_controller));
