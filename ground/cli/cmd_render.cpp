@@ -40,6 +40,40 @@ std::string phase_mark(const std::string& kind, const std::string& label) {
   return {};
 }
 
+/// A record as it went (flight-N.jsonl: a header line, then one {"log": ...} or {"trajectory": ...}
+/// per line) as the document of flight-N.json. A last line cut short (the run was killed while
+/// writing it) is left out and said.
+nlohmann::json lines_to_document(const std::string& text, const std::string& file) {
+  nlohmann::json doc{{"log", nlohmann::json::array()}, {"trajectory", nlohmann::json::array()}};
+  std::size_t at = 0, line = 0;
+  while (at < text.size()) {
+    const auto end = text.find('\n', at);
+    if (end == std::string::npos) {
+      std::cerr << file << ":" << line + 1 << ": note: last line cut short (the run ended while writing it); left out\n";
+      break;
+    }
+    const std::string l = text.substr(at, end - at);
+    at = end + 1;
+    ++line;
+    nlohmann::json j;
+    try {
+      j = ama::json_input::parse(l);
+    } catch (const InputError& e) {
+      throw InputError("line " + std::to_string(line) + ": " + e.what());
+    }
+    const JsonAt row(j, "line " + std::to_string(line));
+    if (line == 1) {
+      row.keys({"vehicle", "record"});
+      doc["vehicle"] = row.at("vehicle").string();
+      continue;
+    }
+    row.keys({"log", "trajectory"});
+    if (j.contains("log")) doc["log"].push_back(j["log"]);
+    if (j.contains("trajectory")) doc["trajectory"].push_back(j["trajectory"]);
+  }
+  return doc;
+}
+
 int run_render(const std::vector<std::string>& argv) {
   std::vector<std::string> options = ama::cli::kPlotOptions;
   options.push_back("-o");
@@ -62,7 +96,9 @@ int run_render(const std::vector<std::string>& argv) {
   }
   std::size_t events = 0;
   try {
-    const nlohmann::json doc = ama::json_input::parse(text.value());
+    const auto first = nlohmann::json::parse(text.value().substr(0, text.value().find('\n')), nullptr, false, false);
+    const bool lines = first.is_object() && first.contains("record") && text.value().find('\n') != std::string::npos;
+    const nlohmann::json doc = lines ? lines_to_document(text.value(), record_file) : ama::json_input::parse(text.value());
     const JsonAt root(doc);
     root.keys({"vehicle", "log", "trajectory"});
     const std::string vehicle = root.at("vehicle").string();
@@ -112,7 +148,8 @@ const ama::cli::Registration reg{ama::cli::Command{
     "render FLIGHT.json --modules modules.json -o OUT.png [--no-fly-old CELLS] [--no-fly-new CELLS]\n"
     "                         [--marks NAMES]\n"
     "  Reads a flight record (DIR/flight-N.json, or DIR/flight.json for the latest, written by\n"
-    "  ama-onboard at exit) and draws what `watch --png` draws live: the path seen from above in its\n"
+    "  ama-onboard at exit; or DIR/flight-N.jsonl, written as the flight goes, all a killed run leaves)\n"
+    "  and draws what `watch --png` draws live: the path seen from above in its\n"
     "  segments (old mission / update / new mission / fallback in four colours) over the grid of the\n"
     "  grid_motion module of modules.json, the no-fly cells (comma-separated lists) hatched, and a\n"
     "  square where the hot-swap, stopOldSpec, reconfigure, startNewSpec, the fallback and each\n"

@@ -11,5 +11,5 @@ target_include_directories(ama_onboard_guard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ama_onboard_guard PUBLIC ama_dds ama_common PRIVATE ama_warnings)
 ama_add_gtest(onboard_guard_test SOURCES package_guard_test.cpp LIBS ama_onboard_guard ama_test_support)
 
-add_executable(ama-onboard main.cpp onboard_node.cpp)
+add_executable(ama-onboard main.cpp onboard_node.cpp flight_record.cpp)
 target_link_libraries(ama-onboard PRIVATE ama_onboard_guard ama_onboard_core ama_sim ama_sim_link_dds ama_dds ama_common ama_warnings)

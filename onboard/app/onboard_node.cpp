@@ -1,6 +1,5 @@
 #include "onboard_node.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +10,7 @@
 #include "ama/sim/simulation.hpp"
 #include "ama/wire/adapter.hpp"
 #include "ama/wire/topics.hpp"
+#include "flight_record.hpp"
 #include "package_guard.hpp"
 
 namespace ama::onboard {
@@ -101,33 +101,13 @@ std::filesystem::path prepared_state_dir(const OnboardOptions& o) {
   return o.state_dir;
 }
 
-/// This run's flight record: DIR/flight-N.json with N one above every record already there. A
-/// flight.json that is a file (not the link to the latest record) becomes a numbered record first.
-std::filesystem::path next_flight_record(const std::filesystem::path& dir) {
-  std::error_code ec;
-  unsigned long last = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() <= 12 || name.rfind("flight-", 0) != 0 || name.substr(name.size() - 5) != ".json") continue;
-    const std::string digits = name.substr(7, name.size() - 12);
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    last = std::max(last, std::stoul(digits));
-  }
-  const auto latest = dir / "flight.json";
-  if (std::filesystem::is_regular_file(std::filesystem::symlink_status(latest, ec))) {
-    ++last;
-    std::filesystem::rename(latest, dir / ("flight-" + std::to_string(last) + ".json"), ec);
-  }
-  return dir / ("flight-" + std::to_string(last + 1) + ".json");
-}
 }  // namespace
 
 OnboardNode::OnboardNode(OnboardOptions options)
     : options_(std::move(options)),
       store_(options_.state_dir),
       guard_(prepared_state_dir(options_)),
-      start_time_(now_s()),
-      record_path_(next_flight_record(options_.state_dir)) {
+      start_time_(now_s()) {
   if (!wire::valid_vehicle_id(options_.vehicle_id))
     throw std::runtime_error("vehicle id '" + options_.vehicle_id + "': use 1 to 64 of A-Z a-z 0-9 _ -");
   if (guard_.trusted().size() == 0)
@@ -177,6 +157,8 @@ OnboardNode::OnboardNode(OnboardOptions options)
       vehicle_->link = std::move(link);
     }
     core_ = std::make_unique<OnboardCore>(*vehicle_->link, options_.state_dir);
+    record_ = std::make_unique<FlightRecord>(options_.state_dir, options_.vehicle_id);
+    if (!record_->error().empty()) log(record_->error() + " (the flight record is written at exit only)");
     for (const auto& e : core_->load_errors()) log(e);
     for (const auto& n : core_->load_notes()) log(n);
     if (core_->stored_controller())
@@ -480,25 +462,11 @@ void OnboardNode::track_ground_link() {
 }
 
 void OnboardNode::write_flight_record() const {
-  if (!core_) return;
-  nlohmann::json j;
-  j["vehicle"] = options_.vehicle_id;
-  j["log"] = nlohmann::json::array();
-  for (const auto& e : core_->runtime().log()) j["log"].push_back(to_json(e));
-  j["trajectory"] = nlohmann::json::array();
-  for (const auto& s : core_->runtime().trajectory()) j["trajectory"].push_back(to_json(s));
-  if (auto w = write_file_atomic(record_path_, j.dump(1)); !w) {
+  if (!record_) return;
+  if (auto w = record_->finish(core_->runtime()); !w)
     log("cannot write the flight record: " + w.reason());
-    return;
-  }
-  // flight.json: a link to the latest record, replaced atomically.
-  const auto link = options_.state_dir / "flight.json";
-  const auto tmp = options_.state_dir / "flight.json.link-tmp";
-  std::error_code ec;
-  std::filesystem::remove(tmp, ec);
-  std::filesystem::create_symlink(record_path_.filename(), tmp, ec);
-  if (!ec) std::filesystem::rename(tmp, link, ec);
-  log("flight record " + record_path_.string() + (ec ? " (flight.json not updated: " + ec.message() + ")" : ""));
+  else
+    log("flight record " + record_->path().string() + " (as it went: " + record_->lines_path().string() + ")");
 }
 
 int OnboardNode::run(const std::atomic<bool>& stop) {
@@ -522,6 +490,7 @@ int OnboardNode::run(const std::atomic<bool>& stop) {
         core_->step();
         publish_events();
         publish_telemetry();
+        if (record_) record_->append(core_->runtime());
         if (options_.link == VehicleLinkKind::sim && options_.rate > 0) {
           const double due = wall0 + (core_->status().time - sim0) / options_.rate;
           const double wait = due - now_s();

@@ -76,7 +76,7 @@ class OnboardNode {
   std::unique_ptr<Vehicle> vehicle_;
   std::unique_ptr<OnboardCore> core_;
   double start_time_ = 0;
-  std::filesystem::path record_path_;  ///< this run's flight record, DIR/flight-N.json
+  std::unique_ptr<class FlightRecord> record_;  ///< this run's flight record (with a vehicle)
   std::size_t log_cursor_ = 0;
   std::uint64_t event_number_ = 0;
   double next_telemetry_ = 0;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include "ama/common/controller_file.hpp"
 #include "ama/station/controller_cache.hpp"
@@ -320,6 +321,46 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   EXPECT_EQ(onboard.terminate(), 0);
   EXPECT_EQ(serve.terminate(), 0);
   EXPECT_NE(serve.output().find("commands"), std::string::npos) << serve.output();
+}
+
+// The flight record is written as the flight goes: a killed onboard leaves flight-1.jsonl with
+// everything up to the kill, which render draws; the next run writes flight-2.
+TEST_F(AdaptiveFlight, AKilledOnboardKeepsItsFlightRecordAsItWent) {
+  auto onboard = start_onboard();
+  auto [rc, out] =
+      ground({"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules}, "deploy");
+  ASSERT_EQ(rc, 0) << out;
+  ASSERT_TRUE(onboard->wait_for_output("arrived[4]", 60s)) << onboard->output();
+  onboard->kill_hard();
+  EXPECT_FALSE(fs::exists(dir_ / "uav1" / "flight-1.json"));
+  auto text = read_file(dir_ / "uav1" / "flight-1.jsonl");
+  ASSERT_TRUE(text.ok()) << text.reason();
+  std::istringstream lines(text.value());
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_EQ(nlohmann::json::parse(line), (nlohmann::json{{"vehicle", "uav1"}, {"record", 1}}));
+  std::size_t log = 0, samples = 0;
+  bool arrived4 = false;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.contains("log")) {
+      ++log;
+      arrived4 = arrived4 || j["log"]["label"] == "arrived[4]";
+    }
+    if (j.contains("trajectory")) ++samples;
+  }
+  EXPECT_TRUE(arrived4);  // logged on board before the kill, so in the record
+  EXPECT_GT(samples, 10u);
+  auto [rrc, rout] = run_command({kBin + "ama-ground", "render", (dir_ / "uav1" / "flight-1.jsonl").string(),
+                                  "--modules", kModules, "-o", (dir_ / "killed.png").string()},
+                                 dir_ / "render.log", env_, 60s);
+  EXPECT_EQ(rrc, 0) << rout;
+  EXPECT_NE(rout.find(std::to_string(samples) + " samples"), std::string::npos) << rout;
+  auto again = start_onboard();
+  EXPECT_EQ(again->terminate(), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "uav1" / "flight-2.jsonl"));
+  EXPECT_TRUE(fs::exists(dir_ / "uav1" / "flight-2.json"));
+  EXPECT_EQ(read_file(dir_ / "uav1" / "flight-1.jsonl").value(), text.value());
 }
 
 // Over DDS with the CLI: a deploy onto the flying vehicle is refused with the reason (exit 3, the

@@ -95,6 +95,14 @@ public:
     return ss.str();
   }
   /// Waits until the output contains `text`.
+  /// SIGKILL, as a crash or a power cut would end it; returns when it is gone.
+  void kill_hard() {
+    if (running()) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    pid_ = -1;
+  }
   bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
