@@ -57,13 +57,10 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
     for (const auto& r : list->elements()) {
       const auto name = r.string();
       if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
-      if (std::string(key) == "patrol") {
-        g.patrol.push_back(name);
-        patrol_at.emplace(name, r.path());
-      } else {
-        g.no_fly.push_back(name);
-        no_fly_at.emplace(name, r.path());
-      }
+      RegionPaths& at = std::string(key) == "patrol" ? patrol_at : no_fly_at;
+      if (const auto [it, fresh] = at.emplace(name, r.path()); !fresh)
+        r.fail("region '" + name + "' is listed twice (first at " + it->second + ")");
+      (std::string(key) == "patrol" ? g.patrol : g.no_fly).push_back(name);
     }
   }
   if (g.patrol.empty()) throw InputError("at least one region to patrol at " + j.path() + ".patrol");
@@ -99,6 +96,26 @@ void check_goals_outside_no_fly(const Mission& m, const MissionGoals& g, const R
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])))) return false;
   return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+/// A name the model defines at the top level (a controller, the system composed with it, an
+/// updating controller): a process name (upper-case first letter, letters, digits, _) that is not one
+/// of the model's own names or FSP's reserved ones.
+void check_model_name(const JsonAt& at, const std::string& name, const char* what) {
+  if (!is_identifier(name) || !std::isupper(static_cast<unsigned char>(name[0])))
+    at.fail(std::string(what) + " '" + name + "' must be a process name: an upper-case letter, then letters, digits, _");
+  static const std::set<std::string> reserved{"STOP", "END", "ERROR", "Drone", "DRONE", "MAP", "GROUND", "TAKEOFF",
+                                              "Cells", "Cell", "Controllable", "OldSpec", "MapEnvironment",
+                                              "StopOldSpec", "StartNewSpec", "Reconfigure"};
+  auto numbered = [&](const std::string& prefix) {
+    return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
+           name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
+  };
+  auto prefixed = [&](const std::string& prefix) { return name.rfind(prefix, 0) == 0; };
+  if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") ||
+      (numbered("AT") && name.size() > 2) || (numbered("MV") && name.size() > 2) || prefixed("N_") ||
+      prefixed("In_") || prefixed("OldSpec_") || prefixed("NewSpec") || prefixed("Transition_"))
+    at.fail(std::string(what) + " '" + name + "' is a name the model of the mission uses itself; choose another");
 }
 
 }  // namespace
@@ -147,6 +164,8 @@ Result<Mission> mission_from_json(std::string_view text) {
     const auto mission = j.at("mission");
     mission.keys({"controller", "patrol", "no_fly"});
     m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
+    check_model_name(mission.find("controller") ? mission.at("controller") : mission, m.mission.controller,
+                     "controller name");
     for (const auto& z : m.mission.no_fly) {
       const auto& zc = m.regions.at(z);
       if (std::binary_search(zc.begin(), zc.end(), m.start))
@@ -162,7 +181,8 @@ Result<Mission> mission_from_json(std::string_view text) {
       if (!list->json().is_array() || list->json().empty()) list->fail("a non-empty list of updates");
       for (const auto& u : list->elements()) updates.push_back(u);
     }
-    std::map<std::string, std::string> named_at{{m.mission.controller, mission.path() + ".controller"}};
+    std::map<std::string, std::string> named_at{{m.mission.controller, mission.path() + ".controller"},
+                                                {m.mission.controller + "System", mission.path() + ".controller"}};
     for (std::size_t i = 0; i < updates.size(); ++i) {
       const JsonAt& u = updates[i];
       if (!u.json().is_object()) u.fail("an update is an object");
@@ -170,12 +190,12 @@ Result<Mission> mission_from_json(std::string_view text) {
       const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
       up.name = u.string_or("name", "Update" + suffix);
-      if (!is_identifier(up.name)) u.fail("update name '" + up.name + "' must be an identifier (letters, digits, _)");
+      check_model_name(u.find("name") ? u.at("name") : u, up.name, "update name");
       RegionPaths new_no_fly_at, new_patrol_at;
       up.goals = goals_of(u, m, "NewMission" + suffix, new_no_fly_at, new_patrol_at);
-      if (!is_identifier(up.goals.controller))
-        u.fail("controller name '" + up.goals.controller + "' must be an identifier (letters, digits, _)");
-      for (const auto& [name, key] : {std::pair{up.name, "name"}, std::pair{up.goals.controller, "controller"}}) {
+      check_model_name(u.find("controller") ? u.at("controller") : u, up.goals.controller, "controller name");
+      for (const auto& [name, key] : {std::pair{up.name, "name"}, std::pair{up.goals.controller, "controller"},
+                                      std::pair{up.goals.controller + "System", "controller"}}) {
         const auto [it, fresh] = named_at.emplace(name, u.path() + "." + key);
         if (!fresh) throw InputError("name '" + name + "' at " + u.path() + "." + key + " is already used at " + it->second);
       }
@@ -184,6 +204,8 @@ Result<Mission> mission_from_json(std::string_view text) {
         for (const auto& r : t->elements()) {
           const auto name = r.string();
           if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
+          if (std::find(up.transition_no_fly.begin(), up.transition_no_fly.end(), name) != up.transition_no_fly.end())
+            r.fail("region '" + name + "' is listed twice");
           up.transition_no_fly.push_back(name);
         }
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
