@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/common/json_input.hpp"
+#include "ama/common/module_parameters.hpp"
 #include "ama/onboard/builtin_modules.hpp"
 #include "ama/onboard/red_detector.hpp"
 
@@ -337,6 +339,12 @@ Reply OnboardCore::store_module(const wire::ModuleContent& module) {
   p.payload = module.payload;
   if (p.id.find('/') != std::string::npos || p.id.find("..") != std::string::npos)
     return Reply::refused("module id '" + p.id + "' is not a plain name");
+  try {
+    const nlohmann::json kind = p.kind;
+    check_module_parameters(p.kind, json_input::JsonAt(kind, "kind"), json_input::JsonAt(p.parameters, "parameters"));
+  } catch (const json_input::InputError& e) {
+    return Reply::refused("module '" + p.id + "' (" + p.kind + "): " + e.what());
+  }
   if (auto s = runtime_->store_module(p); !s) return Reply::refused(s.reason());
   std::error_code ec;
   std::filesystem::create_directories(state_dir_ / "modules", ec);

@@ -5,7 +5,7 @@
 
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
-#include "module_parameters.hpp"
+#include "ama/common/module_parameters.hpp"
 
 namespace ama::station {
 

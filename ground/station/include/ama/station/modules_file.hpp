@@ -15,13 +15,13 @@
 
 #include "ama/common/controller.hpp"
 #include "ama/common/result.hpp"
+#include "ama/common/module_parameters.hpp"
 #include "ama/wire/adapter.hpp"
 
 namespace ama::station {
 
-/// The most cells a grid of a modules file may have (columns x rows; cell numbers below it), as
-/// for a mission's grid: cell numbers stay far from 32-bit overflow.
-inline constexpr std::uint32_t kMaxGridCells = 4'000'000;
+/// The most cells a grid of a modules file may have (ama::kMaxGridCells).
+using ama::kMaxGridCells;
 
 /// One hybrid module of the mission.
 struct ModuleSpec {

@@ -2,16 +2,15 @@
 // checked on the ground when the modules file is read, so that a bad value is refused with its JSON
 // path before anything is sent. Kinds the ground does not know are not checked (a vehicle may carry
 // more kinds), except that a kind one typo away from a built-in one is refused with the suggestion.
-#include "module_parameters.hpp"
+#include "ama/common/module_parameters.hpp"
 
 #include <algorithm>
 #include <cstdint>
 
 #include "ama/common/json_input.hpp"
-#include "ama/station/modules_file.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 
-namespace ama::station {
+namespace ama {
 
 namespace {
 
@@ -186,4 +185,4 @@ void check_module_parameters(const std::string& kind, const json_input::JsonAt& 
     kind_at.fail("unknown module kind '" + kind + "'; did you mean '" + *near + "'?");
 }
 
-}  // namespace ama::station
+}  // namespace ama
