@@ -207,6 +207,7 @@ Reply OnboardCore::deploy(Controller controller, bool replace) {
   if (in_flight) {
     const std::string id = controller.id().value;
     pending_replace_ = std::move(controller);
+    pending_resume_ = false;
     running_updates_.reset();
     const RuntimeStatus st = runtime_->status();
     if (pending_launch_) {
@@ -398,13 +399,25 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
   return Reply::refused("unknown command");
 }
 
+Reply OnboardCore::resume_stored() {
+  if (!stored_) return Reply::refused("no stored controller to resume");
+  if (!link_->state().landed) {
+    pending_replace_ = *stored_;
+    pending_resume_ = true;
+    link_->send(vehicle::VehicleCommand::return_to_launch(0));
+    return Reply::ok("airborne: returning to launch; " + stored_->id().value + " resumes once landed");
+  }
+  return command(OperatorCommand::start);
+}
+
 void OnboardCore::step() {
   if (pending_replace_ && link_->state().landed) {
     const RuntimeStatus st = runtime_->status();
     if (!st.deployed || st.finished) {
       const std::string id = pending_replace_->id().value;
-      Reply r = start_controller(std::move(*pending_replace_), false);
+      Reply r = start_controller(std::move(*pending_replace_), pending_resume_);
       pending_replace_.reset();
+      pending_resume_ = false;
       last_error_ = r.accepted ? std::string() : "replacement " + id + " not started: " + r.reason;
     }
   }

@@ -86,6 +86,10 @@ class OnboardCore {
   /// START starts the stored controller (after a launch when needed) and, as soon as it runs,
   /// hot-swaps the stored updates in order from its initial state: the mission in force resumes.
   Reply command(OperatorCommand command, const std::string& argument = {});
+  /// After a restart of the onboard process: flies the stored mission again (the stored controller
+  /// and its updates, as START). On the ground at once; in the air (the vehicle flew on while the
+  /// process was down, its state in the controller unknown) it first returns home and lands.
+  Reply resume_stored();
 
   /// One tick of the runtime (and of the launch, when one is under way).
   void step();
@@ -140,6 +144,7 @@ class OnboardCore {
   std::optional<Controller> pending_launch_;
   /// Deployed with replace while flying: started once the fallback has landed the vehicle.
   std::optional<Controller> pending_replace_;
+  bool pending_resume_ = false;  ///< pending_replace_ is the stored controller: resume its updates
   std::vector<std::string> load_errors_;
   std::vector<std::string> load_notes_;
   std::string last_error_;

@@ -161,7 +161,11 @@ OnboardNode::OnboardNode(OnboardOptions options)
     if (!record_->error().empty()) log(record_->error() + " (the flight record is written at exit only)");
     for (const auto& e : core_->load_errors()) log(e);
     for (const auto& n : core_->load_notes()) log(n);
-    if (core_->stored_controller())
+    if (options_.resume && core_->stored_controller()) {
+      const Reply r = core_->resume_stored();
+      log(r.accepted ? "resuming the stored mission " + core_->stored_controller()->id().value + ": " + r.detail
+                     : "cannot resume the stored mission: " + r.reason);
+    } else if (core_->stored_controller())
       log("resumed with stored controller " + core_->stored_controller()->id().value +
           (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +
                                         " (not flying; deploy, or START to resume the update)"

@@ -37,6 +37,7 @@ struct OnboardOptions {
   bool camera = true;                         ///< --sim: render the gimbal camera (--no-camera: off)
   std::uint32_t vehicle_domain = 0;           ///< --vehicle-link dds: the vehicle's DDS domain
   std::vector<std::filesystem::path> trust_keys;  ///< ground public keys to add to STATE/trusted_keys
+  bool resume = false;  ///< fly the stored mission at start (a restart after a crash; --resume)
 };
 
 class OnboardNode {

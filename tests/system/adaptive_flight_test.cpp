@@ -2,6 +2,7 @@
 // in-process simulator, ama-ground deploy / watch / update, a stale update refused, the ground gone
 // for a while (the vehicle flies on), an operator abort. Waits on conditions, never on fixed sleeps.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -321,6 +322,45 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   EXPECT_EQ(onboard.terminate(), 0);
   EXPECT_EQ(serve.terminate(), 0);
   EXPECT_NE(serve.output().find("commands"), std::string::npos) << serve.output();
+}
+
+// A supervised onboard that dies (kill -9) is started again by its supervisor and resumes the
+// stored mission: the controller and the update hot-swapped in flight, from a fresh launch.
+TEST_F(AdaptiveFlight, ASupervisedOnboardKilledIsRestartedAndResumesTheStoredMission) {
+  auto onboard = start_onboard({"--supervise"});
+  auto [rc, out] =
+      ground({"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules}, "deploy");
+  ASSERT_EQ(rc, 0) << out;
+  ASSERT_TRUE(onboard->wait_for_output("arrived[4]", 60s)) << onboard->output();
+  auto [urc, uout] =
+      ground({"update", kModel, "--controller", "UpdBottom", "--vehicle", "uav1", "--modules", kModules}, "update");
+  ASSERT_EQ(urc, 0) << uout;
+  station::Station s(domain_, key_);
+  const auto adapted = wait_status(
+      s, [](const station::VehicleStatus& v) { return v.update_phase == station::UpdatePhase::new_started; }, 120s);
+  ASSERT_TRUE(adapted.has_value()) << onboard->output();
+  // The onboard process (the supervisor's child) dies.
+  const std::string log = onboard->output();
+  const std::regex started("onboard process ([0-9]+) started");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(log, match, started)) << log;
+  const pid_t child = static_cast<pid_t>(std::stol(match[1]));
+  ASSERT_EQ(::kill(child, SIGKILL), 0);
+  ASSERT_TRUE(onboard->wait_for_output("restart 1, --resume", 30s)) << onboard->output();
+  EXPECT_NE(onboard->output().find("died (signal 9)"), std::string::npos) << onboard->output();
+  ASSERT_TRUE(onboard->wait_for_output("resuming the stored mission", 30s)) << onboard->output();
+  // The mission in force flies again: the update controller, hot-swapped again after the launch.
+  const auto resumed = wait_status(
+      s,
+      [&](const station::VehicleStatus& v) {
+        return v.controller_id == adapted->controller_id && v.mode == station::OnboardMode::running &&
+               v.update_phase == station::UpdatePhase::new_started && v.time < adapted->time;
+      },
+      120s);
+  ASSERT_TRUE(resumed.has_value()) << onboard->output();
+  EXPECT_EQ(onboard->terminate(), 0) << onboard->output();
+  EXPECT_NE(onboard->output().find("stopped; the onboard process exited with 0"), std::string::npos)
+      << onboard->output();
 }
 
 // The flight record is written as the flight goes: a killed onboard leaves flight-1.jsonl with
