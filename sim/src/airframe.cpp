@@ -1,3 +1,4 @@
+#include "ama/common/controller_file.hpp"
 #include "ama/sim/airframe.hpp"
 
 #include <fstream>
@@ -139,11 +140,12 @@ Result<Airframe> override_airframe(Airframe a, const std::string& json_text) {
 Result<Airframe> load_airframe(const std::string& name_or_path) {
   for (const auto& a : detail::kBuiltinAirframes)
     if (name_or_path == a.name) return parse_airframe(std::string(a.json));
-  std::ifstream in(name_or_path);
-  if (!in) return Failure{"unknown airframe '" + name_or_path + "' (built in: small_quad, large_quad; or a JSON file)"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_airframe(ss.str());
+  std::error_code ec;
+  if (!std::filesystem::exists(name_or_path, ec))
+    return Failure{"unknown airframe '" + name_or_path + "' (built in: small_quad, large_quad; or a JSON file)"};
+  auto text = read_file(name_or_path);
+  if (!text) return Failure{"airframe: " + text.reason()};
+  return parse_airframe(text.value());
 }
 
 }  // namespace ama::sim

@@ -1,3 +1,4 @@
+#include "ama/common/controller_file.hpp"
 #include "ama/sim/plan.hpp"
 
 #include <chrono>
@@ -165,11 +166,9 @@ Result<Plan> parse_plan(const std::string& json_text) {
 }
 
 Result<Plan> load_plan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Failure{"cannot open plan '" + path + "'"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = parse_plan(ss.str());
+  auto text = read_file(path);
+  if (!text) return Failure{"plan: " + text.reason()};
+  auto r = parse_plan(text.value());
   if (!r) return Failure{path + ": " + r.reason()};
   return r;
 }

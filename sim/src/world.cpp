@@ -1,3 +1,4 @@
+#include "ama/common/controller_file.hpp"
 #include "ama/sim/world.hpp"
 
 #include <algorithm>
@@ -135,11 +136,9 @@ Result<WorldSpec> parse_world(const std::string& json_text) {
 }
 
 Result<WorldSpec> load_world(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Failure{"cannot open world file '" + path + "'"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = parse_world(ss.str());
+  auto text = read_file(path);
+  if (!text) return Failure{"world file: " + text.reason()};
+  auto r = parse_world(text.value());
   if (!r) return Failure{path + ": " + r.reason()};
   return r;
 }

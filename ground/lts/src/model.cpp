@@ -8,6 +8,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "ama/common/controller_file.hpp"
 #include "ama/logic/automata.hpp"
 #include "ama/lts/operators.hpp"
 #include "ama/spec/ast.hpp"
@@ -1272,15 +1273,13 @@ CompiledModel compile_model_text(std::string_view text, const std::string& file_
 }
 
 CompiledModel compile_model_file(const std::filesystem::path& path, const CompileOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  auto text = read_file(path);
+  if (!text) {
     auto m = compile_model_text("", path.string(), options);
-    m.impl_->diags.push_back({Severity::error, {path.string(), 1, 1}, "cannot read file", {}});
+    m.impl_->diags.push_back({Severity::error, {path.string(), 1, 1}, text.reason(), {}});
     return m;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return compile_model_text(ss.str(), path.string(), options);
+  return compile_model_text(text.value(), path.string(), options);
 }
 
 AssertCheck check_assert(CompiledModel& model, const std::string& assert_name, const std::string& composite_name,
