@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
+
 namespace ama {
 namespace {
 
@@ -174,9 +176,11 @@ std::string controller_to_json(const Controller& c) {
 
 Result<Controller> controller_from_json(std::string_view text) {
   try {
-    const json j = json::parse(text.begin(), text.end());
+    const json j = json_input::parse(text);
     check_header(j, "ama-controller");
     return controller_from_object(j);
+  } catch (const json_input::InputError& e) {
+    return Failure{e.what()};
   } catch (const json::exception& e) {
     return Failure{std::string("malformed JSON: ") + e.what()};
   } catch (const Invalid& e) {
@@ -219,7 +223,7 @@ std::string update_to_json(const ControllerUpdate& u) {
 
 Result<ControllerUpdate> update_from_json(std::string_view text) {
   try {
-    const json j = json::parse(text.begin(), text.end());
+    const json j = json_input::parse(text);
     check_header(j, "ama-update");
     ControllerUpdate u;
     u.update_id = string_field(j, "update_id");
@@ -241,6 +245,8 @@ Result<ControllerUpdate> update_from_json(std::string_view text) {
     for (const auto& t : sm) targets.push_back(index_field(t, "state_map target", u.update_controller.lts().num_states()));
     u.state_map = StateMap(std::move(targets));
     return u;
+  } catch (const json_input::InputError& e) {
+    return Failure{e.what()};
   } catch (const json::exception& e) {
     return Failure{std::string("malformed JSON: ") + e.what()};
   } catch (const Invalid& e) {

@@ -161,11 +161,49 @@ std::vector<std::string> JsonAt::strings_or_empty(const std::string& key) const 
   return out;
 }
 
+std::optional<std::string> depth_error(std::string_view text, std::size_t max_depth) {
+  std::size_t depth = 0, line = 1, column = 1;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i, ++column) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      column = 0;
+    }
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth)
+        return "JSON nested deeper than " + std::to_string(max_depth) + " levels (arrays and objects) at line " +
+               std::to_string(line) + ", column " + std::to_string(column) + " (byte " + std::to_string(i) + ")";
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
 nlohmann::json parse(std::string_view text) {
+  if (auto e = depth_error(text)) throw InputError(*e);
   try {
     return nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(std::string("not valid JSON: ") + e.what());
+    throw InputError(std::string("malformed JSON: ") + e.what());
+  }
+}
+
+nlohmann::json parse_or_discarded(std::string_view text, std::string* error) {
+  try {
+    return parse(text);
+  } catch (const InputError& e) {
+    if (error) *error = e.what();
+    return nlohmann::json(nlohmann::json::value_t::discarded);
   }
 }
 

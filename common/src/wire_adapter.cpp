@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ama/common/json_input.hpp"
 #include "ama/common/sha256.hpp"
 
 namespace ama::wire {
@@ -54,7 +55,7 @@ BodyStorage::BodyStorage(RawBody raw) : id_(std::move(raw.id)), name_(std::move(
 
 Result<RawBody> raw_body_from_json(std::string_view text) {
   try {
-    const auto j = nlohmann::json::parse(text.begin(), text.end());
+    const auto j = json_input::parse(text);
     RawBody r;
     r.id = j.at("id").get<std::string>();
     r.name = j.at("name").get<std::string>();
@@ -259,6 +260,8 @@ Result<ReceivedModulePackage> from_wire(const ama_wire_ModulePackage& m) {
   r.module.parameters_json = from_wire_str(m.parameters_json);
   if (r.module.module_id.empty()) return Failure{"module package has no module id"};
   if (r.module.kind.empty()) return Failure{"module '" + r.module.module_id + "' has no kind"};
+  if (auto e = json_input::depth_error(r.module.parameters_json))
+    return Failure{"module '" + r.module.module_id + "': parameters_json: " + *e};
   r.module.payload.assign(m.payload._buffer, m.payload._buffer + m.payload._length);
   return r;
 }

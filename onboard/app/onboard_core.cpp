@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/common/json_input.hpp"
 #include "ama/onboard/builtin_modules.hpp"
 #include "ama/onboard/red_detector.hpp"
 
@@ -314,9 +315,10 @@ Reply OnboardCore::store_module(const wire::ModuleContent& module) {
   ModulePackage p;
   p.id = module.module_id;
   p.kind = module.kind;
-  p.parameters = nlohmann::json::parse(module.parameters_json, nullptr, false);
+  std::string why = "not an object";
+  p.parameters = json_input::parse_or_discarded(module.parameters_json, &why);
   if (p.parameters.is_discarded() || !p.parameters.is_object())
-    return Reply::refused("module '" + p.id + "': parameters are not a JSON object");
+    return Reply::refused("module '" + p.id + "': parameters are not a JSON object (" + why + ")");
   p.payload = module.payload;
   if (p.id.find('/') != std::string::npos || p.id.find("..") != std::string::npos)
     return Reply::refused("module id '" + p.id + "' is not a plain name");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "builtin_airframes.hpp"
+#include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {
@@ -57,7 +58,7 @@ Result<Airframe> parse_airframe(const std::string& json_text) { return override_
 
 Result<Airframe> override_airframe(Airframe a, const std::string& json_text) {
   try {
-    const auto j = nlohmann::json::parse(json_text);
+    const auto j = json_input::parse(json_text);
     read(j, "name", a.name);
     if (j.contains("body")) {
       const auto& b = j.at("body");

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {
@@ -87,7 +88,7 @@ Result<PlanStep> parse_step(const nlohmann::json& c, vehicle::CommandId id) {
 
 Result<Plan> parse_plan(const std::string& json_text) {
   try {
-    const auto j = nlohmann::json::parse(json_text);
+    const auto j = json_input::parse(json_text);
     Plan p;
     read(j, "airframe", p.airframe);
     read(j, "vehicle", p.vehicle_id);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {
@@ -15,7 +16,7 @@ using detail::read_vec3;
 
 Result<WorldSpec> parse_world(const std::string& json_text) {
   try {
-    const auto j = nlohmann::json::parse(json_text);
+    const auto j = json_input::parse(json_text);
     WorldSpec w;
     if (j.contains("ground")) {
       const auto& g = j.at("ground");

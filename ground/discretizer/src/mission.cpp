@@ -107,7 +107,7 @@ std::size_t Mission::free_cells() const { return static_cast<std::size_t>(std::c
 
 Result<Mission> mission_from_json(std::string_view text) {
   try {
-    const json parsed = json::parse(text.begin(), text.end());
+    const json parsed = ama::json_input::parse(text);
     const JsonAt j(parsed);
     if (!parsed.is_object()) j.fail("a mission file is a JSON object");
     j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update"});

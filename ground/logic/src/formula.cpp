@@ -27,12 +27,14 @@ FormulaPtr make_action(std::vector<LabelId> labels) {
 FormulaPtr make_unary(Op op, FormulaPtr a) {
   auto f = std::make_shared<Formula>();
   f->op = op;
+  f->height = a ? a->height + 1 : 1;
   f->lhs = std::move(a);
   return f;
 }
 FormulaPtr make_binary(Op op, FormulaPtr a, FormulaPtr b) {
   auto f = std::make_shared<Formula>();
   f->op = op;
+  f->height = std::max(a ? a->height : 0u, b ? b->height : 0u) + 1;
   f->lhs = std::move(a);
   f->rhs = std::move(b);
   return f;

@@ -42,6 +42,10 @@ std::string args_key(const std::string& name, const std::vector<std::int64_t>& a
 }
 
 constexpr std::size_t kMaxExpansion = 5'000'000;
+// Nesting of expression evaluation (tree levels, constants through constants, function calls).
+constexpr int kMaxEvalDepth = 5000;
+// Sets defined through sets, asserts through asserts, processes through processes.
+constexpr std::size_t kMaxDefinitionChain = 1000;
 
 }  // namespace
 
@@ -57,6 +61,7 @@ struct CompiledModel::Impl {
   std::map<std::string, const spec::ConstDef*> consts;
   std::map<std::string, std::int64_t> const_values;
   std::set<std::string> consts_in_progress;
+  std::map<std::string, CompileError> const_failed, set_failed;
   std::map<std::string, const spec::RangeDef*> ranges;
   std::map<std::string, const spec::SetDef*> sets;
   std::map<std::string, std::vector<std::string>> set_cache;
@@ -85,6 +90,17 @@ struct CompiledModel::Impl {
   std::set<std::string> building;
   Resolver resolver;
   int call_depth = 0;
+  int eval_depth = 0;
+
+  template <class Def>
+  static std::vector<std::pair<std::string, const Def*>> in_source_order(const std::map<std::string, const Def*>& defs) {
+    std::vector<std::pair<std::string, const Def*>> v(defs.begin(), defs.end());
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+      return std::pair(a.second->location.line, a.second->location.column) <
+             std::pair(b.second->location.line, b.second->location.column);
+    });
+    return v;
+  }
 
   // ------------------------------------------------------------------ diagnostics
   std::string excerpt(int line) const {
@@ -108,10 +124,16 @@ struct CompiledModel::Impl {
     auto def = consts.find(name);
     if (def == consts.end()) throw CompileError{at, "undefined name '" + name + "'"};
     if (consts_in_progress.count(name)) throw CompileError{at, "constant '" + name + "' is defined in terms of itself"};
+    if (auto f = const_failed.find(name); f != const_failed.end()) throw f->second;
     consts_in_progress.insert(name);
     std::int64_t v = 0;
     try {
       v = eval(*def->second->value, {});
+    } catch (const CompileError& e) {
+      // remembered, so that a long chain of constants fails once rather than once per constant
+      const_failed.emplace(name, e);
+      consts_in_progress.erase(name);
+      throw;
     } catch (...) {
       consts_in_progress.erase(name);
       throw;
@@ -120,7 +142,47 @@ struct CompiledModel::Impl {
     const_values[name] = v;
     return v;
   }
+  static std::int64_t apply_binary(const std::string& op, std::int64_t a, std::int64_t b, const SourceLocation& at) {
+    std::int64_t r = 0;
+    if (op == "+") {
+      if (__builtin_add_overflow(a, b, &r)) throw CompileError{at, "integer overflow"};
+      return r;
+    }
+    if (op == "-") {
+      if (__builtin_sub_overflow(a, b, &r)) throw CompileError{at, "integer overflow"};
+      return r;
+    }
+    if (op == "*") {
+      if (__builtin_mul_overflow(a, b, &r)) throw CompileError{at, "integer overflow"};
+      return r;
+    }
+    if (op == "/" || op == "\\" || op == "%") {
+      if (b == 0) throw CompileError{at, "division by zero"};
+      if (a == std::numeric_limits<std::int64_t>::min() && b == -1) throw CompileError{at, "integer overflow"};
+      return op == "%" ? a % b : a / b;
+    }
+    if (op == "==") return a == b;
+    if (op == "!=") return a != b;
+    if (op == "<") return a < b;
+    if (op == "<=") return a <= b;
+    if (op == ">") return a > b;
+    if (op == ">=") return a >= b;
+    throw CompileError{at, "unknown operator '" + op + "'"};
+  }
+  // Expression evaluation recurses over the tree (at most spec::kMaxTreeHeight high), through
+  // constants defined by other constants and through function calls; all of it together is
+  // bounded by kMaxEvalDepth.
   std::int64_t eval(const spec::Expr& e, const Env& env) {
+    struct Depth {
+      int& d;
+      ~Depth() { --d; }
+    } depth{++eval_depth};
+    if (eval_depth > kMaxEvalDepth)
+      throw CompileError{e.location, "expression evaluation nests more than " + std::to_string(kMaxEvalDepth) +
+                                         " levels (constants or functions defined through each other)"};
+    return eval_node(e, env);
+  }
+  std::int64_t eval_node(const spec::Expr& e, const Env& env) {
     using K = spec::Expr::Kind;
     switch (e.kind) {
       case K::integer: return e.value;
@@ -142,38 +204,23 @@ struct CompiledModel::Impl {
         return a;
       }
       case K::binary: {
+        // two or more operands of one operator, folded left to right
         const std::string& op = e.text;
-        if (op == "&&") return eval(*e.args[0], env) != 0 && eval(*e.args[1], env) != 0 ? 1 : 0;
-        if (op == "||") return eval(*e.args[0], env) != 0 || eval(*e.args[1], env) != 0 ? 1 : 0;
-        const auto a = eval(*e.args[0], env), b = eval(*e.args[1], env);
-        std::int64_t r = 0;
-        if (op == "+") {
-          if (__builtin_add_overflow(a, b, &r)) throw CompileError{e.location, "integer overflow"};
-          return r;
+        if (op == "&&") {
+          for (const auto& a : e.args)
+            if (eval(*a, env) == 0) return 0;
+          return 1;
         }
-        if (op == "-") {
-          if (__builtin_sub_overflow(a, b, &r)) throw CompileError{e.location, "integer overflow"};
-          return r;
+        if (op == "||") {
+          for (const auto& a : e.args)
+            if (eval(*a, env) != 0) return 1;
+          return 0;
         }
-        if (op == "*") {
-          if (__builtin_mul_overflow(a, b, &r)) throw CompileError{e.location, "integer overflow"};
-          return r;
-        }
-        if (op == "/" || op == "\\" || op == "%") {
-          if (b == 0) throw CompileError{e.location, "division by zero"};
-          if (a == std::numeric_limits<std::int64_t>::min() && b == -1) throw CompileError{e.location, "integer overflow"};
-          return op == "%" ? a % b : a / b;
-        }
-        if (op == "==") return a == b;
-        if (op == "!=") return a != b;
-        if (op == "<") return a < b;
-        if (op == "<=") return a <= b;
-        if (op == ">") return a > b;
-        if (op == ">=") return a >= b;
-        throw CompileError{e.location, "unknown operator '" + op + "'"};
+        std::int64_t acc = eval(*e.args[0], env);
+        for (std::size_t i = 1; i < e.args.size(); ++i) acc = apply_binary(op, acc, eval(*e.args[i], env), e.location);
+        return acc;
       }
-      case K::ternary: return eval(*e.args[0], env) != 0 ? eval(*e.args[1], env) : eval(*e.args[2], env);
-      case K::call: {
+      case K::ternary: return eval(*e.args[0], env) != 0 ? eval(*e.args[1], env) : eval(*e.args[2], env);      case K::call: {
         auto f = functions.find(e.text);
         if (f == functions.end()) throw CompileError{e.location, "undefined function '" + e.text + "'"};
         const auto& def = *f->second;
@@ -276,10 +323,18 @@ struct CompiledModel::Impl {
     auto d = sets.find(name);
     if (d == sets.end()) throw CompileError{at, "undefined set '" + name + "'"};
     if (sets_in_progress.count(name)) throw CompileError{at, "set '" + name + "' is defined in terms of itself"};
+    if (sets_in_progress.size() >= kMaxDefinitionChain)
+      throw CompileError{at, "set '" + name + "' is defined through more than " + std::to_string(kMaxDefinitionChain) +
+                                 " other sets"};
+    if (auto f = set_failed.find(name); f != set_failed.end()) throw f->second;
     sets_in_progress.insert(name);
     std::vector<std::string> v;
     try {
       v = expand_set(*d->second->value, {});
+    } catch (const CompileError& e) {
+      set_failed.emplace(name, e);
+      sets_in_progress.erase(name);
+      throw;
     } catch (...) {
       sets_in_progress.erase(name);
       throw;
@@ -530,25 +585,45 @@ struct CompiledModel::Impl {
           // nested process stands among actions.
           throw CompileError{br.next ? br.next->location : SourceLocation{}, "a choice branch must start with an action"};
         }
-        chain(from, br, 0, env);
+        chain(from, br, env);
       }
     }
-    void chain(StateId from, const spec::Branch& br, std::size_t i, const Env& env) {
-      auto expansions = m.expand_label(br.actions[i], env);
-      // Expansions binding the same variables share their continuation state.
-      std::map<Env, std::vector<std::string>> groups;
-      std::vector<Env> order;
-      for (auto& x : expansions) {
-        auto [it, inserted] = groups.try_emplace(x.env);
-        if (inserted) order.push_back(x.env);
-        it->second.push_back(std::move(x.text));
-      }
-      const bool last = i + 1 == br.actions.size();
-      for (const auto& e2 : order) {
+    // The prefix `a -> b -> ... -> P`, one state after each action, depth first as written; an
+    // explicit stack instead of recursion, so that a chain of any length compiles.
+    struct ChainStep {
+      StateId from;
+      std::size_t action;
+      std::vector<std::pair<Env, std::vector<std::string>>> groups;  // expansions by bound variables
+      std::size_t next = 0;
+    };
+    void chain(StateId from, const spec::Branch& br, const Env& env) {
+      std::vector<ChainStep> stack;
+      auto open = [&](StateId f, std::size_t i, const Env& e) {
+        ChainStep step{f, i, {}, 0};
+        // Expansions binding the same variables share their continuation state.
+        std::map<Env, std::size_t> index;
+        for (auto& x : m.expand_label(br.actions[i], e)) {
+          auto [it, inserted] = index.try_emplace(x.env, step.groups.size());
+          if (inserted) step.groups.push_back({x.env, {}});
+          step.groups[it->second].second.push_back(std::move(x.text));
+        }
+        stack.push_back(std::move(step));
+      };
+      open(from, 0, env);
+      while (!stack.empty()) {
+        ChainStep& step = stack.back();
+        if (step.next == step.groups.size()) {
+          stack.pop_back();
+          continue;
+        }
+        const auto [e2, texts] = step.groups[step.next++];
+        const std::size_t i = step.action;
+        const StateId source = step.from;
+        const bool last = i + 1 == br.actions.size();
         const StateId to = last ? state_for_expr(*br.next, e2) : b.add_state();
         check_size(br.actions[i].location);
-        for (const auto& text : groups[e2]) b.add_transition(from, m.alphabet.intern(text), to);
-        if (!last) chain(to, br, i + 1, e2);
+        for (const auto& text : texts) b.add_transition(source, m.alphabet.intern(text), to);
+        if (!last) open(to, i + 1, e2);
       }
     }
     Lts run() {
@@ -669,7 +744,26 @@ struct CompiledModel::Impl {
   }
 
   // ------------------------------------------------------------------ formulas
+  // `x0 op x1 op ...` of an associative operator: left to right when short, balanced when long, so
+  // that a quantifier over a large range gives a shallow formula.
+  static logic::FormulaPtr balanced(logic::Op op, const std::vector<logic::FormulaPtr>& xs, std::size_t lo,
+                                    std::size_t hi) {
+    if (hi - lo <= 32) {
+      auto acc = xs[lo];
+      for (std::size_t i = lo + 1; i < hi; ++i) acc = logic::make_binary(op, acc, xs[i]);
+      return acc;
+    }
+    const std::size_t mid = lo + (hi - lo) / 2;
+    return logic::make_binary(op, balanced(op, xs, lo, mid), balanced(op, xs, mid, hi));
+  }
   logic::FormulaPtr resolve_formula(const spec::FormulaAst& f, const Env& env, std::set<std::string>& active) {
+    auto r = resolve_node(f, env, active);
+    if (r->height > logic::kMaxFormulaHeight)
+      throw CompileError{f.location, "formula nested too deep (more than " + std::to_string(logic::kMaxFormulaHeight) +
+                                         " levels once asserts are expanded)"};
+    return r;
+  }
+  logic::FormulaPtr resolve_node(const spec::FormulaAst& f, const Env& env, std::set<std::string>& active) {
     using K = spec::FormulaAst::Kind;
     switch (f.kind) {
       case K::constant: return logic::make_constant(f.value);
@@ -706,12 +800,10 @@ struct CompiledModel::Impl {
           envs = std::move(next);
         }
         const bool all = f.op == "forall";
-        logic::FormulaPtr acc;
-        for (const auto& en : envs) {
-          auto x = resolve_formula(*f.lhs, en, active);
-          acc = acc ? logic::make_binary(all ? logic::Op::and_ : logic::Op::or_, acc, x) : x;
-        }
-        return acc ? acc : logic::make_constant(all);
+        std::vector<logic::FormulaPtr> xs;
+        for (const auto& en : envs) xs.push_back(resolve_formula(*f.lhs, en, active));
+        if (xs.empty()) return logic::make_constant(all);
+        return balanced(all ? logic::Op::and_ : logic::Op::or_, xs, 0, xs.size());
       }
     }
     return logic::make_constant(true);
@@ -747,6 +839,9 @@ struct CompiledModel::Impl {
         args.insert(args.end(), idx.begin(), idx.end());
         const std::string key = args_key(head, args);
         if (active.count(key)) throw CompileError{f.location, "'" + head + "' is defined in terms of itself"};
+        if (active.size() >= kMaxDefinitionChain)
+          throw CompileError{f.location, "'" + head + "' is defined through more than " +
+                                             std::to_string(kMaxDefinitionChain) + " other asserts"};
         const auto& def = *named_def;
         const std::string memo_key = (def.kind == spec::FormulaDef::Kind::assertion ? "a:" : "p:") + key;
         if (auto m = resolved_named.find(memo_key); m != resolved_named.end()) return m->second;
@@ -811,6 +906,9 @@ struct CompiledModel::Impl {
     const std::string key = args_key(name, args);
     if (auto c = cache.find(key); c != cache.end()) return c->second.get();
     if (building.count(key)) throw CompileError{at, "'" + name + "' is composed from itself"};
+    if (building.size() >= kMaxDefinitionChain)
+      throw CompileError{at, "'" + name + "' is built from a chain of more than " + std::to_string(kMaxDefinitionChain) +
+                                 " definitions"};
     building.insert(key);
     struct Unmark {
       std::set<std::string>& s;
@@ -1094,13 +1192,16 @@ struct CompiledModel::Impl {
                "updatingController '" + u.name + "' needs mapping = ... (or oldEnvironment and newEnvironment)");
     }
     // Evaluate constants and sets once so that their errors are reported even when unused.
-    for (const auto& entry : consts) guarded([&] { (void)const_value(entry.first, entry.second->location); });
+    // In the order written, so that a constant defined by the one above it needs no recursion.
+    for (const auto& entry : in_source_order(consts))
+      guarded([&] { (void)const_value(entry.first, entry.second->location); });
     for (const auto& entry : ranges)
       guarded([&] {
         (void)eval(*entry.second->low, {});
         (void)eval(*entry.second->high, {});
       });
-    for (const auto& entry : sets) guarded([&] { (void)named_set(entry.first, entry.second->location); });
+    for (const auto& entry : in_source_order(sets))
+      guarded([&] { (void)named_set(entry.first, entry.second->location); });
   }
 };
 

@@ -93,9 +93,9 @@ private:
   struct DepthGuard {
     Parser& p;
     explicit DepthGuard(Parser& parser) : p(parser) {
-      if (++p.depth_ > 200) {
+      if (++p.depth_ > kMaxNesting) {
         --p.depth_;
-        p.fail("nesting too deep");
+        p.fail("nesting too deep (more than " + std::to_string(kMaxNesting) + " levels)");
       }
     }
     ~DepthGuard() { --p.depth_; }
@@ -134,6 +134,16 @@ private:
     }
   }
   [[noreturn]] void fail(const std::string& msg) { fail_at(peek(), msg); }
+  [[noreturn]] void fail_at(const SourceLocation& l, const std::string& msg) {
+    diags_.push_back({Severity::error, l, msg, excerpt(l.line)});
+    throw ParseError{};
+  }
+  std::uint32_t checked_height(std::uint32_t children, const SourceLocation& l, const char* what) {
+    if (children + 1 > kMaxTreeHeight)
+      fail_at(l, std::string(what) + " nested too deep (more than " + std::to_string(kMaxTreeHeight) +
+                     " levels; a long chain of one associative operator has no limit)");
+    return children + 1;
+  }
   [[noreturn]] void fail_at(const Token& t, const std::string& msg) {
     diags_.push_back({Severity::error, loc_of(t), msg, excerpt(t.line)});
     throw ParseError{};
@@ -186,6 +196,9 @@ private:
     e->text = std::move(text);
     e->args = std::move(args);
     e->location = l;
+    std::uint32_t h = 0;
+    for (const auto& a : e->args) h = std::max(h, a->height);
+    e->height = checked_height(h, l, "expression");
     return e;
   }
   ExprPtr parse_expr() {
@@ -209,20 +222,30 @@ private:
     if (op == "*" || op == "/" || op == "%" || op == "\\") return 6;
     return -1;
   }
+  // The operator at the current token with its precedence, or -1 when there is none.
+  int binary_precedence() const {
+    const Token& t = peek();
+    if (t.kind != Tok::punct) return -1;
+    if (t.text == "||" && looks_like_definition_start(0)) return -1;
+    return precedence(t.text);
+  }
+  // Operators of one precedence are read in a loop (left associative); a run of the same operator
+  // becomes one node with all its operands, folded left to right, so that a long chain such as
+  // `1 + 2 + ... + n` is a flat node rather than a deep tree.
   ExprPtr parse_binary(int min_prec) {
     DepthGuard g(*this);
     ExprPtr lhs = parse_unary_expr();
     for (;;) {
-      const Token& t = peek();
-      if (t.kind != Tok::punct) break;
-      const int p = precedence(t.text);
+      const int p = binary_precedence();
       if (p < 0 || p < min_prec) break;
-      if (t.text == "||" && looks_like_definition_start(0)) break;
-      const std::string op = t.text;
+      const std::string op = peek().text;
       auto l = loc();
-      ++pos_;
-      ExprPtr rhs = parse_binary(p + 1);
-      lhs = make_expr(Expr::Kind::binary, op, {lhs, rhs}, l);
+      std::vector<ExprPtr> operands{lhs};
+      while (binary_precedence() == p && peek().text == op) {
+        ++pos_;
+        operands.push_back(parse_binary(p + 1));
+      }
+      lhs = make_expr(Expr::Kind::binary, op, std::move(operands), l);
     }
     return lhs;
   }
@@ -348,30 +371,9 @@ private:
     auto s = std::make_shared<SetExpr>();
     s->location = l.location;
     s->elements.push_back(l);
+    // `L \ A \ B ...` is L minus the union of A, B, ...: one subtraction, however long the chain.
+    s->minus = parse_subtrahends();
     SetExprPtr base = s;
-    while (is("\\")) {
-      ++pos_;
-      SetExprPtr rhs;
-      if (is("{")) {
-        rhs = parse_set_literal();
-      } else {
-        auto r = std::make_shared<SetExpr>();
-        r->location = loc();
-        r->elements.push_back(parse_label());
-        rhs = r;
-      }
-      auto w = std::make_shared<SetExpr>();
-      w->location = l.location;
-      Label holder;
-      holder.location = l.location;
-      LabelPart part;
-      part.kind = LabelPart::Kind::set;
-      part.set = base;
-      holder.parts.push_back(part);
-      w->elements.push_back(holder);
-      w->minus = rhs;
-      base = w;
-    }
     Label out;
     out.location = l.location;
     LabelPart part;
@@ -392,38 +394,27 @@ private:
       s->elements.push_back(parse_label());
       base = s;
     }
+    if (!is("\\")) return base;
+    // `S \ A \ B ...` is S minus the union of A, B, ...: one subtraction, however long the chain.
+    auto w = std::make_shared<SetExpr>(*base);
+    w->minus = parse_subtrahends();
+    return w;
+  }
+  // The sets after `\` in a chain of subtractions, as one literal holding all their elements.
+  SetExprPtr parse_subtrahends() {
+    auto sub = std::make_shared<SetExpr>();
+    sub->literal = true;
+    sub->location = loc();
     while (is("\\")) {
       ++pos_;
-      SetExprPtr rhs;
       if (is("{")) {
-        rhs = parse_set_literal();
+        const auto rhs = parse_set_literal();
+        sub->elements.insert(sub->elements.end(), rhs->elements.begin(), rhs->elements.end());
       } else {
-        auto s = std::make_shared<SetExpr>();
-        s->location = loc();
-        s->elements.push_back(parse_label());
-        rhs = s;
+        sub->elements.push_back(parse_label());
       }
-      // chain: (base \ rhs) expressed as a literal wrapper holding base with minus
-      auto w = std::make_shared<SetExpr>();
-      w->location = base->location;
-      w->literal = base->literal;
-      w->elements = base->elements;
-      if (base->minus) {
-        // nest the previous subtraction so order is kept: ((A\B)\C)
-        auto inner = std::make_shared<SetExpr>(*base);
-        w->literal = true;
-        Label holder;
-        holder.location = base->location;
-        LabelPart p;
-        p.kind = LabelPart::Kind::set;
-        p.set = inner;
-        holder.parts.push_back(p);
-        w->elements = {holder};
-      }
-      w->minus = rhs;
-      base = w;
     }
-    return base;
+    return sub;
   }
 
   // ---------------------------------------------------------------- processes
@@ -762,7 +753,22 @@ private:
     f->lhs = std::move(a);
     f->rhs = std::move(b);
     f->location = l;
+    f->height = checked_height(std::max(f->lhs ? f->lhs->height : 0u, f->rhs ? f->rhs->height : 0u), l, "formula");
     return f;
+  }
+  // A run of `&&` or `||`: left to right as written when short, a balanced tree when long (the
+  // operators are associative), so that a chain of any length stays shallow.
+  static constexpr std::size_t kLeftChain = 32;
+  FormulaAstPtr make_chain(const std::string& op, const std::vector<FormulaAstPtr>& xs, const SourceLocation& l,
+                           std::size_t lo, std::size_t hi) {
+    if (hi - lo == 1) return xs[lo];
+    if (hi - lo <= kLeftChain) {
+      auto a = xs[lo];
+      for (std::size_t i = lo + 1; i < hi; ++i) a = make_f(FormulaAst::Kind::binary, op, a, xs[i], l);
+      return a;
+    }
+    const std::size_t mid = lo + (hi - lo) / 2;
+    return make_f(FormulaAst::Kind::binary, op, make_chain(op, xs, l, lo, mid), make_chain(op, xs, l, mid, hi), l);
   }
   FormulaAstPtr parse_formula() {
     DepthGuard g(*this);
@@ -784,19 +790,19 @@ private:
   FormulaAstPtr parse_f_or() {
     DepthGuard g(*this);
     auto l = loc();
-    auto a = parse_f_and();
+    std::vector<FormulaAstPtr> xs{parse_f_and()};
     while (is("||") && !looks_like_definition_start(0)) {
       ++pos_;
-      a = make_f(FormulaAst::Kind::binary, "||", a, parse_f_and(), l);
+      xs.push_back(parse_f_and());
     }
-    return a;
+    return make_chain("||", xs, l, 0, xs.size());
   }
   FormulaAstPtr parse_f_and() {
     DepthGuard g(*this);
     auto l = loc();
-    auto a = parse_f_until();
-    while (accept("&&")) a = make_f(FormulaAst::Kind::binary, "&&", a, parse_f_until(), l);
-    return a;
+    std::vector<FormulaAstPtr> xs{parse_f_until()};
+    while (accept("&&")) xs.push_back(parse_f_until());
+    return make_chain("&&", xs, l, 0, xs.size());
   }
   FormulaAstPtr parse_f_until() {
     DepthGuard g(*this);
@@ -829,6 +835,7 @@ private:
       if (!is("[")) fail("expected '[' after " + op + ", found " + describe(peek()));
       while (is("[")) f->bindings.push_back(parse_index());
       f->lhs = parse_f_unary();
+      f->height = checked_height(f->lhs->height, l, "formula");
       return f;
     }
     if (accept("(")) {

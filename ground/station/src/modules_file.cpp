@@ -18,7 +18,7 @@ Result<ModulesFile> modules_file_from_json(std::string_view text) {
   using ama::json_input::JsonAt;
   ModulesFile f;
   try {
-    const auto parsed = nlohmann::json::parse(text.begin(), text.end());
+    const auto parsed = ama::json_input::parse(text);
     const JsonAt j(parsed);
     if (!parsed.is_object()) j.fail("expected an object with a 'modules' list");
     j.keys({"modules", "update_modules"});

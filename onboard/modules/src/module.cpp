@@ -1,5 +1,7 @@
 #include "ama/onboard/module.hpp"
 
+#include "ama/common/json_input.hpp"
+
 namespace ama::onboard {
 
 const vehicle::VehicleNotification* ModuleContext::find(vehicle::CommandId id, vehicle::NotificationKind kind) const {
@@ -9,8 +11,9 @@ const vehicle::VehicleNotification* ModuleContext::find(vehicle::CommandId id, v
 }
 
 Result<ModulePackage> module_package_from_json(std::string_view text) {
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Failure{"module package: malformed JSON"};
+  std::string why = "not an object";
+  const auto j = json_input::parse_or_discarded(text, &why);
+  if (j.is_discarded() || !j.is_object()) return Failure{"module package: " + why};
   ModulePackage p;
   if (!j.contains("id") || !j["id"].is_string() || j["id"].get<std::string>().empty())
     return Failure{"module package: missing string field 'id'"};

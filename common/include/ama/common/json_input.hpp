@@ -68,7 +68,20 @@ class JsonAt {
   std::string path_;
 };
 
-/// Parses `text`; a syntax error names the byte where it is.
+/// The deepest nesting of arrays and objects any JSON input may have (files and package fields;
+/// docs/wire.md). Real inputs nest fewer than 10 levels.
+inline constexpr std::size_t kMaxJsonDepth = 256;
+
+/// Without building anything: where `text` nests arrays and objects deeper than `max_depth`, as
+/// "JSON nested deeper than 256 levels at line 1, column 257 (byte 256)"; nothing when it does not.
+std::optional<std::string> depth_error(std::string_view text, std::size_t max_depth = kMaxJsonDepth);
+
+/// Parses `text` after checking its depth (depth_error); a syntax error names the byte where it is.
+/// Every JSON input of the project is read through this function. Throws InputError.
 nlohmann::json parse(std::string_view text);
+
+/// parse() without exceptions: the value, or a discarded value (`is_discarded()`) with the reason
+/// in `*error` when given.
+nlohmann::json parse_or_discarded(std::string_view text, std::string* error = nullptr);
 
 }  // namespace ama::json_input

@@ -37,6 +37,10 @@ enum class Op : std::uint8_t {
   release,      ///< a R b
 };
 
+/// The highest formula the compiler builds (docs/spec-language.md, "Limits"); the traversals of
+/// this library recurse over the tree, so their depth is bounded by it.
+inline constexpr std::uint32_t kMaxFormulaHeight = 2000;
+
 struct Formula;
 using FormulaPtr = std::shared_ptr<const Formula>;
 
@@ -47,6 +51,7 @@ struct Formula {
   std::vector<LabelId> labels;         ///< for Op::action (sorted, unique)
   FormulaPtr lhs;
   FormulaPtr rhs;
+  std::uint32_t height = 1;            ///< levels from this node down (set by the builders)
 };
 
 /// Builders.

@@ -10,6 +10,15 @@
 
 namespace ama::spec {
 
+/// Input limits (docs/spec-language.md, "Limits"). Past them the parser reports a located error.
+/// Levels of the parser's grammar one construct may nest (each pair of parentheses in an
+/// expression costs 3 levels, in a formula 6, a nested choice 3).
+inline constexpr int kMaxNesting = 1000;
+/// Height of an expression or formula tree. Chains of an associative operator (`+`, `*`, `&&`,
+/// `||`) are built as balanced trees, so any length fits; a chain of another operator (`-`, `<->`,
+/// `==`, ...) may be at most this long.
+inline constexpr std::uint32_t kMaxTreeHeight = 1000;
+
 struct Expr;
 using ExprPtr = std::shared_ptr<const Expr>;
 struct SetExpr;
@@ -21,8 +30,9 @@ struct Expr {
   Kind kind = Kind::integer;
   std::int64_t value = 0;
   std::string text;             ///< name, function name or operator
-  std::vector<ExprPtr> args;    ///< operands / call arguments
+  std::vector<ExprPtr> args;    ///< operands / call arguments; binary: two or more, folded left to right
   SourceLocation location;
+  std::uint32_t height = 1;     ///< levels of the tree from this node down (set by the parser)
 };
 
 /// `[e]`, `[lo..hi]`, `[R]` or `[v:R]`, `[v:lo..hi]` (also used for local process indices).
@@ -175,6 +185,7 @@ struct FormulaAst {
   FormulaAstPtr lhs, rhs;
   std::vector<IndexSpec> bindings;  ///< quantified
   SourceLocation location;
+  std::uint32_t height = 1;         ///< levels of the tree from this node down (set by the parser)
 };
 
 struct ConstDef { std::string name; ExprPtr value; SourceLocation location; };
