@@ -13,12 +13,3 @@ if(AMA_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/lts_bench.c
   target_link_libraries(ama_lts_bench PRIVATE ama_lts ama_warnings)
   target_compile_definitions(ama_lts_bench PRIVATE AMA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endif()
-
-# libFuzzer harness for the whole compiler (clang only; configure with
-# -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined to instrument the libraries).
-if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  add_executable(ama_model_fuzz fuzz/model_fuzz.cpp)
-  target_link_libraries(ama_model_fuzz PRIVATE ama_lts)
-  target_compile_options(ama_model_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(ama_model_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()

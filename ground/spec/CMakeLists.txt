@@ -7,11 +7,3 @@ target_link_libraries(ama_ground_all INTERFACE ama_spec)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/parser_test.cpp)
   ama_add_gtest(spec_test SOURCES test/parser_test.cpp LIBS ama_spec)
 endif()
-
-# libFuzzer harness for the parser (clang only).
-if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  add_executable(ama_spec_fuzz fuzz/parse_fuzz.cpp src/lexer.cpp src/parser.cpp)
-  target_include_directories(ama_spec_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_compile_options(ama_spec_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(ama_spec_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()

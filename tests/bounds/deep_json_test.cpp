@@ -113,9 +113,8 @@ TEST(DeepJson, RenderRefusesADeepFlightRecord) {
   const fs::path dir = fs::temp_directory_path() / ("ama_deep_render_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "flight.json") << deep_in("events");
-  std::ofstream(dir / "modules.json") << "{\"modules\": []}";
   const std::string cmd = std::string(AMA_BINARY_DIR) + "/bin/ama-ground render " + (dir / "flight.json").string() +
-                          " --modules " + (dir / "modules.json").string() + " -o " + (dir / "out.png").string() +
+                          " --modules " + AMA_SOURCE_DIR "/tests/system/data/example3_modules.json" + " -o " + (dir / "out.png").string() +
                           " > " + (dir / "out.txt").string() + " 2>&1";
   const int st = std::system(cmd.c_str());
   std::ifstream in(dir / "out.txt");

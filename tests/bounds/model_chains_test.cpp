@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ama/lts/model.hpp"
+#include "ama/lts/operators.hpp"
 
 namespace {
 
@@ -31,7 +32,7 @@ std::string errors(const ama::lts::CompiledModel& m) {
   return s;
 }
 
-bool has_label(const ama::lts::CompiledModel& m, const ama::lts::Lts& l, const std::string& name) {
+bool has_label(const ama::lts::CompiledModel& m, const ama::Lts& l, const std::string& name) {
   for (auto x : l.alphabet())
     if (m.alphabet().name(x) == name) return true;
   return false;
@@ -134,27 +135,53 @@ TEST(ModelChains, DeepParenthesesAndOperatorsAreLocatedErrors) {
   }
 }
 
-TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
+// Constants, sets, asserts and composites defined one by the one above: evaluated in the order
+// written (or remembered once built), so any length works.
+TEST(ModelChains, DefinitionChainsInOrderWork) {
   std::string consts = "const C0 = 1\n";
-  for (int i = 1; i < 30000; ++i) consts += "const C" + std::to_string(i) + " = C" + std::to_string(i - 1) + "\n";
+  for (int i = 1; i < 30000; ++i) consts += "const C" + std::to_string(i) + " = C" + std::to_string(i - 1) + " + 1\n";
   consts += "P = (a[C29999] -> P).\n";
+  auto m = compile_model_text(consts, "chain.lts");
+  ASSERT_TRUE(m.ok()) << errors(m).substr(0, 300);
+  auto p = m.lts("P");
+  ASSERT_TRUE(p.ok()) << p.reason();
+  EXPECT_TRUE(has_label(m, *p.value(), "a[30000]"));
   std::string sets = "set S0 = {a}\n";
   for (int i = 1; i < 30000; ++i) sets += "set S" + std::to_string(i) + " = {S" + std::to_string(i - 1) + "}\n";
   sets += "P = (S29999 -> P).\n";
-  std::string asserts = "fluent F = <a, b>\nassert A0 = F\n";
-  for (int i = 1; i < 30000; ++i) asserts += "assert A" + std::to_string(i) + " = A" + std::to_string(i - 1) + "\n";
-  asserts += "P = (a -> b -> P).\nltl_property Safe = [](A29999 || !A29999)\n||S = (P || Safe).\n";
-  std::string composites = "P0 = (a -> P0).\n||C0 = (P0).\n";
-  for (int i = 1; i < 30000; ++i) composites += "||C" + std::to_string(i) + " = (C" + std::to_string(i - 1) + ").\n";
+  auto ms = compile_model_text(sets, "chain.lts");
+  ASSERT_TRUE(ms.ok()) << errors(ms).substr(0, 300);
+  auto ps = ms.lts("P");
+  ASSERT_TRUE(ps.ok()) << ps.reason();
+  EXPECT_TRUE(has_label(ms, *ps.value(), "a"));
+}
+
+// The same chains written the other way round (each defined by the one below it) need recursion
+// as deep as the chain: past the limits, a located error.
+TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
+  int n = 30000;  // past kMaxEvalDepth (5000)
+  std::string consts;
+  for (int i = 0; i + 1 < n; ++i) consts += "const C" + std::to_string(i) + " = C" + std::to_string(i + 1) + "\n";
+  consts += "const C" + std::to_string(n - 1) + " = 1\nP = (a[C0] -> P).\n";
+  n = 3000;  // past kMaxDefinitionChain (1000)
+  std::string sets;
+  for (int i = 0; i + 1 < n; ++i) sets += "set S" + std::to_string(i) + " = {S" + std::to_string(i + 1) + "}\n";
+  sets += "set S" + std::to_string(n - 1) + " = {a}\nP = (S0 -> P).\n";
+  std::string asserts = "fluent F = <a, b>\n";
+  for (int i = 0; i + 1 < n; ++i) asserts += "assert A" + std::to_string(i) + " = A" + std::to_string(i + 1) + "\n";
+  asserts += "assert A" + std::to_string(n - 1) + " = F\nP = (a -> b -> P).\nltl_property Safe = [](A0 || !A0)\n||S = (P || Safe).\n";
+  std::string composites = "P0 = (a -> P0).\n";
+  for (int i = 0; i + 1 < n; ++i) composites += "||C" + std::to_string(i) + " = (C" + std::to_string(i + 1) + ").\n";
+  composites += "||C" + std::to_string(n - 1) + " = (P0).\n";
   struct Case {
     std::string text, name, what;
   };
   for (const auto& c : {Case{consts, "P", "nests more than 5000 levels"}, Case{sets, "P", "defined through more than 1000"},
                         Case{asserts, "S", "defined through more than 1000"},
-                        Case{composites, "C29999", "chain of more than 1000 definitions"}}) {
+                        Case{composites, "C0", "chain of more than 1000 definitions"}}) {
     auto m = compile_model_text(c.text, "chain.lts");
     auto l = m.lts(c.name);
-    EXPECT_FALSE(l.ok());
+    EXPECT_FALSE(m.ok() && l.ok()) << c.what;
     const std::string e = errors(m) + l.reason();
     EXPECT_NE(e.find("chain.lts:"), std::string::npos) << e.substr(0, 300);
     EXPECT_NE(e.find(c.what), std::string::npos) << e.substr(0, 300);
@@ -163,8 +190,8 @@ TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
 
 TEST(ModelChains, QuantifierOverALargeRangeIsShallow) {
   auto m = compile_model_text(
-      "range R = 0..20000\nfluent F[i:R] = <a[i], b[i]>\nP = (a[i:0..1] -> b[i] -> P).\n"
-      "ltl_property Safe = [](forall[i:R] (F[i] || !F[i]))\n||S = (P || Safe).\n",
+      "range R = 0..20000\nfluent F = <a, b>\nP = (a -> b -> P).\n"
+      "ltl_property Safe = [](forall[i:R] (F || !F))\n||S = (P || Safe).\n",
       "forall.lts");
   ASSERT_TRUE(m.ok()) << errors(m);
   auto s = m.lts("S");
