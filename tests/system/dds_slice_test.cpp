@@ -134,6 +134,20 @@ TEST_F(DdsSlice, SurvivesMalformedMessagesAndKeepsController) {
   EXPECT_EQ(stored("uav1")->hash(), next.hash());
 }
 
+TEST_F(DdsSlice, DeeplyNestedModuleParametersRefusedOverDds) {
+  auto uav1 = start_onboard("uav1");
+  const Controller good = patrol_controller(5);
+  ASSERT_EQ(upload(write_controller(good, "good.json"), "uav1").first, 0);
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "deep-module", "--vehicle", "uav1", "--domain", domain_,
+                                "--signing-key", (dir_ / "ground.pem").string()},
+                               dir_ / "raw_deep.log", env_);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_TRUE(uav1->wait_for_output("JSON nested deeper than 256 levels", 10s)) << uav1->output();
+  ASSERT_TRUE(uav1->running());
+  EXPECT_FALSE(fs::exists(dir_ / "uav1" / "modules" / "deep.json"));
+  EXPECT_EQ(stored("uav1")->hash(), good.hash());
+}
+
 TEST_F(DdsSlice, OneMegabyteControllerGoesThrough) {
   auto uav1 = start_onboard("uav1");
   const Controller big = patrol_controller(50000);  // 100k transitions: 1.2 MB of transitions on the wire

@@ -3,6 +3,7 @@
 // usage: ama_test_publish_raw KIND --vehicle ID --domain N [--signing-key KEY.pem] [--timeout S] [--count N]
 //   malformed controller packages (signed with KEY when given, so that they reach the content checks):
 //     version | huge-states | dangling | bad-initial | garbage | empty | hash | huge-actions
+//   deep-module: a module package whose parameters_json nests arrays 100,000 deep (signed with KEY)
 //   attack: a controller, an update, a module and a LAND command for ID, each signed with KEY;
 //           prints per message "blocked: <why>" (the local DDS refused the writer), "no answer"
 //           or "answered: <ack>"; exit 0 whatever happened (the test reads the vehicle's log)
@@ -81,6 +82,19 @@ void print_answer(const std::string& what, std::uint64_t seq, const std::optiona
 template <class M>
 void sign_if(M& m, const std::shared_ptr<ama::signing::PrivateKey>& key, ama::wire::SignatureStorage& s) {
   if (key) ama::wire::sign_message(m, *key, s);
+}
+
+int deep_module(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signing::PrivateKey>& key) {
+  ama::dds::Writer<ama_wire_ModulePackage> writer(w.topics.module, w.options);
+  const std::string deep = "{\"cells\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  ama::wire::OutgoingModulePackage mp({"deep", "grid_motion", deep, {}}, vehicle, clock_sequence());
+  auto m = mp.message();
+  ama::wire::SignatureStorage s;
+  sign_if(m, key, s);
+  writer.write(m);
+  std::this_thread::sleep_for(1500ms);
+  std::cout << "published deep-module\n";
+  return 0;
 }
 
 int malformed(const std::string& kind, Wire& w, const std::string& vehicle,
@@ -330,6 +344,7 @@ int main(int argc, char** argv) {
     if (kind == "replay-controller") return replay_controller(w, vehicle, key, timeout);
     if (kind == "replay-update") return replay_update(w, timeout);
     if (kind == "spoof-status") return spoof_status(w, vehicle, timeout);
+    if (kind == "deep-module") return deep_module(w, vehicle, key);
     if (kind == "flood") return flood(w, vehicle, static_cast<int>(args.number_or("--count", 1000)));
     return malformed(kind, w, vehicle, key);
   } catch (const ama::cli::UsageError& e) {
