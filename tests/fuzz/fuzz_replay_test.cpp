@@ -36,7 +36,7 @@ std::vector<fs::path> inputs(const std::string& target) {
     const fs::path dir = fs::path(AMA_SOURCE_DIR) / "tests" / "fuzz" / kind / target;
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_regular_file()) out.push_back(e.path());
+      if (e.is_regular_file() && e.path().filename() != "README.md") out.push_back(e.path());
   }
   std::sort(out.begin(), out.end());
   return out;
