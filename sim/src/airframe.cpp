@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "builtin_airframes.hpp"
+#include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "ama/common/json_input.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "json_fields.hpp"
 

@@ -146,7 +146,7 @@ TEST(Plan, WorldFilesAreStrict) {
       {R"({"ground": {"size": [100, 100], "texture_sead": 3}})", "did you mean \"texture_seed\"?"},
       {R"({"ground": {"size": [-100, 100]}})", "out of range [1, 100000] at $.ground.size[0]"},
       {R"({"ground": {"size": [100, 1e9]}})", "at $.ground.size[1]"},
-      {R"({"ground": {"size": [100, 1e999]}})", "not valid JSON: [json.exception.out_of_range.406] number overflow"},
+      {R"({"ground": {"size": [100, 1e999]}})", "malformed JSON: [json.exception.out_of_range.406] number overflow"},
       {R"({"ground": {"size": [100, "100"]}})", "expected a number, found a string at $.ground.size[1]"},
       {R"({"ground": {"min": [0, 0], "max": [0, 10]}})", "positive size (max > min) at $.ground"},
       {R"({"ground": {"size": [10, 10], "min": [0, 0]}})", "not both at $.ground"},
