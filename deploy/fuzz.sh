@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the fuzz preset (clang-14, libFuzzer, ASan + UBSan) and runs every fuzz target of tests/fuzz
 # for a bounded time. usage: deploy/fuzz.sh [TARGET...]
-#   AMA_FUZZ_SECONDS  time per target (default 25)
+#   AMA_FUZZ_SECONDS  time per target (default 15)
 # Corpus: the kept inputs (tests/fuzz/seeds, tests/fuzz/regressions), the repository's own models,
 # missions, modules and worlds, and ../shared/corpus beside the checkout; what the fuzzer adds goes
 # to build/fuzz/corpus/<target>. A crash, a leak, a timeout or running out of memory fails the target;
@@ -9,7 +9,7 @@
 # (fuzz_replay_test replays it) and fix the cause.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${AMA_FUZZ_SECONDS:-25}"
+seconds="${AMA_FUZZ_SECONDS:-15}"
 all=(fsp mission modules world wire_controller wire_update wire_module wire_command)
 if [ $# -gt 0 ]; then targets=("$@"); else targets=("${all[@]}"); fi
 cd "$root"

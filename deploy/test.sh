@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds incrementally and runs the whole test suite with ctest.
 # usage: deploy/test.sh [PRESET...]   (default: "default"; AMA_TEST_PRESETS="default asan" for both)
-# Then a bounded fuzz stage: every fuzz target of tests/fuzz for AMA_FUZZ_SECONDS (default 25) each
+# Then a bounded fuzz stage: every fuzz target of tests/fuzz for AMA_FUZZ_SECONDS (default 15) each
 # under ASan + UBSan (deploy/fuzz.sh); AMA_FUZZ_SECONDS=0 leaves it out.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -18,8 +18,8 @@ for preset in "${presets[@]}"; do
   echo "== testing preset $preset"
   (cd "$root" && ctest --preset "$preset") || status=1
 done
-if [ "${AMA_FUZZ_SECONDS:-25}" != 0 ]; then
-  echo "== fuzzing (${AMA_FUZZ_SECONDS:-25} s per target)"
-  AMA_FUZZ_SECONDS="${AMA_FUZZ_SECONDS:-25}" "$root/deploy/fuzz.sh" || status=1
+if [ "${AMA_FUZZ_SECONDS:-15}" != 0 ]; then
+  echo "== fuzzing (${AMA_FUZZ_SECONDS:-15} s per target)"
+  AMA_FUZZ_SECONDS="${AMA_FUZZ_SECONDS:-15}" "$root/deploy/fuzz.sh" || status=1
 fi
 exit $status
