@@ -144,14 +144,14 @@ case "$step" in
     send update kill uav2
     wait_onboard uav2 120 "$m2" "startNewSpec"
     vol="$(podman volume inspect -f '{{.Mountpoint}}' "$fleet-uav2")/uav2"
-    (cd "$vol" && find . -type f ! -name 'flight*.json' -print0 | sort -z | xargs -0 sha256sum) > "$out/kill-before.sha256"
+    (cd "$vol" && find . -type f ! -name 'flight*.json' ! -name 'flight*.jsonl' -print0 | sort -z | xargs -0 sha256sum) > "$out/kill-before.sha256"
     grep -q "update.json" "$out/kill-before.sha256" || fail "no stored update before the kill"
     t0=$(now)
     "$fleet_sh" kill uav2
     "$fleet_sh" start uav2
     t_container=$(since "$t0")
     (cd "$vol" && sha256sum --quiet -c "$out/kill-before.sha256") || fail "the state directory changed across the kill"
-    (cd "$vol" && find . -type f ! -name 'flight*.json' | sort | sed 's/^/  /')
+    (cd "$vol" && find . -type f ! -name 'flight*.json' ! -name 'flight*.jsonl' | sort | sed 's/^/  /')
     t_seen=$(status_seen_after uav2 "$t0")
     o="$("$fleet_sh" ground watch --vehicle uav2 --duration 3 --quiet-position 2>&1)"
     grep -q "status" <<<"$o" || fail "the restarted uav2 is not seen: $o"
