@@ -146,4 +146,12 @@ inline sim::Airframe large_quad() {
   return a.value();
 }
 
+/// A large_quad on the ground at the origin of an empty world (no cameras), and its link.
+struct GroundedVehicle {
+  std::unique_ptr<sim::Simulation> simulation =
+      std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
+  std::unique_ptr<sim::SimVehicleLink> link =
+      std::make_unique<sim::SimVehicleLink>(*simulation, simulation->add_vehicle(sim::VehicleSpec{}, large_quad()));
+};
+
 }  // namespace ama::test

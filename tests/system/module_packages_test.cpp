@@ -8,6 +8,7 @@
 
 #include "ama/common/controller_file.hpp"
 #include "ama/sim/simulation.hpp"
+#include "lockstep_flight.hpp"
 #include "onboard_core.hpp"
 
 namespace ama::test {
@@ -50,20 +51,16 @@ class ModulePackages : public ::testing::TestWithParam<Case> {
                                         std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
                                         std::to_string(reinterpret_cast<std::uintptr_t>(this)));
     fs::remove_all(dir_);
-    auto a = sim::load_airframe("large_quad");
-    simulation_ = std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
-    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, simulation_->add_vehicle(sim::VehicleSpec{}, a.value()));
   }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
-  std::unique_ptr<sim::Simulation> simulation_;
-  std::unique_ptr<sim::SimVehicleLink> link_;
+  GroundedVehicle vehicle_;
 };
 
 TEST_P(ModulePackages, ParametersAreRangeCheckedAndARefusalLeavesNothing) {
   const Case& c = GetParam();
   {
-    onboard::OnboardCore core(*link_, dir_);
+    onboard::OnboardCore core(*vehicle_.link, dir_);
     const auto bad = core.store_module({"m", c.kind, c.bad, {}});
     EXPECT_FALSE(bad.accepted);
     EXPECT_NE(bad.reason.find(c.says), std::string::npos) << bad.reason;
@@ -74,7 +71,7 @@ TEST_P(ModulePackages, ParametersAreRangeCheckedAndARefusalLeavesNothing) {
     // A refused package after a good one keeps the good one.
     EXPECT_FALSE(core.store_module({"m", c.kind, c.bad, {}}).accepted);
   }
-  onboard::OnboardCore again(*link_, dir_);
+  onboard::OnboardCore again(*vehicle_.link, dir_);
   EXPECT_TRUE(again.load_errors().empty()) << again.load_errors().front();
   auto text = read_file(dir_ / "modules" / "m.json");
   ASSERT_TRUE(text.ok());

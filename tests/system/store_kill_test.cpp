@@ -70,17 +70,9 @@ const Packages& packages() {
 }
 
 /// A simulated vehicle on the ground at the launch point, and a core over it on `dir`.
-struct Vehicle {
-  std::unique_ptr<sim::Simulation> simulation;
-  std::unique_ptr<sim::SimVehicleLink> link;
+struct Vehicle : GroundedVehicle {
   std::unique_ptr<OnboardCore> core;
-  explicit Vehicle(const fs::path& dir) {
-    auto a = sim::load_airframe("large_quad");
-    simulation = std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
-    const auto v = simulation->add_vehicle(sim::VehicleSpec{}, a.value());
-    link = std::make_unique<sim::SimVehicleLink>(*simulation, v);
-    core = std::make_unique<OnboardCore>(*link, dir);
-  }
+  explicit Vehicle(const fs::path& dir) : core(std::make_unique<OnboardCore>(*link, dir)) {}
 };
 
 void say(int fd, const std::string& line) {
