@@ -53,6 +53,23 @@ std::string controller_content_hash(const std::string& name, const Alphabet& act
   return "sha256:" + h.hex_digest();
 }
 
+Result<bool> check_controller_size(std::uint64_t states, std::uint64_t actions, std::uint64_t transitions) {
+  if (states == 0) return Failure{"controller has no states"};
+  if (states > kMaxControllerStates)
+    return Failure{"controller has " + std::to_string(states) + " states, more than the limit " +
+                   std::to_string(kMaxControllerStates)};
+  if (actions > kMaxControllerActions)
+    return Failure{"controller has " + std::to_string(actions) + " actions, more than the limit " +
+                   std::to_string(kMaxControllerActions)};
+  if (transitions > kMaxControllerTransitions)
+    return Failure{"controller has " + std::to_string(transitions) + " transitions, more than the limit " +
+                   std::to_string(kMaxControllerTransitions)};
+  if (states > 2 * transitions + 1)
+    return Failure{"controller claims " + std::to_string(states) + " states but its " + std::to_string(transitions) +
+                   " transitions touch at most " + std::to_string(2 * transitions + 1)};
+  return true;
+}
+
 Result<Controller> Controller::make(std::string name, Alphabet actions, std::vector<bool> controllable, Lts lts,
                                     std::vector<ActionBinding> bindings, std::string id) {
   if (controllable.size() != actions.size())

@@ -99,8 +99,6 @@ const std::string& string_field(const json& j, const char* key) {
   return v.get_ref<const std::string&>();
 }
 
-constexpr std::uint64_t kMaxStates = 1ull << 31;
-
 Controller controller_from_object(const json& j) {
   if (!j.is_object()) throw Invalid{"controller must be a JSON object"};
   const auto& name = string_field(j, "name");
@@ -120,11 +118,12 @@ Controller controller_from_object(const json& j) {
     alphabet.intern(an);
     controllable.push_back(cf.get<bool>());
   }
-  const auto num_states = index_field(field(j, "states"), "'states'", kMaxStates);
-  if (num_states == 0) throw Invalid{"controller has no states"};
-  const auto initial = index_field(field(j, "initial"), "initial state", num_states);
+  const auto num_states = index_field(field(j, "states"), "'states'", kMaxControllerStates + 1);
   const auto& transitions = field(j, "transitions");
   if (!transitions.is_array()) throw Invalid{"'transitions' must be an array"};
+  if (auto size = check_controller_size(num_states, alphabet.size(), transitions.size()); !size)
+    throw Invalid{size.reason()};
+  const auto initial = index_field(field(j, "initial"), "initial state", num_states);
   LtsBuilder b(num_states);
   b.set_initial(initial);
   for (std::size_t i = 0; i < alphabet.size(); ++i) b.add_label(static_cast<LabelId>(i));

@@ -23,9 +23,22 @@ dds_qos_t* make_qos(Profile p, const EndpointOptions& o) {
       break;
     case Profile::log:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-      dds_qset_resource_limits(q, 4096, DDS_LENGTH_UNLIMITED, 4096);
+      // The writer never blocks (keep-last) and keeps the last kLogDepth events both for readers
+      // that have not acknowledged them yet (a link cut shorter than the lease) and for readers
+      // that match again after one (durability service: replayed to late joiners).
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kLogDepth);
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kLogDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
+      break;
+    case Profile::package:
+      // Every sample of a burst reaches the reader (keep-last deep, so a writer never blocks the
+      // vehicle); a late joiner gets only the latest (durability service keep-last 1).
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kPackageDepth);
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
       break;
   }
   if (!o.partition.empty()) dds_qset_partition1(q, o.partition.c_str());

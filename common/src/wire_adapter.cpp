@@ -101,11 +101,8 @@ void OutgoingControllerPackage::fill(std::uint64_t sequence_number) {
 }
 
 Result<Controller> body_from_wire(const ama_wire_ControllerBody& b) {
-  if (b.num_states == 0) return Failure{"controller has no states"};
-  if (b.num_states > kMaxStates)
-    return Failure{"controller has " + std::to_string(b.num_states) + " states, more than the limit " +
-                   std::to_string(kMaxStates)};
-  if (b.actions._length > kMaxActions) return Failure{"too many actions"};
+  if (auto size = check_controller_size(b.num_states, b.actions._length, b.transitions._length); !size)
+    return Failure{size.reason()};
   if (b.actions._length > 0 && b.actions._buffer == nullptr) return Failure{"malformed action list"};
   if (b.transitions._length > 0 && b.transitions._buffer == nullptr) return Failure{"malformed transition list"};
   if (b.bindings._length > 0 && b.bindings._buffer == nullptr) return Failure{"malformed binding list"};

@@ -10,6 +10,10 @@
       <AllowMulticast>false</AllowMulticast>
     </General>
     <Discovery>
+      <!-- Announce this participant every 250 ms (Cyclone's default is 30 s): after a link cut longer
+           than the lease (10 s), the hosts find each other again within a fraction of a second of
+           the link coming back (docs/wire.md, "Link cuts"). -->
+      <SPDPInterval>250ms</SPDPInterval>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>
       <Peers>

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ama/common/cli.hpp"
+#include "ama/dds/dds.hpp"
 #include "ama/station/station.hpp"
 #include "ama/viewer/trajectory_plot.hpp"
 #include "domain.hpp"
@@ -89,6 +90,18 @@ int run_watch(const std::vector<std::string>& argv) {
                 e.state_before, e.state_after, e.controller_id.c_str(), e.position[0], e.position[1], e.position[2]);
     std::fflush(stdout);
   };
+  std::uint64_t lost = 0;
+  h.on_gap = [&](std::uint64_t first, std::uint64_t last_lost) {
+    lost += last_lost - first + 1;
+    std::printf("          gap      events #%llu..#%llu lost: older than the last %d events the vehicle keeps\n",
+                static_cast<unsigned long long>(first), static_cast<unsigned long long>(last_lost),
+                static_cast<int>(ama::dds::kLogDepth));
+    std::fflush(stdout);
+  };
+  h.on_new_log = [&] {
+    std::printf("          new log  (the onboard process restarted; its events are numbered from #0)\n");
+    std::fflush(stdout);
+  };
   h.on_telemetry = [&](const ama::station::VehicleTelemetry& t) {
     heard = true;
     if (png) plot.path.push_back({t.position[0], t.position[1], segment});
@@ -119,6 +132,7 @@ int run_watch(const std::vector<std::string>& argv) {
     }
     std::cout << "trajectory picture (" << plot.path.size() << " samples): " << *png << "\n";
   }
+  if (lost > 0) std::cerr << "ama-ground watch: " << lost << " events could not be recovered (see the gap lines)\n";
   if (!heard) {
     std::cerr << "ama-ground watch: no vehicle " << vehicle << " heard in " << std::fixed << std::setprecision(1)
               << elapsed() << " s (no status, event or position on domain " << ama::cli_domain(args) << ")\n";
@@ -133,7 +147,9 @@ const ama::cli::Registration reg{ama::cli::Command{
     "                        [--until-done] [--png FILE --modules modules.json [--no-fly-old CELLS] [--no-fly-new "
     "CELLS]\n"
     "                        [--marks NAMES]]\n"
-    "  Prints every status change, every discrete action and event the vehicle executes, and its\n"
+    "  Prints every status change, every discrete action and event the vehicle executes (each once,\n"
+    "  in order, including those of a link cut, fetched when it heals; a \"gap\" line names any that\n"
+    "  were older than the vehicle's last 4096), and its\n"
     "  position every S seconds of vehicle time (default 1), for --duration seconds (default: until\n"
     "  interrupted; --until-done stops when the mission is over). With --png, writes the trajectory\n"
     "  seen (old mission / update / new mission / fallback in four colours) over the grid of the\n"

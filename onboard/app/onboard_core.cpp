@@ -335,13 +335,22 @@ Reply OnboardCore::store_module(const wire::ModuleContent& module) {
   if (p.parameters.is_discarded() || !p.parameters.is_object())
     return Reply::refused("module '" + p.id + "': parameters are not a JSON object");
   p.payload = module.payload;
-  if (p.id.find('/') != std::string::npos || p.id.find("..") != std::string::npos)
-    return Reply::refused("module id '" + p.id + "' is not a plain name");
-  if (auto s = runtime_->store_module(p); !s) return Reply::refused(s.reason());
+  // All checks first, then the file, then memory: a refused package leaves nothing behind.
+  if (!onboard::valid_module_id(p.id))
+    return Reply::refused("module id of " + std::to_string(p.id.size()) +
+                          " bytes is not a plain name: use 1 to 64 of A-Z a-z 0-9 _ - . (not starting with '.')");
+  if (auto s = runtime_->check_module(p); !s) return Reply::refused(s.reason());
+  std::string text;
+  try {
+    text = module_package_to_json(p);
+  } catch (const std::exception& e) {
+    return Reply::refused(std::string("module '") + p.id + "' cannot be stored: " + e.what());
+  }
   std::error_code ec;
   std::filesystem::create_directories(state_dir_ / "modules", ec);
-  if (auto w = write_file_atomic(state_dir_ / "modules" / (p.id + ".json"), module_package_to_json(p)); !w)
+  if (auto w = write_file_atomic(state_dir_ / "modules" / (p.id + ".json"), text); !w)
     return Reply::refused("cannot store module: " + w.reason());
+  if (auto s = runtime_->store_module(p); !s) return Reply::refused(s.reason());
   modules_[p.id] = std::move(p);
   return Reply::ok("stored");
 }

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <deque>
+#include <mutex>
 #include <thread>
 
 #include "ama/common/controller_file.hpp"
@@ -16,6 +18,25 @@
 namespace ama::onboard {
 namespace {
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// A claimed id as it can travel back in an ack: bytes that are not valid UTF-8 become '?'.
+std::string answerable(const char* raw) {
+  std::string s = wire::from_wire_str(raw), out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    bool ok = n > 0 && i + n <= s.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 2;
+    if (ok) {
+      out.append(s, i, n);
+      i += n;
+    } else {
+      out.push_back('?');
+      ++i;
+    }
+  }
+  return out;
+}
 
 ama_wire_OnboardMode mode_to_wire(CoreMode m) {
   switch (m) {
@@ -205,7 +226,10 @@ void OnboardNode::publish_status() {
   st.bound_modules = bound.seq();
   const std::string error = !last_error_.empty() ? last_error_ : s.last_error;
   st.last_error = wire::wire_str(error);
-  st.last_sequence = guard_.last_sequence();
+  {
+    const std::lock_guard lock(guard_mutex_);
+    st.last_sequence = guard_.last_sequence();
+  }
   dds_->status_writer.write(st);
   last_published_ = s;
 }
@@ -225,104 +249,113 @@ void OnboardNode::send_ack(std::uint64_t seq, const std::string& id, const std::
   dds_->ack_writer.write(ack);
 }
 
-void OnboardNode::handle_controller(const ama_wire_ControllerPackage& m) {
-  if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;  // another vehicle's package
-  const std::string claimed_id = wire::from_wire_str(m.controller.controller_id);
-  const std::string claimed_hash = wire::from_wire_str(m.controller.hash);
-  Reply reply;
+// The intake thread checks (signature, sequence number) and decodes each package; the flight
+// loop applies the result between two ticks and answers. Nothing of a package is decoded on the loop.
+
+OnboardNode::Applied OnboardNode::intake_controller(const ama_wire_ControllerPackage& m) {
+  const std::string claimed_id = answerable(m.controller.controller_id);
+  const std::string claimed_hash = answerable(m.controller.hash);
+  const std::uint64_t seq = m.sequence_number;
   // Signature and sequence number first: nothing of an unauthorised package is parsed.
-  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
-    last_error_ = "refused controller '" + claimed_id + "': " + admitted.reason();
-    log(last_error_);
-    send_ack(m.sequence_number, claimed_id, claimed_hash, Reply::refused(admitted.reason()));
-    return;
-  }
-  auto received = wire::from_wire(m);
-  if (!received) {
-    reply = Reply::refused(received.reason());
-  } else if (core_) {
-    reply = core_->deploy(received.value().controller, received.value().replace);
-  } else if (auto stored = store_.store(received.value().controller); !stored) {
-    reply = Reply::refused("cannot store: " + stored.reason());
-  } else {
-    controller_ = received.value().controller;
-    reply = Reply::ok("stored");
-  }
-  if (reply.accepted) {
-    last_error_.clear();
-    const auto& c = received.value().controller;
-    log("accepted controller " + c.id().value + " (" + std::to_string(c.lts().num_states()) + " states, " +
-        std::to_string(c.lts().num_transitions()) + " transitions)" +
-        (reply.detail.empty() ? "" : ": " + reply.detail));
-  } else {
-    last_error_ = "rejected controller '" + claimed_id + "': " + reply.reason;
-    log(last_error_);
-  }
-  send_ack(m.sequence_number, claimed_id, claimed_hash, reply);
+  if (auto admitted = admit(m, seq); !admitted)
+    return [this, seq, claimed_id, claimed_hash, reason = admitted.reason()] {
+      last_error_ = "refused controller '" + claimed_id + "': " + reason;
+      log(last_error_);
+      send_ack(seq, claimed_id, claimed_hash, Reply::refused(reason));
+    };
+  auto received = std::make_shared<Result<wire::ReceivedControllerPackage>>(wire::from_wire(m));
+  return [this, seq, claimed_id, claimed_hash, received] {
+    Reply reply;
+    if (!*received) {
+      reply = Reply::refused(received->reason());
+    } else if (core_) {
+      reply = core_->deploy(received->value().controller, received->value().replace);
+    } else if (auto stored = store_.store(received->value().controller); !stored) {
+      reply = Reply::refused("cannot store: " + stored.reason());
+    } else {
+      controller_ = received->value().controller;
+      reply = Reply::ok("stored");
+    }
+    if (reply.accepted) {
+      last_error_.clear();
+      const auto& c = received->value().controller;
+      log("accepted controller " + c.id().value + " (" + std::to_string(c.lts().num_states()) + " states, " +
+          std::to_string(c.lts().num_transitions()) + " transitions)" +
+          (reply.detail.empty() ? "" : ": " + reply.detail));
+    } else {
+      last_error_ = "rejected controller '" + claimed_id + "': " + reply.reason;
+      log(last_error_);
+    }
+    send_ack(seq, claimed_id, claimed_hash, reply);
+  };
 }
 
-void OnboardNode::handle_update(const ama_wire_UpdatePackage& m) {
-  if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
-  const std::string claimed_id = wire::from_wire_str(m.update_id);
-  const std::string claimed_hash = wire::from_wire_str(m.update_controller.hash);
-  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
-    last_error_ = "refused update '" + claimed_id + "': " + admitted.reason();
-    log(last_error_);
-    send_ack(m.sequence_number, claimed_id, claimed_hash, Reply::refused(admitted.reason()));
-    return;
-  }
-  auto received = wire::from_wire(m);
-  Reply reply;
-  if (!received)
-    reply = Reply::refused(received.reason());
-  else if (!core_)
-    reply = Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
-  else
-    reply = core_->update(std::move(received).value().update);
-  if (reply.accepted) {
-    last_error_.clear();
-    log("accepted update " + claimed_id + ": " + reply.detail);
-  } else {
-    last_error_ = "rejected update '" + claimed_id + "': " + reply.reason;
-    log(last_error_);
-  }
-  send_ack(m.sequence_number, claimed_id, claimed_hash, reply);
+OnboardNode::Applied OnboardNode::intake_update(const ama_wire_UpdatePackage& m) {
+  const std::string claimed_id = answerable(m.update_id);
+  const std::string claimed_hash = answerable(m.update_controller.hash);
+  const std::uint64_t seq = m.sequence_number;
+  if (auto admitted = admit(m, seq); !admitted)
+    return [this, seq, claimed_id, claimed_hash, reason = admitted.reason()] {
+      last_error_ = "refused update '" + claimed_id + "': " + reason;
+      log(last_error_);
+      send_ack(seq, claimed_id, claimed_hash, Reply::refused(reason));
+    };
+  auto received = std::make_shared<Result<wire::ReceivedUpdatePackage>>(wire::from_wire(m));
+  return [this, seq, claimed_id, claimed_hash, received] {
+    Reply reply;
+    if (!*received)
+      reply = Reply::refused(received->reason());
+    else if (!core_)
+      reply = Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
+    else
+      reply = core_->update(std::move(*received).value().update);
+    if (reply.accepted) {
+      last_error_.clear();
+      log("accepted update " + claimed_id + ": " + reply.detail);
+    } else {
+      last_error_ = "rejected update '" + claimed_id + "': " + reply.reason;
+      log(last_error_);
+    }
+    send_ack(seq, claimed_id, claimed_hash, reply);
+  };
 }
 
-void OnboardNode::handle_module(const ama_wire_ModulePackage& m) {
-  if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
-  const std::string claimed_id = wire::from_wire_str(m.module_id);
-  Reply reply;
-  std::string hash;
-  if (auto admitted = guard_.admit(m, m.sequence_number); !admitted) {
-    log("refused module '" + claimed_id + "': " + admitted.reason());
-    send_ack(m.sequence_number, claimed_id, hash, Reply::refused(admitted.reason()));
-    return;
-  }
-  auto received = wire::from_wire(m);
-  if (!received) {
-    reply = Reply::refused(received.reason());
-  } else {
-    hash = wire::module_content_hash(received.value().module);
-    reply = core_ ? core_->store_module(received.value().module)
-                  : Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
-  }
-  if (reply.accepted)
-    log("stored module " + claimed_id + " (" + received.value().module.kind + ")");
-  else
-    log("rejected module '" + claimed_id + "': " + reply.reason);
-  send_ack(m.sequence_number, claimed_id, hash, reply);
+OnboardNode::Applied OnboardNode::intake_module(const ama_wire_ModulePackage& m) {
+  const std::string claimed_id = answerable(m.module_id);
+  const std::uint64_t seq = m.sequence_number;
+  if (auto admitted = admit(m, seq); !admitted)
+    return [this, seq, claimed_id, reason = admitted.reason()] {
+      log("refused module '" + claimed_id + "': " + reason);
+      send_ack(seq, claimed_id, "", Reply::refused(reason));
+    };
+  auto received = std::make_shared<Result<wire::ReceivedModulePackage>>(wire::from_wire(m));
+  return [this, seq, claimed_id, received] {
+    Reply reply;
+    std::string hash;
+    if (!*received) {
+      reply = Reply::refused(received->reason());
+    } else {
+      hash = wire::module_content_hash(received->value().module);
+      reply = core_ ? core_->store_module(received->value().module)
+                    : Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
+    }
+    if (reply.accepted)
+      log("stored module " + claimed_id + " (" + received->value().module.kind + ")");
+    else
+      log("rejected module '" + claimed_id + "': " + reply.reason);
+    send_ack(seq, claimed_id, hash, reply);
+  };
 }
 
 void OnboardNode::handle_command(const ama_wire_Command& m) {
   if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;
-  if (m.command_id == last_command_id_ && last_command_ack_ && guard_.authentic(m)) {
+  if (m.command_id == last_command_id_ && last_command_ack_ && authentic(m)) {
     // The sender repeats until acknowledged: the same command again, answered as before.
     send_command_ack(m.command_id, *last_command_ack_);
     return;
   }
   Reply reply;
-  if (auto admitted = guard_.admit(m, m.command_id); !admitted) {
+  if (auto admitted = admit(m, m.command_id); !admitted) {
     reply = Reply::refused(admitted.reason());
     log(std::string("command ") + std::to_string(static_cast<int>(m.kind)) + ": refused, " + reply.reason);
     send_command_ack(m.command_id, reply);
@@ -375,30 +408,98 @@ void OnboardNode::send_command_ack(std::uint64_t id, const Reply& reply) {
   dds_->command_ack_writer.write(ack);
 }
 
-void OnboardNode::handle_inputs() {
-  // Each message is handled on its own: a bad one is reported and the others go on.
-  // Every participant has its own budget; over it, its messages are dropped unread (no ack).
-  auto guarded = [this](auto&& fn) {
-    return [this, fn](const auto& m, const dds::Publisher& from) {
-      try {
-        if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;  // another vehicle's
-        if (!guard_.within_rate(from.participant, now_s())) {
-          if (dropped_[from.participant]++ % 100 == 0)
-            log("rate limit: dropping messages from participant " + from.participant + " (" +
-                std::to_string(dropped_[from.participant]) + " so far)");
-          return;
-        }
-        fn(m);
-      } catch (const std::exception& e) {
-        last_error_ = std::string("message dropped: ") + e.what();
-        log(last_error_);
+
+void OnboardNode::refuse(const ama_wire_ControllerPackage& m, const std::string& reason) {
+  send_ack(m.sequence_number, answerable(m.controller.controller_id), answerable(m.controller.hash),
+           Reply::refused(reason));
+}
+void OnboardNode::refuse(const ama_wire_UpdatePackage& m, const std::string& reason) {
+  send_ack(m.sequence_number, answerable(m.update_id), answerable(m.update_controller.hash), Reply::refused(reason));
+}
+void OnboardNode::refuse(const ama_wire_ModulePackage& m, const std::string& reason) {
+  send_ack(m.sequence_number, answerable(m.module_id), "", Reply::refused(reason));
+}
+void OnboardNode::refuse(const ama_wire_Command& m, const std::string& reason) {
+  send_command_ack(m.command_id, Reply::refused(reason));
+}
+
+bool OnboardNode::admitted_rate(const dds::Publisher& from) {
+  const std::lock_guard lock(guard_mutex_);
+  if (guard_.within_rate(from.participant, now_s())) return true;
+  if (dropped_[from.participant]++ % 100 == 0)
+    log("rate limit: refusing messages from participant " + from.participant + " (" +
+        std::to_string(dropped_[from.participant]) + " so far)");
+  return false;
+}
+
+// Each message is handled on its own: a bad one is answered and the others go on. Every
+// participant has its own budget; over it, its messages are refused unread (the ack says so).
+template <class M, class Fn>
+auto OnboardNode::guarded(Fn fn) {
+  return [this, fn](const M& m, const dds::Publisher& from) {
+    try {
+      if (wire::from_wire_str(m.vehicle_id) != options_.vehicle_id) return;  // another vehicle's
+      if (!admitted_rate(from)) {
+        refuse(m, "rate limit: too many messages from this participant");
+        return;
       }
-    };
+      fn(m);
+    } catch (const std::exception& e) {
+      // Still answered: the sender learns that its package (or command) was refused and why.
+      const std::string what = e.what();
+      log("message refused: " + what);
+      try {
+        refuse(m, "malformed: " + what);
+      } catch (const std::exception& again) {
+        log(std::string("cannot answer a malformed message: ") + again.what());
+      }
+    }
   };
-  dds_->module_reader.take_from(guarded([this](const ama_wire_ModulePackage& m) { handle_module(m); }));
-  dds_->controller_reader.take_from(guarded([this](const ama_wire_ControllerPackage& m) { handle_controller(m); }));
-  dds_->update_reader.take_from(guarded([this](const ama_wire_UpdatePackage& m) { handle_update(m); }));
-  dds_->command_reader.take_from(guarded([this](const ama_wire_Command& m) { handle_command(m); }));
+}
+
+void OnboardNode::intake_loop() {
+  auto queue = [this](Applied a) {
+    {
+      const std::lock_guard lock(queue_mutex_);
+      decoded_.push_back(std::move(a));
+    }
+    queue_cv_.notify_one();
+  };
+  while (!intake_stop_.load()) {
+    try {
+      (void)dds_->controller_reader.wait(std::chrono::milliseconds(10));
+      dds_->module_reader.take_from(
+          guarded<ama_wire_ModulePackage>([&](const ama_wire_ModulePackage& m) { queue(intake_module(m)); }));
+      dds_->controller_reader.take_from(guarded<ama_wire_ControllerPackage>(
+          [&](const ama_wire_ControllerPackage& m) { queue(intake_controller(m)); }));
+      dds_->update_reader.take_from(
+          guarded<ama_wire_UpdatePackage>([&](const ama_wire_UpdatePackage& m) { queue(intake_update(m)); }));
+    } catch (const std::exception& e) {
+      log(std::string("package intake: ") + e.what());
+    }
+  }
+}
+
+bool OnboardNode::wait_for_packages(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(queue_mutex_);
+  return queue_cv_.wait_for(lock, timeout, [this] { return !decoded_.empty(); });
+}
+
+void OnboardNode::handle_inputs() {
+  std::deque<Applied> ready;
+  {
+    const std::lock_guard lock(queue_mutex_);
+    ready.swap(decoded_);
+  }
+  for (auto& apply : ready) {
+    try {
+      apply();
+    } catch (const std::exception& e) {
+      last_error_ = std::string("package dropped: ") + e.what();
+      log(last_error_);
+    }
+  }
+  dds_->command_reader.take_from(guarded<ama_wire_Command>([this](const ama_wire_Command& m) { handle_command(m); }));
 }
 
 void OnboardNode::publish_events() {
@@ -476,6 +577,16 @@ int OnboardNode::run(const std::atomic<bool>& stop) {
        : options_.link == VehicleLinkKind::dds ? ", vehicle over DDS"
                                                : ", no vehicle"));
   publish_status();
+  intake_stop_ = false;
+  std::thread intake([this] { intake_loop(); });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      t.join();
+    }
+  } join{intake_stop_, intake};
   double last_status = now_s();
   const double wall0 = now_s();
   const double sim0 = core_ ? core_->status().time : 0.0;
@@ -483,7 +594,7 @@ int OnboardNode::run(const std::atomic<bool>& stop) {
     try {
       if (!core_) {
         // No vehicle: packages only. Wake up for a package or every 100 ms.
-        (void)dds_->controller_reader.wait(std::chrono::milliseconds(100));
+        (void)wait_for_packages(std::chrono::milliseconds(100));
         handle_inputs();
       } else {
         handle_inputs();

@@ -6,6 +6,11 @@
 /// keeps flying when the ground is gone.
 
 #include <array>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -16,6 +21,7 @@
 #include <vector>
 
 #include "ama/common/controller.hpp"
+#include "ama/dds/dds.hpp"
 #include "ama/onboard/controller_store.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "onboard_core.hpp"
@@ -52,13 +58,35 @@ class OnboardNode {
  private:
   struct Dds;
   struct Vehicle;
+  // What the flight loop does with a checked, decoded package (apply it, answer).
+  using Applied = std::function<void()>;
   void handle_inputs();
-  void handle_controller(const ama_wire_ControllerPackage& m);
-  void handle_update(const ama_wire_UpdatePackage& m);
-  void handle_module(const ama_wire_ModulePackage& m);
+  void intake_loop();
+  bool wait_for_packages(std::chrono::milliseconds timeout);
+  Applied intake_controller(const ama_wire_ControllerPackage& m);
+  Applied intake_update(const ama_wire_UpdatePackage& m);
+  Applied intake_module(const ama_wire_ModulePackage& m);
+  bool admitted_rate(const dds::Publisher& from);
+  template <class M, class Fn>
+  auto guarded(Fn fn);
+  template <class M>
+  Result<bool> admit(const M& m, std::uint64_t seq) {
+    const std::lock_guard lock(guard_mutex_);
+    return guard_.admit(m, seq);
+  }
+  template <class M>
+  bool authentic(const M& m) {
+    const std::lock_guard lock(guard_mutex_);
+    return guard_.authentic(m);
+  }
   void handle_command(const ama_wire_Command& m);
   void send_ack(std::uint64_t seq, const std::string& id, const std::string& hash, const Reply& r);
   void send_command_ack(std::uint64_t id, const Reply& r);
+  // The answer to a message whose handling threw (malformed content): refused, with the reason.
+  void refuse(const ama_wire_ControllerPackage& m, const std::string& reason);
+  void refuse(const ama_wire_UpdatePackage& m, const std::string& reason);
+  void refuse(const ama_wire_ModulePackage& m, const std::string& reason);
+  void refuse(const ama_wire_Command& m, const std::string& reason);
   void publish_status();
   void publish_events();
   void publish_telemetry();
@@ -69,7 +97,12 @@ class OnboardNode {
 
   OnboardOptions options_;
   ControllerStore store_;
-  PackageGuard guard_;
+  PackageGuard guard_;        // shared by the intake thread and the loop, under guard_mutex_
+  std::mutex guard_mutex_;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Applied> decoded_;  // from the intake thread to the loop, in arrival order
+  std::atomic<bool> intake_stop_{false};
   std::optional<Controller> controller_;  // without a vehicle: the last accepted controller
   std::string last_error_;
   std::unique_ptr<Dds> dds_;
@@ -83,7 +116,7 @@ class OnboardNode {
   std::optional<CoreStatus> last_published_;
   std::uint64_t last_command_id_ = 0;
   std::optional<Reply> last_command_ack_;
-  std::map<std::string, std::uint64_t> dropped_;  // messages over the rate limit, by participant
+  std::map<std::string, std::uint64_t> dropped_;  // messages over the rate limit, by participant (guard_mutex_)
   bool ground_present_ = false;
 };
 

@@ -3,7 +3,9 @@
 # unicast peers (deploy/cyclonedds/make-peers-config.sh). A good controller is accepted, a corrupted
 # one rejected with its reason, and the onboard keeps running with the first one. Then the adaptive
 # flight across the two hosts: ama-onboard --sim deployed from the ground host, the link cut (veth
-# down) mid-flight while the vehicle flies on, healed (status resumes), the update hot-swapped.
+# down) for 15 s mid-flight while the vehicle flies on, healed (status resumes; the time from link
+# up to the first new sample at the ground is printed), the update hot-swapped, and the ground's
+# watch shows every event of the flight exactly once, in order, with no hole.
 # Finally the same with DDS Security across the two hosts (tests/system/security_test.sh): only the
 # authorised station changes what the vehicle flies; strangers, another CA and an observer do not.
 # usage: netns_test.sh BIN_DIR TOOLS_DIR SOURCE_DIR
@@ -23,7 +25,9 @@ net="10.$((200 + tag % 50)).$(( (tag / 50) % 250 ))"
 tmp="$(mktemp -d)"
 onboard_pid=""
 flyer_pid=""
+watch_pid=""
 cleanup() {
+  [ -n "$watch_pid" ] && kill "$watch_pid" 2>/dev/null || true
   [ -n "$onboard_pid" ] && kill "$onboard_pid" 2>/dev/null || true
   [ -n "$flyer_pid" ] && kill "$flyer_pid" 2>/dev/null || true
   ip netns del "$gnd" 2>/dev/null || true
@@ -94,16 +98,31 @@ set -e
 echo "$out_deploy" | tail -n 2
 [ "$rc" -eq 0 ] || flyfail "deploy across hosts failed (exit $rc)"
 wait_log 60 1 2 "event .*arrived\[" || flyfail "the vehicle does not fly the old patrol"
+# The ground watches the whole flight; the link is cut for 15 s (longer than the DDS lease, so
+# the two hosts lose each other and must rediscover) while the vehicle flies on.
+CYCLONEDDS_URI="file://$tmp/ground.xml" ip netns exec "$gnd" \
+  "$bin/ama-ground" watch --vehicle uav2 --domain 5 --position-period 0.5 > "$tmp/watch.log" 2>&1 &
+watch_pid=$!
+deadline=$((SECONDS + 30))
+until grep -q "position" "$tmp/watch.log"; do
+  [ "$SECONDS" -lt "$deadline" ] || flyfail "the ground watch hears nothing"
+  sleep 0.1
+done
 ip -n "$veh" link set "$if_v" down
 mark=$(( $(stat -c %s "$tmp/flyer.log") + 1 ))
+sleep 15
 wait_log 60 "$mark" 3 "event .*arrived\[" || flyfail "the vehicle did not fly on with the link down"
 kill -0 "$flyer_pid" 2>/dev/null || flyfail "onboard died with the link down"
+seen=$(stat -c %s "$tmp/watch.log")
 ip -n "$veh" link set "$if_v" up
-set +e
-out_watch="$(ground watch --vehicle uav2 --domain 5 --duration 8 --quiet-position 2>&1)"; rc=$?
-set -e
-[ "$rc" -eq 0 ] || flyfail "no status after the link came back (exit $rc)"
-grep -q "status   running controller OldController@" <<<"$out_watch" || flyfail "status did not resume: $out_watch"
+up_ns=$(date +%s%N)
+deadline=$((SECONDS + 60))
+until [ "$(stat -c %s "$tmp/watch.log")" -gt "$seen" ]; do
+  [ "$SECONDS" -lt "$deadline" ] || flyfail "nothing reached the ground within 60 s of the link coming back"
+  sleep 0.01
+done
+resume_ms=$(( ($(date +%s%N) - up_ns) / 1000000 ))
+echo "resume after heal: $resume_ms ms (link up to the first new sample at the ground)"
 set +e
 out_update="$(ground update "$model" --controller UpdBottom --vehicle uav2 --modules "$modules" --domain 5 --timeout 60 2>&1)"; rc=$?
 set -e
@@ -112,8 +131,18 @@ echo "$out_update" | tail -n 1
 grep -q "hot-swapped .* on uav2: old state [0-9]* of OldController@" <<<"$out_update" || flyfail "no state mapping reported"
 mark=$(( $(stat -c %s "$tmp/flyer.log") + 1 ))
 wait_log 120 1 1 "startNewSpec" || flyfail "the update did not start the new mission"
-kill -TERM "$flyer_pid"; wait "$flyer_pid"; rc_flyer=$?; flyer_pid=""
-[ "$rc_flyer" -eq 0 ] || flyfail "flying onboard did not shut down cleanly (exit $rc_flyer)"
+sleep 2
+kill -TERM "$watch_pid"; wait "$watch_pid" || true; watch_pid=""
+grep -q "status   running controller OldController@" "$tmp/watch.log" || flyfail "status did not resume: $(tail -n 20 "$tmp/watch.log")"
+grep -q " gap " "$tmp/watch.log" && flyfail "the watch reports lost events: $(grep ' gap ' "$tmp/watch.log")"
+# Every event number from the first to the last seen, exactly once, in order (the vehicle's
+# own log says how many it published up to the last one the ground saw).
+numbers="$(grep -o 'event    #[0-9]*' "$tmp/watch.log" | grep -o '[0-9]*$')"
+first=$(head -n 1 <<<"$numbers"); last=$(tail -n 1 <<<"$numbers"); count=$(wc -l <<<"$numbers")
+[ "$(seq "$first" "$last")" = "$numbers" ] || flyfail "the watch's event numbers have holes or repeats: $(tr '\n' ' ' <<<"$numbers")"
+during=$(tail -c +"$mark" "$tmp/flyer.log" | grep -c "event .*arrived\[" || true)
+echo "watch saw events #$first..#$last ($count, each once, in order; $during arrivals flown during and after the 15 s cut)"
+[ "$count" -ge 10 ] || flyfail "too few events watched ($count)"
 echo "two-host slice: 3 passed, 0 failed"
 
 # --- DDS Security across the two hosts.

@@ -140,14 +140,18 @@ std::string seconds_text(std::chrono::milliseconds t) {
 struct Station::Endpoints {
   Endpoints(wire::FleetTopics& t, const std::string& vehicle_id)
       : options{wire::vehicle_partition(vehicle_id), 0},
+        ack_options{wire::vehicle_partition(vehicle_id), dds::kPackageDepth},
         controller_writer(t.controller, options),
         update_writer(t.update, options),
         module_writer(t.module, options),
         command_writer(t.command, options),
         command_ack_reader(t.command_ack, options),
-        ack_reader(t.package_ack, options),
+        ack_reader(t.package_ack, ack_options),
         status_reader(t.status, options) {}
   dds::EndpointOptions options;
+  // Every ack is kept until taken (a burst of other stations' acks never replaces ours); matched by
+  // sequence number.
+  dds::EndpointOptions ack_options;
   dds::Writer<ama_wire_ControllerPackage> controller_writer;
   dds::Writer<ama_wire_UpdatePackage> update_writer;
   dds::Writer<ama_wire_ModulePackage> module_writer;
@@ -333,6 +337,8 @@ struct VehicleMonitor::Dds {
   dds::Reader<ama_wire_OnboardStatus> status_reader;
   dds::Reader<ama_wire_DiscreteEvent> event_reader;
   dds::Reader<ama_wire_Telemetry> telemetry_reader;
+  std::string log_writer;            // participant whose log is being followed
+  std::uint64_t next_event = 0;      // the number expected next from it
 };
 
 VehicleMonitor::VehicleMonitor(std::uint32_t domain, std::string vehicle_id)
@@ -347,9 +353,18 @@ void VehicleMonitor::poll(std::chrono::milliseconds timeout, const Handlers& h) 
         if (h.on_status) h.on_status(status_from_wire(s));
       },
       64);
-  dds_->event_reader.take(
-      [&](const ama_wire_DiscreteEvent& e) {
+  dds_->event_reader.take_from(
+      [&](const ama_wire_DiscreteEvent& e, const dds::Publisher& from) {
         if (e.schema_version != wire::kSchemaVersion || wire::from_wire_str(e.vehicle_id) != vehicle_id_) return;
+        if (!from.participant.empty() && from.participant != dds_->log_writer) {
+          // Another onboard process (the first one, or one restarted): its own numbering.
+          if (!dds_->log_writer.empty() && h.on_new_log) h.on_new_log();
+          dds_->log_writer = from.participant;
+          dds_->next_event = 0;
+        }
+        if (e.event_number < dds_->next_event) return;  // replayed after a cut, already handed on
+        if (e.event_number > dds_->next_event && h.on_gap) h.on_gap(dds_->next_event, e.event_number - 1);
+        dds_->next_event = e.event_number + 1;
         VehicleEvent v;
         v.number = e.event_number;
         v.time = e.time;

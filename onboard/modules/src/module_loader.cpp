@@ -13,8 +13,20 @@ Result<ModuleLoader::Bound> ModuleLoader::instantiate(const Stored& s) const {
   return Bound{std::move(m).value(), s.names};
 }
 
-Result<bool> ModuleLoader::store(ModulePackage package) {
+bool valid_module_id(std::string_view id) {
+  if (id.empty() || id.size() > 64 || id.front() == '.') return false;
+  for (char c : id)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+          c == '.'))
+      return false;
+  return true;
+}
+
+Result<ModuleLoader::Stored> ModuleLoader::prepared(ModulePackage package) const {
   if (package.id.empty()) return Failure{"module package without id"};
+  if (!valid_module_id(package.id))
+    return Failure{"module id of " + std::to_string(package.id.size()) +
+                   " bytes: use 1 to 64 of A-Z a-z 0-9 _ - . (not starting with '.')"};
   auto names = std::make_shared<Names>();
   if (package.parameters.contains("names")) {
     const auto& n = package.parameters["names"];
@@ -28,8 +40,20 @@ Result<bool> ModuleLoader::store(ModulePackage package) {
   Stored s{std::move(package), std::move(names)};
   auto probe = instantiate(s);
   if (!probe) return Failure{probe.reason()};
-  const std::string id = s.package.id;
-  stored_[id] = std::move(s);
+  return s;
+}
+
+Result<bool> ModuleLoader::check(const ModulePackage& package) const {
+  auto s = prepared(package);
+  if (!s) return Failure{s.reason()};
+  return true;
+}
+
+Result<bool> ModuleLoader::store(ModulePackage package) {
+  auto s = prepared(std::move(package));
+  if (!s) return Failure{s.reason()};
+  const std::string id = s.value().package.id;
+  stored_[id] = std::move(s).value();
   return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// Controllers: an LTS over actions each marked controllable or not, named by id and content hash.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,19 @@ struct ActionBinding {
   std::string module;  ///< module id, e.g. "motion"
   friend bool operator==(const ActionBinding&, const ActionBinding&) = default;
 };
+
+/// Limits every received controller (file or wire) must respect, checked by
+/// check_controller_size() before anything proportional to a claimed size is allocated.
+inline constexpr std::uint64_t kMaxControllerStates = 1ull << 26;
+inline constexpr std::uint64_t kMaxControllerActions = 1ull << 20;
+inline constexpr std::uint64_t kMaxControllerTransitions = 1ull << 27;
+
+/// The one size check of a controller as claimed by a document or a package, from the numbers
+/// it states and the transitions actually present: at most the limits above, at least one state,
+/// and no more states than the transitions can touch (every state other than the initial one is
+/// the source or target of a transition, so states <= 2 * transitions + 1). A package claiming
+/// 2^26 states with a handful of transitions is refused here, before the LTS is built.
+Result<bool> check_controller_size(std::uint64_t states, std::uint64_t actions, std::uint64_t transitions);
 
 /// An immutable controller. The Lts labels index alphabet(); controllable(l) says who owns l.
 class Controller {

@@ -29,8 +29,15 @@ enum class Profile {
   state,    ///< reliable, transient-local, keep-last 1 per instance: latest value, replayed to late joiners
   stream,   ///< best effort, volatile, keep-last 1: telemetry
   command,  ///< reliable, volatile, keep-last 16: commands and their acks
-  log,      ///< reliable, volatile, keep-all bounded (4096 samples): event logs
+  log,      ///< reliable, transient-local, keep-last kLogDepth, replayed (all kLogDepth) to late joiners: event logs
+  package,  ///< reliable, transient-local, keep-last kPackageDepth (a burst is kept), the latest replayed
+            ///< to late joiners: packages and their acks
 };
+
+/// Events a vehicle keeps for the ground: a reader that (re)joins gets the last kLogDepth of them.
+inline constexpr std::int32_t kLogDepth = 4096;
+/// Packages (or acks) one writer keeps until every reader has them: a burst of up to this many.
+inline constexpr std::int32_t kPackageDepth = 256;
 
 /// Where and how one reader or writer is created. `partition` places it in that DDS partition
 /// (empty: the default partition); DDS Security permissions name partitions, so per-vehicle

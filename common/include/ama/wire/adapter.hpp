@@ -15,8 +15,8 @@ namespace ama::wire {
 
 inline constexpr std::uint32_t kSchemaVersion = ama_wire_SCHEMA_VERSION;
 /// Upper bounds a received package must respect before anything is allocated for it.
-inline constexpr std::uint32_t kMaxStates = 1u << 26;
-inline constexpr std::uint32_t kMaxActions = 1u << 20;
+/// (Controller sizes: ama::check_controller_size, the same check as for controller files.)
+inline constexpr std::uint64_t kMaxStates = kMaxControllerStates;
 inline constexpr std::uint32_t kMaxModulePayload = 1u << 26;  ///< [bytes]
 
 /// Points a wire string field at a std::string that outlives the message.

@@ -14,10 +14,10 @@ struct TopicSpec {
   dds::Profile profile;
 };
 
-inline constexpr TopicSpec kControllerTopic{"ama_controller", dds::Profile::state};
-inline constexpr TopicSpec kUpdateTopic{"ama_update", dds::Profile::state};
-inline constexpr TopicSpec kModuleTopic{"ama_module", dds::Profile::state};
-inline constexpr TopicSpec kPackageAckTopic{"ama_package_ack", dds::Profile::state};
+inline constexpr TopicSpec kControllerTopic{"ama_controller", dds::Profile::package};
+inline constexpr TopicSpec kUpdateTopic{"ama_update", dds::Profile::package};
+inline constexpr TopicSpec kModuleTopic{"ama_module", dds::Profile::package};
+inline constexpr TopicSpec kPackageAckTopic{"ama_package_ack", dds::Profile::package};
 inline constexpr TopicSpec kCommandTopic{"ama_command", dds::Profile::command};
 inline constexpr TopicSpec kCommandAckTopic{"ama_command_ack", dds::Profile::command};
 inline constexpr TopicSpec kStatusTopic{"ama_status", dds::Profile::state};

@@ -128,8 +128,15 @@ class VehicleMonitor {
     std::function<void(const VehicleStatus&)> on_status;
     std::function<void(const VehicleEvent&)> on_event;
     std::function<void(const VehicleTelemetry&)> on_telemetry;
+    /// Events `first`..`last` (inclusive) of the vehicle's log will never arrive: they were older
+    /// than the last dds::kLogDepth events the vehicle keeps when the link came back.
+    std::function<void(std::uint64_t first, std::uint64_t last)> on_gap;
+    /// A new vehicle process (its log numbered from 0 again).
+    std::function<void()> on_new_log;
   };
   /// Waits up to `timeout` for samples and hands every one of this vehicle to the handlers.
+  /// Events arrive in order, each exactly once: the ones the vehicle replays after a link cut
+  /// (its last dds::kLogDepth, see docs/wire.md) and already seen are not handed on again.
   void poll(std::chrono::milliseconds timeout, const Handlers& handlers);
 
  private:

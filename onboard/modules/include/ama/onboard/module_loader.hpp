@@ -21,6 +21,10 @@ struct ModuleReport {
   bool fault = false;
 };
 
+/// Whether `id` can name a module: 1 to 64 of [A-Za-z0-9_.-], not starting with '.' (it names the
+/// module's file in the state directory).
+bool valid_module_id(std::string_view id);
+
 class ModuleLoader {
  public:
   explicit ModuleLoader(ModuleRegistry registry = builtin_module_registry());
@@ -28,6 +32,8 @@ class ModuleLoader {
   /// Checks the package (its kind is known and its parameters make a module) and stores it,
   /// replacing a stored package of the same id; a bound instance runs on until it is rebound.
   Result<bool> store(ModulePackage package);
+  /// The checks of store() without storing anything (a package that passes is then stored).
+  [[nodiscard]] Result<bool> check(const ModulePackage& package) const;
   [[nodiscard]] bool is_stored(const std::string& id) const { return stored_.count(id) != 0; }
   [[nodiscard]] bool is_bound(const std::string& id) const { return bound_.count(id) != 0; }
   /// Ids of the bound modules, sorted.
@@ -65,6 +71,7 @@ class ModuleLoader {
     std::shared_ptr<const Names> names;
   };
   Result<Bound> instantiate(const Stored& s) const;
+  Result<Stored> prepared(ModulePackage package) const;
   static std::string translate(const std::map<std::string, std::string, std::less<>>& m, std::string_view name);
 
   ModuleRegistry registry_;

@@ -100,6 +100,8 @@ class LockstepRuntime {
 
   /// Stores a module package for later binding (deploy or reconfigure).
   Result<bool> store_module(ModulePackage package);
+  /// The checks of store_module() without storing.
+  [[nodiscard]] Result<bool> check_module(const ModulePackage& package) const { return loader_.check(package); }
   /// Starts `controller` at its initial state with the modules its bindings name (all must be
   /// stored); replaces whatever ran, fallback included. Fails, changing nothing, otherwise.
   Result<bool> deploy(Controller controller);
