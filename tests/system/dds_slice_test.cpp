@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 
 #include "ama/common/controller_file.hpp"
 #include "process.hpp"
@@ -34,11 +36,11 @@ protected:
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  std::unique_ptr<ChildProcess> start_onboard(const std::string& id) {
-    auto p = std::make_unique<ChildProcess>(
-        std::vector<std::string>{kBin + "ama-onboard", "--vehicle", id, "--state-dir", (dir_ / id).string(),
-                                 "--domain", domain_, "--trust-key", (dir_ / "ground.pem.pub").string()},
-        dir_ / (id + ".log"), env_);
+  std::unique_ptr<ChildProcess> start_onboard(const std::string& id, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", id, "--state-dir", (dir_ / id).string(),
+                                  "--domain", domain_, "--trust-key", (dir_ / "ground.pem.pub").string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto p = std::make_unique<ChildProcess>(argv, dir_ / (id + ".log"), env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 10s)) << p->output();
     return p;
   }
@@ -198,13 +200,65 @@ TEST_F(DdsSlice, FloodFromOneParticipantDoesNotStarveAnother) {
   auto uav1 = start_onboard("uav1");
   ChildProcess flood({kTools + "ama_test_publish_raw", "flood", "--vehicle", "uav1", "--domain", domain_, "--count",
                       "3000"}, dir_ / "flood.log", env_);
-  ASSERT_TRUE(uav1->wait_for_output("rate limit: dropping messages", 30s)) << uav1->output();
+  ASSERT_TRUE(uav1->wait_for_output("rate limit: refusing messages", 30s)) << uav1->output();
   const Controller c = patrol_controller(5);
   auto [rc, out] = upload(write_controller(c, "c.json"), "uav1");
   EXPECT_EQ(rc, 0) << out << uav1->output();
   ASSERT_TRUE(stored("uav1").has_value());
   EXPECT_EQ(stored("uav1")->hash(), c.hash());
   EXPECT_EQ(flood.wait(60s), 0) << flood.output();
+}
+
+// A package claiming 2^26 states with two transitions: refused from what it claims, before anything
+// is built, and the flight loop ticks on (the vehicle's simulated time goes on advancing).
+TEST_F(DdsSlice, LyingPackageRefusedAndTheLoopTicksOn) {
+  auto uav1 = start_onboard("uav1", {"--sim", "--no-camera"});
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "lying", "--vehicle", "uav1", "--domain", domain_,
+                                "--signing-key", (dir_ / "ground.pem").string(), "--timeout", "30"},
+                               dir_ / "lying.log", env_);
+  ASSERT_EQ(rc, 0) << out;
+  std::cout << out;
+  EXPECT_NE(out.find("rejected: controller claims 67108864 states but its"), std::string::npos) << out;
+  double before = -1, after = -1;
+  const auto at = out.find("vehicle time before ");
+  ASSERT_NE(at, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "vehicle time before %lf after %lf", &before, &after), 2) << out;
+  EXPECT_GE(before, 0.0) << out;
+  EXPECT_GT(after, before) << out;
+  EXPECT_TRUE(uav1->running());
+}
+
+// A burst from one writer: every package processed and answered exactly once, by sequence number.
+TEST_F(DdsSlice, BurstOfPackagesEachAnsweredOnce) {
+  auto uav1 = start_onboard("uav1");
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "burst", "--vehicle", "uav1", "--domain", domain_,
+                                "--signing-key", (dir_ / "ground.pem").string(), "--count", "24", "--timeout", "60"},
+                               dir_ / "burst.log", env_);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("burst: 24 sent, 24 answered, 0 answered twice, 12 accepted"), std::string::npos)
+      << out << uav1->output();
+  // The last good one (the 23rd, 3 + 22 go actions) is the one stored.
+  ASSERT_TRUE(stored("uav1").has_value());
+  EXPECT_EQ(stored("uav1")->hash(), patrol_controller(3 + 22, "Burst").hash());
+}
+
+// Module ids that cannot be stored: answered (rejected, with the reason), nothing left behind, so a
+// controller binding one is refused at once (not accepted and then lost at restart).
+TEST_F(DdsSlice, UnstorableModuleIdsAnsweredAndLeaveNothing) {
+  auto uav1 = start_onboard("uav1", {"--sim", "--no-camera"});
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "module-ids", "--vehicle", "uav1", "--domain",
+                                domain_, "--signing-key", (dir_ / "ground.pem").string(), "--timeout", "30"},
+                               dir_ / "modules.log", env_);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("answer module-bad-utf8 seq"), std::string::npos) << out;
+  EXPECT_EQ(out.find("no answer"), std::string::npos) << out << uav1->output();
+  EXPECT_EQ(out.find(": accepted"), std::string::npos) << out;
+  EXPECT_NE(out.find("is not a plain name"), std::string::npos) << out;
+  EXPECT_NE(out.find("answer controller-binding-long-id seq"), std::string::npos) << out;
+  EXPECT_NE(out.find("which is not stored"), std::string::npos) << out;
+  std::error_code ec;
+  EXPECT_TRUE(!fs::exists(dir_ / "uav1" / "modules") || fs::is_empty(dir_ / "uav1" / "modules", ec));
+  EXPECT_TRUE(uav1->running());
 }
 
 TEST_F(DdsSlice, NoVehicleTimesOut) {

@@ -11,12 +11,21 @@
 //   replay-update: waits (up to S s) for an update another station publishes to ID, waits for its
 //           ack, then publishes that very sample again; prints both answers
 //   flood: N unsigned controller packages as fast as possible (for the rate limit); prints how many
+//   lying: a signed ~100-byte controller claiming 2^26 states; prints its answer, "refused in N ms"
+//           and "vehicle time before T0 after T1" (the vehicle's status time when it was sent, and
+//           2 s of wall time after the answer)
+//   burst: N signed controller packages from one writer back to back, every second one with a
+//           wrong hash; prints "burst: N sent, A answered, D answered twice, K accepted"
+//   module-ids: signed module packages whose ids are not valid UTF-8 and 300 characters long,
+//           then a controller binding the long one; prints the three answers
 //   spoof-status: a status of vehicle ID running controller "Evil@000000000000", for S s; prints
 //           "blocked: <why>" or "published"
 // Answers print as "answer <what> seq <n>: accepted|rejected: <reason>".
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <map>
+#include <set>
 #include <memory>
 #include <optional>
 #include <random>
@@ -99,8 +108,8 @@ int malformed(const std::string& kind, Wire& w, const std::string& vehicle,
   } else if (kind == "huge-states") {
     m.controller.num_states = 0xfffffff0u;
   } else if (kind == "dangling") {
-    garbage_transitions = {{0, 0, 1}, {1, 1, 999999}};
-    m.controller.transitions = {2, 2, garbage_transitions.data(), false};
+    garbage_transitions = {{0, 0, 1}, {1, 1, 2}, {2, 0, 999999}};
+    m.controller.transitions = {3, 3, garbage_transitions.data(), false};
   } else if (kind == "bad-initial") {
     m.controller.initial_state = m.controller.num_states;
   } else if (kind == "garbage") {
@@ -281,6 +290,117 @@ int flood(Wire& w, const std::string& vehicle, int count) {
   return 0;
 }
 
+// The vehicle's latest status time within `timeout`, or -1.
+double status_time(ama::dds::Reader<ama_wire_OnboardStatus>& r, std::chrono::milliseconds timeout) {
+  double t = -1;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    (void)r.wait(100ms);
+    r.take([&](const ama_wire_OnboardStatus& st) { t = std::max(t, st.time); }, 64);
+    if (t >= 0) break;
+  }
+  return t;
+}
+
+int lying(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signing::PrivateKey>& key,
+          std::chrono::milliseconds timeout) {
+  w.listen();
+  ama::dds::Reader<ama_wire_OnboardStatus> status(w.topics.status, w.options);
+  ama::dds::Writer<ama_wire_ControllerPackage> writer(w.topics.controller, w.options);
+  (void)writer.wait_for_readers(1, 10s);
+  ama::wire::OutgoingControllerPackage pkg(ama::test::patrol_controller(2, "Liar"), vehicle, clock_sequence());
+  auto m = pkg.message();
+  m.controller.num_states = 1u << 26;
+  ama::wire::SignatureStorage s;
+  sign_if(m, key, s);
+  const double before = status_time(status, timeout);
+  const auto t0 = std::chrono::steady_clock::now();
+  writer.write(m);
+  const auto ans = w.answer(m.sequence_number, timeout);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count();
+  print_answer("lying", m.sequence_number, ans);
+  std::cout << "refused in " << ms << " ms" << std::endl;
+  std::this_thread::sleep_for(2s);
+  status.take([](const ama_wire_OnboardStatus&) {}, 4096);  // older samples
+  const double after = status_time(status, timeout);
+  std::cout << "vehicle time before " << before << " after " << after << std::endl;
+  return 0;
+}
+
+int burst(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signing::PrivateKey>& key, int count,
+          std::chrono::milliseconds timeout) {
+  if (!key) throw ama::cli::UsageError("burst needs --signing-key");
+  w.listen();
+  ama::dds::Writer<ama_wire_ControllerPackage> writer(w.topics.controller, w.options);
+  (void)writer.wait_for_readers(1, 10s);
+  std::map<std::uint64_t, int> answers;
+  std::set<std::uint64_t> sent;
+  int accepted = 0;
+  const std::string wrong = "sha256:" + std::string(64, '0');
+  for (int i = 0; i < count; ++i) {
+    ama::wire::OutgoingControllerPackage pkg(ama::test::patrol_controller(3 + i, "Burst"), vehicle,
+                                             clock_sequence());
+    auto m = pkg.message();
+    if (i % 2 == 1) m.controller.hash = ama::wire::wire_str(wrong);
+    ama::wire::SignatureStorage s;
+    sign_if(m, key, s);
+    writer.write(m);
+    sent.insert(m.sequence_number);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    (void)w.acks->wait(100ms);
+    w.acks->take(
+        [&](const ama_wire_PackageAck& a) {
+          if (!sent.count(a.sequence_number)) return;
+          if (answers[a.sequence_number]++ == 0 && a.result == ama_wire_ACK_ACCEPTED) ++accepted;
+        },
+        4096);
+    if (answers.size() == sent.size()) {
+      std::this_thread::sleep_for(1s);  // a second answer to any of them would come now
+      w.acks->take([&](const ama_wire_PackageAck& a) { if (sent.count(a.sequence_number)) ++answers[a.sequence_number]; }, 4096);
+      break;
+    }
+  }
+  int twice = 0;
+  for (const auto& [seq, n] : answers) twice += n > 1 ? 1 : 0;
+  std::cout << "burst: " << count << " sent, " << answers.size() << " answered, " << twice << " answered twice, "
+            << accepted << " accepted" << std::endl;
+  return 0;
+}
+
+int module_ids(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signing::PrivateKey>& key,
+               std::chrono::milliseconds timeout) {
+  w.listen();
+  ama::dds::Writer<ama_wire_ModulePackage> modules(w.topics.module, w.options);
+  ama::dds::Writer<ama_wire_ControllerPackage> controllers(w.topics.controller, w.options);
+  (void)modules.wait_for_readers(1, 10s);
+  (void)controllers.wait_for_readers(1, 10s);
+  const std::string long_id(300, 'm');
+  const std::string params = R"({"takeoff_altitude": 5})";
+  for (const std::string& id : {std::string("flight\xff\xfe"), long_id}) {
+    ama::wire::OutgoingModulePackage pkg({id, "flight", params, {}}, vehicle, clock_sequence());
+    auto m = pkg.message();
+    ama::wire::SignatureStorage s;
+    sign_if(m, key, s);
+    modules.write(m);
+    print_answer(id.size() > 64 ? "module-long-id" : "module-bad-utf8", m.sequence_number,
+                 w.answer(m.sequence_number, timeout));
+  }
+  const auto p = ama::test::patrol_controller(2, "Bound");
+  std::vector<bool> flags;
+  for (ama::LabelId l = 0; l < p.alphabet().size(); ++l) flags.push_back(p.controllable(l));
+  auto bound = ama::Controller::make(p.name(), p.alphabet(), flags, p.lts(), {{p.alphabet().name(0), long_id}});
+  if (!bound) throw std::runtime_error(bound.reason());
+  ama::wire::OutgoingControllerPackage pkg(bound.value(), vehicle, clock_sequence());
+  auto m = pkg.message();
+  ama::wire::SignatureStorage s;
+  sign_if(m, key, s);
+  controllers.write(m);
+  print_answer("controller-binding-long-id", m.sequence_number, w.answer(m.sequence_number, timeout));
+  return 0;
+}
+
 int spoof_status(Wire& w, const std::string& vehicle, std::chrono::milliseconds timeout) {
   std::unique_ptr<ama::dds::Writer<ama_wire_OnboardStatus>> writer;
   try {
@@ -330,6 +450,9 @@ int main(int argc, char** argv) {
     if (kind == "replay-controller") return replay_controller(w, vehicle, key, timeout);
     if (kind == "replay-update") return replay_update(w, timeout);
     if (kind == "spoof-status") return spoof_status(w, vehicle, timeout);
+    if (kind == "lying") return lying(w, vehicle, key, timeout);
+    if (kind == "burst") return burst(w, vehicle, key, static_cast<int>(args.number_or("--count", 20)), timeout);
+    if (kind == "module-ids") return module_ids(w, vehicle, key, timeout);
     if (kind == "flood") return flood(w, vehicle, static_cast<int>(args.number_or("--count", 1000)));
     return malformed(kind, w, vehicle, key);
   } catch (const ama::cli::UsageError& e) {
