@@ -123,6 +123,7 @@ until [ "$(stat -c %s "$tmp/watch.log")" -gt "$seen" ]; do
 done
 resume_ms=$(( ($(date +%s%N) - up_ns) / 1000000 ))
 echo "resume after heal: $resume_ms ms (link up to the first new sample at the ground)"
+grep -o "ground link .*" "$tmp/flyer.log" | tail -n 2 || true
 set +e
 out_update="$(ground update "$model" --controller UpdBottom --vehicle uav2 --modules "$modules" --domain 5 --timeout 60 2>&1)"; rc=$?
 set -e
