@@ -1,5 +1,7 @@
 #include "ama/common/cli.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <iostream>
@@ -121,6 +123,11 @@ int run_main(const std::string& program, const std::string& description, int arg
   } catch (const UsageError& e) {
     std::cerr << program << " " << name << ": " << e.what() << "\nusage: " << program << " " << it->usage << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    const std::string what = progress::failed_activity();
+    std::cerr << program << " " << name << ": error: out of memory"
+              << (what.empty() ? std::string() : " while " + what) << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << program << " " << name << ": error: " << e.what() << "\n";
     return 1;

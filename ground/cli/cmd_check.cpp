@@ -29,17 +29,14 @@ const char* severity_name(ama::spec::Severity s) {
 }
 
 int run_check(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--assert", "--on", "--max-states"}, {"--json", "--no-fair-choice", ama::cli::kUndefinedAsStop});
+  ama::cli::Args args(argv, ama::cli::with_model_options({"--assert", "--on"}),
+                      ama::cli::with_model_flags({"--json", "--no-fair-choice"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one model file");
   const bool json = args.flag("--json");
   const auto assert_name = args.value("--assert");
   const auto on = args.value("--on");
   if (assert_name.has_value() != on.has_value()) throw ama::cli::UsageError("--assert and --on go together");
-  const double limit = args.number_or("--max-states", 20'000'000);
-  if (limit < 1) throw ama::cli::UsageError("--max-states must be positive");
-
   auto model = ama::cli::compile_model(args, args.positionals()[0]);
-  model.set_state_limit(static_cast<std::size_t>(limit));
   // Composites that name controller or updatingController definitions get them synthesised (and
   // verified) first, as in MTSA: `check M --assert TEST_FORMULA1 --on UPDATE_CONTROLLER`.
   if (assert_name) model.set_resolver(ama::dcu::synthesising_resolver());
@@ -82,10 +79,19 @@ int run_check(const std::vector<std::string>& argv) {
       }
     }
   } else {
+    // Errors found by reading the model (syntax, undefined references) come before any building:
+    // nothing is built, so they are reported at once however large the model's processes are.
+    const bool read_errors = !model.ok();
     for (const auto& d : model.definitions()) {
       nlohmann::json p;
       p["name"] = d.name;
       p["kind"] = kind_name(d.kind);
+      if (read_errors) {
+        p["built"] = false;
+        p["reason"] = "the model has errors";
+        out["processes"].push_back(p);
+        continue;
+      }
       using K = ama::lts::DefinitionKind;
       if (d.kind == K::controller || d.kind == K::heuristic || d.kind == K::updating_controller) {
         p["built"] = false;
@@ -136,7 +142,7 @@ int run_check(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kCheck{ama::cli::Command{
     "check", "compile an MTSA/FSP model and report each process, or model-check an assert",
-    "check FILE [--json] [--max-states N] [--undefined-as-stop]\n"
+    "check FILE [--json] [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
     "       ama-ground check FILE --assert NAME --on COMPOSITE [--json] [--no-fair-choice]\n"
     "  (runs are fair, as in LTSA and MTSA, unless --no-fair-choice)\n"
     "  A COMPOSITE that names `controller`, `heuristic` or `updatingController` definitions\n"

@@ -18,8 +18,9 @@ namespace {
 
 int run_deploy(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
-                      {ama::cli::kUndefinedAsStop, "--strict", "--replace"});
+                      ama::cli::with_model_options(
+                          ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
+                      ama::cli::with_model_flags({"--strict", "--replace"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -105,7 +106,7 @@ const ama::cli::Registration reg{ama::cli::Command{
     "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
     "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--replace] [--cache DIR]\n"
     "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
-    "                         [--undefined-as-stop]\n"
+    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
     "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
     "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"
     "  every module of the file, then the controller, and waits up to S seconds (default 20) for each\n"

@@ -31,8 +31,8 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 int run_synth(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "-o", "--out", "--old-controller", "--modules"},
-                      {"--json", "--no-verify", "--strict", ama::cli::kUndefinedAsStop});
+  ama::cli::Args args(argv, ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules"}),
+                      ama::cli::with_model_flags({"--json", "--no-verify", "--strict"}));
   const bool strict = args.flag("--strict");
   std::optional<ama::station::ModulesFile> modules;
   if (auto m = args.value("--modules")) {
@@ -173,7 +173,8 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "synth", "synthesise the controllers of a model (GR(1), safety) and verify them",
     "synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
     "DEPLOYED.json]\n"
-    "            [--modules modules.json] [--strict] [--undefined-as-stop]\n"
+    "            [--modules modules.json] [--strict] [--max-states N] [--max-memory MB] [--quiet]\n"
+    "            [--undefined-as-stop]\n"
     "  Synthesises every `controller` / `heuristic` definition of FILE (or only NAME), prints\n"
     "  realizable or unrealizable (with the reason), game and controller sizes, time and peak memory.\n"
     "  -o OUT writes the controller file (a folder of NAME.json when there are several).\n"

@@ -31,8 +31,9 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
 
 int run_update(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"}),
-                      {ama::cli::kUndefinedAsStop, "--strict"});
+                      ama::cli::with_model_options(
+                          ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
+                      ama::cli::with_model_flags({"--strict"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
   const std::string name = args.required("--controller");
@@ -169,7 +170,7 @@ const ama::cli::Registration reg{ama::cli::Command{
     "update", "synthesise an update against the controller a vehicle runs, publish it, wait for the hot-swap",
     "update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
     "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
-    "                         [--undefined-as-stop]\n"
+    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
     "  Reads the running controller's id and hash from the vehicle's status, takes that controller\n"
     "  from the cache (written by `ama-ground deploy`; --cache, $AMA_CACHE, ~/.cache/ama), synthesises\n"
     "  the updatingController UPD of MODEL pinned to it (C' and f), verifies it, binds C' to the\n"

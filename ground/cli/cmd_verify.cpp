@@ -21,7 +21,7 @@ void print_actions(const char* title, const std::vector<std::string>& v) {
 }
 
 int run_verify(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, {"--controller", "--old-controller"}, {ama::cli::kUndefinedAsStop});
+  ama::cli::Args args(argv, ama::cli::with_model_options({"--controller", "--old-controller"}), ama::cli::with_model_flags({}));
   if (args.positionals().size() != 2) throw ama::cli::UsageError("expected MODEL and CONTROLLER_FILE");
   const std::string name = args.required("--controller");
   auto model = ama::cli::compile_model(args, args.positionals()[0]);
@@ -64,7 +64,8 @@ int run_verify(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration kVerify{ama::cli::Command{
     "verify", "check a controller file against a model's controller definition",
-    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json] [--undefined-as-stop]\n"
+    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
+    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
     "  Composes the controller with the environment of NAME's definition and checks: no ERROR,\n"
     "  no deadlock, no blocked uncontrollable action, every cycle that meets all assumptions meets\n"
     "  all guarantees. For an `updatingController` NAME, CONTROLLER_FILE is an update file: C_u is\n"

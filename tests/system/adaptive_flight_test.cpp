@@ -19,6 +19,16 @@
 namespace ama::test {
 namespace {
 
+// The event lines of `watch` output that the controller `id` executed. A watch starts with the
+// events the vehicle still keeps, so earlier controllers' lines are in its output too.
+std::string events_of(const std::string& watch_output, const std::string& id) {
+  std::istringstream in(watch_output);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find(" event ") != std::string::npos && line.find("(" + id + ")") != std::string::npos) out += line + "\n";
+  return out;
+}
+
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
@@ -142,9 +152,10 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   auto [wrc, wout] = ground({"watch", "--vehicle", "uav1", "--duration", "6", "--quiet-position"}, "watch");
   EXPECT_EQ(wrc, 0) << wout;
   EXPECT_NE(wout.find("status"), std::string::npos) << wout;
-  const bool new_cells = wout.find("arrived[3]") != std::string::npos || wout.find("arrived[5]") != std::string::npos;
+  const std::string mine = events_of(wout, new_id);
+  const bool new_cells = mine.find("arrived[3]") != std::string::npos || mine.find("arrived[5]") != std::string::npos;
   EXPECT_TRUE(new_cells) << wout;
-  for (const char* c : {"arrived[0]", "arrived[2]", "arrived[4]"}) EXPECT_EQ(wout.find(c), std::string::npos) << wout;
+  for (const char* c : {"arrived[0]", "arrived[2]", "arrived[4]"}) EXPECT_EQ(mine.find(c), std::string::npos) << wout;
 
   // Operator abort: fallback, then on the ground at home.
   const auto a = s.command(station::CommandKind::abort, "uav1", 30s);
@@ -242,8 +253,9 @@ TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
   // The final mission: arrivals at 0 and 6, never in the right column.
   auto [wrc, wout] = ground({"watch", "--vehicle", "uav1", "--duration", "8", "--quiet-position"}, "watch");
   EXPECT_EQ(wrc, 0) << wout;
-  EXPECT_TRUE(wout.find("arrived[0]") != std::string::npos || wout.find("arrived[6]") != std::string::npos) << wout;
-  for (const char* c : {"arrived[2]", "arrived[5]", "arrived[8]"}) EXPECT_EQ(wout.find(c), std::string::npos) << wout;
+  const std::string mine = events_of(wout, running);
+  EXPECT_TRUE(mine.find("arrived[0]") != std::string::npos || mine.find("arrived[6]") != std::string::npos) << wout;
+  for (const char* c : {"arrived[2]", "arrived[5]", "arrived[8]"}) EXPECT_EQ(mine.find(c), std::string::npos) << wout;
   EXPECT_EQ(onboard->terminate(), 0);
 }
 

@@ -1,5 +1,7 @@
 #include "ama/dcu/update.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -353,7 +355,9 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
   std::vector<StateId> members;
   std::map<LabelId, std::vector<StateId>> by_label;
   std::map<LabelId, std::size_t> offered_by;
+  progress::Activity activity("building the update game on the controller's knowledge", "knowledge states");
   for (StateId k = 0; k < kind.size(); ++k) {
+    activity.update(kind.size());
     if (kind[k] == 2) continue;
     members.assign(arena.begin() + first[k], arena.begin() + first[k] + count[k]);
     if (kind[k] == 0) {
@@ -537,7 +541,9 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
   const StateId init = pb.get({1, h_lts.initial(), m_lts.initial(), 0});
   pb.lts.set_initial(init);
   std::vector<StateId> ms;
+  progress::Activity activity("building the update game (old system, then the new plant)");
   while (!pb.queue.empty()) {
+    activity.update(pb.lts.num_states());
     const StateId s = pb.queue.front();
     pb.queue.pop_front();
     const auto key = pb.keys[s];

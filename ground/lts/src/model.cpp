@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/common/progress.hpp"
 #include "ama/logic/automata.hpp"
 #include "ama/lts/operators.hpp"
 #include "ama/spec/ast.hpp"
@@ -58,6 +59,13 @@ struct CompiledModel::Impl {
   LabelId tau = 0;
   std::vector<Diagnostic> diags;
   std::size_t max_states = 20'000'000;
+  std::string state_limit_text() const {
+    return "the limit of " + progress::grouped(max_states) + " states (--max-states N raises it)";
+  }
+  std::string limit_hint() const { return "--max-states N raises the limit"; }
+  static std::string where(const SourceLocation& at) {
+    return (at.file.empty() ? std::string() : at.file + ":") + std::to_string(at.line) + ":" + std::to_string(at.column);
+  }
   CompileOptions options;
 
   std::map<std::string, const spec::ConstDef*> consts;
@@ -475,7 +483,7 @@ struct CompiledModel::Impl {
     }
     void check_size(const SourceLocation& at) {
       if (b.num_states() > m.max_states)
-        throw CompileError{at, "process '" + def.name + "' exceeds " + std::to_string(m.max_states) + " states"};
+        throw CompileError{at, "process '" + def.name + "' exceeds " + m.state_limit_text()};
     }
     bool index_matches(const spec::IndexSpec& s, std::int64_t v, Env& env) {
       if (s.low || m.names_range(s.expr, env) || !s.variable.empty()) {
@@ -631,11 +639,13 @@ struct CompiledModel::Impl {
       }
     }
     Lts run() {
+      progress::Activity activity("building process '" + def.name + "' (" + where(def.location) + ")");
       const StateId init = state_for_key(def.name, {}, def.location);
       while (!work.empty()) {
         Work w = std::move(work.front());
         work.pop_front();
         compile_branches(w.state, w.choice->branches, w.env);
+        activity.update(b.num_states());
       }
       b.set_initial(init);
       if (error) b.set_error_state(*error);
@@ -652,9 +662,9 @@ struct CompiledModel::Impl {
       return owned.back().get();
     }
   };
-  Lts compose_or_throw(const std::vector<const Lts*>& parts, const SourceLocation& at) {
-    auto r = compose(parts, tau, max_states);
-    if (!r) throw CompileError{at, r.reason()};
+  Lts compose_or_throw(const std::vector<const Lts*>& parts, const SourceLocation& at, const std::string& what) {
+    auto r = compose(parts, tau, max_states, "composing " + what + " (" + where(at) + ")");
+    if (!r) throw CompileError{at, what + ": " + r.reason() + "; " + limit_hint()};
     return std::move(r).value();
   }
   // Relabelling distributes over the components (so relabelled actions synchronise, as in FSP's
@@ -677,7 +687,7 @@ struct CompiledModel::Impl {
     rest.interface_hide = s.interface_hide;
     rest.priority = s.priority;
     rest.priority_high = s.priority_high;
-    out.list.push_back(out.own(apply_suffixes(compose_or_throw(parts, at), rest, env)));
+    out.list.push_back(out.own(apply_suffixes(compose_or_throw(parts, at, "a hidden sub-composition"), rest, env)));
   }
   bool has_suffix(const spec::Suffixes& s) const { return !s.relabel.empty() || s.hide || s.priority || s.alphabet_extension; }
   void collect(const spec::CompExpr& e, const Env& env, Parts& out) {
@@ -721,7 +731,7 @@ struct CompiledModel::Impl {
       case K::share: {
         Parts sub;
         collect(*e.parts[0], env, sub);
-        const Lts child = compose_or_throw(sub.list, e.location);
+        const Lts child = compose_or_throw(sub.list, e.location, "a prefixed sub-composition");
         std::vector<std::string> prefixes;
         for (auto& x : expand_label(e.prefix, env)) prefixes.push_back(std::move(x.text));
         auto relabelled = [&](const std::vector<std::string>& ps) {
@@ -931,7 +941,7 @@ struct CompiledModel::Impl {
       Parts parts, top;
       collect(*def.body, env, parts);
       apply_composite_suffixes(parts, def.suffixes, env, def.location, top);
-      result = apply_modifiers(compose_or_throw(top.list, def.location), def.modifiers);
+      result = apply_modifiers(compose_or_throw(top.list, def.location, "'" + name + "'"), def.modifiers);
     } else if (auto f = formula_defs.find(name); f != formula_defs.end()) {
       const auto formula = formula_of(*f->second, args, at);
       auto mon = logic::build_safety_monitor(*formula, fluents, f->second->kind == spec::FormulaDef::Kind::constraint,
@@ -943,8 +953,7 @@ struct CompiledModel::Impl {
     } else {
       throw CompileError{at, "undefined process or composite '" + name + "'"};
     }
-    if (result.num_states() > max_states)
-      throw CompileError{at, "'" + name + "' exceeds " + std::to_string(max_states) + " states"};
+    if (result.num_states() > max_states) throw CompileError{at, "'" + name + "' exceeds " + state_limit_text()};
     auto [it, inserted] = cache.emplace(key, std::make_unique<Lts>(std::move(result)));
     return it->second.get();
   }

@@ -1,5 +1,7 @@
 #include "ama/lts/operators.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <deque>
 #include <map>
@@ -42,7 +44,7 @@ Lts map_labels(const Lts& lts, EdgeMap f, LabelMap g) {
 
 }  // namespace
 
-Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states) {
+Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states, const std::string& what) {
   if (parts.empty()) {
     LtsBuilder b(1);
     return std::move(b).build();
@@ -146,7 +148,9 @@ Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size
   std::vector<std::uint32_t> local(n);
   std::vector<std::pair<std::uint32_t, std::span<const Edge>>> choices;
   std::vector<std::size_t> pick;
+  progress::Activity activity(what);
   for (std::uint32_t id = 0; id < count; ++id) {
+    activity.update(count);
     std::copy_n(&packed[static_cast<std::size_t>(id) * words], words, cur.begin());
     for (std::size_t i = 0; i < n; ++i) local[i] = get_comp(cur.data(), i);
     const std::uint32_t from = state_of[id];
@@ -164,7 +168,7 @@ Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size
             next = cur;
             set_comp(next.data(), i, e.target);
             const auto t = target_state(next.data(), parts[i]->is_error(e.target));
-            if (overflow) return Failure{"composition exceeds " + std::to_string(max_states) + " states"};
+            if (overflow) return Failure{"composition exceeds " + progress::grouped(max_states) + " states"};
             b.add_transition(from, l, t);
           }
           continue;
@@ -199,7 +203,7 @@ Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size
             error = error || parts[choices[c].first]->is_error(target);
           }
           const auto t = target_state(next.data(), error);
-          if (overflow) return Failure{"composition exceeds " + std::to_string(max_states) + " states"};
+          if (overflow) return Failure{"composition exceeds " + progress::grouped(max_states) + " states"};
           b.add_transition(from, l, t);
           std::size_t c = 0;
           while (c < choices.size() && ++pick[c] == choices[c].second.size()) pick[c++] = 0;

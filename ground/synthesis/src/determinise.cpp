@@ -1,5 +1,7 @@
 #include "ama/synthesis/determinise.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <deque>
 #include <map>
@@ -32,7 +34,9 @@ Result<DeterminisedPlant> determinise_plant(const Lts& plant, const std::vector<
     return it->second;
   };
   get({plant.initial()});
+  progress::Activity activity("building the controller's knowledge (subset construction)", "knowledge states");
   while (!queue.empty()) {
+    activity.update(out.members.size());
     const StateId d = queue.front();
     queue.pop_front();
     if (out.members.size() > max_states)

@@ -1,5 +1,7 @@
 #include "ama/synthesis/game.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -316,7 +318,9 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
     return error_id;
   };
 
+  progress::Activity activity("building the game (plant x safety monitors x fluents)");
   for (std::size_t s = 0; s < num_states; ++s) {
+    activity.update(num_states);
     if (progress && (s & 0xFFFFF) == 0 && s) progress("explore", s);
     row.clear();
     const bool is_err = (s == error_id);

@@ -1,5 +1,7 @@
 #include "ama/synthesis/gr1.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 
 #include "huge_pages.hpp"
@@ -213,6 +215,9 @@ class Solver {
 
 }  // namespace
 
-Gr1Solution solve_gr1(const Game& game, const ProgressFn& progress) { return Solver(game).run(progress); }
+Gr1Solution solve_gr1(const Game& game, const ProgressFn& progress) {
+  progress::Activity activity("solving the GR(1) game of " + progress::grouped(game.num_states()) + " states", "rounds");
+  return Solver(game).run(progress);
+}
 
 }  // namespace ama::synthesis

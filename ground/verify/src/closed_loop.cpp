@@ -1,5 +1,7 @@
 #include "ama/verify/closed_loop.hpp"
 
+#include "ama/common/progress.hpp"
+
 #include <algorithm>
 #include <map>
 #include <unordered_map>
@@ -349,7 +351,9 @@ class Explorer {
     std::vector<StateId> cs, es, envs(nenv_);
     std::vector<std::vector<StateId>> options(np_), follow(nenv_);
     std::vector<char> values(eval_.slots());
+    progress::Activity activity("verifying: exploring the closed loop");
     for (std::uint32_t s = 0; s < parent_.size() && parent_.size() <= L.max_states; ++s) {
+      activity.update(parent_.size());
       moves_.emplace_back();
       const std::vector<std::uint32_t> cur(at(s), at(s) + width_);
       const std::size_t stage = cur[0];

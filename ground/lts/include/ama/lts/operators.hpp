@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,7 +16,9 @@ namespace ama::lts {
 /// Parallel composition: shared labels (in both alphabets) synchronise, the others interleave;
 /// `tau` never synchronises. Only reachable states are built; any ERROR component makes the
 /// product state ERROR (a single error state). Fails when more than `max_states` states arise.
-Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states = 20'000'000);
+/// `what` names the work in progress lines and budget messages (ama/common/progress.hpp).
+Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states = 20'000'000,
+                    const std::string& what = "composing");
 
 /// Hides `labels` (sorted or not): their transitions become `tau`, they leave the alphabet.
 [[nodiscard]] Lts hide(const Lts& lts, const std::vector<LabelId>& labels, LabelId tau);
