@@ -19,13 +19,18 @@
 namespace ama::test {
 namespace {
 
-// The event lines of `watch` output that the controller `id` executed. A watch starts with the
-// events the vehicle still keeps, so earlier controllers' lines are in its output too.
+// The event lines of `watch` output that the controller `id` executed after its startNewSpec (the
+// new mission itself). A watch starts with the events the vehicle still keeps, so the old
+// mission's and the transition's lines are in its output too.
 std::string events_of(const std::string& watch_output, const std::string& id) {
   std::istringstream in(watch_output);
   std::string line, out;
-  while (std::getline(in, line))
-    if (line.find(" event ") != std::string::npos && line.find("(" + id + ")") != std::string::npos) out += line + "\n";
+  bool started = false;
+  while (std::getline(in, line)) {
+    if (line.find(" event ") == std::string::npos || line.find("(" + id + ")") == std::string::npos) continue;
+    if (started) out += line + "\n";
+    started = started || line.find("startNewSpec") != std::string::npos;
+  }
   return out;
 }
 

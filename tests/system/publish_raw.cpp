@@ -271,6 +271,12 @@ int replay_update(Wire& w, std::chrono::milliseconds timeout) {
   inbox.inbox = 16;
   ama::dds::Reader<ama_wire_UpdatePackage> updates(w.topics.update, inbox);
   ama::dds::Writer<ama_wire_UpdatePackage> writer(w.topics.update, w.options);
+  // The replay must reach the vehicle: its reader matched first (with DDS Security the handshake
+  // can take seconds on a loaded machine, and a sample written before that is never delivered).
+  if (!writer.wait_for_readers(1, timeout)) {
+    std::cout << "no vehicle reader matched the replay writer" << std::endl;
+    return 1;
+  }
   std::cout << "listening for an update" << std::endl;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool done = false;

@@ -154,7 +154,7 @@ ok "tampered signature refused with its reason"
 # --- The update in flight, wiretapped and replayed.
 as "$ground_cfg" "$tools/ama_test_publish_raw" replay-update --vehicle uav1 --domain "$domain" --timeout 300 > "$tmp/tap.log" 2>&1 &
 tap_pid=$!
-deadline=$((SECONDS + 30))
+deadline=$((SECONDS + 120))
 until grep -q "listening for an update" "$tmp/tap.log"; do
   [ "$SECONDS" -lt "$deadline" ] || fail "wiretap did not start: $(cat "$tmp/tap.log")"; sleep 0.2
 done
