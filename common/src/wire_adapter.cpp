@@ -222,17 +222,6 @@ Result<ReceivedUpdatePackage> from_wire(const ama_wire_UpdatePackage& m) {
   return r;
 }
 
-std::string module_content_hash(const ModuleContent& m) {
-  std::string canonical = "ama-module-v1";
-  for (const std::string* f : {&m.module_id, &m.kind, &m.parameters_json}) {
-    const auto n = static_cast<std::uint32_t>(f->size());
-    for (int i = 0; i < 4; ++i) canonical.push_back(static_cast<char>((n >> (8 * i)) & 0xffu));
-    canonical += *f;
-  }
-  canonical.append(m.payload.begin(), m.payload.end());
-  return "sha256:" + sha256_hex(canonical);
-}
-
 OutgoingModulePackage::OutgoingModulePackage(ModuleContent m, std::string vehicle_id, std::uint64_t sequence_number)
     : vehicle_id_(std::move(vehicle_id)), content_(std::move(m)) {
   msg_.vehicle_id = wire_str(vehicle_id_);
@@ -261,6 +250,324 @@ Result<ReceivedModulePackage> from_wire(const ama_wire_ModulePackage& m) {
     return Failure{"module '" + r.module.module_id + "': parameters_json: " + *e};
   r.module.payload.assign(m.payload._buffer, m.payload._buffer + m.payload._length);
   return r;
+}
+
+// ------------------------------------------------------------------ status, events, telemetry, acks, commands
+
+namespace {
+
+ama_wire_OnboardMode mode_to_wire(VehicleMode m) {
+  switch (m) {
+    case VehicleMode::idle:
+      return ama_wire_MODE_IDLE;
+    case VehicleMode::launching:
+      return ama_wire_MODE_LAUNCHING;
+    case VehicleMode::running:
+      return ama_wire_MODE_RUNNING;
+    case VehicleMode::updating:
+      return ama_wire_MODE_UPDATING;
+    case VehicleMode::fallback:
+      return ama_wire_MODE_FALLBACK;
+    case VehicleMode::done:
+      return ama_wire_MODE_DONE;
+  }
+  return ama_wire_MODE_IDLE;
+}
+
+std::optional<VehicleMode> mode_from_wire(ama_wire_OnboardMode m) {
+  switch (m) {
+    case ama_wire_MODE_IDLE:
+      return VehicleMode::idle;
+    case ama_wire_MODE_LAUNCHING:
+      return VehicleMode::launching;
+    case ama_wire_MODE_RUNNING:
+      return VehicleMode::running;
+    case ama_wire_MODE_UPDATING:
+      return VehicleMode::updating;
+    case ama_wire_MODE_FALLBACK:
+      return VehicleMode::fallback;
+    case ama_wire_MODE_DONE:
+      return VehicleMode::done;
+  }
+  return std::nullopt;
+}
+
+ama_wire_UpdatePhase phase_to_wire(UpdatePhase p) {
+  switch (p) {
+    case UpdatePhase::none:
+      return ama_wire_PHASE_NONE;
+    case UpdatePhase::hot_swapped:
+      return ama_wire_PHASE_HOT_SWAPPED;
+    case UpdatePhase::old_stopped:
+      return ama_wire_PHASE_OLD_STOPPED;
+    case UpdatePhase::reconfigured:
+      return ama_wire_PHASE_RECONFIGURED;
+    case UpdatePhase::new_started:
+      return ama_wire_PHASE_NEW_STARTED;
+  }
+  return ama_wire_PHASE_NONE;
+}
+
+std::optional<UpdatePhase> phase_from_wire(ama_wire_UpdatePhase p) {
+  switch (p) {
+    case ama_wire_PHASE_NONE:
+      return UpdatePhase::none;
+    case ama_wire_PHASE_HOT_SWAPPED:
+      return UpdatePhase::hot_swapped;
+    case ama_wire_PHASE_OLD_STOPPED:
+      return UpdatePhase::old_stopped;
+    case ama_wire_PHASE_RECONFIGURED:
+      return UpdatePhase::reconfigured;
+    case ama_wire_PHASE_NEW_STARTED:
+      return UpdatePhase::new_started;
+  }
+  return std::nullopt;
+}
+
+ama_wire_AckResult ack_to_wire(AckResult r) {
+  switch (r) {
+    case AckResult::accepted:
+      return ama_wire_ACK_ACCEPTED;
+    case AckResult::rejected:
+      return ama_wire_ACK_REJECTED;
+    case AckResult::in_progress:
+      return ama_wire_ACK_IN_PROGRESS;
+    case AckResult::failed:
+      return ama_wire_ACK_FAILED;
+  }
+  return ama_wire_ACK_REJECTED;
+}
+
+std::optional<AckResult> ack_from_wire(ama_wire_AckResult r) {
+  switch (r) {
+    case ama_wire_ACK_ACCEPTED:
+      return AckResult::accepted;
+    case ama_wire_ACK_REJECTED:
+      return AckResult::rejected;
+    case ama_wire_ACK_IN_PROGRESS:
+      return AckResult::in_progress;
+    case ama_wire_ACK_FAILED:
+      return AckResult::failed;
+  }
+  return std::nullopt;
+}
+
+ama_wire_CommandKind command_to_wire(OperatorCommand c) {
+  switch (c) {
+    case OperatorCommand::start:
+      return ama_wire_CMD_START;
+    case OperatorCommand::abort:
+      return ama_wire_CMD_ABORT;
+    case OperatorCommand::hold:
+      return ama_wire_CMD_HOLD;
+    case OperatorCommand::land:
+      return ama_wire_CMD_LAND;
+    case OperatorCommand::rtl:
+      return ama_wire_CMD_RTL;
+    case OperatorCommand::resume:
+      return ama_wire_CMD_RESUME;
+  }
+  return ama_wire_CMD_HOLD;
+}
+
+std::optional<OperatorCommand> command_from_wire(ama_wire_CommandKind k) {
+  switch (k) {
+    case ama_wire_CMD_START:
+      return OperatorCommand::start;
+    case ama_wire_CMD_ABORT:
+      return OperatorCommand::abort;
+    case ama_wire_CMD_HOLD:
+      return OperatorCommand::hold;
+    case ama_wire_CMD_LAND:
+      return OperatorCommand::land;
+    case ama_wire_CMD_RTL:
+      return OperatorCommand::rtl;
+    case ama_wire_CMD_RESUME:
+      return OperatorCommand::resume;
+  }
+  return std::nullopt;
+}
+
+// The enumerations are read from integers that any sender chose: compared as numbers first.
+template <class E>
+int as_int(E e) {
+  return static_cast<int>(e);
+}
+
+}  // namespace
+
+std::string schema_problem(std::uint32_t version) {
+  if (version == kSchemaVersion) return {};
+  return "schema version " + std::to_string(version) + " (this side speaks " + std::to_string(kSchemaVersion) + ")";
+}
+
+OutgoingStatus::OutgoingStatus(VehicleStatus s) : value_(std::move(s)), bound_(value_.bound_modules) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.time = value_.time;
+  msg_.mode = mode_to_wire(value_.mode);
+  msg_.controller_id = wire_str(value_.controller_id);
+  msg_.controller_hash = wire_str(value_.controller_hash);
+  msg_.controller_state = value_.controller_state;
+  msg_.update_id = wire_str(value_.update_id);
+  msg_.update_phase = phase_to_wire(value_.update_phase);
+  msg_.bound_modules = bound_.seq();
+  msg_.last_error = wire_str(value_.last_error);
+  msg_.last_sequence = value_.last_sequence;
+}
+
+Result<VehicleStatus> from_wire(const ama_wire_OnboardStatus& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"status in " + p};
+  VehicleStatus v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.time = m.time;
+  const auto mode = mode_from_wire(m.mode);
+  if (!mode) return Failure{"status with unknown mode " + std::to_string(as_int(m.mode))};
+  v.mode = *mode;
+  v.controller_id = from_wire_str(m.controller_id);
+  v.controller_hash = from_wire_str(m.controller_hash);
+  v.controller_state = m.controller_state;
+  v.update_id = from_wire_str(m.update_id);
+  const auto phase = phase_from_wire(m.update_phase);
+  if (!phase) return Failure{"status with unknown update phase " + std::to_string(as_int(m.update_phase))};
+  v.update_phase = *phase;
+  if (m.bound_modules._buffer)
+    for (std::uint32_t i = 0; i < m.bound_modules._length; ++i) v.bound_modules.push_back(from_wire_str(m.bound_modules._buffer[i]));
+  v.last_error = from_wire_str(m.last_error);
+  v.last_sequence = m.last_sequence;
+  return v;
+}
+
+OutgoingEvent::OutgoingEvent(VehicleEvent e) : value_(std::move(e)) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.event_number = value_.number;
+  msg_.time = value_.time;
+  msg_.controller_id = wire_str(value_.controller_id);
+  msg_.state_before = value_.state_before;
+  msg_.state_after = value_.state_after;
+  msg_.action = wire_str(value_.action);
+  msg_.controllable = value_.controllable;
+  for (std::size_t i = 0; i < 3; ++i) msg_.position[i] = value_.position[i];
+}
+
+Result<VehicleEvent> from_wire(const ama_wire_DiscreteEvent& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"event in " + p};
+  VehicleEvent v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.number = m.event_number;
+  v.time = m.time;
+  v.controller_id = from_wire_str(m.controller_id);
+  v.state_before = m.state_before;
+  v.state_after = m.state_after;
+  v.action = from_wire_str(m.action);
+  v.controllable = m.controllable;
+  for (std::size_t i = 0; i < 3; ++i) v.position[i] = m.position[i];
+  return v;
+}
+
+OutgoingTelemetry::OutgoingTelemetry(VehicleTelemetry t) : value_(std::move(t)) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.time = value_.time;
+  for (std::size_t i = 0; i < 3; ++i) {
+    msg_.position[i] = value_.position[i];
+    msg_.velocity[i] = value_.velocity[i];
+  }
+  for (std::size_t i = 0; i < 4; ++i) msg_.attitude[i] = value_.attitude[i];
+  msg_.battery_pct = value_.battery_pct;
+  msg_.battery_voltage = value_.battery_voltage;
+  msg_.flight_mode = wire_str(value_.flight_mode);
+  msg_.armed = value_.armed;
+  msg_.landed = value_.landed;
+}
+
+Result<VehicleTelemetry> from_wire(const ama_wire_Telemetry& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"telemetry in " + p};
+  VehicleTelemetry v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.time = m.time;
+  for (std::size_t i = 0; i < 3; ++i) {
+    v.position[i] = m.position[i];
+    v.velocity[i] = m.velocity[i];
+  }
+  for (std::size_t i = 0; i < 4; ++i) v.attitude[i] = m.attitude[i];
+  v.battery_pct = m.battery_pct;
+  v.battery_voltage = m.battery_voltage;
+  v.flight_mode = from_wire_str(m.flight_mode);
+  v.armed = m.armed;
+  v.landed = m.landed;
+  return v;
+}
+
+OutgoingPackageAck::OutgoingPackageAck(PackageAnswer a) : value_(std::move(a)) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.sequence_number = value_.sequence_number;
+  msg_.package_id = wire_str(value_.package_id);
+  msg_.package_hash = wire_str(value_.package_hash);
+  msg_.result = ack_to_wire(value_.result);
+  msg_.reason = wire_str(value_.reason);
+  msg_.detail = wire_str(value_.detail);
+  msg_.swap_old_state = value_.swap_old_state;
+  msg_.swap_new_state = value_.swap_new_state;
+}
+
+Result<PackageAnswer> from_wire(const ama_wire_PackageAck& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"package ack in " + p};
+  PackageAnswer v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.sequence_number = m.sequence_number;
+  v.package_id = from_wire_str(m.package_id);
+  v.package_hash = from_wire_str(m.package_hash);
+  const auto r = ack_from_wire(m.result);
+  if (!r) return Failure{"package ack with unknown result " + std::to_string(as_int(m.result))};
+  v.result = *r;
+  v.reason = from_wire_str(m.reason);
+  v.detail = from_wire_str(m.detail);
+  v.swap_old_state = m.swap_old_state;
+  v.swap_new_state = m.swap_new_state;
+  return v;
+}
+
+OutgoingCommandAck::OutgoingCommandAck(CommandAnswer a) : value_(std::move(a)) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.command_id = value_.command_id;
+  msg_.result = ack_to_wire(value_.result);
+  msg_.reason = wire_str(value_.reason);
+}
+
+Result<CommandAnswer> from_wire(const ama_wire_CommandAck& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"command ack in " + p};
+  CommandAnswer v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.command_id = m.command_id;
+  const auto r = ack_from_wire(m.result);
+  if (!r) return Failure{"command ack with unknown result " + std::to_string(as_int(m.result))};
+  v.result = *r;
+  v.reason = from_wire_str(m.reason);
+  return v;
+}
+
+OutgoingCommand::OutgoingCommand(CommandMessage c) : value_(std::move(c)) {
+  msg_.vehicle_id = wire_str(value_.vehicle_id);
+  msg_.schema_version = kSchemaVersion;
+  msg_.command_id = value_.command_id;
+  msg_.kind = command_to_wire(value_.kind);
+  msg_.argument = wire_str(value_.argument);
+}
+
+Result<CommandMessage> from_wire(const ama_wire_Command& m) {
+  if (auto p = schema_problem(m.schema_version); !p.empty()) return Failure{"command in " + p};
+  CommandMessage v;
+  v.vehicle_id = from_wire_str(m.vehicle_id);
+  v.command_id = m.command_id;
+  const auto k = command_from_wire(m.kind);
+  if (!k) return Failure{"unknown command kind " + std::to_string(as_int(m.kind))};
+  v.kind = *k;
+  v.argument = from_wire_str(m.argument);
+  return v;
 }
 
 }  // namespace ama::wire

@@ -92,7 +92,7 @@ TEST_F(Signing, SignedControllerPackageVerifiesAndAnyChangeBreaksIt) {
 }
 
 TEST_F(Signing, ModuleAndCommandPayloadsCoverTheirFields) {
-  wire::ModuleContent mc{"cam", "red_detector", R"({"threshold":0.5})", {1, 2, 3}};
+  ama::ModuleContent mc{"cam", "red_detector", R"({"threshold":0.5})", {1, 2, 3}};
   wire::OutgoingModulePackage pkg(mc, "uav1", 7);
   ama_wire_ModulePackage m = pkg.message();
   wire::SignatureStorage s;

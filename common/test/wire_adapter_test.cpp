@@ -106,5 +106,99 @@ TEST(WireAdapter, ModulePackageRoundTripAndChecks) {
   EXPECT_NE(r.reason().find("no module id"), std::string::npos) << r.reason();
 }
 
+// Every topic besides the packages: one value type, one conversion each way, the same value back.
+TEST(WireAdapter, StatusEventTelemetryAcksAndCommandsRoundTrip) {
+  VehicleStatus st{"uav1", 12.5, VehicleMode::updating, "Patrol@1", "sha256:ab", 7, "Upd@2",
+                   UpdatePhase::old_stopped, {"camera", "motion"}, "", 99};
+  const OutgoingStatus out_st(st);
+  auto in_st = from_wire(out_st.message());
+  ASSERT_TRUE(in_st.ok()) << in_st.reason();
+  EXPECT_EQ(in_st.value(), st);
+
+  VehicleEvent ev{"uav1", 41, 3.25, "Patrol@1", 2, 3, "arrived[2]", false, {1.0, 2.0, 10.0}};
+  const OutgoingEvent out_ev(ev);
+  auto in_ev = from_wire(out_ev.message());
+  ASSERT_TRUE(in_ev.ok()) << in_ev.reason();
+  EXPECT_EQ(in_ev.value(), ev);
+
+  VehicleTelemetry t{"uav1", 4.0, {1, 2, 3}, {0.5, 0, -0.1}, {0.7, 0, 0, 0.7}, 81.0, 15.9, "guided", true, false};
+  const OutgoingTelemetry out_t(t);
+  auto in_t = from_wire(out_t.message());
+  ASSERT_TRUE(in_t.ok()) << in_t.reason();
+  EXPECT_EQ(in_t.value(), t);
+
+  PackageAnswer a{"uav1", 1234, "Upd@2", "sha256:cd", AckResult::accepted, "", "old state 3 -> f = 3", 3, 5};
+  const OutgoingPackageAck out_a(a);
+  auto in_a = from_wire(out_a.message());
+  ASSERT_TRUE(in_a.ok()) << in_a.reason();
+  EXPECT_EQ(in_a.value(), a);
+
+  CommandAnswer ca{"uav1", 77, AckResult::rejected, "START refused in the air"};
+  const OutgoingCommandAck out_ca(ca);
+  auto in_ca = from_wire(out_ca.message());
+  ASSERT_TRUE(in_ca.ok()) << in_ca.reason();
+  EXPECT_EQ(in_ca.value(), ca);
+
+  for (auto kind : {OperatorCommand::start, OperatorCommand::abort, OperatorCommand::hold, OperatorCommand::land,
+                    OperatorCommand::rtl, OperatorCommand::resume}) {
+    CommandMessage c{"uav1", 5, kind, "why"};
+    OutgoingCommand out_c(c);
+    auto in_c = from_wire(out_c.message());
+    ASSERT_TRUE(in_c.ok()) << in_c.reason();
+    EXPECT_EQ(in_c.value(), c);
+    EXPECT_EQ(operator_command_from_string(to_string(kind)), kind);
+  }
+}
+
+// Another schema version or an enumerator outside the IDL's is refused with what it was, on
+// every topic: never read as some default.
+TEST(WireAdapter, EveryTopicChecksSchemaVersionAndEnumerators) {
+  const OutgoingStatus st(VehicleStatus{});
+  auto m = st.message();
+  m.schema_version = kSchemaVersion + 1;
+  auto r = from_wire(m);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.reason(), "status in schema version " + std::to_string(kSchemaVersion + 1) + " (this side speaks " +
+                            std::to_string(kSchemaVersion) + ")");
+  m.schema_version = kSchemaVersion;
+  m.mode = static_cast<ama_wire_OnboardMode>(17);
+  EXPECT_FALSE(from_wire(m).ok());
+  m = st.message();
+  m.update_phase = static_cast<ama_wire_UpdatePhase>(9);
+  EXPECT_FALSE(from_wire(m).ok());
+
+  const OutgoingEvent ev(VehicleEvent{});
+  auto e = ev.message();
+  e.schema_version = 0;
+  EXPECT_NE(from_wire(e).reason().find("event in schema version 0"), std::string::npos);
+  const OutgoingTelemetry te(VehicleTelemetry{});
+  auto t = te.message();
+  t.schema_version = 0;
+  EXPECT_NE(from_wire(t).reason().find("telemetry in schema version 0"), std::string::npos);
+  const OutgoingPackageAck pa(PackageAnswer{});
+  auto a = pa.message();
+  a.result = static_cast<ama_wire_AckResult>(40);
+  EXPECT_NE(from_wire(a).reason().find("unknown result 40"), std::string::npos);
+  a = pa.message();
+  a.schema_version = 2;
+  EXPECT_NE(from_wire(a).reason().find("package ack in schema version 2"), std::string::npos);
+  const OutgoingCommandAck ca(CommandAnswer{});
+  auto c = ca.message();
+  c.schema_version = 2;
+  EXPECT_NE(from_wire(c).reason().find("command ack in schema version 2"), std::string::npos);
+  OutgoingCommand oc(CommandMessage{});
+  auto k = oc.message();
+  k.kind = static_cast<ama_wire_CommandKind>(6);
+  EXPECT_EQ(from_wire(k).reason(), "unknown command kind 6");
+}
+
+TEST(WireAdapter, UpdatePhasesOfOlderFlightRecordsAreRead) {
+  EXPECT_EQ(update_phase_from_string("old_stopped"), UpdatePhase::old_stopped);
+  EXPECT_EQ(update_phase_from_string("stopped_old"), UpdatePhase::old_stopped);
+  EXPECT_EQ(update_phase_from_string("started_new"), UpdatePhase::new_started);
+  EXPECT_EQ(update_phase_from_string("new_started"), UpdatePhase::new_started);
+  EXPECT_EQ(update_phase_from_string("later"), std::nullopt);
+}
+
 }  // namespace
 }  // namespace ama::wire

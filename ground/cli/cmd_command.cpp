@@ -13,7 +13,7 @@ int run_command(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv, ama::with_station_options({"--vehicle", "--timeout", "--domain", "--argument"}),
                       {"--unsigned"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one command KIND");
-  const auto kind = ama::station::command_kind_from_string(args.positionals()[0]);
+  const auto kind = ama::operator_command_from_string(args.positionals()[0]);
   if (!kind)
     throw ama::cli::UsageError("unknown command '" + args.positionals()[0] +
                                "' (start, abort, hold, land, rtl or resume)");

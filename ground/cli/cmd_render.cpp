@@ -2,6 +2,7 @@
 // vehicle's flight record (written by ama-onboard at exit), after the fact.
 #include <iostream>
 
+#include "ama/common/vehicle_messages.hpp"
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
@@ -34,10 +35,16 @@ std::string phase_mark(const std::string& kind, const std::string& label) {
   if (kind == "hot_swap") return "hot-swap";
   if (kind == "fallback") return "fallback";
   if (kind != "phase") return {};
-  if (label == "stopped_old") return "stopOldSpec";
-  if (label == "reconfigured") return "reconfigure";
-  if (label == "started_new") return "startNewSpec";
-  return {};
+  switch (ama::update_phase_from_string(label).value_or(ama::UpdatePhase::none)) {
+    case ama::UpdatePhase::old_stopped:
+      return "stopOldSpec";
+    case ama::UpdatePhase::reconfigured:
+      return "reconfigure";
+    case ama::UpdatePhase::new_started:
+      return "startNewSpec";
+    default:
+      return {};
+  }
 }
 
 /// A record as it went (flight-N.jsonl: a header line, then one {"log": ...} or {"trajectory": ...}
@@ -113,7 +120,7 @@ int run_render(const std::vector<std::string>& argv) {
       const std::string kind = e.at("kind").string();
       const std::string label = e.at("label").string();
       if (kind == "hot_swap") segment = PathSegment::update;
-      if (kind == "phase" && label == "started_new") segment = PathSegment::new_mission;
+      if (kind == "phase" && ama::update_phase_from_string(label) == ama::UpdatePhase::new_started) segment = PathSegment::new_mission;
       if (kind == "fallback") segment = PathSegment::fallback;
       if (kind == "deployed") segment = PathSegment::old_mission;
       std::string mark = phase_mark(kind, label);

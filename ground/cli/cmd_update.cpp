@@ -62,7 +62,7 @@ int run_update(const std::vector<std::string>& argv) {
     std::cout << "vehicle " << vehicle << " runs no controller; deploy one first\n";
     return 3;
   }
-  std::cerr << vehicle << " runs " << status->controller_id << " (" << ama::station::to_string(status->mode)
+  std::cerr << vehicle << " runs " << status->controller_id << " (" << ama::to_string(status->mode)
             << ", state " << status->controller_state << ")\n";
   auto running = cache.load(status->controller_id, status->controller_hash);
   if (!running) {

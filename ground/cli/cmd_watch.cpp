@@ -57,29 +57,29 @@ int run_watch(const std::vector<std::string>& argv) {
   const auto started = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
   ama::viewer::PathSegment segment = ama::viewer::PathSegment::old_mission;
-  std::optional<ama::station::VehicleStatus> last;
+  std::optional<ama::VehicleStatus> last;
   double next_position = 0.0;
   bool done = false;
   ama::station::VehicleMonitor::Handlers h;
   bool heard = false;
-  h.on_status = [&](const ama::station::VehicleStatus& s) {
+  h.on_status = [&](const ama::VehicleStatus& s) {
     heard = true;
-    if (s.mode == ama::station::OnboardMode::fallback) segment = ama::viewer::PathSegment::fallback;
-    if (s.mode == ama::station::OnboardMode::done) done = true;
+    if (s.mode == ama::VehicleMode::fallback) segment = ama::viewer::PathSegment::fallback;
+    if (s.mode == ama::VehicleMode::done) done = true;
     const bool changed = !last || last->mode != s.mode || last->controller_id != s.controller_id ||
                          last->update_phase != s.update_phase || last->bound_modules != s.bound_modules ||
                          last->last_error != s.last_error || last->update_id != s.update_id;
     if (changed) {
       std::printf("%9.2f status   %s controller %s state %u update %s phase %s modules [%s]%s%s\n", s.time,
-                  ama::station::to_string(s.mode), s.controller_id.empty() ? "-" : s.controller_id.c_str(),
+                  ama::to_string(s.mode), s.controller_id.empty() ? "-" : s.controller_id.c_str(),
                   s.controller_state, s.update_id.empty() ? "-" : s.update_id.c_str(),
-                  ama::station::to_string(s.update_phase), join(s.bound_modules).c_str(),
+                  ama::to_string(s.update_phase), join(s.bound_modules).c_str(),
                   s.last_error.empty() ? "" : " error: ", s.last_error.c_str());
       std::fflush(stdout);
     }
     last = s;
   };
-  h.on_event = [&](const ama::station::VehicleEvent& e) {
+  h.on_event = [&](const ama::VehicleEvent& e) {
     heard = true;
     if (e.action == "beginUpdate") segment = ama::viewer::PathSegment::update;
     if (e.action == "startNewSpec") segment = ama::viewer::PathSegment::new_mission;
@@ -102,7 +102,12 @@ int run_watch(const std::vector<std::string>& argv) {
     std::printf("          new log  (the onboard process restarted; its events are numbered from #0)\n");
     std::fflush(stdout);
   };
-  h.on_telemetry = [&](const ama::station::VehicleTelemetry& t) {
+  h.on_unreadable = [&](const std::string& problem) {
+    heard = true;
+    std::printf("          unreadable %s\n", problem.c_str());
+    std::fflush(stdout);
+  };
+  h.on_telemetry = [&](const ama::VehicleTelemetry& t) {
     heard = true;
     if (png) plot.path.push_back({t.position[0], t.position[1], segment});
     if (args.flag("--quiet-position") || t.time < next_position) return;

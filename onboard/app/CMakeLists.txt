@@ -2,7 +2,7 @@
 # handling); ama-onboard adds the DDS side and the vehicle links (in-process simulator, DDS client).
 add_library(ama_onboard_core STATIC onboard_core.cpp)
 target_include_directories(ama_onboard_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ama_onboard_core PUBLIC ama_onboard_runtime ama_onboard_vision ama_onboard_store ama_dds ama_common
+target_link_libraries(ama_onboard_core PUBLIC ama_onboard_runtime ama_onboard_vision ama_onboard_store ama_common
   PRIVATE ama_warnings)
 
 # ama_onboard_guard: who may change what the vehicle flies (signatures, sequence numbers, rate limits).

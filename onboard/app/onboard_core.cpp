@@ -11,24 +11,6 @@
 
 namespace ama::onboard {
 
-const char* to_string(CoreMode m) {
-  switch (m) {
-    case CoreMode::idle:
-      return "idle";
-    case CoreMode::launching:
-      return "launching";
-    case CoreMode::running:
-      return "running";
-    case CoreMode::updating:
-      return "updating";
-    case CoreMode::fallback:
-      return "fallback";
-    case CoreMode::done:
-      return "done";
-  }
-  return "?";
-}
-
 /// The vehicle link as the runtime sees it, plus the launch: arm and take off with command ids of
 /// their own, whose notifications the runtime never sees.
 class OnboardCore::LaunchLink final : public vehicle::VehicleLink {
@@ -330,7 +312,7 @@ Reply OnboardCore::update(ControllerUpdate update) {
   return r;
 }
 
-Reply OnboardCore::store_module(const wire::ModuleContent& module) {
+Reply OnboardCore::store_module(const ama::ModuleContent& module) {
   ModulePackage p;
   p.id = module.module_id;
   p.kind = module.kind;
@@ -462,17 +444,17 @@ CoreStatus OnboardCore::status() const {
   CoreStatus s;
   s.time = r.time;
   if (pending_launch_) {
-    s.mode = CoreMode::launching;
+    s.mode = VehicleMode::launching;
   } else if (!r.deployed) {
-    s.mode = CoreMode::idle;
+    s.mode = VehicleMode::idle;
   } else if (r.finished) {
-    s.mode = CoreMode::done;
+    s.mode = VehicleMode::done;
   } else if (r.fallback) {
-    s.mode = CoreMode::fallback;
+    s.mode = VehicleMode::fallback;
   } else if (r.update && !r.update->complete()) {
-    s.mode = CoreMode::updating;
+    s.mode = VehicleMode::updating;
   } else {
-    s.mode = CoreMode::running;
+    s.mode = VehicleMode::running;
   }
   if (r.deployed && !pending_launch_) {
     s.controller_id = runtime_->enactor()->controller().id().value;
@@ -485,9 +467,9 @@ CoreStatus OnboardCore::status() const {
   }
   if (r.update) {
     s.update_id = r.update->update_id;
-    s.update_phase = r.update->started_new    ? UpdatePhase::started_new
+    s.update_phase = r.update->new_started    ? UpdatePhase::new_started
                      : r.update->reconfigured ? UpdatePhase::reconfigured
-                     : r.update->stopped_old  ? UpdatePhase::stopped_old
+                     : r.update->old_stopped  ? UpdatePhase::old_stopped
                                               : UpdatePhase::hot_swapped;
   }
   s.bound_modules = r.bound_modules;

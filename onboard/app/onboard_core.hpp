@@ -17,7 +17,7 @@
 #include "ama/onboard/controller_store.hpp"
 #include "ama/onboard/lockstep_runtime.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
-#include "ama/wire/adapter.hpp"
+#include "ama/common/vehicle_messages.hpp"
 
 namespace ama::onboard {
 
@@ -32,14 +32,11 @@ struct Reply {
   static Reply refused(std::string reason) { return {false, std::move(reason), {}, 0, 0}; }
 };
 
-enum class CoreMode : std::uint8_t { idle, launching, running, updating, fallback, done };
-[[nodiscard]] const char* to_string(CoreMode m);
 
-enum class OperatorCommand : std::uint8_t { start, abort, hold, land, rtl, resume };
 
 struct CoreStatus {
   double time = 0.0;  ///< [s] vehicle time
-  CoreMode mode = CoreMode::idle;
+  VehicleMode mode = VehicleMode::idle;
   std::string controller_id;  ///< running controller, else the stored one
   std::string controller_hash;
   StateId state = 0;
@@ -82,7 +79,7 @@ class OnboardCore {
   /// running controller.
   Reply update(ControllerUpdate update);
   /// A module package: checked (kind known, parameters valid), stored durably, acked.
-  Reply store_module(const wire::ModuleContent& module);
+  Reply store_module(const ama::ModuleContent& module);
   /// START starts the stored controller (after a launch when needed) and, as soon as it runs,
   /// hot-swaps the stored updates in order from its initial state: the mission in force resumes.
   Reply command(OperatorCommand command, const std::string& argument = {});

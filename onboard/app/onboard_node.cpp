@@ -38,38 +38,6 @@ std::string answerable(const char* raw) {
   return out;
 }
 
-ama_wire_OnboardMode mode_to_wire(CoreMode m) {
-  switch (m) {
-    case CoreMode::idle:
-      return ama_wire_MODE_IDLE;
-    case CoreMode::launching:
-      return ama_wire_MODE_LAUNCHING;
-    case CoreMode::running:
-      return ama_wire_MODE_RUNNING;
-    case CoreMode::updating:
-      return ama_wire_MODE_UPDATING;
-    case CoreMode::fallback:
-      return ama_wire_MODE_FALLBACK;
-    case CoreMode::done:
-      return ama_wire_MODE_DONE;
-  }
-  return ama_wire_MODE_IDLE;
-}
-
-ama_wire_UpdatePhase phase_to_wire(const std::optional<UpdatePhase>& p) {
-  if (!p) return ama_wire_PHASE_NONE;
-  switch (*p) {
-    case UpdatePhase::hot_swapped:
-      return ama_wire_PHASE_HOT_SWAPPED;
-    case UpdatePhase::stopped_old:
-      return ama_wire_PHASE_OLD_STOPPED;
-    case UpdatePhase::reconfigured:
-      return ama_wire_PHASE_RECONFIGURED;
-    case UpdatePhase::started_new:
-      return ama_wire_PHASE_NEW_STARTED;
-  }
-  return ama_wire_PHASE_NONE;
-}
 }  // namespace
 
 // Every endpoint in the vehicle's own partition; the readers keep each sample until taken (no
@@ -216,41 +184,39 @@ CoreStatus OnboardNode::current_status() const {
 
 void OnboardNode::publish_status() {
   const CoreStatus s = current_status();
-  ama_wire_OnboardStatus st{};
-  st.vehicle_id = wire::wire_str(options_.vehicle_id);
-  st.schema_version = wire::kSchemaVersion;
+  VehicleStatus st;
+  st.vehicle_id = options_.vehicle_id;
   st.time = s.time;
-  st.mode = mode_to_wire(s.mode);
-  st.controller_id = wire::wire_str(s.controller_id);
-  st.controller_hash = wire::wire_str(s.controller_hash);
+  st.mode = s.mode;
+  st.controller_id = s.controller_id;
+  st.controller_hash = s.controller_hash;
   st.controller_state = s.state;
-  st.update_id = wire::wire_str(s.update_id);
-  st.update_phase = phase_to_wire(s.update_phase);
-  wire::StringSeq bound(s.bound_modules);
-  st.bound_modules = bound.seq();
-  const std::string error = !last_error_.empty() ? last_error_ : s.last_error;
-  st.last_error = wire::wire_str(error);
+  st.update_id = s.update_id;
+  st.update_phase = s.update_phase.value_or(UpdatePhase::none);
+  st.bound_modules = s.bound_modules;
+  st.last_error = !last_error_.empty() ? last_error_ : s.last_error;
   {
     const std::lock_guard lock(guard_mutex_);
     st.last_sequence = guard_.last_sequence();
   }
-  dds_->status_writer.write(st);
+  const wire::OutgoingStatus out(std::move(st));
+  dds_->status_writer.write(out.message());
   last_published_ = s;
 }
 
 void OnboardNode::send_ack(std::uint64_t seq, const std::string& id, const std::string& hash, const Reply& r) {
-  ama_wire_PackageAck ack{};
-  ack.vehicle_id = wire::wire_str(options_.vehicle_id);
-  ack.schema_version = wire::kSchemaVersion;
-  ack.sequence_number = seq;
-  ack.package_id = wire::wire_str(id);
-  ack.package_hash = wire::wire_str(hash);
-  ack.result = r.accepted ? ama_wire_ACK_ACCEPTED : ama_wire_ACK_REJECTED;
-  ack.reason = wire::wire_str(r.reason);
-  ack.detail = wire::wire_str(r.detail);
-  ack.swap_old_state = r.swap_old_state;
-  ack.swap_new_state = r.swap_new_state;
-  dds_->ack_writer.write(ack);
+  PackageAnswer a;
+  a.vehicle_id = options_.vehicle_id;
+  a.sequence_number = seq;
+  a.package_id = id;
+  a.package_hash = hash;
+  a.result = r.accepted ? AckResult::accepted : AckResult::rejected;
+  a.reason = r.reason;
+  a.detail = r.detail;
+  a.swap_old_state = r.swap_old_state;
+  a.swap_new_state = r.swap_new_state;
+  const wire::OutgoingPackageAck out(std::move(a));
+  dds_->ack_writer.write(out.message());
 }
 
 // The intake thread checks (signature, sequence number) and decodes each package; the flight
@@ -339,7 +305,7 @@ OnboardNode::Applied OnboardNode::intake_module(const ama_wire_ModulePackage& m)
     if (!*received) {
       reply = Reply::refused(received->reason());
     } else {
-      hash = wire::module_content_hash(received->value().module);
+      hash = ama::module_content_hash(received->value().module);
       reply = core_ ? core_->store_module(received->value().module)
                     : Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
     }
@@ -365,34 +331,12 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
     send_command_ack(m.command_id, reply);
     return;
   }
-  if (m.schema_version != wire::kSchemaVersion) {
-    reply = Reply::refused("unknown schema version " + std::to_string(m.schema_version));
+  if (auto command = wire::from_wire(m); !command) {
+    reply = Reply::refused(command.reason());
   } else if (!core_) {
     reply = Reply::refused("no vehicle attached");
   } else {
-    std::optional<OperatorCommand> c;
-    switch (m.kind) {
-      case ama_wire_CMD_START:
-        c = OperatorCommand::start;
-        break;
-      case ama_wire_CMD_ABORT:
-        c = OperatorCommand::abort;
-        break;
-      case ama_wire_CMD_HOLD:
-        c = OperatorCommand::hold;
-        break;
-      case ama_wire_CMD_LAND:
-        c = OperatorCommand::land;
-        break;
-      case ama_wire_CMD_RTL:
-        c = OperatorCommand::rtl;
-        break;
-      case ama_wire_CMD_RESUME:
-        c = OperatorCommand::resume;
-        break;
-    }
-    reply = c ? core_->command(*c, wire::from_wire_str(m.argument))
-              : Reply::refused("unknown command kind " + std::to_string(static_cast<int>(m.kind)));
+    reply = core_->command(command.value().kind, command.value().argument);
   }
   last_command_id_ = m.command_id;
   last_command_ack_ = reply;
@@ -402,14 +346,10 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
 }
 
 void OnboardNode::send_command_ack(std::uint64_t id, const Reply& reply) {
-  ama_wire_CommandAck ack{};
-  ack.vehicle_id = wire::wire_str(options_.vehicle_id);
-  ack.schema_version = wire::kSchemaVersion;
-  ack.command_id = id;
-  ack.result = reply.accepted ? ama_wire_ACK_ACCEPTED : ama_wire_ACK_REJECTED;
-  const std::string text = reply.accepted ? reply.detail : reply.reason;
-  ack.reason = wire::wire_str(text);
-  dds_->command_ack_writer.write(ack);
+  const wire::OutgoingCommandAck out(CommandAnswer{options_.vehicle_id, id,
+                                                  reply.accepted ? AckResult::accepted : AckResult::rejected,
+                                                  reply.accepted ? reply.detail : reply.reason});
+  dds_->command_ack_writer.write(out.message());
 }
 
 
@@ -516,18 +456,18 @@ void OnboardNode::publish_events() {
       controllable = true;
     else if (e.kind != LogKind::event && e.kind != LogKind::hot_swap)
       continue;
-    ama_wire_DiscreteEvent ev{};
-    ev.vehicle_id = wire::wire_str(options_.vehicle_id);
-    ev.schema_version = wire::kSchemaVersion;
-    ev.event_number = event_number_++;
+    VehicleEvent ev;
+    ev.vehicle_id = options_.vehicle_id;
+    ev.number = event_number_++;
     ev.time = e.time;
-    ev.controller_id = wire::wire_str(e.controller_id);
+    ev.controller_id = e.controller_id;
     ev.state_before = e.state_before;
     ev.state_after = e.state_after;
-    ev.action = wire::wire_str(e.label);
+    ev.action = e.label;
     ev.controllable = controllable;
-    for (int i = 0; i < 3; ++i) ev.position[i] = e.position[static_cast<std::size_t>(i)];
-    dds_->event_writer.write(ev);
+    for (std::size_t i = 0; i < 3; ++i) ev.position[i] = e.position[i];
+    const wire::OutgoingEvent out(std::move(ev));
+    dds_->event_writer.write(out.message());
   }
 }
 
@@ -535,22 +475,19 @@ void OnboardNode::publish_telemetry() {
   const auto s = core_->vehicle_state();
   if (s.time + 1e-9 < next_telemetry_) return;
   next_telemetry_ = s.time + 0.1;
-  ama_wire_Telemetry t{};
-  t.vehicle_id = wire::wire_str(options_.vehicle_id);
-  t.schema_version = wire::kSchemaVersion;
+  VehicleTelemetry t;
+  t.vehicle_id = options_.vehicle_id;
   t.time = s.time;
-  for (std::size_t i = 0; i < 3; ++i) {
-    t.position[i] = s.position[i];
-    t.velocity[i] = s.velocity[i];
-  }
-  for (std::size_t i = 0; i < 4; ++i) t.attitude[i] = s.attitude[i];
+  t.position = s.position;
+  t.velocity = s.velocity;
+  t.attitude = s.attitude;
   t.battery_pct = s.battery_pct;
   t.battery_voltage = s.battery_voltage;
-  const std::string mode = vehicle::to_string(s.mode);
-  t.flight_mode = wire::wire_str(mode);
+  t.flight_mode = vehicle::to_string(s.mode);
   t.armed = s.armed;
   t.landed = s.landed;
-  dds_->telemetry_writer.write(t);
+  const wire::OutgoingTelemetry out(std::move(t));
+  dds_->telemetry_writer.write(out.message());
 }
 
 void OnboardNode::track_ground_link() {

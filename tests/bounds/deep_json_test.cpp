@@ -91,7 +91,7 @@ TEST(DeepJson, OnboardCoreRefusesDeepModuleParametersAndKeepsRunning) {
   ama::sim::SimVehicleLink link(simulation, v);
   {
     ama::onboard::OnboardCore core(link, dir);
-    ama::wire::ModuleContent m;
+    ama::ModuleContent m;
     m.module_id = "deep";
     m.kind = "grid_motion";
     m.parameters_json = deep_in("cells");

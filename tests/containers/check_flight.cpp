@@ -4,7 +4,7 @@
 //
 // The mission in force follows the record's log: a deployed controller's mission (mission.no_fly)
 // from "deployed" on; the transition's (update.transition_no_fly) from the update's phase
-// "stopped_old"; the new mission's (update.no_fly) from "started_new". Every trajectory sample and
+// "old_stopped"; the new mission's (update.no_fly) from "new_started". Every trajectory sample and
 // every logged position is classified into its grid cell.
 //
 // usage: ama_test_check_flight MISSION.json FLIGHT.json [--updates N]
@@ -109,8 +109,8 @@ int main(int argc, char** argv) {
     const std::string label = e.at("label");
     const double t = e.at("time");
     if (kind == "deployed") timeline.emplace_back(t, InForce::old_mission);
-    if (kind == "phase" && label == "stopped_old") timeline.emplace_back(t, InForce::transition);
-    if (kind == "phase" && label == "started_new") {
+    if (kind == "phase" && label == "old_stopped") timeline.emplace_back(t, InForce::transition);
+    if (kind == "phase" && label == "new_started") {
       timeline.emplace_back(t, InForce::new_mission);
       ++updates_started;
       last_start_new = t;

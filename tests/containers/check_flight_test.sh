@@ -27,8 +27,8 @@ expect() {  # expect NAME EXIT TEXT
     failed=$((failed + 1)); echo "FAIL: $1: exit $rc, expected $2 with '$3':"; echo "$out"; fi
 }
 deployed="$(entry 0 deployed Patrol 15,15)"
-stopped="$(entry 5 phase stopped_old 115,15)"
-started="$(entry 6 phase started_new 115,15)"
+stopped="$(entry 5 phase old_stopped 115,15)"
+started="$(entry 6 phase new_started 115,15)"
 at_c="$(entry 7 event 'arrived[24]' 115,15)"
 at_d="$(entry 9 event 'arrived[144]' 15,115)"
 # (5, 75) is cell 91 of NoF2: allowed under the old mission, forbidden in the transition and the new one.

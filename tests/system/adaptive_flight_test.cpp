@@ -76,9 +76,9 @@ class AdaptiveFlight : public ::testing::Test {
   }
   /// Waits until the vehicle's status satisfies `pred`.
   template <class P>
-  std::optional<station::VehicleStatus> wait_status(station::Station& s, P&& pred, std::chrono::seconds timeout) {
+  std::optional<ama::VehicleStatus> wait_status(station::Station& s, P&& pred, std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    std::optional<station::VehicleStatus> last;
+    std::optional<ama::VehicleStatus> last;
     while (std::chrono::steady_clock::now() < deadline) {
       if (auto st = s.status("uav1", 500ms)) {
         last = st;
@@ -107,8 +107,8 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   // It flies the old patrol: the state changes, the mode is RUNNING with the old controller.
   auto first = wait_status(
       s,
-      [&](const station::VehicleStatus& st) {
-        return st.mode == station::OnboardMode::running && st.controller_id == old_id && st.controller_state != 0;
+      [&](const ama::VehicleStatus& st) {
+        return st.mode == ama::VehicleMode::running && st.controller_id == old_id && st.controller_state != 0;
       },
       60s);
   ASSERT_TRUE(first.has_value()) << onboard->output();
@@ -127,9 +127,9 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
     EXPECT_EQ(r.result, station::UploadResult::rejected);
     EXPECT_NE(r.reason.find("wrong_controller_id"), std::string::npos) << r.reason;
     auto after = wait_status(
-        s, [&](const station::VehicleStatus& st) { return st.time > first->time + 5.0; }, 60s);
+        s, [&](const ama::VehicleStatus& st) { return st.time > first->time + 5.0; }, 60s);
     ASSERT_TRUE(after.has_value());
-    EXPECT_EQ(after->mode, station::OnboardMode::running);
+    EXPECT_EQ(after->mode, ama::VehicleMode::running);
     EXPECT_EQ(after->controller_id, old_id);
   }
 
@@ -145,8 +145,8 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   // It completes the update and flies the new patrol with the camera bound.
   auto adapted = wait_status(
       s,
-      [&](const station::VehicleStatus& st) {
-        return st.update_phase == station::UpdatePhase::new_started && st.mode == station::OnboardMode::running;
+      [&](const ama::VehicleStatus& st) {
+        return st.update_phase == ama::UpdatePhase::new_started && st.mode == ama::VehicleMode::running;
       },
       120s);
   ASSERT_TRUE(adapted.has_value()) << onboard->output();
@@ -163,10 +163,10 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   for (const char* c : {"arrived[0]", "arrived[2]", "arrived[4]"}) EXPECT_EQ(mine.find(c), std::string::npos) << wout;
 
   // Operator abort: fallback, then on the ground at home.
-  const auto a = s.command(station::CommandKind::abort, "uav1", 30s);
+  const auto a = s.command(ama::OperatorCommand::abort, "uav1", 30s);
   EXPECT_EQ(a.result, station::UploadResult::accepted) << a.reason;
   auto landed = wait_status(
-      s, [](const station::VehicleStatus& st) { return st.mode == station::OnboardMode::done; }, 120s);
+      s, [](const ama::VehicleStatus& st) { return st.mode == ama::VehicleMode::done; }, 120s);
   ASSERT_TRUE(landed.has_value()) << onboard->output();
 
   EXPECT_EQ(onboard->terminate(), 0);
@@ -227,8 +227,8 @@ TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
   // Flying the mission (launched, the controller past its initial state).
   ASSERT_TRUE(wait_status(
                   s,
-                  [](const station::VehicleStatus& st) {
-                    return st.mode == station::OnboardMode::running && st.controller_id.rfind("Patrol@", 0) == 0 &&
+                  [](const ama::VehicleStatus& st) {
+                    return st.mode == ama::VehicleMode::running && st.controller_id.rfind("Patrol@", 0) == 0 &&
                            st.controller_state != 0;
                   },
                   60s)
@@ -248,9 +248,9 @@ TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
     EXPECT_EQ(running.rfind(update, 0), 0u) << running;
     auto done = wait_status(
         s,
-        [&](const station::VehicleStatus& st) {
-          return st.controller_id == running && st.update_phase == station::UpdatePhase::new_started &&
-                 st.mode == station::OnboardMode::running;
+        [&](const ama::VehicleStatus& st) {
+          return st.controller_id == running && st.update_phase == ama::UpdatePhase::new_started &&
+                 st.mode == ama::VehicleMode::running;
         },
         120s);
     ASSERT_TRUE(done.has_value()) << update << ": " << onboard->output();
@@ -273,7 +273,7 @@ TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
   {
     station::Station s(domain_, key_);
     auto st = wait_status(
-        s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 60s);
+        s, [](const ama::VehicleStatus& v) { return v.mode == ama::VehicleMode::running; }, 60s);
     ASSERT_TRUE(st.has_value());
     seen_time = st->time;
   }
@@ -305,9 +305,9 @@ TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
   // The ground is back: status resumes, newer than what was seen before, still flying the mission.
   station::Station again(domain_, key_);
   auto resumed = wait_status(
-      again, [&](const station::VehicleStatus& v) { return v.time > seen_time; }, 60s);
+      again, [&](const ama::VehicleStatus& v) { return v.time > seen_time; }, 60s);
   ASSERT_TRUE(resumed.has_value()) << onboard->output();
-  EXPECT_EQ(resumed->mode, station::OnboardMode::running);
+  EXPECT_EQ(resumed->mode, ama::VehicleMode::running);
   const auto back_deadline = std::chrono::steady_clock::now() + 30s;
   while (onboard->output().find("ground link back", lost) == std::string::npos &&
          std::chrono::steady_clock::now() < back_deadline)
@@ -333,7 +333,7 @@ TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   ASSERT_TRUE(onboard.wait_for_output("arrived[4]", 120s)) << onboard.output();
   station::Station s(domain_, key_);
   auto st = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 30s);
+      s, [](const ama::VehicleStatus& v) { return v.mode == ama::VehicleMode::running; }, 30s);
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(st->bound_modules, std::vector<std::string>{"motion"});
   EXPECT_EQ(onboard.terminate(), 0);
@@ -354,7 +354,7 @@ TEST_F(AdaptiveFlight, ASupervisedOnboardKilledIsRestartedAndResumesTheStoredMis
   ASSERT_EQ(urc, 0) << uout;
   station::Station s(domain_, key_);
   const auto adapted = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.update_phase == station::UpdatePhase::new_started; }, 120s);
+      s, [](const ama::VehicleStatus& v) { return v.update_phase == ama::UpdatePhase::new_started; }, 120s);
   ASSERT_TRUE(adapted.has_value()) << onboard->output();
   // The onboard process (the supervisor's child) dies.
   const std::string log = onboard->output();
@@ -369,9 +369,9 @@ TEST_F(AdaptiveFlight, ASupervisedOnboardKilledIsRestartedAndResumesTheStoredMis
   // The mission in force flies again: the update controller, hot-swapped again after the launch.
   const auto resumed = wait_status(
       s,
-      [&](const station::VehicleStatus& v) {
-        return v.controller_id == adapted->controller_id && v.mode == station::OnboardMode::running &&
-               v.update_phase == station::UpdatePhase::new_started && v.time < adapted->time;
+      [&](const ama::VehicleStatus& v) {
+        return v.controller_id == adapted->controller_id && v.mode == ama::VehicleMode::running &&
+               v.update_phase == ama::UpdatePhase::new_started && v.time < adapted->time;
       },
       120s);
   ASSERT_TRUE(resumed.has_value()) << onboard->output();
@@ -429,7 +429,7 @@ TEST_F(AdaptiveFlight, DeployOntoAFlyingVehicleIsRefusedAndReplaceLandsFirst) {
   ASSERT_EQ(rc, 0) << out;
   station::Station s(domain_, key_);
   auto flying = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running && v.time > 10.0; }, 60s);
+      s, [](const ama::VehicleStatus& v) { return v.mode == ama::VehicleMode::running && v.time > 10.0; }, 60s);
   ASSERT_TRUE(flying.has_value()) << onboard->output();
   auto [rc2, out2] =
       ground({"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules}, "again");
@@ -438,7 +438,7 @@ TEST_F(AdaptiveFlight, DeployOntoAFlyingVehicleIsRefusedAndReplaceLandsFirst) {
   EXPECT_NE(out2.find("use update, or deploy --replace"), std::string::npos) << out2;
   auto still = s.status("uav1", 5s);
   ASSERT_TRUE(still.has_value());
-  EXPECT_EQ(still->mode, station::OnboardMode::running);
+  EXPECT_EQ(still->mode, ama::VehicleMode::running);
 
   auto [rc3, out3] = ground(
       {"deploy", kModel, "--controller", "OldController", "--vehicle", "uav1", "--modules", kModules, "--replace"},
@@ -446,10 +446,10 @@ TEST_F(AdaptiveFlight, DeployOntoAFlyingVehicleIsRefusedAndReplaceLandsFirst) {
   ASSERT_EQ(rc3, 0) << out3;
   EXPECT_NE(out3.find("handing over to the fallback"), std::string::npos) << out3;
   const auto handing = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.mode != station::OnboardMode::running; }, 60s);
+      s, [](const ama::VehicleStatus& v) { return v.mode != ama::VehicleMode::running; }, 60s);
   ASSERT_TRUE(handing.has_value()) << onboard->output();
   const auto back = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::running; }, 120s);
+      s, [](const ama::VehicleStatus& v) { return v.mode == ama::VehicleMode::running; }, 120s);
   ASSERT_TRUE(back.has_value()) << onboard->output();
   EXPECT_EQ(onboard->terminate(), 0);
   // Between the two runs: the fallback (replaced by ...), on the ground, deployed again.
@@ -489,13 +489,13 @@ TEST_F(AdaptiveFlight, BadModulesUpdatesAndCommandsRejectedWithReasons) {
   const auto upd = s.upload_update(u, "uav1", 30s);
   EXPECT_EQ(upd.result, station::UploadResult::rejected);
   EXPECT_NE(upd.reason.find("no_running_controller"), std::string::npos) << upd.reason;
-  const auto abort = s.command(station::CommandKind::abort, "uav1", 30s);
+  const auto abort = s.command(ama::OperatorCommand::abort, "uav1", 30s);
   EXPECT_EQ(abort.result, station::UploadResult::rejected);
   EXPECT_NE(abort.reason.find("no controller is flying"), std::string::npos) << abort.reason;
-  const auto resume = s.command(station::CommandKind::resume, "uav1", 30s);
+  const auto resume = s.command(ama::OperatorCommand::resume, "uav1", 30s);
   EXPECT_EQ(resume.result, station::UploadResult::rejected);
   auto st = wait_status(
-      s, [](const station::VehicleStatus& v) { return v.mode == station::OnboardMode::idle; }, 30s);
+      s, [](const ama::VehicleStatus& v) { return v.mode == ama::VehicleMode::idle; }, 30s);
   ASSERT_TRUE(st.has_value());
   EXPECT_TRUE(st->controller_id.empty());
   EXPECT_TRUE(onboard->running());
@@ -545,7 +545,7 @@ Controller red_search() {
 void fly_red_search(station::Station& s, const std::vector<std::string>& modules_json) {
   for (const auto& m : modules_json) {
     const auto j = nlohmann::json::parse(m);
-    wire::ModuleContent c;
+    ama::ModuleContent c;
     c.module_id = j.at("id").get<std::string>();
     c.kind = j.at("kind").get<std::string>();
     c.parameters_json = j.at("parameters").dump();

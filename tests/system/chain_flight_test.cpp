@@ -19,7 +19,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::CoreMode;
+using onboard::VehicleMode;
 using onboard::LogKind;
 
 const std::string kMission = AMA_SOURCE_DIR "/tests/system/data/chain_mission.json";
@@ -97,7 +97,7 @@ class ChainFlight : public LockstepFlight {
   [[nodiscard]] int violations() const { return violations_; }
   [[nodiscard]] int outside() const { return outside_; }
   [[nodiscard]] const std::string& first_violation() const { return first_violation_; }
-  /// The phases logged, in order ("hot_swap", "stopped_old", "reconfigured", "started_new").
+  /// The phases logged, in order ("hot_swap", "old_stopped", "reconfigured", "new_started").
   [[nodiscard]] const std::vector<std::string>& phases() const { return phases_; }
 
  protected:
@@ -111,8 +111,8 @@ class ChainFlight : public LockstepFlight {
         arrivals_.clear();
       } else if (e.kind == LogKind::phase) {
         phases_.push_back(e.label);
-        stopped_ = stopped_ || e.label == "stopped_old";
-        if (e.label == "started_new") {
+        stopped_ = stopped_ || e.label == "old_stopped";
+        if (e.label == "new_started") {
           started_ = true;
           arrivals_.clear();
         }
@@ -198,12 +198,12 @@ TEST_P(ChainedHotSwaps, EveryNoFlyZoneInForceKeptAndTheFinalGoalsVisited) {
   ASSERT_EQ(std::count(p.begin(), p.end(), "hot_swap"), 2) << ::testing::PrintToString(p);
   const auto second = std::find(std::next(std::find(p.begin(), p.end(), "hot_swap")), p.end(), "hot_swap");
   for (const auto& [from, to] : {std::pair{p.begin(), second}, std::pair{second, p.end()}})
-    for (const char* phase : {"stopped_old", "reconfigured", "started_new"})
+    for (const char* phase : {"old_stopped", "reconfigured", "new_started"})
       EXPECT_EQ(std::count(from, to, phase), 1) << phase << " in " << ::testing::PrintToString(p);
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
   EXPECT_EQ(f.count(LogKind::update_rejected), 1u);
   const auto st = f.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   EXPECT_EQ(st.controller_id, c.to_left.update_controller.id().value);
   EXPECT_EQ(st.update_id, c.to_left.update_id);
 }

@@ -15,7 +15,7 @@
 namespace ama::test {
 namespace {
 
-using onboard::CoreMode;
+using onboard::VehicleMode;
 using onboard::LogKind;
 
 // Package type -> cell, as the two specifications say.
@@ -94,7 +94,7 @@ class Delivery : public LockstepFlight {
   }
 
   const std::vector<Release>& releases() const { return releases_; }
-  bool started_new() const { return started_new_; }
+  bool new_started() const { return started_new_; }
   int grabs() const { return grabs_; }
   int max_held_new() const { return max_held_new_; }
 
@@ -102,8 +102,8 @@ class Delivery : public LockstepFlight {
   void on_step() override {
     for (; scanned < log().size(); ++scanned) {
       const auto& e = log()[scanned];
-      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
-      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::phase && e.label == "old_stopped") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "new_started") started_new_ = true;
       if (e.kind == LogKind::action && e.label.rfind("go[", 0) == 0) moving_ = true;
       if (e.kind == LogKind::event && e.label.rfind("arrived[", 0) == 0) moving_ = false;
       if (e.kind != LogKind::completed) continue;
@@ -176,7 +176,7 @@ TEST(Example1Flight, OldDeliveriesWithTheGripperLandEachPackageAtItsDestination)
   EXPECT_GE(d.grabs(), 6);
   EXPECT_EQ(d.count(LogKind::fallback), 0u);
   EXPECT_EQ(d.count(LogKind::module_fault), 0u);
-  EXPECT_EQ(d.core().status().mode, CoreMode::running);
+  EXPECT_EQ(d.core().status().mode, VehicleMode::running);
   // grab/release have no completion event in the model: the runtime waited for each.
   EXPECT_EQ(d.count(LogKind::completed), static_cast<std::size_t>(d.grabs()) + d.releases().size());
 }
@@ -215,11 +215,11 @@ TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepe
         << "p" << type;
   }
   const auto st = d.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
-  EXPECT_EQ(d.count(LogKind::phase, "stopped_old"), 1u);
-  EXPECT_EQ(d.count(LogKind::phase, "started_new"), 1u);
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(d.count(LogKind::phase, "old_stopped"), 1u);
+  EXPECT_EQ(d.count(LogKind::phase, "new_started"), 1u);
   EXPECT_EQ(d.count(LogKind::fallback), 0u);
   EXPECT_EQ(d.count(LogKind::module_fault), 0u);
   EXPECT_EQ(st.controller_id, m.updates.at("Upd").update_controller.id().value);
@@ -237,7 +237,7 @@ TEST(Example1Flight, HotSwapsFindTheOldControllerInManyStates) {
     const auto r = d.core().update(m.updates.at("Upd"));
     ASSERT_TRUE(r.accepted) << r.reason;
     swapped_from.insert(r.swap_old_state);
-    ASSERT_TRUE(d.run_until([&] { return d.started_new(); }, 300.0)) << k;
+    ASSERT_TRUE(d.run_until([&] { return d.new_started(); }, 300.0)) << k;
   }
   // The old controller waits in a different state on every leg and every gripper action.
   EXPECT_GE(swapped_from.size(), 6u);

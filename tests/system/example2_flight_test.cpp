@@ -15,7 +15,7 @@
 namespace ama::test {
 namespace {
 
-using onboard::CoreMode;
+using onboard::VehicleMode;
 using onboard::LogKind;
 
 struct Mission : LockstepMission {
@@ -76,7 +76,7 @@ class Flight : public LockstepFlight {
     const auto s = state();
     for (; scanned < log().size(); ++scanned) {
       const auto& e = log()[scanned];
-      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::phase && e.label == "new_started") started_new_ = true;
       if (e.kind == LogKind::reconfigured) {
         reconfigured_ = true;
         reconfigured_in_ = m.old_grid.cell_at(e.position[0], e.position[1]);
@@ -147,9 +147,9 @@ TEST_P(Example2HotSwap, ReconfiguresInASharedCellThenDeliversP4WithTheNewModules
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
   EXPECT_EQ(f.count(LogKind::module_fault), 0u);
   const auto st = f.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
 }
 
 INSTANTIATE_TEST_SUITE_P(TenMoments, Example2HotSwap, ::testing::ValuesIn(moments()));

@@ -24,7 +24,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::CoreMode;
+using onboard::VehicleMode;
 using onboard::LogKind;
 using onboard::OnboardCore;
 
@@ -94,8 +94,8 @@ class Flight {
     const auto& log = core_->runtime().log();
     for (; scanned_ < log.size(); ++scanned_) {
       const auto& e = log[scanned_];
-      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
-      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::phase && e.label == "old_stopped") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "new_started") started_new_ = true;
       if (e.kind == LogKind::event && started_new_ && e.label.rfind("arrived[", 0) == 0)
         ++new_arrivals_[std::stoi(e.label.substr(8))];
     }
@@ -138,7 +138,7 @@ class Flight {
   bool start(const Controller& c) {
     const auto r = core_->deploy(c);
     EXPECT_TRUE(r.accepted) << r.reason;
-    return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
+    return r.accepted && run_until([&] { return core_->status().mode == VehicleMode::running; }, 60.0);
   }
 
   OnboardCore& core() { return *core_; }
@@ -146,7 +146,7 @@ class Flight {
   int violations() const { return violations_; }
   int outside() const { return outside_; }
   const std::string& first_violation() const { return first_violation_; }
-  bool started_new() const { return started_new_; }
+  bool new_started() const { return started_new_; }
   int new_arrivals(int cell) const {
     const auto it = new_arrivals_.find(cell);
     return it == new_arrivals_.end() ? 0 : it->second;
@@ -195,7 +195,7 @@ TEST(Example3Flight, OldPatrolVisitsZeroAndFourAndNeverTheRightColumn) {
   EXPECT_TRUE(arrived.count("arrived[0]") && arrived.count("arrived[4]"));
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
   EXPECT_EQ(f.outside(), 0);
-  EXPECT_EQ(f.core().status().mode, CoreMode::running);
+  EXPECT_EQ(f.core().status().mode, VehicleMode::running);
 }
 
 /// Hot-swap moments [s] after the old controller started: spread over three patrol cycles.
@@ -219,10 +219,10 @@ TEST_P(Example3HotSwap, NeverInAForbiddenCellAndNewPatrolVisitedRepeatedly) {
   ASSERT_TRUE(f.run_until([&] { return f.new_arrivals(3) >= 3 && f.new_arrivals(5) >= 3; }, 240.0))
       << "new patrol: " << f.new_arrivals(3) << " arrivals at 3, " << f.new_arrivals(5) << " at 5";
   const auto st = f.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
-  EXPECT_EQ(f.count(LogKind::phase, "stopped_old"), 1u);
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(f.count(LogKind::phase, "old_stopped"), 1u);
   EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
@@ -272,7 +272,7 @@ TEST(Example3Flight, ReconfigurationBindsTheCameraAtReconfigure) {
   f.run_for(5.0);
   ASSERT_TRUE(f.core().update(m.update).accepted);
   EXPECT_EQ(f.core().status().bound_modules, std::vector<std::string>{"motion"});
-  ASSERT_TRUE(f.run_until([&] { return f.started_new(); }, 120.0));
+  ASSERT_TRUE(f.run_until([&] { return f.new_started(); }, 120.0));
   EXPECT_EQ(f.core().status().bound_modules, (std::vector<std::string>{"camera", "motion"}));
   // The camera was bound at the reconfigure step, and only then.
   const auto& log = f.core().runtime().log();
@@ -306,7 +306,7 @@ TEST(Example3Flight, StaleUpdateRejectedWhileFlyingOn) {
   f.run_for(30.0);
   EXPECT_GT(f.count(LogKind::action), before + 3);
   const auto st = f.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   EXPECT_EQ(st.controller_id, m.old_controller.id().value);
   EXPECT_FALSE(st.update_phase.has_value());
   EXPECT_EQ(f.count(LogKind::update_rejected), 2u);
@@ -347,10 +347,10 @@ TEST(Example3Flight, UnexpectedEventFallsBackAndLandsSafely) {
   station::ModuleSpec battery{"battery", "battery_monitor", nlohmann::json{{"threshold_pct", 99.5}}, {}};
   ASSERT_TRUE(f.core().store_module(station::module_content(battery)).accepted);
   ASSERT_TRUE(f.start(patrol_with_battery_event()));
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::fallback; }, 300.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::fallback; }, 300.0));
   EXPECT_EQ(f.count(LogKind::unexpected_event, "battery_low"), 1u);
   EXPECT_NE(f.core().status().last_error.find("unexpected_event"), std::string::npos) << f.core().status().last_error;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::done; }, 240.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::done; }, 240.0));
   const auto s = f.link().state();
   EXPECT_TRUE(s.landed);
   EXPECT_FALSE(s.armed);
@@ -412,7 +412,7 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
   ASSERT_TRUE(f.core().stored_update().has_value());
   EXPECT_EQ(f.core().stored_update()->update_id, m.update.update_id);
   EXPECT_EQ(*f.core().stored_update(), m.update);
-  EXPECT_EQ(f.core().status().mode, CoreMode::idle);
+  EXPECT_EQ(f.core().status().mode, VehicleMode::idle);
   EXPECT_TRUE(f.link().state().landed);
 
   const auto r = f.core().command(onboard::OperatorCommand::start);
@@ -433,17 +433,17 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
 
   ASSERT_TRUE(f.run_until([&] { return f.new_arrivals(3) >= 2 && f.new_arrivals(5) >= 2; }, 300.0))
       << "new patrol: " << f.new_arrivals(3) << " arrivals at 3, " << f.new_arrivals(5) << " at 5";
-  EXPECT_EQ(f.count(LogKind::phase, "stopped_old"), 1u);
+  EXPECT_EQ(f.count(LogKind::phase, "old_stopped"), 1u);
   EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
-  EXPECT_EQ(f.count(LogKind::phase, "started_new"), 1u);
+  EXPECT_EQ(f.count(LogKind::phase, "new_started"), 1u);
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
   EXPECT_EQ(f.outside(), 0);
   const auto st = f.core().status();
-  EXPECT_EQ(st.mode, CoreMode::running);
+  EXPECT_EQ(st.mode, VehicleMode::running);
   EXPECT_EQ(st.controller_id, m.update.update_controller.id().value);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::started_new);
+  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
   EXPECT_EQ(st.bound_modules, (std::vector<std::string>{"camera", "motion"}));
 }
 
@@ -468,13 +468,13 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   const auto r = f.core().deploy(m.old_controller, true);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_NE(r.detail.find("handing over to the fallback"), std::string::npos) << r.detail;
-  EXPECT_EQ(f.core().status().mode, CoreMode::fallback);
+  EXPECT_EQ(f.core().status().mode, VehicleMode::fallback);
   EXPECT_FALSE(f.core().stored_update().has_value());
   EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
   const auto again = f.core().deploy(m.old_controller);
   EXPECT_FALSE(again.accepted);
   EXPECT_NE(again.reason.find("handing over to"), std::string::npos) << again.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running &&
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running &&
                                        f.core().status().controller_id == m.old_controller.id().value; },
                           200.0));
   // The new start came after the fallback had landed the vehicle at its launch point.
@@ -499,7 +499,7 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   const auto s = f.core().command(onboard::OperatorCommand::start);
   ASSERT_TRUE(s.accepted) << s.reason;
   EXPECT_EQ(s.detail.find("resum"), std::string::npos) << s.detail;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running; }, 60.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running; }, 60.0));
   f.run_for(30.0);
   EXPECT_EQ(f.count(LogKind::hot_swap), 0u);
   EXPECT_EQ(f.core().status().controller_id, m.old_controller.id().value);
@@ -522,7 +522,7 @@ TEST(Example3Flight, LaunchPointOutsideTheStartCellIsRefused) {
                           " starts in cell 3 (module 'motion')"),
             std::string::npos)
       << r.reason;
-  EXPECT_EQ(f.core().status().mode, CoreMode::idle);
+  EXPECT_EQ(f.core().status().mode, VehicleMode::idle);
   EXPECT_FALSE(f.core().stored_controller().has_value());
   for (auto& mod : modules.modules)
     if (mod.kind == "grid_motion") mod.parameters["start_cell"] = 0;
@@ -542,7 +542,7 @@ void expect_update_ignored_and_old_patrol_starts(Flight& f, const std::string& w
   const auto r = f.core().command(onboard::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_EQ(r.detail.find("resum"), std::string::npos) << r.detail;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::running; }, 60.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running; }, 60.0));
   f.run_for(40.0);
   std::set<std::string> arrived;
   for (const auto& e : f.core().runtime().log())
@@ -609,7 +609,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   const auto early = f.core().update(back_to_old_patrol());
   EXPECT_FALSE(early.accepted);
   EXPECT_NE(early.reason.find("update_in_transition"), std::string::npos) << early.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_phase == onboard::UpdatePhase::started_new; }, 120.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_phase == onboard::UpdatePhase::new_started; }, 120.0));
   f.run_for(0.5);
   const auto r2 = f.core().update(back_to_old_patrol());
   ASSERT_TRUE(r2.accepted) << r2.reason;
@@ -624,7 +624,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   ASSERT_TRUE(r.accepted) << r.reason;
   // The second update of the chain is swapped in once the first completed, as in flight.
   ASSERT_TRUE(f.run_until([&] { return f.count(LogKind::hot_swap) == 2u; }, 120.0));
-  EXPECT_EQ(f.count(LogKind::phase, "started_new"), 1u);
+  EXPECT_EQ(f.count(LogKind::phase, "new_started"), 1u);
   EXPECT_EQ(f.count(LogKind::update_rejected), 0u);
   EXPECT_TRUE(f.core().status().last_error.empty()) << f.core().status().last_error;
   const auto st = f.core().status();

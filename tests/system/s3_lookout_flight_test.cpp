@@ -56,8 +56,8 @@ class Lookout : public LockstepFlight {
     for (; scanned < log().size(); ++scanned) {
       const auto& e = log()[scanned];
       if (e.kind == LogKind::phase) phases_.push_back(e.label);
-      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
-      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::phase && e.label == "old_stopped") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "new_started") started_new_ = true;
       if (e.kind == LogKind::action && e.label == "reset_iterator" && !started_new_) reset_before_new_ = true;
       const auto cell = mission().grid.cell_at(e.position[0], e.position[1]);
       if (e.kind == LogKind::event && e.label == "arrived.next") {
@@ -114,7 +114,7 @@ TEST_P(S3HotSwap, ThetasHoldThenRegionCCoveredAndBackHome) {
   ASSERT_EQ(f.phases().size(), 3u);
   EXPECT_EQ(f.phases().back(), "reconfigured");
   EXPECT_EQ(std::set<std::string>(f.phases().begin(), f.phases().end()),
-            (std::set<std::string>{"stopped_old", "started_new", "reconfigured"}));
+            (std::set<std::string>{"old_stopped", "new_started", "reconfigured"}));
   EXPECT_TRUE(f.reset_before_new());
   EXPECT_EQ(f.covered(), kCover);
   EXPECT_NEAR(f.state().gimbal_pitch, -std::numbers::pi / 2, 0.02);  // pointed down at the reconfigure

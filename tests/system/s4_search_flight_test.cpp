@@ -87,8 +87,8 @@ class Search : public LockstepFlight {
     const auto s = state();
     for (; scanned < log().size(); ++scanned) {
       const auto& e = log()[scanned];
-      if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
-      if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
+      if (e.kind == LogKind::phase && e.label == "old_stopped") stopped_old_ = true;
+      if (e.kind == LogKind::phase && e.label == "new_started") started_new_ = true;
       if (e.kind == LogKind::reconfigured) bound_after_ = core().status().bound_modules;
       if (e.kind == LogKind::event && e.label.rfind("arrived[", 0) == 0) processed_here_ = false;
       if (e.kind == LogKind::event && (e.label == "red_found" || e.label == "red_not_found")) {

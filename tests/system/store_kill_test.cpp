@@ -27,7 +27,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::CoreMode;
+using onboard::VehicleMode;
 using onboard::OnboardCore;
 
 const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillance.lts";
@@ -94,7 +94,7 @@ void say(int fd, const std::string& line) {
       if (!v.core->store_module(station::module_content(m)).accepted) ::_exit(4);
     }
     const int rate = 10 + k % 50;
-    const wire::ModuleContent extra{"extra" + std::to_string(k), "spin",
+    const ama::ModuleContent extra{"extra" + std::to_string(k), "spin",
                                     "{\"rate_deg_s\": " + std::to_string(rate) + "}", {}};
     if (!v.core->store_module(extra).accepted) ::_exit(4);
     say(fd, "ack module " + extra.module_id + " " + std::to_string(rate));
@@ -103,7 +103,7 @@ void say(int fd, const std::string& line) {
     say(fd, "begin deploy " + std::to_string(which));
     if (!v.core->deploy(p.controller[which]).accepted) ::_exit(6);
     say(fd, "ack deploy " + std::to_string(which));
-    for (int i = 0; i < 4000 && v.core->status().mode != CoreMode::running; ++i) v.core->step();
+    for (int i = 0; i < 4000 && v.core->status().mode != VehicleMode::running; ++i) v.core->step();
     for (int i = 0; i < 40; ++i) v.core->step();
     say(fd, "begin update " + std::to_string(which));
     const auto r = v.core->update(p.update[which]);

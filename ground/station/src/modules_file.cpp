@@ -173,8 +173,8 @@ std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bind
   return {ids.begin(), ids.end()};
 }
 
-wire::ModuleContent module_content(const ModuleSpec& m) {
-  wire::ModuleContent w;
+ama::ModuleContent module_content(const ModuleSpec& m) {
+  ama::ModuleContent w;
   w.module_id = m.id;
   w.kind = m.kind;
   w.parameters_json = m.parameters.dump();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -11,124 +12,12 @@
 
 namespace ama::station {
 
-const char* to_string(OnboardMode m) {
-  switch (m) {
-    case OnboardMode::idle:
-      return "idle";
-    case OnboardMode::running:
-      return "running";
-    case OnboardMode::updating:
-      return "updating";
-    case OnboardMode::fallback:
-      return "fallback";
-    case OnboardMode::done:
-      return "done";
-    case OnboardMode::launching:
-      return "launching";
-  }
-  return "?";
-}
-
-const char* to_string(UpdatePhase p) {
-  switch (p) {
-    case UpdatePhase::none:
-      return "none";
-    case UpdatePhase::hot_swapped:
-      return "hot_swapped";
-    case UpdatePhase::old_stopped:
-      return "old_stopped";
-    case UpdatePhase::reconfigured:
-      return "reconfigured";
-    case UpdatePhase::new_started:
-      return "new_started";
-  }
-  return "?";
-}
-
-std::optional<CommandKind> command_kind_from_string(const std::string& s) {
-  if (s == "start") return CommandKind::start;
-  if (s == "abort") return CommandKind::abort;
-  if (s == "hold") return CommandKind::hold;
-  if (s == "land") return CommandKind::land;
-  if (s == "rtl") return CommandKind::rtl;
-  if (s == "resume") return CommandKind::resume;
-  return std::nullopt;
-}
-
 namespace {
 
 // Microseconds of the wall clock: a sequence number that grows across station runs and stations.
 std::uint64_t clock_sequence() {
   return static_cast<std::uint64_t>(
       std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
-
-OnboardMode mode_from_wire(ama_wire_OnboardMode m) {
-  switch (m) {
-    case ama_wire_MODE_RUNNING:
-      return OnboardMode::running;
-    case ama_wire_MODE_UPDATING:
-      return OnboardMode::updating;
-    case ama_wire_MODE_FALLBACK:
-      return OnboardMode::fallback;
-    case ama_wire_MODE_DONE:
-      return OnboardMode::done;
-    case ama_wire_MODE_LAUNCHING:
-      return OnboardMode::launching;
-    default:
-      return OnboardMode::idle;
-  }
-}
-
-UpdatePhase phase_from_wire(ama_wire_UpdatePhase p) {
-  switch (p) {
-    case ama_wire_PHASE_HOT_SWAPPED:
-      return UpdatePhase::hot_swapped;
-    case ama_wire_PHASE_OLD_STOPPED:
-      return UpdatePhase::old_stopped;
-    case ama_wire_PHASE_RECONFIGURED:
-      return UpdatePhase::reconfigured;
-    case ama_wire_PHASE_NEW_STARTED:
-      return UpdatePhase::new_started;
-    default:
-      return UpdatePhase::none;
-  }
-}
-
-ama_wire_CommandKind command_to_wire(CommandKind k) {
-  switch (k) {
-    case CommandKind::start:
-      return ama_wire_CMD_START;
-    case CommandKind::abort:
-      return ama_wire_CMD_ABORT;
-    case CommandKind::hold:
-      return ama_wire_CMD_HOLD;
-    case CommandKind::land:
-      return ama_wire_CMD_LAND;
-    case CommandKind::rtl:
-      return ama_wire_CMD_RTL;
-    case CommandKind::resume:
-      return ama_wire_CMD_RESUME;
-  }
-  return ama_wire_CMD_HOLD;
-}
-
-VehicleStatus status_from_wire(const ama_wire_OnboardStatus& s) {
-  VehicleStatus v;
-  v.vehicle_id = wire::from_wire_str(s.vehicle_id);
-  v.time = s.time;
-  v.mode = mode_from_wire(s.mode);
-  v.controller_id = wire::from_wire_str(s.controller_id);
-  v.controller_hash = wire::from_wire_str(s.controller_hash);
-  v.controller_state = s.controller_state;
-  v.update_id = wire::from_wire_str(s.update_id);
-  v.update_phase = phase_from_wire(s.update_phase);
-  if (s.bound_modules._buffer)
-    for (std::uint32_t i = 0; i < s.bound_modules._length; ++i)
-      v.bound_modules.push_back(wire::from_wire_str(s.bound_modules._buffer[i]));
-  v.last_error = wire::from_wire_str(s.last_error);
-  v.last_sequence = s.last_sequence;
-  return v;
 }
 
 std::string seconds_text(std::chrono::milliseconds t) {
@@ -160,6 +49,27 @@ struct Station::Endpoints {
   dds::Reader<ama_wire_PackageAck> ack_reader;
   dds::Reader<ama_wire_OnboardStatus> status_reader;
   std::optional<VehicleStatus> latest_status;
+  std::string unreadable;  // why the vehicle's latest unreadable sample could not be read
+
+  // Takes the status samples that came in: the latest readable one of this vehicle is kept.
+  bool take_status(const std::string& vehicle_id) {
+    bool fresh = false;
+    status_reader.take([&](const ama_wire_OnboardStatus& m) {
+      if (wire::from_wire_str(m.vehicle_id) != vehicle_id) return;
+      auto s = wire::from_wire(m);
+      if (!s) {
+        unreadable = s.reason();
+        return;
+      }
+      latest_status = std::move(s).value();
+      fresh = true;
+    });
+    return fresh;
+  }
+  // " (the vehicle's status is unreadable: ...)" when it was, else empty.
+  std::string unreadable_note() const {
+    return unreadable.empty() ? std::string() : " (its status is unreadable: " + unreadable + ")";
+  }
 
   dds::Writer<ama_wire_ControllerPackage>& writer_for(const ama_wire_ControllerPackage&) { return controller_writer; }
   dds::Writer<ama_wire_UpdatePackage>& writer_for(const ama_wire_UpdatePackage&) { return update_writer; }
@@ -188,10 +98,7 @@ std::uint64_t Station::next_sequence(const std::string& vehicle_id, std::chrono:
   // The vehicle's status says the last number it accepted: take what has come in; wait (briefly)
   // only for the first one (a vehicle that is not there times out on the package anyway).
   Endpoints& e = endpoints(vehicle_id);
-  e.status_reader.take([&](const ama_wire_OnboardStatus& s) {
-    if (s.schema_version == wire::kSchemaVersion && wire::from_wire_str(s.vehicle_id) == vehicle_id)
-      e.latest_status = status_from_wire(s);
-  });
+  (void)e.take_status(vehicle_id);
   if (!e.latest_status) (void)status(vehicle_id, std::min(timeout, std::chrono::milliseconds(3000)));
   std::uint64_t seq = std::max(clock_sequence(), last_used_ + 1);
   if (e.latest_status) seq = std::max(seq, e.latest_status->last_sequence + 1);
@@ -224,7 +131,7 @@ UploadOutcome Station::upload_unchecked(wire::RawBody body, const std::string& v
   return publish(m, vehicle_id, timeout);
 }
 
-UploadOutcome Station::upload_module(const wire::ModuleContent& mod, const std::string& vehicle_id,
+UploadOutcome Station::upload_module(const ModuleContent& mod, const std::string& vehicle_id,
                                      std::chrono::milliseconds timeout) {
   wire::OutgoingModulePackage pkg(mod, vehicle_id, 0);
   ama_wire_ModulePackage m = pkg.message();
@@ -247,27 +154,34 @@ UploadOutcome Station::wait_for_ack(Endpoints& e, std::uint64_t seq, const std::
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     if (!e.ack_reader.wait(std::min(left, std::chrono::milliseconds(200)))) continue;
-    e.ack_reader.take([&](const ama_wire_PackageAck& a) {
-      if (wire::from_wire_str(a.vehicle_id) != vehicle_id || a.sequence_number != seq) return;
+    e.ack_reader.take([&](const ama_wire_PackageAck& m) {
+      if (wire::from_wire_str(m.vehicle_id) != vehicle_id || m.sequence_number != seq) return;
+      auto a = wire::from_wire(m);
       UploadOutcome o;
-      o.result = a.result == ama_wire_ACK_ACCEPTED ? UploadResult::accepted : UploadResult::rejected;
-      o.reason = wire::from_wire_str(a.reason);
-      o.detail = wire::from_wire_str(a.detail);
-      o.swap_old_state = a.swap_old_state;
-      o.swap_new_state = a.swap_new_state;
+      if (!a) {
+        o.result = UploadResult::rejected;
+        o.reason = "the vehicle's answer cannot be read: " + a.reason();
+      } else {
+        o.result = a.value().result == AckResult::accepted ? UploadResult::accepted : UploadResult::rejected;
+        o.reason = a.value().reason;
+        o.detail = a.value().detail;
+        o.swap_old_state = a.value().swap_old_state;
+        o.swap_new_state = a.value().swap_new_state;
+      }
       outcome = std::move(o);
     });
   }
   if (outcome) return *outcome;
+  (void)e.take_status(vehicle_id);
   return UploadOutcome{UploadResult::timeout,
                        "no acknowledgement from vehicle '" + vehicle_id + "' within " + seconds_text(timeout) +
-                           (matched() ? "" : " (no vehicle listening)"),
+                           (matched() ? "" : " (no vehicle listening)") + e.unreadable_note(),
                        {},
                        0,
                        0};
 }
 
-UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, std::chrono::milliseconds timeout,
+UploadOutcome Station::command(OperatorCommand kind, const std::string& vehicle_id, std::chrono::milliseconds timeout,
                                const std::string& argument) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   Endpoints& e = endpoints(vehicle_id);
@@ -276,13 +190,8 @@ UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, 
     return UploadOutcome{
         UploadResult::timeout, "no vehicle listening for commands within " + seconds_text(timeout), {}, 0, 0};
   const std::uint64_t id = next_sequence(vehicle_id, timeout);
-  const std::string vid = vehicle_id;
-  ama_wire_Command c{};
-  c.vehicle_id = wire::wire_str(vid);
-  c.schema_version = wire::kSchemaVersion;
-  c.command_id = id;
-  c.kind = command_to_wire(kind);
-  c.argument = wire::wire_str(argument);
+  wire::OutgoingCommand outgoing(CommandMessage{vehicle_id, id, kind, argument});
+  ama_wire_Command& c = outgoing.message();
   wire::SignatureStorage signature;
   if (key_) wire::sign_message(c, *key_, signature);
   auto next_send = std::chrono::steady_clock::now();
@@ -293,17 +202,20 @@ UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, 
       next_send = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     }
     if (!e.command_ack_reader.wait(std::chrono::milliseconds(100))) continue;
-    e.command_ack_reader.take([&](const ama_wire_CommandAck& a) {
-      if (wire::from_wire_str(a.vehicle_id) != vehicle_id || a.command_id != id) return;
+    e.command_ack_reader.take([&](const ama_wire_CommandAck& m) {
+      if (wire::from_wire_str(m.vehicle_id) != vehicle_id || m.command_id != id) return;
+      auto a = wire::from_wire(m);
       UploadOutcome o;
-      o.result = a.result == ama_wire_ACK_ACCEPTED ? UploadResult::accepted : UploadResult::rejected;
-      o.reason = wire::from_wire_str(a.reason);
+      o.result = a && a.value().result == AckResult::accepted ? UploadResult::accepted : UploadResult::rejected;
+      o.reason = a ? a.value().reason : "the vehicle's answer cannot be read: " + a.reason();
       outcome = std::move(o);
     });
   }
   if (outcome) return *outcome;
+  (void)e.take_status(vehicle_id);
   return UploadOutcome{UploadResult::timeout,
-                       "no command acknowledgement from vehicle '" + vehicle_id + "' within " + seconds_text(timeout),
+                       "no command acknowledgement from vehicle '" + vehicle_id + "' within " + seconds_text(timeout) +
+                           e.unreadable_note(),
                        {},
                        0,
                        0};
@@ -312,13 +224,8 @@ UploadOutcome Station::command(CommandKind kind, const std::string& vehicle_id, 
 std::optional<VehicleStatus> Station::status(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   Endpoints& e = endpoints(vehicle_id);
-  bool fresh = false;
   while (true) {
-    e.status_reader.take([&](const ama_wire_OnboardStatus& s) {
-      if (s.schema_version != wire::kSchemaVersion || wire::from_wire_str(s.vehicle_id) != vehicle_id) return;
-      e.latest_status = status_from_wire(s);
-      fresh = true;
-    });
+    const bool fresh = e.take_status(vehicle_id);
     if (fresh || (e.latest_status && std::chrono::steady_clock::now() >= deadline)) return e.latest_status;
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     (void)e.status_reader.wait(std::chrono::milliseconds(100));
@@ -339,6 +246,7 @@ struct VehicleMonitor::Dds {
   dds::Reader<ama_wire_Telemetry> telemetry_reader;
   std::string log_writer;            // participant whose log is being followed
   std::uint64_t next_event = 0;      // the number expected next from it
+  std::set<std::string> told;        // reasons of unreadable samples already handed on
 };
 
 VehicleMonitor::VehicleMonitor(std::uint32_t domain, std::string vehicle_id)
@@ -347,48 +255,41 @@ VehicleMonitor::~VehicleMonitor() = default;
 
 void VehicleMonitor::poll(std::chrono::milliseconds timeout, const Handlers& h) {
   (void)dds_->event_reader.wait(timeout);
+  // Unreadable samples of this vehicle are told once per distinct reason, never dropped silently.
+  auto unreadable = [&](const std::string& why) {
+    if (dds_->told.insert(why).second && h.on_unreadable) h.on_unreadable(why);
+  };
   dds_->status_reader.take(
-      [&](const ama_wire_OnboardStatus& s) {
-        if (s.schema_version != wire::kSchemaVersion || wire::from_wire_str(s.vehicle_id) != vehicle_id_) return;
-        if (h.on_status) h.on_status(status_from_wire(s));
+      [&](const ama_wire_OnboardStatus& m) {
+        if (wire::from_wire_str(m.vehicle_id) != vehicle_id_) return;
+        auto s = wire::from_wire(m);
+        if (!s) return unreadable(s.reason());
+        if (h.on_status) h.on_status(s.value());
       },
       64);
   dds_->event_reader.take_from(
-      [&](const ama_wire_DiscreteEvent& e, const dds::Publisher& from) {
-        if (e.schema_version != wire::kSchemaVersion || wire::from_wire_str(e.vehicle_id) != vehicle_id_) return;
+      [&](const ama_wire_DiscreteEvent& m, const dds::Publisher& from) {
+        if (wire::from_wire_str(m.vehicle_id) != vehicle_id_) return;
+        auto e = wire::from_wire(m);
+        if (!e) return unreadable(e.reason());
         if (!from.participant.empty() && from.participant != dds_->log_writer) {
           // Another onboard process (the first one, or one restarted): its own numbering.
           if (!dds_->log_writer.empty() && h.on_new_log) h.on_new_log();
           dds_->log_writer = from.participant;
           dds_->next_event = 0;
         }
-        if (e.event_number < dds_->next_event) return;  // replayed after a cut, already handed on
-        if (e.event_number > dds_->next_event && h.on_gap) h.on_gap(dds_->next_event, e.event_number - 1);
-        dds_->next_event = e.event_number + 1;
-        VehicleEvent v;
-        v.number = e.event_number;
-        v.time = e.time;
-        v.controller_id = wire::from_wire_str(e.controller_id);
-        v.state_before = e.state_before;
-        v.state_after = e.state_after;
-        v.action = wire::from_wire_str(e.action);
-        v.controllable = e.controllable;
-        v.position = {e.position[0], e.position[1], e.position[2]};
-        if (h.on_event) h.on_event(v);
+        if (e.value().number < dds_->next_event) return;  // replayed after a cut, already handed on
+        if (e.value().number > dds_->next_event && h.on_gap) h.on_gap(dds_->next_event, e.value().number - 1);
+        dds_->next_event = e.value().number + 1;
+        if (h.on_event) h.on_event(e.value());
       },
       4096);
   dds_->telemetry_reader.take(
-      [&](const ama_wire_Telemetry& t) {
-        if (t.schema_version != wire::kSchemaVersion || wire::from_wire_str(t.vehicle_id) != vehicle_id_) return;
-        VehicleTelemetry v;
-        v.time = t.time;
-        v.position = {t.position[0], t.position[1], t.position[2]};
-        v.velocity = {t.velocity[0], t.velocity[1], t.velocity[2]};
-        v.battery_pct = t.battery_pct;
-        v.flight_mode = wire::from_wire_str(t.flight_mode);
-        v.armed = t.armed;
-        v.landed = t.landed;
-        if (h.on_telemetry) h.on_telemetry(v);
+      [&](const ama_wire_Telemetry& m) {
+        if (wire::from_wire_str(m.vehicle_id) != vehicle_id_) return;
+        auto t = wire::from_wire(m);
+        if (!t) return unreadable(t.reason());
+        if (h.on_telemetry) h.on_telemetry(t.value());
       },
       64);
 }

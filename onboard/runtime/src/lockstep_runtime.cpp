@@ -267,7 +267,7 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
   const std::size_t action_entry = log_.size() - 1;
   if (const auto phase = updates_.observe(*enactor_, s)) {
     add_log(LogKind::phase, s.to, s.to, to_string(*phase));
-    if (*phase == UpdatePhase::started_new) segment_ = Segment::new_mission;
+    if (*phase == UpdatePhase::new_started) segment_ = Segment::new_mission;
     if (*phase == UpdatePhase::reconfigured) {
       const auto& p = *updates_.progress();
       auto r = loader_.reconfigure(p.modules_bind, p.modules_unbind, context_);

@@ -97,8 +97,8 @@ TEST_P(HotSwapMoment, CompletesAndFliesTheNewPatrol) {
   EXPECT_EQ(s.update->old_controller_id, old_id);
   EXPECT_EQ(s.segment, Segment::new_mission);
   EXPECT_EQ(s.bound_modules, (std::vector<std::string>{"flight", "motion", "spin"}));
-  EXPECT_EQ(labels(f.rt, LogKind::phase), (std::vector<std::string>{"stopped_old", "reconfigured", "started_new"}));
-  const std::size_t start = test::index_of(f.rt, LogKind::phase, "started_new");
+  EXPECT_EQ(labels(f.rt, LogKind::phase), (std::vector<std::string>{"old_stopped", "reconfigured", "new_started"}));
+  const std::size_t start = test::index_of(f.rt, LogKind::phase, "new_started");
   ASSERT_GT(start, swap_at);
   const auto gos = go_targets(f.rt, start);
   ASSERT_GE(gos.size(), 4u);
@@ -133,7 +133,7 @@ TEST(LockstepRuntime, DirectUpdateInheritsBindings) {
   ASSERT_FALSE(s.fallback.has_value()) << s.fallback->detail;
   EXPECT_TRUE(s.update->complete());
   EXPECT_EQ(s.bound_modules, (std::vector<std::string>{"motion", "spin"}));
-  const auto gos = go_targets(f.rt, test::index_of(f.rt, LogKind::phase, "started_new"));
+  const auto gos = go_targets(f.rt, test::index_of(f.rt, LogKind::phase, "new_started"));
   ASSERT_GE(gos.size(), 3u);
   for (std::size_t i = 1; i < gos.size(); ++i) EXPECT_EQ(gos[i], (gos[i - 1] + kCells - 1) % kCells);
   for (const auto* e : entries(f.rt, LogKind::action))

@@ -86,7 +86,7 @@ TEST_P(SimHotSwap, UpdateCompletesAndReversePatrolFlies) {
   ASSERT_TRUE(s.update.has_value());
   EXPECT_TRUE(s.update->complete());
   EXPECT_EQ(s.bound_modules, (std::vector<std::string>{"flight", "motion", "spin"}));
-  const auto gos = go_targets(*f.rt, test::index_of(*f.rt, LogKind::phase, "started_new"));
+  const auto gos = go_targets(*f.rt, test::index_of(*f.rt, LogKind::phase, "new_started"));
   ASSERT_GE(gos.size(), 3u);
   for (std::size_t i = 1; i < gos.size(); ++i) EXPECT_EQ(gos[i], (gos[i - 1] + kCells - 1) % kCells);
   expect_arrivals_in_their_cells(*f.rt);

@@ -30,20 +30,6 @@ const char* to_string(UpdateStatus s) {
   return "?";
 }
 
-const char* to_string(UpdatePhase p) {
-  switch (p) {
-    case UpdatePhase::hot_swapped:
-      return "hot_swapped";
-    case UpdatePhase::stopped_old:
-      return "stopped_old";
-    case UpdatePhase::reconfigured:
-      return "reconfigured";
-    case UpdatePhase::started_new:
-      return "started_new";
-  }
-  return "?";
-}
-
 namespace {
 
 UpdateDecision reject(UpdateStatus s, std::string reason, std::optional<StateId> state = std::nullopt) {
@@ -106,9 +92,9 @@ UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate up
   if (progress_ && !progress_->complete() && progress_->update_controller_id == enactor.controller().id()) {
     std::string missing;
     const auto& q = *progress_;
-    for (const auto& [done, name] : {std::pair{q.stopped_old || !q.has_stop_old, &vocabulary_.stop_old},
+    for (const auto& [done, name] : {std::pair{q.old_stopped || !q.has_stop_old, &vocabulary_.stop_old},
                                      std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
-                                     std::pair{q.started_new || !q.has_start_new, &vocabulary_.start_new}})
+                                     std::pair{q.new_started || !q.has_start_new, &vocabulary_.start_new}})
       if (!done) missing += (missing.empty() ? "" : ", ") + *name;
     return reject(UpdateStatus::update_in_transition,
                   "the running update " + progress_->update_id + " has not completed (" + missing +
@@ -142,16 +128,16 @@ std::optional<UpdatePhase> UpdateManager::observe(const Enactor& enactor, const 
   if (!progress_ || step.kind != StepKind::action_issued || !step.label) return std::nullopt;
   const std::string& name = enactor.controller().alphabet().name(*step.label);
   if (name == vocabulary_.stop_old) {
-    progress_->stopped_old = true;
-    return UpdatePhase::stopped_old;
+    progress_->old_stopped = true;
+    return UpdatePhase::old_stopped;
   }
   if (name == vocabulary_.reconfigure) {
     progress_->reconfigured = true;
     return UpdatePhase::reconfigured;
   }
   if (name == vocabulary_.start_new) {
-    progress_->started_new = true;
-    return UpdatePhase::started_new;
+    progress_->new_started = true;
+    return UpdatePhase::new_started;
   }
   return std::nullopt;
 }

@@ -145,7 +145,7 @@ TEST(UpdateManager, AcceptsAndFiresBeginUpdate) {
   EXPECT_EQ(m.progress()->old_controller_id, ControllerId{test::flying_patrol(kCells).id()});
   drv.run(e, &m, 6);
   EXPECT_EQ(drv.phases,
-            (std::vector<UpdatePhase>{UpdatePhase::stopped_old, UpdatePhase::reconfigured, UpdatePhase::started_new}));
+            (std::vector<UpdatePhase>{UpdatePhase::old_stopped, UpdatePhase::reconfigured, UpdatePhase::new_started}));
   EXPECT_TRUE(m.progress()->complete());
 }
 

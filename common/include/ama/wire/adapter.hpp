@@ -10,6 +10,7 @@
 #include "ama.h"
 #include "ama/common/controller.hpp"
 #include "ama/common/result.hpp"
+#include "ama/common/vehicle_messages.hpp"
 
 namespace ama::wire {
 
@@ -118,19 +119,6 @@ struct ReceivedUpdatePackage {
 
 [[nodiscard]] Result<ReceivedUpdatePackage> from_wire(const ama_wire_UpdatePackage& m);
 
-/// A hybrid module package as it travels: the module's id, its kind, its parameters (a JSON
-/// document, SI units) and an optional payload. The onboard checks kind and parameters itself.
-struct ModuleContent {
-  std::string module_id;
-  std::string kind;
-  std::string parameters_json = "{}";
-  std::vector<std::uint8_t> payload;
-  friend bool operator==(const ModuleContent&, const ModuleContent&) = default;
-};
-
-/// The content hash of a module package ("sha256:" + hex over id, kind, parameters, payload).
-[[nodiscard]] std::string module_content_hash(const ModuleContent& m);
-
 class OutgoingModulePackage {
 public:
   OutgoingModulePackage(ModuleContent m, std::string vehicle_id, std::uint64_t sequence_number);
@@ -153,6 +141,95 @@ struct ReceivedModulePackage {
 
 /// Validates a received module package: schema version, a non-empty id and kind, bounded sizes.
 [[nodiscard]] Result<ReceivedModulePackage> from_wire(const ama_wire_ModulePackage& m);
+
+// ------------------------------------------------------------------ status, events, telemetry, acks, commands
+// One conversion each way per topic. Incoming samples are checked: schema version first (a
+// vehicle or station of another version is named in the failure), then the content.
+
+/// "schema version N (this side speaks M)" when `version` is not kSchemaVersion, else empty.
+[[nodiscard]] std::string schema_problem(std::uint32_t version);
+
+class OutgoingStatus {
+public:
+  explicit OutgoingStatus(VehicleStatus s);
+  OutgoingStatus(const OutgoingStatus&) = delete;
+  OutgoingStatus& operator=(const OutgoingStatus&) = delete;
+  [[nodiscard]] const ama_wire_OnboardStatus& message() const { return msg_; }
+
+private:
+  VehicleStatus value_;
+  StringSeq bound_;
+  ama_wire_OnboardStatus msg_{};
+};
+[[nodiscard]] Result<VehicleStatus> from_wire(const ama_wire_OnboardStatus& m);
+
+class OutgoingEvent {
+public:
+  explicit OutgoingEvent(VehicleEvent e);
+  OutgoingEvent(const OutgoingEvent&) = delete;
+  OutgoingEvent& operator=(const OutgoingEvent&) = delete;
+  [[nodiscard]] const ama_wire_DiscreteEvent& message() const { return msg_; }
+
+private:
+  VehicleEvent value_;
+  ama_wire_DiscreteEvent msg_{};
+};
+[[nodiscard]] Result<VehicleEvent> from_wire(const ama_wire_DiscreteEvent& m);
+
+class OutgoingTelemetry {
+public:
+  explicit OutgoingTelemetry(VehicleTelemetry t);
+  OutgoingTelemetry(const OutgoingTelemetry&) = delete;
+  OutgoingTelemetry& operator=(const OutgoingTelemetry&) = delete;
+  [[nodiscard]] const ama_wire_Telemetry& message() const { return msg_; }
+
+private:
+  VehicleTelemetry value_;
+  ama_wire_Telemetry msg_{};
+};
+[[nodiscard]] Result<VehicleTelemetry> from_wire(const ama_wire_Telemetry& m);
+
+class OutgoingPackageAck {
+public:
+  explicit OutgoingPackageAck(PackageAnswer a);
+  OutgoingPackageAck(const OutgoingPackageAck&) = delete;
+  OutgoingPackageAck& operator=(const OutgoingPackageAck&) = delete;
+  [[nodiscard]] const ama_wire_PackageAck& message() const { return msg_; }
+
+private:
+  PackageAnswer value_;
+  ama_wire_PackageAck msg_{};
+};
+[[nodiscard]] Result<PackageAnswer> from_wire(const ama_wire_PackageAck& m);
+
+class OutgoingCommandAck {
+public:
+  explicit OutgoingCommandAck(CommandAnswer a);
+  OutgoingCommandAck(const OutgoingCommandAck&) = delete;
+  OutgoingCommandAck& operator=(const OutgoingCommandAck&) = delete;
+  [[nodiscard]] const ama_wire_CommandAck& message() const { return msg_; }
+
+private:
+  CommandAnswer value_;
+  ama_wire_CommandAck msg_{};
+};
+[[nodiscard]] Result<CommandAnswer> from_wire(const ama_wire_CommandAck& m);
+
+/// An outgoing command; the sample is mutable so that it can be numbered and signed
+/// (ama/wire/signing.hpp) before it is written.
+class OutgoingCommand {
+public:
+  explicit OutgoingCommand(CommandMessage c);
+  OutgoingCommand(const OutgoingCommand&) = delete;
+  OutgoingCommand& operator=(const OutgoingCommand&) = delete;
+  [[nodiscard]] ama_wire_Command& message() { return msg_; }
+
+private:
+  CommandMessage value_;
+  ama_wire_Command msg_{};
+};
+/// Checks schema version and kind (signature and sequence number are the receiver's guard's).
+[[nodiscard]] Result<CommandMessage> from_wire(const ama_wire_Command& m);
 
 /// Reads a controller document's fields without validating them (see RawBody).
 [[nodiscard]] Result<RawBody> raw_body_from_json(std::string_view text);

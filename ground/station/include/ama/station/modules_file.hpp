@@ -86,6 +86,6 @@ struct ModulesFile {
 [[nodiscard]] std::vector<std::string> bound_module_ids(const std::vector<ActionBinding>& bindings);
 
 /// The wire content of a module.
-[[nodiscard]] wire::ModuleContent module_content(const ModuleSpec& m);
+[[nodiscard]] ama::ModuleContent module_content(const ModuleSpec& m);
 
 }  // namespace ama::station

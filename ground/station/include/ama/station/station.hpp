@@ -13,6 +13,7 @@
 
 #include "ama/common/controller.hpp"
 #include "ama/common/signing.hpp"
+#include "ama/common/vehicle_messages.hpp"
 #include "ama/wire/adapter.hpp"
 
 namespace ama::station {
@@ -26,51 +27,6 @@ struct UploadOutcome {
   std::uint32_t swap_old_state = 0;  ///< update accepted: running controller's state at the swap
   std::uint32_t swap_new_state = 0;  ///< update accepted: update controller's state after beginUpdate
 };
-
-/// The onboard's mode and update phase as the status topic gives them.
-enum class OnboardMode { idle, running, updating, fallback, done, launching };
-enum class UpdatePhase { none, hot_swapped, old_stopped, reconfigured, new_started };
-[[nodiscard]] const char* to_string(OnboardMode m);
-[[nodiscard]] const char* to_string(UpdatePhase p);
-
-struct VehicleStatus {
-  std::string vehicle_id;
-  double time = 0;  ///< [s] since the onboard started
-  OnboardMode mode = OnboardMode::idle;
-  std::string controller_id;
-  std::string controller_hash;
-  std::uint32_t controller_state = 0;
-  std::string update_id;
-  UpdatePhase update_phase = UpdatePhase::none;
-  std::vector<std::string> bound_modules;
-  std::string last_error;
-  std::uint64_t last_sequence = 0;  ///< highest sequence number the vehicle accepted
-};
-
-/// One executed discrete action or event, as the vehicle reports it.
-struct VehicleEvent {
-  std::uint64_t number = 0;
-  double time = 0;  ///< [s]
-  std::string controller_id;
-  std::uint32_t state_before = 0;
-  std::uint32_t state_after = 0;
-  std::string action;
-  bool controllable = false;
-  std::array<double, 3> position{};  ///< ENU [m]
-};
-
-struct VehicleTelemetry {
-  double time = 0;                   ///< [s]
-  std::array<double, 3> position{};  ///< ENU [m]
-  std::array<double, 3> velocity{};  ///< ENU [m/s]
-  double battery_pct = 0;            ///< [%]
-  std::string flight_mode;
-  bool armed = false;
-  bool landed = true;
-};
-
-enum class CommandKind { start, abort, hold, land, rtl, resume };
-[[nodiscard]] std::optional<CommandKind> command_kind_from_string(const std::string& s);
 
 /// Every package and command is signed with `key` (none: sent unsigned, which vehicles refuse;
 /// for tests of that refusal) and numbered above the vehicle's last accepted sequence number.
@@ -90,13 +46,13 @@ class Station {
   /// Publishes a controller document as it stands, unvalidated (the vehicle's checks decide).
   UploadOutcome upload_unchecked(wire::RawBody body, const std::string& vehicle_id, std::chrono::milliseconds timeout);
   /// Publishes a hybrid module package and waits for its acknowledgement.
-  UploadOutcome upload_module(const wire::ModuleContent& m, const std::string& vehicle_id,
+  UploadOutcome upload_module(const ModuleContent& m, const std::string& vehicle_id,
                               std::chrono::milliseconds timeout);
   /// Publishes an update package and waits for its acknowledgement (accepted: hot-swapped).
   UploadOutcome upload_update(const ControllerUpdate& u, const std::string& vehicle_id,
                               std::chrono::milliseconds timeout);
   /// Sends an operator command and waits for its CommandAck.
-  UploadOutcome command(CommandKind kind, const std::string& vehicle_id, std::chrono::milliseconds timeout,
+  UploadOutcome command(OperatorCommand kind, const std::string& vehicle_id, std::chrono::milliseconds timeout,
                         const std::string& argument = {});
   /// The latest status of `vehicle_id`, waiting up to `timeout` for one.
   std::optional<VehicleStatus> status(const std::string& vehicle_id, std::chrono::milliseconds timeout);
@@ -133,6 +89,9 @@ class VehicleMonitor {
     std::function<void(std::uint64_t first, std::uint64_t last)> on_gap;
     /// A new vehicle process (its log numbered from 0 again).
     std::function<void()> on_new_log;
+    /// A sample of this vehicle that cannot be read (another schema version, an unknown mode,
+    /// ...): what it was, once per distinct reason.
+    std::function<void(const std::string& problem)> on_unreadable;
   };
   /// Waits up to `timeout` for samples and hands every one of this vehicle to the handlers.
   /// Events arrive in order, each exactly once: the ones the vehicle replays after a link cut

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ama/common/controller.hpp"
+#include "ama/common/vehicle_messages.hpp"
 #include "ama/onboard/enactor.hpp"
 
 namespace ama::onboard {
@@ -62,8 +63,6 @@ struct UpdateDecision {
 [[nodiscard]] UpdateDecision validate_update(const Controller& running, const ControllerUpdate& update,
                                              const UpdateVocabulary& vocabulary = {});
 
-enum class UpdatePhase : std::uint8_t { hot_swapped, stopped_old, reconfigured, started_new };
-[[nodiscard]] const char* to_string(UpdatePhase p);
 
 /// An update being carried out: which phases happened, and what to bind at reconfigure.
 struct UpdateProgress {
@@ -72,13 +71,13 @@ struct UpdateProgress {
   ControllerId update_controller_id;
   std::vector<std::string> modules_bind;
   std::vector<std::string> modules_unbind;
-  bool stopped_old = false;
+  bool old_stopped = false;
   bool reconfigured = false;
-  bool started_new = false;
+  bool new_started = false;
   /// Which of the phases the update controller can perform (an action it does not have is no phase of it).
   bool has_stop_old = true, has_reconfigure = true, has_start_new = true;
   [[nodiscard]] bool complete() const {
-    return (stopped_old || !has_stop_old) && (reconfigured || !has_reconfigure) && (started_new || !has_start_new);
+    return (old_stopped || !has_stop_old) && (reconfigured || !has_reconfigure) && (new_started || !has_start_new);
   }
 };
 
