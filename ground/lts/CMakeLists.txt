@@ -1,5 +1,6 @@
 # ama_lts: semantic expansion of FSP to LTS, composition and operators, the compiled model.
-add_library(ama_lts STATIC src/operators.cpp src/model.cpp)
+add_library(ama_lts STATIC src/operators.cpp src/model.cpp src/model_expr.cpp src/model_process.cpp src/model_composite.cpp
+            src/model_formula.cpp src/model_tables.cpp)
 target_include_directories(ama_lts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ama_lts PUBLIC ama_common ama_spec ama_logic PRIVATE ama_warnings)
 target_link_libraries(ama_ground_all INTERFACE ama_lts)
