@@ -149,8 +149,9 @@ logic::FormulaPtr CompiledModel::Impl::formula_of(const spec::FormulaDef& def, c
 
 void CompiledModel::Impl::build_fluents() {
   for (const auto& d : module.definitions) {
-    if (!d.fluent) continue;
-    const auto& fd = *d.fluent;
+    const auto* fluent = spec::as<spec::FluentDef>(d);
+    if (!fluent) continue;
+    const auto& fd = *fluent;
     guarded([&] {
       std::vector<std::pair<Env, std::string>> inst{{{}, fd.name}};
       for (const auto& ix : fd.indices) {
@@ -182,8 +183,9 @@ void CompiledModel::Impl::build_fluents() {
 
 void CompiledModel::Impl::build_formulas() {
   for (const auto& d : module.definitions) {
-    if (!d.formula) continue;
-    const auto& fd = *d.formula;
+    const auto* formula = spec::as<spec::FormulaDef>(d);
+    if (!formula) continue;
+    const auto& fd = *formula;
     const auto& table = fd.kind == spec::FormulaDef::Kind::assertion ? assert_defs : formula_defs;
     if (auto t = table.find(fd.name); t == table.end() || t->second != &fd) continue;
     guarded([&] {

@@ -25,48 +25,48 @@ void CompiledModel::Impl::register_definitions() {
     return true;
   };
   for (const auto& d : module.definitions) {
-    if (d.constant) {
-      if (consts.count(d.constant->name))
-        report(Severity::error, d.constant->location, "constant '" + d.constant->name + "' is already defined");
-      consts[d.constant->name] = d.constant.get();
-    } else if (d.range) {
-      ranges[d.range->name] = d.range.get();
-    } else if (d.set) {
-      sets[d.set->name] = d.set.get();
-    } else if (d.function) {
-      functions[d.function->name] = d.function.get();
-    } else if (d.process) {
-      if (add_def(d.process->name, DefinitionKind::process, d.process->parameters.size(), d.process->location))
-        processes[d.process->name] = d.process.get();
-    } else if (d.composite) {
-      if (add_def(d.composite->name, DefinitionKind::composite, d.composite->parameters.size(), d.composite->location))
-        composites[d.composite->name] = d.composite.get();
-    } else if (d.formula) {
-      const auto k = d.formula->kind;
+    if (const auto* constant = spec::as<spec::ConstDef>(d)) {
+      if (consts.count(constant->name))
+        report(Severity::error, constant->location, "constant '" + constant->name + "' is already defined");
+      consts[constant->name] = constant;
+    } else if (const auto* range = spec::as<spec::RangeDef>(d)) {
+      ranges[range->name] = range;
+    } else if (const auto* set = spec::as<spec::SetDef>(d)) {
+      sets[set->name] = set;
+    } else if (const auto* function = spec::as<spec::FunctionDef>(d)) {
+      functions[function->name] = function;
+    } else if (const auto* process = spec::as<spec::ProcessDef>(d)) {
+      if (add_def(process->name, DefinitionKind::process, process->parameters.size(), process->location))
+        processes[process->name] = process;
+    } else if (const auto* composite = spec::as<spec::CompositeDef>(d)) {
+      if (add_def(composite->name, DefinitionKind::composite, composite->parameters.size(), composite->location))
+        composites[composite->name] = composite;
+    } else if (const auto* formula = spec::as<spec::FormulaDef>(d)) {
+      const auto k = formula->kind;
       if (k != spec::FormulaDef::Kind::assertion &&
-          !add_def(d.formula->name,
+          !add_def(formula->name,
                    k == spec::FormulaDef::Kind::constraint ? DefinitionKind::constraint : DefinitionKind::ltl_property,
-                   d.formula->parameters.size(), d.formula->location))
+                   formula->parameters.size(), formula->location))
         continue;
       auto& table = k == spec::FormulaDef::Kind::assertion ? assert_defs : formula_defs;
-      if (table.count(d.formula->name)) {
-        report(Severity::error, d.formula->location, "'" + d.formula->name + "' is already defined");
+      if (table.count(formula->name)) {
+        report(Severity::error, formula->location, "'" + formula->name + "' is already defined");
         continue;
       }
-      table[d.formula->name] = d.formula.get();
-    } else if (d.controller) {
-      add_def(d.controller->name, d.controller->heuristic ? DefinitionKind::heuristic : DefinitionKind::controller, 0,
-              d.controller->location);
-    } else if (d.updating_controller) {
-      add_def(d.updating_controller->name, DefinitionKind::updating_controller, 0, d.updating_controller->location);
+      table[formula->name] = formula;
+    } else if (const auto* controller = spec::as<spec::ControllerDef>(d)) {
+      add_def(controller->name, controller->heuristic ? DefinitionKind::heuristic : DefinitionKind::controller, 0,
+              controller->location);
+    } else if (const auto* updating_controller = spec::as<spec::UpdatingControllerDef>(d)) {
+      add_def(updating_controller->name, DefinitionKind::updating_controller, 0, updating_controller->location);
     }
   }
 }
 
 void CompiledModel::Impl::build_controllers() {
   for (const auto& d : module.definitions) {
-    if (d.controller_spec) {
-      const auto& cs = *d.controller_spec;
+    if (const auto* controller_spec = spec::as<spec::ControllerSpecDef>(d)) {
+      const auto& cs = *controller_spec;
       guarded([&] {
         ControllerSpec s;
         s.name = cs.name;
@@ -102,8 +102,8 @@ void CompiledModel::Impl::build_controllers() {
                      "goal '" + n + "' of '" + cs.name + "' is not an assert or a fluent");
         controller_specs.push_back(std::move(s));
       });
-    } else if (d.controller) {
-      const auto& c = *d.controller;
+    } else if (const auto* controller = spec::as<spec::ControllerDef>(d)) {
+      const auto& c = *controller;
       ControllerDefinition cd;
       cd.name = c.name;
       cd.kind = c.heuristic ? DefinitionKind::heuristic : DefinitionKind::controller;
@@ -123,8 +123,8 @@ void CompiledModel::Impl::build_controllers() {
         cd.environment = comp->name;
       }
       controllers.push_back(std::move(cd));
-    } else if (d.updating_controller) {
-      const auto& u = *d.updating_controller;
+    } else if (const auto* updating_controller = spec::as<spec::UpdatingControllerDef>(d)) {
+      const auto& u = *updating_controller;
       guarded([&] {
         UpdatingControllerDefinition ud;
         ud.name = u.name;
@@ -164,8 +164,9 @@ void CompiledModel::Impl::build_controllers() {
 
 void CompiledModel::Impl::check_updating_controllers() {
   for (const auto& d : module.definitions) {
-    if (!d.updating_controller) continue;
-    const auto& u = *d.updating_controller;
+    const auto* updating_controller = spec::as<spec::UpdatingControllerDef>(d);
+    if (!updating_controller) continue;
+    const auto& u = *updating_controller;
     auto kind_of = [&](const std::string& n) -> std::optional<DefinitionKind> {
       for (const auto& di : definitions)
         if (di.name == n) return di.kind;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -629,9 +630,7 @@ private:
     }
     d->suffixes = parse_suffixes(false);
     expect(".", "to end the process definition");
-    Definition def;
-    def.process = d;
-    m.definitions.push_back(std::move(def));
+    add(m, std::move(d));
   }
 
   // ---------------------------------------------------------------- composites
@@ -722,15 +721,14 @@ private:
     d->body = parse_comp_par();
     d->suffixes = parse_suffixes(true);
     expect(".", "to end the composite definition");
-    Definition def;
-    def.composite = d;
-    m.definitions.push_back(std::move(def));
+    add(m, std::move(d));
   }
 
-  void parse_controller(Module& m, bool heuristic, const Token& start) {
+  // controller, heuristic
+  void parse_controller(Module& m, const Token& start) {
     expect("||", "after 'controller' / 'heuristic'");
     auto d = std::make_shared<ControllerDef>();
-    d->heuristic = heuristic;
+    d->heuristic = start.text == "heuristic";
     d->location = loc_of(start);
     d->name = expect_upper("a controller name");
     expect("=", "after the controller name");
@@ -740,9 +738,7 @@ private:
     d->spec = expect_upper("a controllerSpec name");
     expect("}", "after the controller specification name");
     expect(".", "to end the controller definition");
-    Definition def;
-    def.controller = d;
-    m.definitions.push_back(std::move(def));
+    add(m, std::move(d));
   }
 
   // ---------------------------------------------------------------- formulas
@@ -894,6 +890,149 @@ private:
   }
 
   // ---------------------------------------------------------------- definitions
+  template <class D>
+  static void add(Module& m, std::shared_ptr<D> d) {
+    m.definitions.emplace_back(std::shared_ptr<const D>(std::move(d)));
+  }
+  // A definition `keyword Name = ...`: its location (the keyword's), its name and the '='.
+  template <class D>
+  std::shared_ptr<D> named(const Token& start, const char* what_name, const char* after_name) {
+    auto d = std::make_shared<D>();
+    d->location = loc_of(start);
+    d->name = expect_upper(what_name);
+    expect("=", after_name);
+    return d;
+  }
+  void parse_const(Module& m, const Token& start) {
+    auto d = named<ConstDef>(start, "a constant name", "after the constant name");
+    d->value = parse_expr();
+    add(m, std::move(d));
+  }
+  void parse_range(Module& m, const Token& start) {
+    auto d = named<RangeDef>(start, "a range name", "after the range name");
+    d->low = parse_expr();
+    expect("..", "in the range");
+    d->high = parse_expr();
+    add(m, std::move(d));
+  }
+  void parse_set(Module& m, const Token& start) {
+    auto d = named<SetDef>(start, "a set name", "after the set name");
+    d->value = parse_set_expr();
+    add(m, std::move(d));
+  }
+  void parse_function(Module& m, const Token& start) {
+    auto d = std::make_shared<FunctionDef>();
+    d->location = loc_of(start);
+    d->name = expect_ident("a function name");
+    expect("(", "after the function name");
+    if (!is(")")) {
+      d->parameters.push_back(expect_ident("a parameter name"));
+      while (accept(",")) d->parameters.push_back(expect_ident("a parameter name"));
+    }
+    expect(")", "to close the parameters");
+    expect("=", "after the function parameters");
+    d->body = parse_expr();
+    add(m, std::move(d));
+  }
+  void parse_fluent(Module& m, const Token& start) {
+    auto d = std::make_shared<FluentDef>();
+    d->location = loc_of(start);
+    d->name = expect_upper("a fluent name");
+    while (is("[")) d->indices.push_back(parse_index());
+    expect("=", "after the fluent name");
+    expect("<", "to start the fluent's action sets");
+    d->initiating = parse_set_expr();
+    expect(",", "between initiating and terminating actions");
+    d->terminating = parse_set_expr();
+    expect(">", "to close the fluent's action sets");
+    if (accept("initially")) d->initially = parse_expr();
+    add(m, std::move(d));
+  }
+  // assert, ltl_property, constraint
+  void parse_formula_definition(Module& m, const Token& start) {
+    auto d = std::make_shared<FormulaDef>();
+    d->kind = start.text == "assert"         ? FormulaDef::Kind::assertion
+              : start.text == "ltl_property" ? FormulaDef::Kind::ltl_property
+                                             : FormulaDef::Kind::constraint;
+    d->location = loc_of(start);
+    d->name = expect_upper("a name");
+    d->parameters = parse_parameters();
+    expect("=", "after the name");
+    d->formula = parse_formula();
+    add(m, std::move(d));
+  }
+  void parse_controller_spec(Module& m, const Token& start) {
+    auto d = named<ControllerSpecDef>(start, "a controllerSpec name", "after the controllerSpec name");
+    d->fields = parse_block();
+    add(m, std::move(d));
+  }
+  void parse_updating_controller(Module& m, const Token& start) {
+    auto d = named<UpdatingControllerDef>(start, "an updatingController name", "after the updatingController name");
+    d->fields = parse_block();
+    add(m, std::move(d));
+  }
+  void parse_graph_update(Module&, const Token& start) {
+    expect_upper("a name");
+    expect("=", "after the name");
+    parse_block();
+    warn(start, "'graphUpdate' definitions are parsed but not used");
+  }
+  // progress, menu
+  void parse_unchecked(Module&, const Token& start) {
+    expect_upper("a name");
+    while (is("[")) parse_index();
+    expect("=", "after the name");
+    if (accept("if")) {
+      parse_set_expr();
+      if (!accept("then")) fail("expected 'then', found " + describe(peek()));
+    }
+    parse_set_expr();
+    warn(start, "'" + start.text + "' definitions are parsed but not checked");
+  }
+  // property, deterministic, minimal (any of them, in any order) before a process or composite
+  void parse_with_modifiers(Module& m, const Token& start) {
+    Modifiers mods;
+    const auto note = [&mods](const std::string& word) {
+      if (word == "property") mods.property = true;
+      if (word == "deterministic") mods.deterministic = true;
+      if (word == "minimal") mods.minimal = true;
+    };
+    note(start.text);
+    while (is("property") || is("deterministic") || is("minimal")) {
+      note(peek().text);
+      ++pos_;
+    }
+    if (is("||"))
+      parse_composite(m, mods, start);
+    else
+      parse_process(m, mods, start);
+  }
+
+  using DefinitionParser = void (Parser::*)(Module&, const Token&);
+  // The definitions that start with a keyword; the keyword is consumed before its parser runs.
+  static const std::map<std::string_view, DefinitionParser>& keyword_parsers() {
+    static const std::map<std::string_view, DefinitionParser> table{
+        {"const", &Parser::parse_const},
+        {"range", &Parser::parse_range},
+        {"set", &Parser::parse_set},
+        {"def", &Parser::parse_function},
+        {"fluent", &Parser::parse_fluent},
+        {"assert", &Parser::parse_formula_definition},
+        {"ltl_property", &Parser::parse_formula_definition},
+        {"constraint", &Parser::parse_formula_definition},
+        {"controllerSpec", &Parser::parse_controller_spec},
+        {"updatingController", &Parser::parse_updating_controller},
+        {"controller", &Parser::parse_controller},
+        {"heuristic", &Parser::parse_controller},
+        {"graphUpdate", &Parser::parse_graph_update},
+        {"progress", &Parser::parse_unchecked},
+        {"menu", &Parser::parse_unchecked},
+        {"property", &Parser::parse_with_modifiers},
+        {"deterministic", &Parser::parse_with_modifiers},
+        {"minimal", &Parser::parse_with_modifiers},
+    };
+    return table;
+  }
   void parse_definition(Module& m) {
     const Token start = peek();
     if (start.kind == Tok::bad) fail(describe(start));
@@ -902,159 +1041,12 @@ private:
       return;
     }
     if (!is_ident()) fail("expected a definition, found " + describe(start));
-    const std::string kw = start.text;
-    if (kw == "const") {
+    if (const auto p = keyword_parsers().find(start.text); p != keyword_parsers().end()) {
       ++pos_;
-      auto d = std::make_shared<ConstDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("a constant name");
-      expect("=", "after the constant name");
-      d->value = parse_expr();
-      Definition def;
-      def.constant = d;
-      m.definitions.push_back(std::move(def));
+      (this->*(p->second))(m, start);
       return;
     }
-    if (kw == "range") {
-      ++pos_;
-      auto d = std::make_shared<RangeDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("a range name");
-      expect("=", "after the range name");
-      d->low = parse_expr();
-      expect("..", "in the range");
-      d->high = parse_expr();
-      Definition def;
-      def.range = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "set") {
-      ++pos_;
-      auto d = std::make_shared<SetDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("a set name");
-      expect("=", "after the set name");
-      d->value = parse_set_expr();
-      Definition def;
-      def.set = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "def") {
-      ++pos_;
-      auto d = std::make_shared<FunctionDef>();
-      d->location = loc_of(start);
-      d->name = expect_ident("a function name");
-      expect("(", "after the function name");
-      if (!is(")")) {
-        d->parameters.push_back(expect_ident("a parameter name"));
-        while (accept(",")) d->parameters.push_back(expect_ident("a parameter name"));
-      }
-      expect(")", "to close the parameters");
-      expect("=", "after the function parameters");
-      d->body = parse_expr();
-      Definition def;
-      def.function = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "fluent") {
-      ++pos_;
-      auto d = std::make_shared<FluentDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("a fluent name");
-      while (is("[")) d->indices.push_back(parse_index());
-      expect("=", "after the fluent name");
-      expect("<", "to start the fluent's action sets");
-      d->initiating = parse_set_expr();
-      expect(",", "between initiating and terminating actions");
-      d->terminating = parse_set_expr();
-      expect(">", "to close the fluent's action sets");
-      if (accept("initially")) d->initially = parse_expr();
-      Definition def;
-      def.fluent = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "assert" || kw == "ltl_property" || kw == "constraint") {
-      ++pos_;
-      auto d = std::make_shared<FormulaDef>();
-      d->kind = kw == "assert" ? FormulaDef::Kind::assertion
-                               : kw == "ltl_property" ? FormulaDef::Kind::ltl_property : FormulaDef::Kind::constraint;
-      d->location = loc_of(start);
-      d->name = expect_upper("a name");
-      d->parameters = parse_parameters();
-      expect("=", "after the name");
-      d->formula = parse_formula();
-      Definition def;
-      def.formula = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "controllerSpec") {
-      ++pos_;
-      auto d = std::make_shared<ControllerSpecDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("a controllerSpec name");
-      expect("=", "after the controllerSpec name");
-      d->fields = parse_block();
-      Definition def;
-      def.controller_spec = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "updatingController") {
-      ++pos_;
-      auto d = std::make_shared<UpdatingControllerDef>();
-      d->location = loc_of(start);
-      d->name = expect_upper("an updatingController name");
-      expect("=", "after the updatingController name");
-      d->fields = parse_block();
-      Definition def;
-      def.updating_controller = d;
-      m.definitions.push_back(std::move(def));
-      return;
-    }
-    if (kw == "controller" || kw == "heuristic") {
-      ++pos_;
-      parse_controller(m, kw == "heuristic", start);
-      return;
-    }
-    if (kw == "graphUpdate") {
-      ++pos_;
-      expect_upper("a name");
-      expect("=", "after the name");
-      parse_block();
-      warn(start, "'graphUpdate' definitions are parsed but not used");
-      return;
-    }
-    if (kw == "progress" || kw == "menu") {
-      ++pos_;
-      expect_upper("a name");
-      while (is("[")) parse_index();
-      expect("=", "after the name");
-      if (accept("if")) {
-        parse_set_expr();
-        if (!accept("then")) fail("expected 'then', found " + describe(peek()));
-      }
-      parse_set_expr();
-      warn(start, "'" + kw + "' definitions are parsed but not checked");
-      return;
-    }
-    if (kw == "property" || kw == "deterministic" || kw == "minimal") {
-      Modifiers mods;
-      while (is("property") || is("deterministic") || is("minimal")) {
-        if (is("property")) mods.property = true;
-        if (is("deterministic")) mods.deterministic = true;
-        if (is("minimal")) mods.minimal = true;
-        ++pos_;
-      }
-      if (is("||")) parse_composite(m, mods, start);
-      else parse_process(m, mods, start);
-      return;
-    }
-    if (is_upper(kw)) {
+    if (is_upper(start.text)) {
       parse_process(m, {}, start);
       return;
     }

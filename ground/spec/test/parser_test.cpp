@@ -22,11 +22,11 @@ TEST(Parser, ConstRangeSetDef) {
   auto r = parse_text("const N = 3\nrange R = 0..N-1\nset S = {a, b[i:R], c.d}\nset T = S\\{a}\ndef F(x) = (x+1)%N\n");
   ASSERT_FALSE(has_errors(r.diagnostics)) << errors_of(r);
   ASSERT_EQ(r.module.definitions.size(), 5u);
-  EXPECT_EQ(r.module.definitions[0].constant->name, "N");
-  EXPECT_EQ(r.module.definitions[1].range->name, "R");
-  EXPECT_EQ(r.module.definitions[2].set->value->elements.size(), 3u);
-  ASSERT_TRUE(r.module.definitions[3].set->value->minus);
-  EXPECT_EQ(r.module.definitions[4].function->parameters.size(), 1u);
+  EXPECT_EQ(as<ConstDef>(r.module.definitions[0])->name, "N");
+  EXPECT_EQ(as<RangeDef>(r.module.definitions[1])->name, "R");
+  EXPECT_EQ(as<SetDef>(r.module.definitions[2])->value->elements.size(), 3u);
+  ASSERT_TRUE(as<SetDef>(r.module.definitions[3])->value->minus);
+  EXPECT_EQ(as<FunctionDef>(r.module.definitions[4])->parameters.size(), 1u);
 }
 
 TEST(Parser, ProcessWithLocalsGuardsAndSuffixes) {
@@ -35,7 +35,7 @@ TEST(Parser, ProcessWithLocalsGuardsAndSuffixes) {
       "  Q[i:0..N] = (when (i<N) up -> Q[i+1] | when (i>0) down -> Q[i-1] | {a,b}.c -> STOP)\n"
       "  +{extra}/{new/old}\\{hidden}.\n");
   ASSERT_FALSE(has_errors(r.diagnostics)) << errors_of(r);
-  const auto& p = *r.module.definitions.at(0).process;
+  const auto& p = *as<ProcessDef>(r.module.definitions.at(0));
   EXPECT_EQ(p.name, "P");
   ASSERT_EQ(p.parameters.size(), 1u);
   ASSERT_EQ(p.locals.size(), 1u);
@@ -49,7 +49,7 @@ TEST(Parser, ProcessWithLocalsGuardsAndSuffixes) {
 TEST(Parser, ForeachExtendsToEndOfChoice) {
   auto r = parse_text("P = (foreach [o:0..1] when (o==0) a[o] -> P | b[o] -> P).\n");
   ASSERT_FALSE(has_errors(r.diagnostics)) << errors_of(r);
-  const auto& body = *r.module.definitions.at(0).process->body;
+  const auto& body = *as<ProcessDef>(r.module.definitions.at(0))->body;
   ASSERT_EQ(body.branches.size(), 1u);
   EXPECT_EQ(body.branches[0].foreach_branches.size(), 2u);
 }
@@ -57,7 +57,7 @@ TEST(Parser, ForeachExtendsToEndOfChoice) {
 TEST(Parser, CompositeForallPrefixPriority) {
   auto r = parse_text("||C(K=2) = (forall [i:0..K] p[i]:P || {x,y}::Q || R(1))/{z/w} << {a}.\n");
   ASSERT_FALSE(has_errors(r.diagnostics)) << errors_of(r);
-  const auto& c = *r.module.definitions.at(0).composite;
+  const auto& c = *as<CompositeDef>(r.module.definitions.at(0));
   EXPECT_EQ(c.name, "C");
   ASSERT_TRUE(c.body);
 }
@@ -73,9 +73,9 @@ TEST(Parser, FluentsFormulasAndControllers) {
       "updatingController U = { oldController = O, mapping = M, oldGoal = G, newGoal = G, nonblocking }\n");
   ASSERT_FALSE(has_errors(r.diagnostics)) << errors_of(r);
   ASSERT_EQ(r.module.definitions.size(), 7u);
-  EXPECT_EQ(r.module.definitions[4].controller_spec->fields.size(), 4u);
-  EXPECT_TRUE(r.module.definitions[5].controller->heuristic);
-  EXPECT_EQ(r.module.definitions[6].updating_controller->fields.size(), 5u);
+  EXPECT_EQ(as<ControllerSpecDef>(r.module.definitions[4])->fields.size(), 4u);
+  EXPECT_TRUE(as<ControllerDef>(r.module.definitions[5])->heuristic);
+  EXPECT_EQ(as<UpdatingControllerDef>(r.module.definitions[6])->fields.size(), 5u);
 }
 
 TEST(Parser, ErrorsAreLocatedAndRecovered) {
@@ -90,7 +90,7 @@ TEST(Parser, ErrorsAreLocatedAndRecovered) {
   // Q still parsed.
   bool found_q = false;
   for (const auto& d : r.module.definitions)
-    if (d.process && d.process->name == "Q") found_q = true;
+    if (const auto* p = as<ProcessDef>(d); p && p->name == "Q") found_q = true;
   EXPECT_TRUE(found_q);
   EXPECT_NE(format(r.diagnostics[0]).find("t.lts:1:11: error:"), std::string::npos);
 }

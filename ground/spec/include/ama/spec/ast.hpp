@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "ama/spec/diagnostic.hpp"
@@ -239,20 +240,20 @@ struct UpdatingControllerDef {
   SourceLocation location;
 };
 
-/// One top-level item; exactly one pointer is set.
-struct Definition {
-  std::shared_ptr<const ConstDef> constant;
-  std::shared_ptr<const RangeDef> range;
-  std::shared_ptr<const SetDef> set;
-  std::shared_ptr<const FunctionDef> function;
-  std::shared_ptr<const ProcessDef> process;
-  std::shared_ptr<const CompositeDef> composite;
-  std::shared_ptr<const FluentDef> fluent;
-  std::shared_ptr<const FormulaDef> formula;
-  std::shared_ptr<const ControllerSpecDef> controller_spec;
-  std::shared_ptr<const ControllerDef> controller;
-  std::shared_ptr<const UpdatingControllerDef> updating_controller;
-};
+/// One top-level definition of a specification: exactly one of the kinds below.
+using Definition =
+    std::variant<std::shared_ptr<const ConstDef>, std::shared_ptr<const RangeDef>, std::shared_ptr<const SetDef>,
+                 std::shared_ptr<const FunctionDef>, std::shared_ptr<const ProcessDef>,
+                 std::shared_ptr<const CompositeDef>, std::shared_ptr<const FluentDef>,
+                 std::shared_ptr<const FormulaDef>, std::shared_ptr<const ControllerSpecDef>,
+                 std::shared_ptr<const ControllerDef>, std::shared_ptr<const UpdatingControllerDef>>;
+
+/// The definition as a `D` (ConstDef, ProcessDef, ...), or nullptr when it is of another kind.
+template <class D>
+[[nodiscard]] const D* as(const Definition& d) {
+  const auto* p = std::get_if<std::shared_ptr<const D>>(&d);
+  return p ? p->get() : nullptr;
+}
 
 struct Module {
   std::string file;
