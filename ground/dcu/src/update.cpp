@@ -506,23 +506,34 @@ std::string UpdateOutcome::reason() const {
 }
 
 namespace {
-Result<UpdateGame> build_update_game(const UpdateProblem& p) {
-  UpdateGame g;
-  UpdateGame::Warnings& warnings = g.warnings;
-  synthesis::GameSpec& spec = g.spec;
-  spec.name = p.name;
-  Alphabet& alpha = spec.alphabet;
-  alpha = p.alphabet;
-  const LabelId begin = alpha.intern(kBeginUpdate);
-  const LabelId stop = alpha.intern(kStopOldSpec);
-  const LabelId start = alpha.intern(kStartNewSpec);
-  const LabelId reconf = alpha.intern(kReconfigure);
 
+// The labels of the update itself.
+struct UpdateLabels {
+  LabelId begin = 0, stop = 0, start = 0, reconf = 0;
+  explicit UpdateLabels(Alphabet& alpha)
+      : begin(alpha.intern(kBeginUpdate)),
+        stop(alpha.intern(kStopOldSpec)),
+        start(alpha.intern(kStartNewSpec)),
+        reconf(alpha.intern(kReconfigure)) {}
+  [[nodiscard]] bool is_dcu(LabelId l) const { return l == begin || l == stop || l == start || l == reconf; }
+};
+
+// The update game's fluents: the model's and the update fluents, with their indices.
+struct UpdateFluents {
+  std::vector<logic::Fluent> all;
+  std::uint32_t stop = 0, start = 0, reconf = 0, hot = 0;
+};
+
+// The plant of the update game: the old system H followed by M, then M after beginUpdate; the old
+// run's moves are copies (twins) of the actions they stand for.
+Result<Lts> build_update_plant(const UpdateProblem& p, const UpdateLabels& u, UpdateGame& g) {
+  Alphabet& alpha = g.spec.alphabet;
+  UpdateGame::Warnings& warnings = g.warnings;
+  const LabelId begin = u.begin, stop = u.stop, start = u.start;
+  const auto is_dcu = [&u](LabelId l) { return u.is_dcu(l); };
   const Lts& m_lts = p.mapping_environment;
   const auto& m_alpha = m_lts.alphabet();
-  const std::vector<LabelId> dcu_labels = {begin, stop, start, reconf};
-  auto is_dcu = [&](LabelId l) { return std::find(dcu_labels.begin(), dcu_labels.end(), l) != dcu_labels.end(); };
-  auto old_system = build_old_system(p, alpha, dcu_labels, warnings);
+  auto old_system = build_old_system(p, alpha, {u.begin, u.stop, u.start, u.reconf}, warnings);
   if (!old_system) return Failure{old_system.reason()};
   g.old = std::move(old_system).value();
   const Lts& h_lts = g.old.lts;
@@ -536,7 +547,6 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
     return t;
   };
 
-  // --- The plant of the update game: the old system H followed by M, then M after beginUpdate.
   PlantBuilder& pb = g.pb;
   const StateId init = pb.get({1, h_lts.initial(), m_lts.initial(), 0});
   pb.lts.set_initial(init);
@@ -586,82 +596,110 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
     }
   }
   if (pb.error) pb.lts.set_error_state(*pb.error);
-  Lts plant = std::move(pb.lts).build();
+  return std::move(pb.lts).build();
+}
 
-  // --- Fluents: the model's, the update fluents, and HotSwapped.
-  std::vector<logic::Fluent> fluents = p.fluents;
+// The fluents: the model's, the update fluents, and HotSwapped; the old run's moves count as the
+// actions they copy.
+UpdateFluents build_update_fluents(const UpdateProblem& p, const UpdateLabels& u, UpdateGame& g) {
+  UpdateFluents out;
+  std::vector<logic::Fluent>& fluents = out.all;
+  fluents = p.fluents;
   auto find_or_add = [&](const char* name, std::vector<LabelId> on, std::vector<LabelId> off) {
     for (std::uint32_t i = 0; i < fluents.size(); ++i)
       if (fluents[i].name == name) return i;
     fluents.push_back({name, std::move(on), std::move(off), false});
     return static_cast<std::uint32_t>(fluents.size() - 1);
   };
-  const auto f_stop = find_or_add("StopOldSpec", {stop}, {begin});
-  const auto f_start = find_or_add("StartNewSpec", {start}, {begin});
-  const auto f_reconf = find_or_add("Reconfigure", {reconf}, {begin});
-  const auto f_hot = find_or_add("@HotSwapped", {begin}, {});
+  out.stop = find_or_add("StopOldSpec", {u.stop}, {u.begin});
+  out.start = find_or_add("StartNewSpec", {u.start}, {u.begin});
+  out.reconf = find_or_add("Reconfigure", {u.reconf}, {u.begin});
+  out.hot = find_or_add("@HotSwapped", {u.begin}, {});
   for (const auto& f : fluents) {
     logic::Fluent sf{f.name, f.initiating, f.terminating, f.initially};
     // The old run's moves count as the actions they copy, except an earlier update's own actions:
     // this update's fluents (StopOldSpec, ...) start from beginUpdate.
     for (auto l : f.initiating)
-      if (auto it = twin.find(l); it != twin.end() && !is_dcu(l)) sf.initiating.push_back(it->second);
+      if (auto it = g.twin.find(l); it != g.twin.end() && !u.is_dcu(l)) sf.initiating.push_back(it->second);
     for (auto l : f.terminating)
-      if (auto it = twin.find(l); it != twin.end() && !is_dcu(l)) sf.terminating.push_back(it->second);
+      if (auto it = g.twin.find(l); it != g.twin.end() && !u.is_dcu(l)) sf.terminating.push_back(it->second);
     std::sort(sf.initiating.begin(), sf.initiating.end());
     std::sort(sf.terminating.begin(), sf.terminating.end());
-    spec.fluents.push_back(std::move(sf));
+    g.spec.fluents.push_back(std::move(sf));
   }
 
-  // --- Safety monitors over every label, the old moves read as the actions they copy.
+  return out;
+}
+
+// The safety monitors over every label, the old moves read as the actions they copy: the old
+// mission's safety until stopOldSpec, the transition requirement, the new mission's safety from
+// startNewSpec, each tagged with its role.
+Result<bool> add_update_monitors(const UpdateProblem& p, const UpdateLabels& u, const UpdateFluents& fl,
+                                 UpdateGame& g) {
+  const Alphabet& alpha = g.spec.alphabet;
   std::vector<LabelId> all_labels(alpha.size());
   for (LabelId l = 0; l < alpha.size(); ++l) all_labels[l] = l;
   logic::MonitorOptions mo;
   mo.labels = all_labels;
   mo.meaning = all_labels;
   mo.max_states = 1'000'000;
-  for (auto [l, t] : twin)
-    if (!is_dcu(l)) mo.meaning[t] = l;
-  auto add_monitor = [&](const std::string& name, const FormulaPtr& f, bool constraint) -> Result<bool> {
+  for (auto [l, t] : g.twin)
+    if (!u.is_dcu(l)) mo.meaning[t] = l;
+  auto add_monitor = [&](const std::string& name, synthesis::Monitor::Role role, const FormulaPtr& f,
+                         bool constraint) -> Result<bool> {
     mo.constraint = false;  // a constraint keeps its error state: the game removes the moves into it
-    auto m = logic::build_safety_monitor(*f, fluents, mo);
+    auto m = logic::build_safety_monitor(*f, fl.all, mo);
     if (!m) return Failure{name + ": " + m.reason()};
-    spec.monitors.push_back({name, constraint ? synthesis::Monitor::Kind::kConstraint : synthesis::Monitor::Kind::kSafety,
-                             std::move(m).value()});
+    g.spec.monitors.push_back({name,
+                               constraint ? synthesis::Monitor::Kind::kConstraint : synthesis::Monitor::Kind::kSafety,
+                               std::move(m).value(), role});
     return true;
   };
   // For an update of a running update the old run began with other missions: the old goals and
   // Theta are read from this update's hot swap on (the old run was checked by the earlier updates).
   const bool chained = !p.earlier.empty();
-  const FormulaPtr swapped = chained ? fluent_atom(f_hot) : nullptr;
+  const FormulaPtr swapped = chained ? fluent_atom(fl.hot) : nullptr;
   const FormulaPtr not_stopped =
-      chained ? node(Op::and_, swapped, node(Op::not_, fluent_atom(f_stop))) : node(Op::not_, fluent_atom(f_stop));
+      chained ? node(Op::and_, swapped, node(Op::not_, fluent_atom(fl.stop))) : node(Op::not_, fluent_atom(fl.stop));
   for (const auto& s : p.old_safety)
-    if (auto r = add_monitor("old safety " + s.name + " (until stopOldSpec)", guarded_invariant(not_stopped, s.formula), s.constraint); !r)
+    if (auto r = add_monitor("old safety " + s.name + " (until stopOldSpec)", synthesis::Monitor::Role::kOldSafety,
+                             guarded_invariant(not_stopped, s.formula), s.constraint);
+        !r)
       return Failure{r.reason()};
   for (const auto& s : p.transition)
-    if (auto r = add_monitor("transition requirement " + s.name, guarded_invariant(swapped, s.formula), s.constraint); !r)
+    if (auto r = add_monitor("transition requirement " + s.name, synthesis::Monitor::Role::kTransition,
+                             guarded_invariant(swapped, s.formula), s.constraint);
+        !r)
       return Failure{r.reason()};
   for (const auto& s : p.new_safety)
-    if (auto r = add_monitor("new safety " + s.name + " (from startNewSpec)", guarded_invariant(fluent_atom(f_start), s.formula), s.constraint); !r)
+    if (auto r = add_monitor("new safety " + s.name + " (from startNewSpec)", synthesis::Monitor::Role::kNewSafety,
+                             guarded_invariant(fluent_atom(fl.start), s.formula), s.constraint);
+        !r)
       return Failure{r.reason()};
   g.theta_given = !p.transition.empty();
 
-  // --- Who controls what; GR(1) goals.
-  spec.controllable.assign(alpha.size(), false);
+  return true;
+}
+
+// Who controls what (the old run's moves and beginUpdate are the environment's, the update's own
+// actions the controller's), the plant the game is played on, and the GR(1) goals.
+Result<bool> set_update_goals(const UpdateProblem& p, const UpdateLabels& u, const UpdateFluents& fl, Lts plant,
+                              UpdateGame& g) {
+  synthesis::GameSpec& spec = g.spec;
+  spec.controllable.assign(spec.alphabet.size(), false);
   for (auto l : p.controllable)
     if (l < spec.controllable.size()) spec.controllable[l] = true;
-  for (auto l : {stop, start, reconf}) spec.controllable[l] = true;
-  for (auto [l, t] : twin) spec.controllable[t] = false;
-  spec.controllable[begin] = false;
+  for (auto l : {u.stop, u.start, u.reconf}) spec.controllable[l] = true;
+  for (auto [l, t] : g.twin) spec.controllable[t] = false;
+  spec.controllable[u.begin] = false;
   // A nondeterministic plant (e.g. a reconfiguration whose target cell the controller cannot choose)
   // is played on the sets of states the controller knows the plant may be in.
   auto& members = g.members;
   if (synthesis::is_nondeterministic(plant)) {
     auto det = synthesis::determinise_plant(plant, spec.controllable);
     if (!det) return Failure{det.reason()};
-    warnings.push_back("nondeterministic environment: played on the knowledge of the controller (" +
-                           std::to_string(det.value().lts.num_states()) + " knowledge states)");
+    g.warnings.push_back("nondeterministic environment: played on the knowledge of the controller (" +
+                         std::to_string(det.value().lts.num_states()) + " knowledge states)");
     members = std::move(det.value().members);
     spec.plant = std::move(det.value().lts);
   } else {
@@ -670,17 +708,49 @@ Result<UpdateGame> build_update_game(const UpdateProblem& p) {
     spec.plant = std::move(plant);
   }
   using synthesis::FluentFormula;
-  spec.assumptions.push_back({"hot swap (beginUpdate) happened", FluentFormula::fluent(f_hot)});
+  spec.assumptions.push_back({"hot swap (beginUpdate) happened", FluentFormula::fluent(fl.hot)});
   for (const auto& a : p.new_assumptions)
-    spec.assumptions.push_back({a.name + " (from startNewSpec)", FluentFormula::implication(FluentFormula::fluent(f_start), a.formula)});
-  spec.guarantees.push_back(
-      {"update completes (stopOldSpec, startNewSpec and reconfigure)",
-       FluentFormula::conjunction(FluentFormula::conjunction(FluentFormula::fluent(f_stop), FluentFormula::fluent(f_start)),
-                                  FluentFormula::fluent(f_reconf))});
+    spec.assumptions.push_back(
+        {a.name + " (from startNewSpec)", FluentFormula::implication(FluentFormula::fluent(fl.start), a.formula)});
+  spec.guarantees.push_back({"update completes (stopOldSpec, startNewSpec and reconfigure)",
+                             FluentFormula::conjunction(FluentFormula::conjunction(FluentFormula::fluent(fl.stop),
+                                                                                   FluentFormula::fluent(fl.start)),
+                                                        FluentFormula::fluent(fl.reconf))});
   for (const auto& ng : p.new_guarantees) spec.guarantees.push_back({ng.name, ng.formula});
 
-  g.begin = begin;
+  return true;
+}
+
+Result<UpdateGame> build_update_game(const UpdateProblem& p) {
+  UpdateGame g;
+  g.spec.name = p.name;
+  g.spec.alphabet = p.alphabet;
+  const UpdateLabels u(g.spec.alphabet);
+  auto plant = build_update_plant(p, u, g);
+  if (!plant) return Failure{plant.reason()};
+  const UpdateFluents fl = build_update_fluents(p, u, g);
+  if (auto r = add_update_monitors(p, u, fl, g); !r) return Failure{r.reason()};
+  g.theta_given = !p.transition.empty();
+  if (auto r = set_update_goals(p, u, fl, std::move(plant).value(), g); !r) return Failure{r.reason()};
+  g.begin = u.begin;
   return g;
+}
+}  // namespace
+
+namespace {
+// The requirement of an update a monitor of its game stands for, or nullptr for the model's own.
+const char* update_part(synthesis::Monitor::Role role) {
+  switch (role) {
+    case synthesis::Monitor::Role::kOldSafety:
+      return "(1) old safety until stopOldSpec";
+    case synthesis::Monitor::Role::kTransition:
+      return "(2) transition requirement";
+    case synthesis::Monitor::Role::kNewSafety:
+      return "(3) new mission safety from startNewSpec";
+    case synthesis::Monitor::Role::kRequirement:
+      break;
+  }
+  return nullptr;
 }
 }  // namespace
 
@@ -756,9 +826,8 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
       // Which of the four requirements of an update fails.
       if (x.kind == synthesis::LossKind::kSafety) {
         out.failed_part = "safety of the environment (ERROR or a dead end)";
-        if (x.ending.find("old safety") != std::string::npos) out.failed_part = "(1) old safety until stopOldSpec";
-        if (x.ending.find("transition requirement") != std::string::npos) out.failed_part = "(2) transition requirement";
-        if (x.ending.find("new safety") != std::string::npos) out.failed_part = "(3) new mission safety from startNewSpec";
+        if (x.error_monitor)
+          if (const auto part = update_part(spec.monitors[*x.error_monitor].role)) out.failed_part = part;
       } else if (x.failed_part == spec.guarantees.front().name) {
         out.failed_part = "(4) update completion: stopOldSpec, startNewSpec and reconfigure";
       } else {
@@ -767,14 +836,20 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
     }
     if (!out.history_dependent && out.explanation && fg.num_states() <= 1'000'000) {
       // The requirements to blame, named on the full-information game (smaller games).
-      out.explanation->culprits = synthesis::diagnose_unrealizable(spec);
-      const auto& culprits = out.explanation->culprits;
-      if (culprits.find("liveness goal") != std::string::npos &&
-          culprits.find("liveness goal " + spec.guarantees.front().name) == std::string::npos)
+      const synthesis::Diagnosis d = synthesis::diagnose(spec);
+      out.explanation->culprits = d.text;
+      // A finding that names a monitor of `role` first.
+      const auto blamed = [&](synthesis::Monitor::Role role) {
+        return std::any_of(d.safety.begin(), d.safety.end(),
+                           [&](const auto& ks) { return spec.monitors[ks.front()].role == role; });
+      };
+      // The update's completion is the first guarantee; a failing goal other than it is the new mission's.
+      const bool completion_fails = std::find(d.goals.begin(), d.goals.end(), std::size_t{0}) != d.goals.end();
+      if ((!d.goals.empty() || d.goals_together) && !completion_fails)
         out.failed_part = "(3) new mission liveness";
-      else if (culprits.find("safety new safety") != std::string::npos)
+      else if (blamed(synthesis::Monitor::Role::kNewSafety))
         out.failed_part = "(3) new mission safety from startNewSpec";
-      else if (culprits.find("safety transition requirement") != std::string::npos)
+      else if (blamed(synthesis::Monitor::Role::kTransition))
         out.failed_part = "(2) transition requirement";
     }
     if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;

@@ -25,16 +25,20 @@ std::string Unrealizability::summary() const {
 
 namespace {
 
-/// The monitor or plant that makes `label` from game state `from` reach ERROR.
-std::string error_cause(const BuiltGame& built, const GameSpec* spec, StateId from, LabelId label) {
+/// The monitor or plant that makes `label` from game state `from` reach ERROR; `monitor` is set to
+/// the monitor's index.
+std::string error_cause(const BuiltGame& built, const GameSpec* spec, StateId from, LabelId label,
+                        std::optional<std::size_t>& monitor) {
   if (!spec || from == built.error_state) return "ERROR";
   const auto info = built.info(*spec, from);
   if (auto t = spec->plant.successor(info.plant, label); t && spec->plant.is_error(*t)) return "ERROR (plant)";
   for (std::size_t k = 0; k < spec->monitors.size(); ++k) {
     const auto& m = spec->monitors[k];
     if (m.kind != Monitor::Kind::kSafety || !m.lts.has_label(label)) continue;
-    if (auto t = m.lts.successor(info.monitors[k], label); t && m.lts.is_error(*t))
+    if (auto t = m.lts.successor(info.monitors[k], label); t && m.lts.is_error(*t)) {
+      monitor = k;
       return "ERROR (property " + m.name + " violated)";
+    }
   }
   return "ERROR";
 }
@@ -84,7 +88,7 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
       s = pick->target;
     }
     if (g.is_error(s))
-      u.ending = moved ? error_cause(built, spec, prev, last) : "ERROR (initial state)";
+      u.ending = moved ? error_cause(built, spec, prev, last, u.error_monitor) : "ERROR (initial state)";
     else
       u.ending = "a dead end (no action enabled)";
     return u;
@@ -146,6 +150,11 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
 }
 
 std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
+  return diagnose(spec, max_games).text;
+}
+
+Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
+  Diagnosis out;
   std::size_t games = 0;
   auto realizable = [&](const GameSpec& s) -> std::optional<bool> {
     if (games++ >= max_games) return std::nullopt;
@@ -165,19 +174,25 @@ std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
     return t;
   };
   // The safety properties whose removal alone makes `s` realizable.
+  // (Every game tried keeps the monitors of `spec`, so an index of `s` is one of `spec`.)
   auto conflicting = [&](const GameSpec& s) {
     std::vector<std::string> names;
+    std::vector<std::size_t> blamed;
     for (std::size_t k = 0; k < s.monitors.size(); ++k) {
       if (s.monitors[k].kind != Monitor::Kind::kSafety) continue;
       const auto r = realizable(without_monitor(s, k));
-      if (r && *r) names.push_back(s.monitors[k].name);
+      if (r && *r) {
+        names.push_back(s.monitors[k].name);
+        blamed.push_back(k);
+      }
     }
+    if (!blamed.empty()) out.safety.push_back(std::move(blamed));
     return names;
   };
   auto join = [](const std::vector<std::string>& v, const char* last) {
-    std::string out;
-    for (std::size_t i = 0; i < v.size(); ++i) out += (i == 0 ? "" : i + 1 == v.size() ? last : ", ") + v[i];
-    return out;
+    std::string text;
+    for (std::size_t i = 0; i < v.size(); ++i) text += (i == 0 ? "" : i + 1 == v.size() ? last : ", ") + v[i];
+    return text;
   };
   if (const auto whole = realizable(spec); !whole || *whole) return {};
   GameSpec safety_only = spec;
@@ -187,16 +202,20 @@ std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
   if (!safe) return {};
   if (!*safe) {
     const auto names = conflicting(safety_only);
-    if (names.empty()) return "the safety requirements cannot be kept together";
-    return "safety " + join(names, " or ") + " cannot be kept (without it a safe controller exists)";
+    out.text = names.empty()
+                   ? "the safety requirements cannot be kept together"
+                   : "safety " + join(names, " or ") + " cannot be kept (without it a safe controller exists)";
+    return out;
   }
   std::vector<std::string> failing;
-  for (const auto& g : spec.guarantees) {
+  for (std::size_t j = 0; j < spec.guarantees.size(); ++j) {
+    const auto& g = spec.guarantees[j];
     GameSpec one = spec;
     one.guarantees = {g};
     const auto r = realizable(one);
     if (!r) break;
     if (*r) continue;
+    out.goals.push_back(j);
     const auto names = conflicting(one);
     std::string why = "the liveness goal " + goal_text(g) + " cannot be met";
     if (!names.empty()) why += " under safety " + join(names, " and ") + " (without it, it can)";
@@ -210,6 +229,7 @@ std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
     const auto r = realizable(two);
     if (!r) break;
     if (*r) continue;
+    out.goals.push_back(j);
     const auto names = conflicting(two);
     std::string why = "the liveness goal " + goal_text(spec.guarantees[j]) + " cannot be met together with " +
                       spec.guarantees[0].name;
@@ -220,9 +240,12 @@ std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
     if (spec.guarantees.size() < 2) return {};
     std::vector<std::string> goals;
     for (const auto& g : spec.guarantees) goals.push_back(goal_text(g));
-    return "each liveness goal can be met alone, but not all of " + join(goals, " and ") + " together";
+    out.text = "each liveness goal can be met alone, but not all of " + join(goals, " and ") + " together";
+    out.goals_together = true;
+    return out;
   }
-  return join(failing, "; ");
+  out.text = join(failing, "; ");
+  return out;
 }
 
 }  // namespace ama::synthesis

@@ -1,6 +1,8 @@
 #pragma once
 /// Explanations of unrealizable games in model vocabulary.
 
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,8 @@ struct Unrealizability {
   std::vector<std::string> trace;  ///< action names from the initial state
   std::vector<std::string> cycle;  ///< for liveness: actions repeated forever after `trace`
   std::string ending;              ///< for safety: "ERROR (...)" or "dead end"
+  /// For safety: the index in GameSpec::monitors of the property whose ERROR ends the play.
+  std::optional<std::size_t> error_monitor;
   /// Which requirements are to blame, in model vocabulary (see diagnose_unrealizable), e.g.
   /// "the liveness goal Visit (At[5]) cannot be met under safety NoFly"; empty when not diagnosed.
   std::string culprits;
@@ -36,5 +40,15 @@ struct Unrealizability {
 /// single requirement can be named. Solves a few games per guarantee and safety property;
 /// `max_games` bounds them.
 [[nodiscard]] std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games = 64);
+
+/// diagnose_unrealizable's finding, with the requirements it names as indices.
+struct Diagnosis {
+  std::string text;                ///< as diagnose_unrealizable returns it
+  std::vector<std::size_t> goals;  ///< the liveness goals (GameSpec::guarantees) that cannot be met
+  /// The safety monitors (GameSpec::monitors) to blame, one list a finding, in the order named.
+  std::vector<std::vector<std::size_t>> safety;
+  bool goals_together = false;  ///< each goal can be met alone, but not all together
+};
+[[nodiscard]] Diagnosis diagnose(const GameSpec& spec, std::size_t max_games = 64);
 
 }  // namespace ama::synthesis

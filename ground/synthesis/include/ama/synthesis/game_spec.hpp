@@ -19,9 +19,19 @@ struct Monitor {
     kSafety,      ///< ltl_property: reaching its error state is ERROR (the controller loses)
     kConstraint,  ///< constraint: transitions into its error state are removed (the environment keeps it)
   };
+  /// What the monitor stands for where requirements of several origins are played together: in an
+  /// update game, the old mission's safety (until stopOldSpec), the transition requirement, or the
+  /// new mission's safety (from startNewSpec). The game does not depend on it.
+  enum class Role {
+    kRequirement,  ///< a requirement of the model
+    kOldSafety,
+    kTransition,
+    kNewSafety,
+  };
   std::string name;
   Kind kind = Kind::kSafety;
   Lts lts;
+  Role role = Role::kRequirement;
 };
 
 /// A named assumption or guarantee, read as []<> formula.
