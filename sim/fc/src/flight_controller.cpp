@@ -15,7 +15,6 @@ using vehicle::FlightMode;
 using vehicle::NotificationKind;
 
 constexpr double kGravity = 9.80665;  // [m/s^2]
-constexpr double kLandDetectTime = 0.6;  // [s] stalled in the descent before touchdown is declared
 
 Eigen::Vector3d vee(const Eigen::Matrix3d& m) { return {m(2, 1), m(0, 2), m(1, 0)}; }
 
@@ -128,7 +127,7 @@ void FlightController::abort_yaw_command(double time, const char* why) {
 
 void FlightController::start_hold(const FcInput& s) {
   // Hold at the stopping point: where braking at the controller's deceleration ends.
-  const double decel = 0.5 * config_.accel_max;
+  const double decel = config_.brake_decel_fraction * config_.accel_max;
   const Eigen::Vector3d v = s.velocity;
   mode_ = FlightMode::guided;
   position_target_ = s.position + v * (v.norm() / (2.0 * decel));
@@ -367,7 +366,7 @@ void FlightController::run_mode_logic(const FcInput& s, double dt) {
       } else {
         land_still_time_ = 0.0;
       }
-      if (land_still_time_ >= kLandDetectTime) {
+      if (land_still_time_ >= config_.land_detect_time) {
         landed_ = true;
         mode_ = FlightMode::disarmed;
         reset_integrators();
@@ -380,8 +379,96 @@ void FlightController::run_mode_logic(const FcInput& s, double dt) {
   }
 }
 
+Eigen::Vector3d line_velocity(const FlightControllerConfig& c, const Eigen::Vector3d& position,
+                              const Eigen::Vector3d& origin, const Eigen::Vector3d& target, double speed_limit,
+                              double climb_limit) {
+  const double decel = c.brake_decel_fraction * c.accel_max;
+  const Eigen::Vector3d e = target - position;
+  const Eigen::Vector3d seg = target - origin;
+  Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+  double along = 0.0;
+  Eigen::Vector3d across = Eigen::Vector3d::Zero();
+  if (seg.norm() > 1e-6) {
+    dir = seg.normalized();
+    along = e.dot(dir);
+    across = e - along * dir;
+  } else if (e.norm() > 1e-9) {
+    dir = e.normalized();
+    along = e.norm();
+  }
+  if (dir.squaredNorm() == 0.0) return Eigen::Vector3d::Zero();
+  const double h = dir.head<2>().norm();
+  const double vlim = dir.z() * along > 0.0 ? climb_limit : c.descent_speed_max;
+  double limit = 1e9;
+  if (h > 1e-9) limit = std::min(limit, speed_limit / h);
+  if (std::abs(dir.z()) > 1e-9) limit = std::min(limit, vlim / std::abs(dir.z()));
+  const double speed = std::copysign(approach_speed(std::abs(along), c.position_p, decel, limit), along);
+  const Eigen::Vector3d v = dir * speed + c.position_p * across;
+  return {v.x(), v.y(), std::clamp(v.z(), -c.descent_speed_max, climb_limit)};
+}
+
+Eigen::Vector3d velocity_to_acceleration(const FlightControllerConfig& c, const Eigen::Vector3d& v_sp,
+                                         const Eigen::Vector3d& dv_sp, const Eigen::Vector3d& v, double dt, bool frozen,
+                                         Eigen::Vector3d& integral) {
+  const Eigen::Vector3d v_error = v_sp - v;
+  if (!frozen) {
+    integral += c.velocity_i * v_error * dt;
+    integral = integral.cwiseMax(-c.velocity_i_limit).cwiseMin(c.velocity_i_limit);
+  }
+  Eigen::Vector3d accel =
+      c.velocity_p * v_error + integral + (dt > 0.0 ? Eigen::Vector3d(dv_sp / dt) : Eigen::Vector3d::Zero());
+  const double accel_h_max = kGravity * std::tan(c.max_tilt);
+  accel.head<2>() = clamp_norm(accel.head<2>(), accel_h_max);
+  accel.z() = std::clamp(accel.z(), -c.accel_down_max_g * kGravity, c.accel_up_max_g * kGravity);
+  return accel;
+}
+
+ThrustSetpoint acceleration_to_attitude(const FlightControllerConfig& c, double mass, const Eigen::Vector3d& accel,
+                                        double yaw) {
+  ThrustSetpoint out;
+  Eigen::Vector3d& force = out.force;
+  force = mass * (accel + Eigen::Vector3d(0.0, 0.0, kGravity));
+  force.z() = std::max(force.z(), c.thrust_min_weight * mass * kGravity);
+  force.head<2>() = clamp_norm(force.head<2>(), force.z() * std::tan(c.max_tilt));
+  const Eigen::Vector3d zb = force.normalized();
+  const Eigen::Vector3d xc(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d yb = zb.cross(xc).normalized();
+  const Eigen::Vector3d xb = yb.cross(zb);
+  out.attitude.col(0) = xb;
+  out.attitude.col(1) = yb;
+  out.attitude.col(2) = zb;
+  return out;
+}
+
+Eigen::Vector3d attitude_to_rates(const FlightControllerConfig& c, const Eigen::Matrix3d& attitude_sp,
+                                  const Eigen::Matrix3d& attitude, double yaw_rate_ff) {
+  const Eigen::Matrix3d& r_des = attitude_sp;
+  const Eigen::Matrix3d& r = attitude;
+  const Eigen::Vector3d e_r = 0.5 * vee(r_des.transpose() * r - r.transpose() * r_des);
+  Eigen::Vector3d rate_sp(-c.attitude_p_tilt * e_r.x(), -c.attitude_p_tilt * e_r.y(), -c.attitude_p_yaw * e_r.z());
+  rate_sp.z() += yaw_rate_ff;
+  rate_sp.x() = std::clamp(rate_sp.x(), -c.rate_max_tilt, c.rate_max_tilt);
+  rate_sp.y() = std::clamp(rate_sp.y(), -c.rate_max_tilt, c.rate_max_tilt);
+  rate_sp.z() = std::clamp(rate_sp.z(), -c.yaw_rate_headroom * c.yaw_rate_max, c.yaw_rate_headroom * c.yaw_rate_max);
+  return rate_sp;
+}
+
+Eigen::Vector3d rates_to_torque(const FlightControllerConfig& c, const Eigen::Vector3d& inertia,
+                                const Eigen::Vector3d& rate_sp, const Eigen::Vector3d& rates, double dt, bool frozen,
+                                Eigen::Vector3d& integral) {
+  const Eigen::Vector3d rate_error = rate_sp - rates;
+  if (!frozen) {
+    integral.head<2>() += c.rate_i_tilt * rate_error.head<2>() * dt;
+    integral = integral.cwiseMax(-c.rate_i_limit).cwiseMin(c.rate_i_limit);
+  }
+  const Eigen::Vector3d alpha(c.rate_p_tilt * rate_error.x() + integral.x(),
+                              c.rate_p_tilt * rate_error.y() + integral.y(), c.rate_p_yaw * rate_error.z());
+  const Eigen::Vector3d j_w = inertia.cwiseProduct(rates);
+  return inertia.cwiseProduct(alpha) + rates.cross(j_w);
+}
+
 Eigen::Vector3d FlightController::velocity_setpoint(const FcInput& s, double dt) {
-  const double decel = 0.5 * config_.accel_max;
+  const double decel = config_.brake_decel_fraction * config_.accel_max;
   const Eigen::Vector2d eh = (position_target_ - s.position).head<2>();
   const double dist = eh.norm();
   Eigen::Vector2d vh = Eigen::Vector2d::Zero();
@@ -394,38 +481,16 @@ Eigen::Vector3d FlightController::velocity_setpoint(const FcInput& s, double dt)
     if (mode_ == FlightMode::rtl) {
       const Eigen::Vector2d eh_home = (home_ - s.position).head<2>();
       const double d_home = eh_home.norm();
-      vh = d_home > 1e-9 ? Eigen::Vector2d(eh_home * (approach_speed(d_home, config_.position_p, decel, 2.0) / d_home))
-                         : Eigen::Vector2d::Zero();
+      vh = d_home > 1e-9
+               ? Eigen::Vector2d(
+                     eh_home * (approach_speed(d_home, config_.position_p, decel, config_.rtl_descent_speed) / d_home))
+               : Eigen::Vector2d::Zero();
     }
   } else {
-    // Straight line to the target: one speed along the error, bounded so that neither the
-    // horizontal speed limit nor the climb or descent limit is exceeded.
-    // The line runs from the path origin to the target: speed along it, position gain across it.
-    const Eigen::Vector3d e = position_target_ - s.position;
-    const Eigen::Vector3d seg = position_target_ - path_origin_;
-    Eigen::Vector3d dir = Eigen::Vector3d::Zero();
-    double along = 0.0;
-    Eigen::Vector3d across = Eigen::Vector3d::Zero();
-    if (seg.norm() > 1e-6) {
-      dir = seg.normalized();
-      along = e.dot(dir);
-      across = e - along * dir;
-    } else if (e.norm() > 1e-9) {
-      dir = e.normalized();
-      along = e.norm();
-    }
-    vh.setZero();
-    if (dir.squaredNorm() > 0.0) {
-      const double h = dir.head<2>().norm();
-      const double vlim = dir.z() * along > 0.0 ? vertical_speed_limit_ : config_.descent_speed_max;
-      double limit = 1e9;
-      if (h > 1e-9) limit = std::min(limit, speed_limit_ / h);
-      if (std::abs(dir.z()) > 1e-9) limit = std::min(limit, vlim / std::abs(dir.z()));
-      const double speed = std::copysign(approach_speed(std::abs(along), config_.position_p, decel, limit), along);
-      Eigen::Vector3d v = dir * speed + config_.position_p * across;
-      vh = v.head<2>();
-      vz = std::clamp(v.z(), -config_.descent_speed_max, vertical_speed_limit_);
-    }
+    const Eigen::Vector3d v =
+        line_velocity(config_, s.position, path_origin_, position_target_, speed_limit_, vertical_speed_limit_);
+    vh = v.head<2>();
+    vz = v.z();
   }
   // Slew the setpoint so that it never asks for more than accel_max.
   const double dv_max = config_.accel_max * dt;
@@ -472,64 +537,27 @@ FcOutput FlightController::update(const FcInput& s, double dt) {
   }
   const double yaw = yaw_of(s.attitude);
   if (yaw_command_active_ && spin_rate_ == 0.0 && std::abs(wrap_angle(yaw_goal_ - yaw)) < config_.yaw_reached &&
-      std::abs(s.body_rates.z()) < 0.1) {
+      std::abs(s.body_rates.z()) < config_.yaw_reached_rate) {
     yaw_command_active_ = false;
     notify(s.time, NotificationKind::completed, yaw_command_id_, "yaw reached");
   }
 
-  // Position -> velocity -> acceleration.
+  // Position -> velocity -> acceleration -> attitude -> rates -> torque.
   const Eigen::Vector3d dv_sp = velocity_setpoint(s, dt);
-  const Eigen::Vector3d v_error = velocity_sp_ - s.velocity;
   const bool on_ground = landed_;
-  if (!on_ground) {
-    velocity_integral_ += config_.velocity_i * v_error * dt;
-    velocity_integral_ = velocity_integral_.cwiseMax(-config_.velocity_i_limit).cwiseMin(config_.velocity_i_limit);
-  }
-  Eigen::Vector3d accel = config_.velocity_p * v_error + velocity_integral_ +
-                          (dt > 0.0 ? Eigen::Vector3d(dv_sp / dt) : Eigen::Vector3d::Zero());
-  const double accel_h_max = kGravity * std::tan(config_.max_tilt);
-  accel.head<2>() = clamp_norm(accel.head<2>(), accel_h_max);
-  accel.z() = std::clamp(accel.z(), -0.8 * kGravity, kGravity);
-
-  // Acceleration -> thrust vector -> attitude setpoint.
-  Eigen::Vector3d force = model_.mass * (accel + Eigen::Vector3d(0.0, 0.0, kGravity));
-  force.z() = std::max(force.z(), 0.1 * model_.mass * kGravity);
-  force.head<2>() = clamp_norm(force.head<2>(), force.z() * std::tan(config_.max_tilt));
-  const Eigen::Vector3d zb = force.normalized();
-  const Eigen::Vector3d xc(std::cos(yaw_setpoint_), std::sin(yaw_setpoint_), 0.0);
-  const Eigen::Vector3d yb = zb.cross(xc).normalized();
-  const Eigen::Vector3d xb = yb.cross(zb);
-  Eigen::Matrix3d r_des;
-  r_des.col(0) = xb;
-  r_des.col(1) = yb;
-  r_des.col(2) = zb;
+  const Eigen::Vector3d accel =
+      velocity_to_acceleration(config_, velocity_sp_, dv_sp, s.velocity, dt, on_ground, velocity_integral_);
+  const ThrustSetpoint thrust = acceleration_to_attitude(config_, model_.mass, accel, yaw_setpoint_);
   const Eigen::Matrix3d r = s.attitude.toRotationMatrix();
-  double collective = std::max(0.0, force.dot(r.col(2)));
+  double collective = std::max(0.0, thrust.force.dot(r.col(2)));
   const bool descending = mode_ == FlightMode::land || (mode_ == FlightMode::rtl && rtl_phase_ == RtlPhase::descend);
   if (descending && land_still_time_ > 0.0)
-    collective *= std::max(0.5, 1.0 - 0.6 * land_still_time_ / kLandDetectTime);
+    collective *= std::max(config_.land_thrust_floor,
+                           1.0 - config_.land_thrust_cut * land_still_time_ / config_.land_detect_time);
   last_collective_ = collective;
-
-  // Attitude -> body rates.
-  const Eigen::Vector3d e_r = 0.5 * vee(r_des.transpose() * r - r.transpose() * r_des);
-  Eigen::Vector3d rate_sp(-config_.attitude_p_tilt * e_r.x(), -config_.attitude_p_tilt * e_r.y(),
-                          -config_.attitude_p_yaw * e_r.z());
-  rate_sp.z() += spin_rate_;
-  rate_sp.x() = std::clamp(rate_sp.x(), -config_.rate_max_tilt, config_.rate_max_tilt);
-  rate_sp.y() = std::clamp(rate_sp.y(), -config_.rate_max_tilt, config_.rate_max_tilt);
-  rate_sp.z() = std::clamp(rate_sp.z(), -1.5 * config_.yaw_rate_max, 1.5 * config_.yaw_rate_max);
-
-  // Rates -> angular acceleration -> torque.
-  const Eigen::Vector3d rate_error = rate_sp - s.body_rates;
-  if (!on_ground) {
-    rate_integral_.head<2>() += config_.rate_i_tilt * rate_error.head<2>() * dt;
-    rate_integral_ = rate_integral_.cwiseMax(-2.0).cwiseMin(2.0);
-  }
-  const Eigen::Vector3d alpha(config_.rate_p_tilt * rate_error.x() + rate_integral_.x(),
-                              config_.rate_p_tilt * rate_error.y() + rate_integral_.y(),
-                              config_.rate_p_yaw * rate_error.z());
-  const Eigen::Vector3d j_w = model_.inertia.cwiseProduct(s.body_rates);
-  const Eigen::Vector3d torque = model_.inertia.cwiseProduct(alpha) + s.body_rates.cross(j_w);
+  const Eigen::Vector3d rate_sp = attitude_to_rates(config_, thrust.attitude, r, spin_rate_);
+  const Eigen::Vector3d torque =
+      rates_to_torque(config_, model_.inertia, rate_sp, s.body_rates, dt, on_ground, rate_integral_);
 
   out.collective_thrust = collective;
   out.omega = mix(collective, torque);

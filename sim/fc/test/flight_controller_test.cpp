@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 namespace ama::sim {
@@ -139,6 +140,75 @@ TEST(ClosedLoop, TakesOffAndHoldsOnAnIdealRigidBody) {
   EXPECT_NEAR(p.z(), 10.0, 0.02);
   EXPECT_LT(p.head<2>().norm(), 0.01);
   EXPECT_EQ(fc.mode(), vehicle::FlightMode::guided);
+}
+
+TEST(Cascade, PositionLoopFollowsTheLineWithinItsLimits) {
+  const FlightControllerConfig c;
+  const Eigen::Vector3d at(0.0, 0.0, 10.0);
+  // Far along a horizontal line: the horizontal limit.
+  const Eigen::Vector3d v = line_velocity(c, at, at, Eigen::Vector3d(100.0, 0.0, 10.0), 5.0, c.climb_speed_max);
+  EXPECT_NEAR(v.x(), 5.0, 1e-9);
+  EXPECT_NEAR(v.y(), 0.0, 1e-9);
+  EXPECT_NEAR(v.z(), 0.0, 1e-9);
+  // Off the line: pulled back across it at the position gain.
+  const Eigen::Vector3d off(50.0, 1.0, 10.0);
+  EXPECT_NEAR(line_velocity(c, off, at, Eigen::Vector3d(100.0, 0.0, 10.0), 5.0, c.climb_speed_max).y(), -c.position_p,
+              1e-9);
+  // Straight up: the climb limit.
+  EXPECT_NEAR(line_velocity(c, at, at, Eigen::Vector3d(0.0, 0.0, 100.0), 5.0, 1.5).z(), 1.5, 1e-9);
+  // At the target: nothing.
+  EXPECT_EQ(line_velocity(c, at, at, at, 5.0, 1.5), Eigen::Vector3d::Zero());
+}
+
+TEST(Cascade, VelocityLoopIsBoundedAndFreezesItsIntegralOnTheGround) {
+  FlightControllerConfig c;
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d a = velocity_to_acceleration(c, Eigen::Vector3d(100.0, 0.0, -100.0), Eigen::Vector3d::Zero(),
+                                                     Eigen::Vector3d::Zero(), 0.01, true, integral);
+  EXPECT_NEAR(a.head<2>().norm(), 9.80665 * std::tan(c.max_tilt), 1e-9);
+  EXPECT_NEAR(a.z(), -c.accel_down_max_g * 9.80665, 1e-9);
+  EXPECT_EQ(integral, Eigen::Vector3d::Zero());
+  (void)velocity_to_acceleration(c, Eigen::Vector3d(100.0, 0.0, 0.0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                 0.01, false, integral);
+  EXPECT_NEAR(integral.x(), c.velocity_i * 100.0 * 0.01, 1e-12);
+  c.accel_up_max_g = 0.5;
+  EXPECT_NEAR(velocity_to_acceleration(c, Eigen::Vector3d(0.0, 0.0, 100.0), Eigen::Vector3d::Zero(),
+                                       Eigen::Vector3d::Zero(), 0.01, true, integral)
+                  .z(),
+              0.5 * 9.80665, 1e-9);
+}
+
+TEST(Cascade, AttitudeSetpointPointsTheThrustWithTheHeading) {
+  const FlightControllerConfig c;
+  const ThrustSetpoint hover = acceleration_to_attitude(c, 2.0, Eigen::Vector3d::Zero(), std::numbers::pi / 2);
+  EXPECT_NEAR((hover.force - Eigen::Vector3d(0.0, 0.0, 2.0 * 9.80665)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((hover.attitude.col(2) - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((hover.attitude.col(0) - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);  // heading north
+  // Falling as fast as asked is bounded by the least thrust; tilt by max_tilt.
+  const ThrustSetpoint sideways = acceleration_to_attitude(c, 2.0, Eigen::Vector3d(100.0, 0.0, -9.80665), 0.0);
+  EXPECT_NEAR(sideways.force.z(), c.thrust_min_weight * 2.0 * 9.80665, 1e-9);
+  EXPECT_NEAR(std::atan2(sideways.force.head<2>().norm(), sideways.force.z()), c.max_tilt, 1e-9);
+}
+
+TEST(Cascade, AttitudeAndRateLoopsCorrectTheError) {
+  const FlightControllerConfig c;
+  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
+  EXPECT_NEAR((attitude_to_rates(c, level, level, 0.5) - Eigen::Vector3d(0.0, 0.0, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(attitude_to_rates(c, level, level, 100.0).z(), c.yaw_rate_headroom * c.yaw_rate_max, 1e-12);
+  // Rolled right (negative about x): a positive roll rate back, bounded by rate_max_tilt.
+  const Eigen::Matrix3d rolled = Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_NEAR(attitude_to_rates(c, level, rolled, 0.0).x(), c.attitude_p_tilt * std::sin(0.1), 1e-9);
+  EXPECT_NEAR(
+      attitude_to_rates(c, level, Eigen::AngleAxisd(-1.5, Eigen::Vector3d::UnitX()).toRotationMatrix(), 0.0).x(),
+      c.rate_max_tilt, 1e-12);
+  const Eigen::Vector3d inertia(0.045, 0.045, 0.08);
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+  EXPECT_EQ(rates_to_torque(c, inertia, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.01, false, integral),
+            Eigen::Vector3d::Zero());
+  const Eigen::Vector3d tau =
+      rates_to_torque(c, inertia, Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.01, true, integral);
+  EXPECT_NEAR(tau.x(), inertia.x() * c.rate_p_tilt, 1e-12);
+  EXPECT_EQ(integral, Eigen::Vector3d::Zero());
 }
 
 TEST(Angles, WrapAndYaw) {

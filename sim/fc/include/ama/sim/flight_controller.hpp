@@ -66,7 +66,53 @@ struct FlightControllerConfig {
   double battery_critical_pct = 8.0;  ///< below: land where it is (0 disables) [%]
   double link_hold_timeout = 2.0;     ///< no heartbeat for this long: hold (0 disables) [s]
   double link_rtl_timeout = 10.0;     ///< no heartbeat for this long: return to launch [s]
+  // The cascade's bounds and the land detector.
+  double brake_decel_fraction = 0.5;  ///< braking deceleration of the position loop, of accel_max
+  double rtl_descent_speed = 2.0;     ///< horizontal approach to home during the RTL descent [m/s]
+  double accel_up_max_g = 1.0;        ///< upward acceleration setpoint bound [g]
+  double accel_down_max_g = 0.8;      ///< downward acceleration setpoint bound [g]
+  double thrust_min_weight = 0.1;     ///< least vertical thrust, a fraction of the weight
+  double yaw_rate_headroom = 1.5;     ///< body yaw-rate setpoint bound, a multiple of yaw_rate_max
+  double rate_i_limit = 2.0;          ///< rate integral term bound [rad/s^2]
+  double yaw_reached_rate = 0.1;      ///< set_yaw completes below this yaw rate [rad/s]
+  double land_detect_time = 0.6;      ///< stalled in the descent this long: touchdown [s]
+  double land_thrust_cut = 0.6;       ///< collective reduction over land_detect_time, a fraction
+  double land_thrust_floor = 0.5;     ///< ... down to this fraction of the commanded collective
 };
+
+/// The control cascade, PX4-style: position -> velocity -> acceleration -> attitude -> rate ->
+/// torque, each stage a pure function of its inputs, the configuration and the integrator it is
+/// given. Frames as above.
+
+/// Position -> velocity [m/s] on the straight line from `origin` to `target`: speed along the line
+/// (braking curve, bounded so that neither `speed_limit` horizontally nor `climb_limit` /
+/// descent_speed_max vertically is exceeded), position gain across it.
+[[nodiscard]] Eigen::Vector3d line_velocity(const FlightControllerConfig& c, const Eigen::Vector3d& position,
+                                            const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
+                                            double speed_limit, double climb_limit);
+/// Velocity -> acceleration setpoint [m/s^2]: PI on the velocity error plus the setpoint's change
+/// `dv_sp` over `dt` as feed-forward, bounded by max_tilt horizontally and by accel_up_max_g /
+/// accel_down_max_g vertically. The integral does not grow while `frozen` (on the ground).
+[[nodiscard]] Eigen::Vector3d velocity_to_acceleration(const FlightControllerConfig& c, const Eigen::Vector3d& v_sp,
+                                                       const Eigen::Vector3d& dv_sp, const Eigen::Vector3d& v,
+                                                       double dt, bool frozen, Eigen::Vector3d& integral);
+/// The thrust vector [N] for an acceleration setpoint and the attitude (body to ENU) that points
+/// the body z axis along it with heading `yaw` [rad].
+struct ThrustSetpoint {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d attitude = Eigen::Matrix3d::Identity();
+};
+[[nodiscard]] ThrustSetpoint acceleration_to_attitude(const FlightControllerConfig& c, double mass,
+                                                      const Eigen::Vector3d& accel, double yaw);
+/// Attitude -> body rate setpoint [rad/s]: the geometric attitude error of `attitude` against
+/// `attitude_sp` times the attitude gains, `yaw_rate_ff` added about z, bounded.
+[[nodiscard]] Eigen::Vector3d attitude_to_rates(const FlightControllerConfig& c, const Eigen::Matrix3d& attitude_sp,
+                                                const Eigen::Matrix3d& attitude, double yaw_rate_ff);
+/// Rates -> body torque [N m]: P on the rate error (and I on roll and pitch, not growing while
+/// `frozen`) to an angular acceleration, times `inertia`, plus the gyroscopic term.
+[[nodiscard]] Eigen::Vector3d rates_to_torque(const FlightControllerConfig& c, const Eigen::Vector3d& inertia,
+                                              const Eigen::Vector3d& rate_sp, const Eigen::Vector3d& rates, double dt,
+                                              bool frozen, Eigen::Vector3d& integral);
 
 /// The estimated state the controller flies on.
 struct FcInput {
