@@ -3,3 +3,6 @@ file(GLOB AMA_GROUND_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_
 add_executable(ama-ground main.cpp update_cli.cpp plot_setup.cpp ${AMA_GROUND_COMMANDS})
 target_include_directories(ama-ground PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ama-ground PRIVATE ama_ground_all ama_dds ama_common ama_warnings)
+# The commands that draw load the picture plugin from beside the executable: built with it, installed with it.
+add_dependencies(ama-ground ama_viewer_plugin)
+install(TARGETS ama-ground RUNTIME DESTINATION bin)

@@ -5,7 +5,7 @@
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
-#include "ama/viewer/trajectory_plot.hpp"
+#include "ama/viewer/plugin.hpp"
 #include "plot_setup.hpp"
 
 namespace {
@@ -133,7 +133,7 @@ int run_render(const std::vector<std::string>& argv) {
     std::cerr << record_file << ": error: the record has no trajectory sample (was the vehicle ever stepped?)\n";
     return 1;
   }
-  auto w = ama::viewer::write_png(ama::viewer::render_trajectory(plot), out);
+  auto w = ama::viewer::write_trajectory_png(plot, out);
   if (!w) {
     std::cerr << "ama-ground render: " << w.reason() << "\n";
     return 1;

@@ -13,7 +13,7 @@
 #include "ama/common/cli.hpp"
 #include "ama/dds/dds.hpp"
 #include "ama/station/station.hpp"
-#include "ama/viewer/trajectory_plot.hpp"
+#include "ama/viewer/plugin.hpp"
 #include "domain.hpp"
 #include "plot_setup.hpp"
 
@@ -125,7 +125,7 @@ int run_watch(const std::vector<std::string>& argv) {
     if (done && args.flag("--until-done")) break;
   }
   if (png) {
-    auto w = ama::viewer::write_png(ama::viewer::render_trajectory(plot), *png);
+    auto w = ama::viewer::write_trajectory_png(plot, *png);
     if (!w) {
       std::cerr << "ama-ground watch: " << w.reason() << "\n";
       return 1;

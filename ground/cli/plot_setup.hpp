@@ -13,7 +13,8 @@ namespace ama::cli {
 /// The options a picture takes besides its output.
 inline const std::vector<std::string> kPlotOptions{"--modules", "--no-fly-old", "--no-fly-new", "--marks"};
 
-/// Fills plot.grid (and plot.other_cells) from the grid_motion modules of `modules_file`, the
+/// Loads the picture plugin (a failure naming its file when it is missing: before any work, not
+/// at the end), then fills plot.grid (and plot.other_cells) from the grid_motion modules of `modules_file`, the
 /// no-fly cells from --no-fly-old / --no-fly-new (comma-separated cell numbers; UsageError when
 /// malformed) and returns the base names of --marks (default grab,release,red_found).
 [[nodiscard]] Result<std::set<std::string>> setup_plot(const Args& args, const std::string& modules_file,

@@ -1,5 +1,7 @@
 #include "ama/viewer/trajectory_plot.hpp"
 
+#include "ama/viewer/draw.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>

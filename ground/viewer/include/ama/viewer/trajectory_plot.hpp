@@ -2,13 +2,13 @@
 /// The Mission Viewer's trajectory picture: the grid cells (numbered), the no-fly cells of the old
 /// and of the new mission, and the flown path in segments (old mission / update / new mission /
 /// fallback, one colour each), seen from above (x east to the right, y north up).
+/// This header is the plot's description and geometry only; the drawing (OpenCV) is in the picture
+/// plugin (ama/viewer/draw.hpp), which programs load when they draw (ama/viewer/plugin.hpp).
 
 #include <cstdint>
-#include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include "ama/common/result.hpp"
 
 namespace ama::viewer {
 
@@ -58,23 +58,22 @@ struct TrajectoryPlot {
   double pixels_per_metre = 8.0;
 };
 
-/// An 8-bit BGR image, row-major.
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> bgr;
-  /// The colour at (column, row) as {b, g, r}.
-  [[nodiscard]] std::vector<std::uint8_t> at(int column, int row) const;
+/// Where render_trajectory puts the plot: the extent in metres (a margin of one cell around the
+/// grid and the path, room for the title and legend on top) and the scale.
+struct PictureFrame {
+  double min_x = 0.0, min_y = 0.0, max_x = 0.0, max_y = 0.0;  ///< [m]
+  double scale = 1.0;                                         ///< [pixel / m]
+  int width = 0, height = 0;                                  ///< [pixel]
+  /// The pixel (column, row) of ENU point (x, y).
+  [[nodiscard]] std::pair<int, int> pixel(double x, double y) const;
 };
+
+[[nodiscard]] PictureFrame picture_frame(const TrajectoryPlot& plot);
 
 /// The colour of a segment, {b, g, r}: old blue, update orange, new green, fallback red.
 [[nodiscard]] std::vector<std::uint8_t> segment_colour(PathSegment s);
 
-/// Draws the plot (a margin of one cell around the grid and the path).
-[[nodiscard]] Image render_trajectory(const TrajectoryPlot& plot);
-/// The pixel (column, row) of ENU point (x, y) in render_trajectory's image.
+/// The pixel (column, row) of ENU point (x, y) in the plot's picture.
 [[nodiscard]] std::pair<int, int> pixel_of(const TrajectoryPlot& plot, double x, double y);
-/// Writes `image` as PNG.
-[[nodiscard]] Result<bool> write_png(const Image& image, const std::filesystem::path& path);
 
 }  // namespace ama::viewer

@@ -1,0 +1,38 @@
+// libama_viewer_plugin.so: the entry points of ama/viewer/plugin.hpp over the OpenCV drawing.
+// Nothing thrown leaves the plugin: failures come back as text.
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "ama/viewer/draw.hpp"
+#include "ama/viewer/plugin.hpp"
+
+namespace {
+
+int fail(const std::string& reason, char* error, std::size_t error_size) {
+  if (error != nullptr && error_size > 0) {
+    const std::size_t n = std::min(reason.size(), error_size - 1);
+    std::memcpy(error, reason.data(), n);
+    error[n] = '\0';
+  }
+  return 1;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int ama_viewer_plugin_interface() {
+  return ama::viewer::kPluginInterface;
+}
+
+extern "C" __attribute__((visibility("default"))) int ama_viewer_write_png(const ama::viewer::TrajectoryPlot* plot,
+                                                                          const char* out, char* error,
+                                                                          std::size_t error_size) {
+  if (plot == nullptr || out == nullptr) return fail("no plot or no output file", error, error_size);
+  try {
+    auto written = ama::viewer::write_png(ama::viewer::render_trajectory(*plot), out);
+    return written ? 0 : fail(written.reason(), error, error_size);
+  } catch (const std::exception& e) {
+    return fail(std::string("drawing failed: ") + e.what(), error, error_size);
+  }
+}
