@@ -2,7 +2,8 @@
 # Builds the AMA container images offline from Debian packages (no image registry needed):
 #   localhost/ama-base:bookworm      Debian 12 from `debootstrap --variant=minbase`, imported into podman
 #   localhost/ama-runtime:bookworm   + the runtime packages (deploy/containers/runtime-packages.txt)
-#   localhost/ama-ground:TAG         + ama-ground and the mission files
+#   localhost/ama-ground:TAG         + ama-ground, its picture plugin (render, watch --png) and the
+#                                    mission files
 #   localhost/ama-onboard:TAG        + ama-onboard
 #   localhost/ama-sim:TAG            + ama-sim (a vehicle link served apart: ama-sim serve)
 # The base is made once and kept; the package layer is rebuilt only when the package list changes
@@ -100,6 +101,9 @@ fi
 for b in ama-ground ama-onboard ama-sim; do
   [ -x "$bin/$b" ] || { echo "build-images: $bin/$b missing (build it, or pass --bin DIR)" >&2; exit 1; }
 done
+# The ground's picture plugin, loaded from beside ama-ground by render and watch --png.
+plugin=libama_viewer_plugin.so
+[ -f "$bin/$plugin" ] || { echo "build-images: $bin/$plugin missing (built with ama-ground)" >&2; exit 1; }
 
 step "runtime packages layer (deploy/containers/runtime-packages.txt)"
 mkdir -p "$work/runtime"
@@ -108,19 +112,23 @@ podman build --layers --quiet --network host -f "$here/Containerfile.runtime" -t
   "$work/runtime" > "$work/runtime.log" 2>&1 || { tail -n 30 "$work/runtime.log" >&2; exit 1; }
 
 # The application images, one after the other (side by side is slower with vfs): the stripped binaries (and, for the ground, the
-# mission files), one layer on top of the runtime image (no intermediate layers: with vfs each one
-# is a full copy). Each is checked: every library its binary and the DDS Security plugins need is
+# picture plugin and the mission files), one layer on top of the runtime image (no intermediate layers: with vfs each one
+# is a full copy). Each is checked: every library its binary (and the ground's picture plugin) and the DDS Security plugins need is
 # there, and it runs.
 build_app() {
-  local app="$1" ctx="$work/ctx-$1" check
+  local app="$1" ctx="$work/ctx-$1" check libs="/usr/local/bin/ama-$1"
   mkdir -p "$ctx"
   strip --strip-unneeded -o "$ctx/ama-$app" "$bin/ama-$app"
-  [ "$app" != ground ] || cp -r "$root/deploy/missions" "$ctx/missions"
+  if [ "$app" = ground ]; then
+    strip --strip-unneeded -o "$ctx/$plugin" "$bin/$plugin"
+    cp -r "$root/deploy/missions" "$ctx/missions"
+    libs="$libs /usr/local/bin/$plugin"
+  fi
   podman build --layers=false --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
     > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; return 1; }
   if ! check="$(podman run --rm --network none --entrypoint /bin/sh "localhost/ama-$app:$tag" -c \
       "plugins=\$(ls /usr/lib/*/libddsc0debian/libdds_security_*.so) &&
-       ! ldd /usr/local/bin/ama-$app \$plugins | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
+       ! ldd $libs \$plugins | grep 'not found' && /usr/local/bin/ama-$app --help >/dev/null" 2>&1)"; then
     echo "build-images: ama-$app does not run in its image (missing libraries go in runtime-packages.txt):" >&2
     echo "$check" >&2
     return 1

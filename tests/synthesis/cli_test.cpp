@@ -3,6 +3,7 @@
 
 #include "run_ground.hpp"
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -211,6 +212,50 @@ TEST(GroundCli, WatchWithNoVehicleHeardSaysSo) {
   const auto r = ama::test::run_ground("watch --vehicle nobody-here --duration 1 --domain 217", "2>&1");
   EXPECT_EQ(r.status, 4) << r.out;
   EXPECT_NE(r.out.find("no vehicle nobody-here heard in"), std::string::npos) << r.out;
+}
+
+// `render` draws with the picture plugin beside the executable: a picture of the record's size
+// with it, a refusal naming the plugin's file without it (and no picture).
+TEST(GroundCli, RenderDrawsWithThePluginBesideTheExecutableAndNamesItWhenMissing) {
+  const fs::path dir = fs::temp_directory_path() / ("ama_render_plugin_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::FILE* f = std::fopen((dir / "flight.json").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(R"({"vehicle": "uav1", "log": [], "trajectory": [)"
+               R"({"time": 0, "position": [0, 0, 10], "segment": "old"},)"
+               R"({"time": 1, "position": [0, 10, 10], "segment": "old"}]})",
+               f);
+    std::fclose(f);
+  }
+  const std::string args = "render " + (dir / "flight.json").string() + " --modules " AMA_SOURCE_DIR
+                           "/tests/system/data/example3_modules.json -o ";
+  const auto drawn = ama::test::run_ground(args + (dir / "drawn.png").string(), "2>&1");
+  EXPECT_EQ(drawn.status, 0) << drawn.out;
+  EXPECT_TRUE(fs::exists(dir / "drawn.png") && fs::file_size(dir / "drawn.png") > 1000) << drawn.out;
+  // The same executable alone in a directory.
+  fs::copy_file(fs::path(AMA_BINARY_DIR) / "bin" / "ama-ground", dir / "ama-ground");
+  const std::string alone = (dir / "ama-ground").string() + " " + args + (dir / "alone.png").string() + " 2>&1";
+  std::string out;
+  std::FILE* p = popen(alone.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int st = pclose(p);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 1) << out;
+  EXPECT_NE(out.find("the picture plugin " + (dir / "libama_viewer_plugin.so").string() + " is missing"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(dir / "alone.png"));
+  fs::remove_all(dir);
+}
+
+// The commands that do not draw start without OpenCV: the executable does not need it.
+TEST(GroundCli, StartsWithoutOpenCv) {
+  const auto libraries = ama::test::run_ground("--help", "2>&1", "LD_TRACE_LOADED_OBJECTS=1 ");
+  ASSERT_EQ(libraries.status, 0) << libraries.out;
+  EXPECT_NE(libraries.out.find("libc.so"), std::string::npos) << libraries.out;  // the list was printed
+  EXPECT_EQ(libraries.out.find("opencv"), std::string::npos) << libraries.out;
 }
 
 }  // namespace

@@ -12,9 +12,10 @@ struct Run {
   std::string out;
 };
 
-/// `ama-ground ARGS`; `redirect` is appended to the shell command (e.g. "2>/dev/null" or "2>&1").
-inline Run run_ground(const std::string& args, const std::string& redirect) {
-  const std::string cmd = std::string(AMA_BINARY_DIR) + "/bin/ama-ground " + args + " " + redirect;
+/// `ama-ground ARGS`; `redirect` is appended to the shell command (e.g. "2>/dev/null" or "2>&1"),
+/// `environment` ("NAME=VALUE ") put before it.
+inline Run run_ground(const std::string& args, const std::string& redirect, const std::string& environment = "") {
+  const std::string cmd = environment + std::string(AMA_BINARY_DIR) + "/bin/ama-ground " + args + " " + redirect;
   Run r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
