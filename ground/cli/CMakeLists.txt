@@ -6,3 +6,11 @@ target_link_libraries(ama-ground PRIVATE ama_ground_all ama_dds ama_common ama_w
 # The commands that draw load the picture plugin from beside the executable: built with it, installed with it.
 add_dependencies(ama-ground ama_viewer_plugin)
 install(TARGETS ama-ground RUNTIME DESTINATION bin)
+
+# ama_startup_bench: ama-ground's start-up as whole processes (a program that prints figures, not a test).
+if(AMA_BUILD_BENCHMARKS)
+  add_executable(ama_startup_bench bench/startup_bench.cpp)
+  target_link_libraries(ama_startup_bench PRIVATE ama_warnings)
+  target_compile_definitions(ama_startup_bench PRIVATE AMA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_dependencies(ama_startup_bench ama-ground)
+endif()
