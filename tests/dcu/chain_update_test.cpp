@@ -95,7 +95,7 @@ TEST(ChainedUpdate, SecondUpdateIsOverTheRunningUpdateControllersStates) {
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
   ASSERT_TRUE(o.verification.has_value());
-  EXPECT_TRUE(o.verification->ok()) << o.verification->message;
+  EXPECT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const Controller& running = chain.update1.update_controller;
   EXPECT_EQ(r.value().old_controller.hash(), running.hash());
   EXPECT_EQ(r.value().old_controller_name, "Update1");

@@ -33,7 +33,7 @@ TEST_P(TseCaseStudy, OldNewAndUpdateControllersSynthesiseAndVerify) {
     ASSERT_TRUE(r.ok()) << c.name << ": " << r.reason();
     EXPECT_TRUE(r.value().realizable) << c.name << ": " << r.value().reason();
     ASSERT_TRUE(r.value().verification.has_value());
-    EXPECT_TRUE(r.value().verification->ok()) << c.name << ": " << r.value().verification->message;
+    EXPECT_TRUE(ama::synthesis::verified(r.value().verification)) << c.name << ": " << ama::synthesis::describe(r.value().verification);
   }
   for (const auto& u : model.updating_controllers()) {
     auto r = synthesise_update_in_model(model, u.name);
@@ -49,7 +49,7 @@ TEST_P(TseCaseStudy, OldNewAndUpdateControllersSynthesiseAndVerify) {
     }
     ASSERT_TRUE(o.realizable) << u.name << ": " << o.reason();
     ASSERT_TRUE(o.verification.has_value());
-    EXPECT_TRUE(o.verification->ok()) << u.name << ": " << o.verification->message;
+    EXPECT_TRUE(ama::synthesis::verified(o.verification)) << u.name << ": " << ama::synthesis::describe(o.verification);
     EXPECT_EQ(o.update->state_map.size(), r.value().old_controller.lts().num_states());
   }
   // The composite of the update controller, as the model names it, satisfies the test formulas.

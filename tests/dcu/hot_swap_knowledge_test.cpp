@@ -26,7 +26,7 @@ TEST(HotSwapKnowledge, UpdateWaitsUntilItKnowsTheFluentTheOldControllerDoesNotTr
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
   ASSERT_TRUE(o.verification.has_value());
-  EXPECT_TRUE(o.verification->ok()) << o.verification->message;
+  EXPECT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   EXPECT_TRUE(std::any_of(o.warnings.begin(), o.warnings.end(),
                           [](const std::string& w) { return has(w, "knows only its old controller's state"); }));
   // Checked again from the model, as `ama-ground verify` does.
@@ -160,11 +160,11 @@ TEST(HotSwapKnowledge, SynthesisAndVerificationAgreeOnEveryUpdate) {
       }
       ++realizable;
       ASSERT_TRUE(o.verification.has_value()) << file.filename() << " " << u.name;
-      EXPECT_TRUE(o.verification->ok()) << file.filename() << " " << u.name << ": " << o.verification->message;
+      EXPECT_TRUE(ama::synthesis::verified(o.verification)) << file.filename() << " " << u.name << ": " << ama::synthesis::describe(o.verification);
       auto problem = update_problem_from_model(model, u.name);
       ASSERT_TRUE(problem.ok()) << problem.reason();
       const auto again = verify_update(problem.value().problem, *o.update);
-      EXPECT_EQ(again.ok(), o.verification->ok()) << file.filename() << " " << u.name << ": " << again.message;
+      EXPECT_EQ(again.ok(), ama::synthesis::verified(o.verification)) << file.filename() << " " << u.name << ": " << again.message;
     }
   }
   EXPECT_GE(checked, 20u);

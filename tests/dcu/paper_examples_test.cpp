@@ -54,7 +54,7 @@ TEST(PaperExample3, BottomRowTransitionIsRealizableFromEveryState) {
   ASSERT_TRUE(r.ok()) << r.reason();
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
-  ASSERT_TRUE(o.verification && o.verification->ok()) << o.verification->message;
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const auto& u = *o.update;
   const auto& old = r.value().old_controller;
   ASSERT_EQ(u.state_map.size(), old.lts().num_states());
@@ -169,7 +169,7 @@ TEST(PaperExample2, ReconfigureOnlyInASharedCellThenTheNewModuleDelivers) {
   ASSERT_TRUE(r.ok()) << r.reason();
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
-  ASSERT_TRUE(o.verification && o.verification->ok()) << o.verification->message;
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   // Old cell 2 is split into 10 and 11: where the drone lands is the environment's choice.
   EXPECT_FALSE(o.warnings.empty());
   const auto& u = *o.update;
@@ -251,7 +251,7 @@ TEST(PaperExample1, OneUpdateWorksBeforeAndAfterReachingC) {
   ASSERT_TRUE(r.ok()) << r.reason();
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
-  ASSERT_TRUE(o.verification && o.verification->ok()) << o.verification->message;
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const Controller& old = r.value().old_controller;
   const StateId before_c = old_state_after(old, "grab[3]", "go[2]");  // flying to C with p1 and p3
   const StateId after_c = old_state_after(old, "grab[2]", "go[0]");   // left C with p2, flying to A
@@ -270,7 +270,7 @@ TEST(PaperExample1, CarryLimitDelaysTheSwitch) {
   ASSERT_TRUE(r.ok()) << r.reason();
   const auto& o = r.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
-  ASSERT_TRUE(o.verification && o.verification->ok()) << o.verification->message;
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const Controller& old = r.value().old_controller;
   const StateId before_c = old_state_after(old, "grab[3]", "go[2]");
   const auto t = walk(o.update->update_controller, o.update->state_map.at(before_c), 160);

@@ -50,8 +50,7 @@ TEST_P(Realizable, ControllerExistsIsVerifiedAndCheckHoldsOnSys) {
   ASSERT_TRUE(out.ok()) << out.reason();
   ASSERT_TRUE(out.value().realizable) << out.value().reason();
   ASSERT_TRUE(out.value().verification);
-  EXPECT_TRUE(out.value().verification->ok())
-      << to_string(out.value().verification->failed) << ": " << out.value().verification->message;
+  EXPECT_TRUE(ama::synthesis::verified(out.value().verification)) << ama::synthesis::describe(out.value().verification);
   const auto check = lts::check_assert(model, "Check", "Sys");
   std::string trace;
   for (std::size_t i = 0; i < check.trace.size(); ++i)

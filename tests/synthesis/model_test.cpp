@@ -23,8 +23,7 @@ SynthesisOutcome synth(lts::CompiledModel& m, const std::string& name) {
   if (!r.ok()) return {};
   auto out = std::move(r).value();
   if (out.realizable) {
-    EXPECT_TRUE(out.verification && out.verification->ok())
-        << (out.verification ? out.verification->message : std::string("not verified"));
+    EXPECT_TRUE(ama::synthesis::verified(out.verification)) << ama::synthesis::describe(out.verification);
   }
   return out;
 }

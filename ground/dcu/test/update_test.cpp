@@ -185,7 +185,7 @@ TEST(Update, PatrolToPatrolOnALineFromEveryState) {
   const auto& o = r.value();
   ASSERT_TRUE(o.realizable) << o.reason();
   ASSERT_TRUE(o.verification.has_value());
-  EXPECT_TRUE(o.verification->ok()) << o.verification->message;
+  EXPECT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const auto& u = *o.update;
   EXPECT_EQ(u.state_map.size(), p.old_controller.lts().num_states());
   EXPECT_EQ(u.old_controller_hash, p.old_controller.hash());
@@ -251,7 +251,7 @@ TEST(Update, InconsistentGoalsNeedATransitionRequirement) {
   auto r2 = solve_update(p);
   ASSERT_TRUE(r2.ok()) << r2.reason();
   EXPECT_TRUE(r2.value().realizable) << r2.value().reason();
-  ASSERT_TRUE(r2.value().verification && r2.value().verification->ok());
+  ASSERT_TRUE(ama::synthesis::verified(r2.value().verification));
 
   // InCorridor: last arrived at 2 or 3 (stays true while flying between them).
   p.fluents.push_back({"InCorridor", {l.arrived[2], l.arrived[3]}, {l.arrived[0], l.arrived[1], l.arrived[4]}, false});
@@ -263,7 +263,7 @@ TEST(Update, InconsistentGoalsNeedATransitionRequirement) {
   auto r3 = solve_update(p);
   ASSERT_TRUE(r3.ok()) << r3.reason();
   ASSERT_TRUE(r3.value().realizable) << r3.value().reason();
-  ASSERT_TRUE(r3.value().verification && r3.value().verification->ok());
+  ASSERT_TRUE(ama::synthesis::verified(r3.value().verification));
   // Between stopOldSpec and startNewSpec the drone only arrives at 2 or 3.
   const auto& u = *r3.value().update;
   for (StateId c = 0; c < p.old_controller.lts().num_states(); ++c) {

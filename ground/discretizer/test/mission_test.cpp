@@ -132,12 +132,13 @@ TEST(Mission, ModelSynthesisesAndTheUpdateKeepsEveryRule) {
   auto patrol = synthesis::synthesise_in_model(model, "Patrol");
   ASSERT_TRUE(patrol.ok()) << patrol.reason();
   ASSERT_TRUE(patrol.value().realizable) << patrol.value().reason();
-  ASSERT_TRUE(patrol.value().verification && patrol.value().verification->ok());
+  ASSERT_TRUE(ama::synthesis::verified(patrol.value().verification))
+      << ama::synthesis::describe(patrol.value().verification);
   auto upd = dcu::synthesise_update_in_model(model, "Update");
   ASSERT_TRUE(upd.ok()) << upd.reason();
   const auto& o = upd.value().outcome;
   ASSERT_TRUE(o.realizable) << o.reason();
-  ASSERT_TRUE(o.verification && o.verification->ok()) << o.verification->message;
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const auto old_nf = arrivals_in(m.value().regions.at("OldNoFly"));
   const auto new_nf = arrivals_in(m.value().regions.at("NewNoFly"));
   const auto mid = arrivals_in(m.value().regions.at("Mid"));
@@ -187,7 +188,8 @@ TEST(Mission, AListOfUpdatesIsAChainOfUpdatingControllers) {
   auto second = dcu::synthesise_update_in_model(model, "Second");
   ASSERT_TRUE(second.ok()) << second.reason();
   ASSERT_TRUE(second.value().outcome.realizable) << second.value().outcome.reason();
-  EXPECT_TRUE(second.value().outcome.verification && second.value().outcome.verification->ok());
+  EXPECT_TRUE(ama::synthesis::verified(second.value().outcome.verification))
+      << ama::synthesis::describe(second.value().outcome.verification);
   EXPECT_EQ(second.value().old_controller_name, "First");
 
   const std::string grid = R"("grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [8]}, "mission": {"patrol": ["A"]})";
@@ -230,7 +232,8 @@ TEST(Mission, PaperScenarioS1Has163CellsAndSynthesises) {
   auto upd = dcu::synthesise_update_in_model(model, "Update");
   ASSERT_TRUE(upd.ok()) << upd.reason();
   ASSERT_TRUE(upd.value().outcome.realizable) << upd.value().outcome.reason();
-  EXPECT_TRUE(upd.value().outcome.verification && upd.value().outcome.verification->ok());
+  EXPECT_TRUE(ama::synthesis::verified(upd.value().outcome.verification))
+      << ama::synthesis::describe(upd.value().outcome.verification);
 }
 
 }  // namespace

@@ -20,4 +20,12 @@ VerifyReport verify(const GameSpec& spec, const Controller& controller) {
   return verify::verify(closed_loop(spec, controller));
 }
 
+bool verified(const std::optional<VerifyReport>& report) { return report.has_value() && report->ok(); }
+
+std::string describe(const std::optional<VerifyReport>& report) {
+  if (!report) return "not verified";
+  if (report->ok()) return "all checks hold (" + std::to_string(report->product_states) + " states)";
+  return std::string(to_string(report->failed)) + ": " + report->message;
+}
+
 }  // namespace ama::synthesis

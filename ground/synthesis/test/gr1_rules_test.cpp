@@ -17,7 +17,7 @@ SynthesisOutcome run(const GameSpec& spec) {
     EXPECT_TRUE(out.controller.has_value());
     EXPECT_TRUE(out.verification.has_value());
     if (out.verification) {
-      EXPECT_TRUE(out.verification->ok()) << to_string(out.verification->failed) << ": " << out.verification->message;
+      EXPECT_TRUE(ama::synthesis::verified(out.verification)) << ama::synthesis::describe(out.verification);
     }
   } else {
     EXPECT_FALSE(out.controller.has_value());

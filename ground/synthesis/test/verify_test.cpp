@@ -98,7 +98,7 @@ TEST(Verify, MutatedSynthesisedControllersAreCaught) {
   auto out = synthesise(spec);
   ASSERT_TRUE(out.ok() && out.value().realizable);
   const Controller& c = *out.value().controller;
-  ASSERT_TRUE(out.value().verification->ok());
+  ASSERT_TRUE(verified(out.value().verification)) << describe(out.value().verification);
   const auto& lts = c.lts();
   int failures = 0;
   for (std::size_t drop = 0; drop < lts.num_transitions(); ++drop) {
