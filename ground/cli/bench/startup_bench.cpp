@@ -68,7 +68,8 @@ int libraries(const std::string& binary) {
   ::close(fd);
   std::ifstream in(listing);
   int n = 0;
-  for (std::string line; std::getline(in, line);) n += line.find("=>") != std::string::npos || line.find("ld-linux") != std::string::npos;
+  for (std::string line; std::getline(in, line);)
+    n += line.find("=>") != std::string::npos || line.find("ld-linux") != std::string::npos;
   fs::remove(listing);
   return n;
 }

@@ -1,12 +1,13 @@
 // libama_viewer_plugin.so: the entry points of ama/viewer/plugin.hpp over the OpenCV drawing.
 // Nothing thrown leaves the plugin: failures come back as text.
+#include "ama/viewer/plugin.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <exception>
 #include <string>
 
 #include "ama/viewer/draw.hpp"
-#include "ama/viewer/plugin.hpp"
 
 namespace {
 
@@ -26,8 +27,8 @@ extern "C" __attribute__((visibility("default"))) int ama_viewer_plugin_interfac
 }
 
 extern "C" __attribute__((visibility("default"))) int ama_viewer_write_png(const ama::viewer::TrajectoryPlot* plot,
-                                                                          const char* out, char* error,
-                                                                          std::size_t error_size) {
+                                                                           const char* out, char* error,
+                                                                           std::size_t error_size) {
   if (plot == nullptr || out == nullptr) return fail("no plot or no output file", error, error_size);
   try {
     auto written = ama::viewer::write_png(ama::viewer::render_trajectory(*plot), out);

@@ -44,8 +44,9 @@ Result<Plugin> load(const std::filesystem::path& plugin) {
   }
   if (const int version = interface(); version != kPluginInterface) {
     ::dlclose(handle);
-    return Failure{"the picture plugin " + name + " has interface " + std::to_string(version) + ", this program needs " +
-                   std::to_string(kPluginInterface) + " (rebuild or reinstall them together)"};
+    return Failure{"the picture plugin " + name + " has interface " + std::to_string(version) +
+                   ", this program needs " + std::to_string(kPluginInterface) +
+                   " (rebuild or reinstall them together)"};
   }
   loaded.emplace(plugin, Plugin{write});
   return Plugin{write};

@@ -57,8 +57,6 @@ std::vector<std::uint8_t> segment_colour(PathSegment s) {
   return {0, 0, 0};
 }
 
-std::pair<int, int> pixel_of(const TrajectoryPlot& plot, double x, double y) {
-  return picture_frame(plot).pixel(x, y);
-}
+std::pair<int, int> pixel_of(const TrajectoryPlot& plot, double x, double y) { return picture_frame(plot).pixel(x, y); }
 
 }  // namespace ama::viewer

@@ -41,7 +41,7 @@ std::uint32_t big_endian(const std::vector<unsigned char>& b, std::size_t at) {
 }
 
 class PicturePlugin : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("ama_plugin_test_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
@@ -103,8 +103,7 @@ TEST_F(PicturePlugin, ASharedObjectWithoutTheEntryPointsIsNamed) {
   ASSERT_TRUE(fs::exists(other));
   const auto written = write_trajectory_png(plot(), dir_ / "plot.png", other);
   ASSERT_FALSE(written.ok());
-  EXPECT_NE(written.reason().find(other.string() + " lacks its entry points"), std::string::npos)
-      << written.reason();
+  EXPECT_NE(written.reason().find(other.string() + " lacks its entry points"), std::string::npos) << written.reason();
 }
 
 }  // namespace

@@ -40,6 +40,5 @@ extern "C" {
 int ama_viewer_plugin_interface();
 /// Draws *plot and writes it as PNG to `out`: 0 when written; otherwise non-zero with the reason
 /// in `error` (at most error_size bytes, NUL-terminated).
-int ama_viewer_write_png(const ama::viewer::TrajectoryPlot* plot, const char* out, char* error,
-                         std::size_t error_size);
+int ama_viewer_write_png(const ama::viewer::TrajectoryPlot* plot, const char* out, char* error, std::size_t error_size);
 }
