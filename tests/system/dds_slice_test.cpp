@@ -120,11 +120,13 @@ TEST_F(DdsSlice, SurvivesMalformedMessagesAndKeepsController) {
       {"hash", "hash mismatch"},                   {"huge-actions", "listed twice"},
   };
   for (const auto& [kind, expect] : kinds) {
+    // Only what the vehicle says after this message counts (an earlier refusal says "rejected" too).
+    const std::size_t cursor = uav1->output().size();
     auto [rc, out] = run_command({kTools + "ama_test_publish_raw", kind, "--vehicle", "uav1", "--domain", domain_,
                                   "--signing-key", (dir_ / "ground.pem").string()},
                                  dir_ / ("raw_" + kind + ".log"), env_);
     ASSERT_EQ(rc, 0) << out;
-    EXPECT_TRUE(uav1->wait_for_output(expect, 10s)) << kind << ":\n" << uav1->output();
+    EXPECT_TRUE(uav1->wait_for_output(expect, 10s, cursor)) << kind << ":\n" << uav1->output().substr(cursor);
     ASSERT_TRUE(uav1->running()) << kind;
   }
   auto s = stored("uav1");

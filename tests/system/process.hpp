@@ -94,7 +94,6 @@ public:
     ss << in.rdbuf();
     return ss.str();
   }
-  /// Waits until the output contains `text`.
   /// SIGKILL, as a crash or a power cut would end it; returns when it is gone.
   void kill_hard() {
     if (running()) {
@@ -103,10 +102,12 @@ public:
     }
     pid_ = -1;
   }
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
+  /// Waits until the output contains `text` at or after byte `from` (a cursor: output().size()
+  /// taken before an action, so that only what came after it counts).
+  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout, std::size_t from = 0) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      if (output().find(text) != std::string::npos) return true;
+      if (output().find(text, from) != std::string::npos) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
