@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdlib>
 #include <iostream>
 
 namespace ama::cli {
@@ -71,6 +72,23 @@ double Args::number_or(const std::string& name, double fallback) const {
   } catch (const std::out_of_range&) {
     throw UsageError("option " + name + " is out of range: '" + *v + "'");
   }
+}
+
+std::uint32_t dds_domain(const Args& args) {
+  double fallback = 0.0;
+  if (const char* env = std::getenv("AMA_DDS_DOMAIN"); env != nullptr && *env != '\0') {
+    const std::string text = env;
+    std::size_t used = 0;
+    try {
+      fallback = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size()) throw UsageError("AMA_DDS_DOMAIN expects a number, got '" + text + "'");
+  }
+  const double d = args.number_or("--domain", fallback);
+  if (d < 0 || d > 232) throw UsageError("--domain (or AMA_DDS_DOMAIN) must be between 0 and 232");
+  return static_cast<std::uint32_t>(d);
 }
 
 std::vector<std::string> Args::values(const std::string& name) const {

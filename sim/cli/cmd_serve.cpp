@@ -53,7 +53,7 @@ int run_serve(const std::vector<std::string>& argv) {
   const std::size_t v = sim.add_vehicle(spec, af);
 
   ama::sim::ServeOptions options;
-  options.domain = static_cast<std::uint32_t>(args.number_or("--domain", 0.0));
+  options.domain = ama::cli::dds_domain(args);
   options.rate = args.number_or("--rate", 1.0);
   options.state_rate = args.number_or("--state-rate", 50.0);
   options.duration = args.number_or("--duration", 0.0);
@@ -94,6 +94,7 @@ const ama::cli::Registration kServe{ama::cli::Command{
     "serve --vehicle ID [--domain N] [--rate X] [--world W.json] [--airframe NAME|FILE] [--seed S] "
     "[--state-rate HZ] [--duration S] [--camera] [--camera-rate HZ] [--camera-pitch-deg P] [--battery-pct P]\n"
     "[--consumption T=F[,T=F...]] [--quiet]\n\n"
+    "--domain N: the DDS domain (default $AMA_DDS_DOMAIN, else 0).\n"
     "--rate X paces simulated time at X times real time (default 1; 0: as fast as possible).\n"
     "--consumption 120=3 raises the battery consumption factor to 3 at simulated time 120 s.\n"
     "Topics: ama_vehicle_command, ama_vehicle_heartbeat (in); ama_vehicle_state, ama_vehicle_notification,\n"

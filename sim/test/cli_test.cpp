@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "ama/sim/dds_vehicle_link.hpp"
@@ -26,6 +27,11 @@ std::filesystem::path scratch(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("ama_sim_cli_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(Cli, FlyWritesReportTraceAndFrames) {
@@ -97,6 +103,38 @@ TEST(Cli, ServeRunsTheVehicleInItsOwnProcess) {
   ::waitpid(child, &status, 0);
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+// Without --domain, serve takes the fleet's domain from AMA_DDS_DOMAIN as the other binaries do:
+// a vehicle link on that domain hears it; --domain wins over the variable; a variable that is
+// not a domain is a usage error.
+TEST(Cli, ServeTakesItsDomainFromAmaDdsDomain) {
+  const std::string id = "cli_env_" + std::to_string(::getpid());
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::setenv("AMA_DDS_DOMAIN", "41", 1);
+    ::execl(kSim.c_str(), kSim.c_str(), "serve", "--vehicle", id.c_str(), "--rate", "10", "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  {
+    ama::sim::DdsVehicleLink link(id, 41);
+    EXPECT_TRUE(link.wait_for_vehicle(std::chrono::seconds(15)));
+  }
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto said = scratch("serve_domain.txt");
+  EXPECT_EQ(run("AMA_DDS_DOMAIN=41 " + kSim + " serve --vehicle " + id + " --rate 0 --duration 0.2 > " + said.string()),
+            0);
+  EXPECT_NE(read_text(said).find("on domain 41"), std::string::npos) << read_text(said);
+  EXPECT_EQ(run("AMA_DDS_DOMAIN=41 " + kSim + " serve --vehicle " + id + " --domain 43 --rate 0 --duration 0.2 > " +
+                said.string()),
+            0);
+  EXPECT_NE(read_text(said).find("on domain 43"), std::string::npos) << read_text(said);
+  EXPECT_EQ(run("AMA_DDS_DOMAIN=lots " + kSim + " serve --vehicle " + id + " --rate 0 --duration 0.2 2>/dev/null"), 2);
 }
 
 }  // namespace

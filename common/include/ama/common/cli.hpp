@@ -1,6 +1,7 @@
 #pragma once
 /// Command-line parsing shared by the ama binaries: positionals, `--name value`, `--flag`.
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -37,6 +38,10 @@ private:
   std::multimap<std::string, std::string> values_;
   std::map<std::string, bool> flags_;
 };
+
+/// The DDS domain of a command: --domain N, else $AMA_DDS_DOMAIN, else 0; a value outside 0-232
+/// (or an AMA_DDS_DOMAIN that is not a number) is a UsageError.
+[[nodiscard]] std::uint32_t dds_domain(const Args& args);
 
 /// A subcommand of a binary: `name`, one-line summary, usage text, and its entry point.
 struct Command {
