@@ -32,74 +32,61 @@ const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillan
 const std::string kModules = AMA_SOURCE_DIR "/tests/system/data/example3_modules.json";
 
 /// The old controller (bound to the modules) and the update synthesised against it, once.
-struct Mission {
-  station::ModulesFile modules;
-  Controller old_controller;
-  ControllerUpdate update;
+struct Mission : LockstepMission {
+  ControllerUpdate update;  ///< UpdBottom
 };
 
 const Mission& mission() {
   static const Mission m = [] {
-    auto l = make_lockstep_mission(kModel, kModules, {"UpdBottom"});
-    return Mission{std::move(l.modules), std::move(l.old_controller), std::move(l.updates.at("UpdBottom"))};
+    Mission out;
+    static_cast<LockstepMission&>(out) = make_lockstep_mission(kModel, kModules, {"UpdBottom"});
+    out.update = out.updates.at("UpdBottom");
+    return out;
   }();
   return m;
 }
 
-/// One vehicle in the in-process simulator with an onboard core, stepped in lockstep.
-class Flight {
+/// One vehicle in an empty world with the mission's modules stored, stepped in lockstep; every
+/// step checks the vehicle's cell against the mission in force.
+class Flight : public LockstepFlight {
  public:
   explicit Flight(const std::string& name)
-      : dir_(fs::temp_directory_path() / ("ama_ex3_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir_);
-    boot();
-    onboard::GridGeometry g;
-    g.origin_x = -5;
-    g.origin_y = -5;
-    g.cell_size = 10;
-    g.columns = 2;
-    g.rows = 3;
-    grid_ = g;
-  }
-  ~Flight() {
-    core_.reset();
-    fs::remove_all(dir_);
+      : LockstepFlight("ex3_" + name, mission(), sim::WorldSpec{}, sim::VehicleSpec{}, large_quad(),
+                       sim::SimulationOptions{240.0, 7, false}) {
+    grid_.origin_x = -5;
+    grid_.origin_y = -5;
+    grid_.cell_size = 10;
+    grid_.columns = 2;
+    grid_.rows = 3;
   }
 
-  /// A restart of the onboard process: the core is destroyed, and a new one is built on the same
-  /// state directory over a fresh simulation (the vehicle on the ground at the launch point).
-  void restart() {
-    core_.reset();
-    link_.reset();
-    simulation_.reset();
-    scanned_ = 0;
-    stopped_old_ = started_new_ = false;
-    new_arrivals_.clear();
-    violations_ = outside_ = 0;
-    first_violation_.clear();
-    boot();
-  }
-  const fs::path& dir() const { return dir_; }
-
+  /// Stores the modules of `f` (replacing those of the same id).
   void store_modules(const station::ModulesFile& f) {
     for (const auto& m : f.modules) {
-      const auto r = core_->store_module(station::module_content(m));
+      const auto r = core().store_module(station::module_content(m));
       ASSERT_TRUE(r.accepted) << r.reason;
     }
   }
 
-  /// Steps once and checks the vehicle's cell against the mission in force.
-  void step() {
-    core_->step();
-    const auto& log = core_->runtime().log();
-    for (; scanned_ < log.size(); ++scanned_) {
-      const auto& e = log[scanned_];
+  int violations() const { return violations_; }
+  int outside() const { return outside_; }
+  const std::string& first_violation() const { return first_violation_; }
+  bool started_new() const { return started_new_; }
+  int new_arrivals(int cell) const {
+    const auto it = new_arrivals_.find(cell);
+    return it == new_arrivals_.end() ? 0 : it->second;
+  }
+
+ protected:
+  void on_step() override {
+    for (; scanned < log().size(); ++scanned) {
+      const auto& e = log()[scanned];
       if (e.kind == LogKind::phase && e.label == "stopped_old") stopped_old_ = true;
       if (e.kind == LogKind::phase && e.label == "started_new") started_new_ = true;
       if (e.kind == LogKind::event && started_new_ && e.label.rfind("arrived[", 0) == 0)
         ++new_arrivals_[std::stoi(e.label.substr(8))];
     }
-    const auto s = core_->vehicle_state();
+    const auto s = state();
     const auto cell = grid_.cell_at(s.position[0], s.position[1]);
     if (!cell) {
       ++outside_;
@@ -121,59 +108,15 @@ class Flight {
                                            : " (old mission)");
     }
   }
-  template <class F>
-  bool run_until(F&& done, double timeout_s) {
-    const double until = core_->status().time + timeout_s;
-    while (core_->status().time < until) {
-      step();
-      if (done()) return true;
-    }
-    return false;
-  }
-  void run_for(double seconds) {
-    const double until = core_->status().time + seconds;
-    while (core_->status().time < until) step();
-  }
-  /// Launches and starts `c`; returns false when it did not start within a minute.
-  bool start(const Controller& c) {
-    const auto r = core_->deploy(c);
-    EXPECT_TRUE(r.accepted) << r.reason;
-    return r.accepted && run_until([&] { return core_->status().mode == CoreMode::running; }, 60.0);
-  }
-
-  OnboardCore& core() { return *core_; }
-  sim::SimVehicleLink& link() { return *link_; }
-  int violations() const { return violations_; }
-  int outside() const { return outside_; }
-  const std::string& first_violation() const { return first_violation_; }
-  bool started_new() const { return started_new_; }
-  int new_arrivals(int cell) const {
-    const auto it = new_arrivals_.find(cell);
-    return it == new_arrivals_.end() ? 0 : it->second;
-  }
-  std::size_t count(LogKind kind, const std::string& label = {}) const {
-    std::size_t n = 0;
-    for (const auto& e : core_->runtime().log())
-      if (e.kind == kind && (label.empty() || e.label == label)) ++n;
-    return n;
+  void on_restart() override {
+    stopped_old_ = started_new_ = false;
+    new_arrivals_.clear();
+    violations_ = outside_ = 0;
+    first_violation_.clear();
   }
 
  private:
-  void boot() {
-    auto a = sim::load_airframe("large_quad");
-    if (!a) throw std::runtime_error(a.reason());
-    simulation_ = std::make_unique<sim::Simulation>(sim::WorldSpec{}, sim::SimulationOptions{240.0, 7, false});
-    const auto v = simulation_->add_vehicle(sim::VehicleSpec{}, a.value());
-    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, v);
-    core_ = std::make_unique<OnboardCore>(*link_, dir_);
-  }
-
-  fs::path dir_;
-  std::unique_ptr<sim::Simulation> simulation_;
-  std::unique_ptr<sim::SimVehicleLink> link_;
-  std::unique_ptr<OnboardCore> core_;
   onboard::GridGeometry grid_;
-  std::size_t scanned_ = 0;
   bool stopped_old_ = false;
   bool started_new_ = false;
   std::map<int, int> new_arrivals_;
@@ -185,9 +128,8 @@ class Flight {
 TEST(Example3Flight, OldPatrolVisitsZeroAndFourAndNeverTheRightColumn) {
   const Mission& m = mission();
   Flight f("old");
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
-  EXPECT_FALSE(f.link().state().landed);
+  EXPECT_FALSE(f.state().landed);
   f.run_for(60.0);
   std::set<std::string> arrived;
   for (const auto& e : f.core().runtime().log())
@@ -210,7 +152,6 @@ class Example3HotSwap : public ::testing::TestWithParam<double> {};
 TEST_P(Example3HotSwap, NeverInAForbiddenCellAndNewPatrolVisitedRepeatedly) {
   const Mission& m = mission();
   Flight f("swap" + std::to_string(static_cast<int>(GetParam() * 100)));
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(GetParam());
   const auto r = f.core().update(m.update);
@@ -251,8 +192,7 @@ TEST(Example3Flight, HotSwapsFromEveryWaitingStateOfTheOldController) {
   std::set<StateId> swapped_from;
   for (int k = 0; k < 80 && swapped_from != waiting; ++k) {
     Flight f("every" + std::to_string(k));
-    f.store_modules(m.modules);
-    ASSERT_TRUE(f.start(m.old_controller));
+      ASSERT_TRUE(f.start(m.old_controller));
     f.run_for(0.35 * k);
     const auto r = f.core().update(m.update);
     ASSERT_TRUE(r.accepted) << r.reason;
@@ -266,7 +206,6 @@ TEST(Example3Flight, HotSwapsFromEveryWaitingStateOfTheOldController) {
 TEST(Example3Flight, ReconfigurationBindsTheCameraAtReconfigure) {
   const Mission& m = mission();
   Flight f("reconf");
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   EXPECT_EQ(f.core().status().bound_modules, std::vector<std::string>{"motion"});
   f.run_for(5.0);
@@ -289,7 +228,6 @@ TEST(Example3Flight, ReconfigurationBindsTheCameraAtReconfigure) {
 TEST(Example3Flight, StaleUpdateRejectedWhileFlyingOn) {
   const Mission& m = mission();
   Flight f("stale");
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(8.0);
   ControllerUpdate wrong_hash = m.update;
@@ -343,7 +281,6 @@ Controller patrol_with_battery_event() {
 TEST(Example3Flight, UnexpectedEventFallsBackAndLandsSafely) {
   const Mission& m = mission();
   Flight f("fallback");
-  f.store_modules(m.modules);
   station::ModuleSpec battery{"battery", "battery_monitor", nlohmann::json{{"threshold_pct", 99.5}}, {}};
   ASSERT_TRUE(f.core().store_module(station::module_content(battery)).accepted);
   ASSERT_TRUE(f.start(patrol_with_battery_event()));
@@ -351,7 +288,7 @@ TEST(Example3Flight, UnexpectedEventFallsBackAndLandsSafely) {
   EXPECT_EQ(f.count(LogKind::unexpected_event, "battery_low"), 1u);
   EXPECT_NE(f.core().status().last_error.find("unexpected_event"), std::string::npos) << f.core().status().last_error;
   ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == CoreMode::done; }, 240.0));
-  const auto s = f.link().state();
+  const auto s = f.state();
   EXPECT_TRUE(s.landed);
   EXPECT_FALSE(s.armed);
   EXPECT_LT(std::hypot(s.position[0] - s.home[0], s.position[1] - s.home[1]), 2.0);
@@ -389,7 +326,6 @@ TEST(Example3Flight, StoredModulesSurviveARestartOfTheCore) {
 /// restarts the onboard on a fresh vehicle on the ground.
 void fly_update_then_restart(Flight& f, double swap_after) {
   const Mission& m = mission();
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(swap_after);
   const auto r = f.core().update(m.update);
@@ -413,7 +349,7 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
   EXPECT_EQ(f.core().stored_update()->update_id, m.update.update_id);
   EXPECT_EQ(*f.core().stored_update(), m.update);
   EXPECT_EQ(f.core().status().mode, CoreMode::idle);
-  EXPECT_TRUE(f.link().state().landed);
+  EXPECT_TRUE(f.state().landed);
 
   const auto r = f.core().command(onboard::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
@@ -450,7 +386,6 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
 TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   const Mission& m = mission();
   Flight f("redeploy");
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(6.0);
   ASSERT_TRUE(f.core().update(m.update).accepted);
@@ -601,7 +536,6 @@ ControllerUpdate back_to_old_patrol() {
 TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   const Mission& m = mission();
   Flight f("chain");
-  f.store_modules(m.modules);
   ASSERT_TRUE(f.start(m.old_controller));
   f.run_for(0.05);
   ASSERT_TRUE(f.core().update(m.update).accepted);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ama/dcu/model_update.hpp"
@@ -59,13 +60,15 @@ class LockstepFlight {
  public:
   LockstepFlight(const std::string& name, const LockstepMission& mission, sim::WorldSpec world,
                  const sim::VehicleSpec& vehicle, sim::Airframe airframe, sim::SimulationOptions options)
-      : mission_(mission), dir_(std::filesystem::temp_directory_path() / ("ama_" + name + "_" + std::to_string(::getpid()))) {
+      : mission_(mission),
+        dir_(std::filesystem::temp_directory_path() / ("ama_" + name + "_" + std::to_string(::getpid()))),
+        world_(std::move(world)),
+        vehicle_spec_(vehicle),
+        airframe_(std::move(airframe)),
+        options_(options) {
     std::filesystem::remove_all(dir_);
-    world.vehicles.clear();  // the vehicle is added here, with the airframe given
-    simulation_ = std::make_unique<sim::Simulation>(std::move(world), options);
-    vehicle_ = simulation_->add_vehicle(vehicle, airframe);
-    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, vehicle_);
-    core_ = std::make_unique<onboard::OnboardCore>(*link_, dir_);
+    world_.vehicles.clear();  // the vehicle is added here, with the airframe given
+    boot();
     for (const auto& m : mission.modules.modules) {
       const auto r = core_->store_module(station::module_content(m));
       if (!r.accepted) throw std::runtime_error(r.reason);
@@ -73,7 +76,22 @@ class LockstepFlight {
   }
   LockstepFlight(const LockstepFlight&) = delete;
   LockstepFlight& operator=(const LockstepFlight&) = delete;
-  virtual ~LockstepFlight() { std::filesystem::remove_all(dir_); }
+  virtual ~LockstepFlight() {
+    core_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  /// A restart of the onboard process: the core is destroyed and a new one built on the same state
+  /// directory (what it stored survives) over a fresh simulation (the vehicle on the ground at its
+  /// launch point); then on_restart().
+  void restart() {
+    core_.reset();
+    link_.reset();
+    simulation_.reset();
+    scanned = 0;
+    boot();
+    on_restart();
+  }
 
   /// One tick of the core, then the test's checks.
   void step() {
@@ -94,8 +112,10 @@ class LockstepFlight {
     while (core_->status().time < until) step();
   }
   /// Deploys the mission's old controller and waits (up to a minute) until it runs.
-  bool start() {
-    const auto r = core_->deploy(mission_.old_controller);
+  bool start() { return start(mission_.old_controller); }
+  /// Deploys `c` and waits (up to a minute) until it runs.
+  bool start(const Controller& c) {
+    const auto r = core_->deploy(c);
     EXPECT_TRUE(r.accepted) << r.reason;
     return r.accepted && run_until([&] { return core_->status().mode == onboard::CoreMode::running; }, 60.0);
   }
@@ -111,6 +131,8 @@ class LockstepFlight {
   [[nodiscard]] vehicle::VehicleState state() const { return link_->state(); }
   [[nodiscard]] const sim::Simulation& simulation() const { return *simulation_; }
   [[nodiscard]] std::size_t vehicle() const { return vehicle_; }
+  /// The onboard state directory.
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
   [[nodiscard]] const std::vector<std::string>& failures() const { return failures_; }
   /// The failures, one line.
   [[nodiscard]] std::string describe() const {
@@ -122,6 +144,8 @@ class LockstepFlight {
  protected:
   /// Called after every tick: reads the new log entries (from `scanned`) and the simulator.
   virtual void on_step() {}
+  /// Called after restart(): the test forgets what it read of the previous run.
+  virtual void on_restart() {}
   /// Records a failed check (the first five are kept).
   void fail(std::string what) {
     if (failures_.size() < 5) failures_.push_back(std::move(what));
@@ -130,8 +154,19 @@ class LockstepFlight {
   std::size_t scanned = 0;  ///< log entries on_step() has read
 
  private:
+  void boot() {
+    simulation_ = std::make_unique<sim::Simulation>(world_, options_);
+    vehicle_ = simulation_->add_vehicle(vehicle_spec_, airframe_);
+    link_ = std::make_unique<sim::SimVehicleLink>(*simulation_, vehicle_);
+    core_ = std::make_unique<onboard::OnboardCore>(*link_, dir_);
+  }
+
   const LockstepMission& mission_;
   std::filesystem::path dir_;
+  sim::WorldSpec world_;
+  sim::VehicleSpec vehicle_spec_;
+  sim::Airframe airframe_;
+  sim::SimulationOptions options_;
   std::unique_ptr<sim::Simulation> simulation_;
   std::size_t vehicle_ = 0;
   std::unique_ptr<sim::SimVehicleLink> link_;
