@@ -1,7 +1,8 @@
 // ama_startup_bench: how long ama-ground takes as a whole process for the commands that should
 // answer at once (--help, check and synth of a small model): wall and CPU time (median of --runs
-// runs, after one run not counted), peak memory and the number of shared libraries it loads. With
-// --ground PATH (repeatable) it times other ama-ground binaries side by side (e.g. an older build).
+// runs, after one run not counted; the runs take the cases in turn), peak memory and the number of
+// shared libraries it loads. With --ground PATH (repeatable) it times other ama-ground binaries
+// side by side (e.g. an older build).
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -91,7 +92,8 @@ void usage(std::ostream& out) {
          "  Times ama-ground as whole processes: --help, `check MODEL` and `synth MODEL` (default model\n"
          "  ../shared/corpus/mtsa/gr1/realizable/GR1Test45.lts beside the checkout). Prints per command the\n"
          "  median wall and CPU (user + system) time of N runs (default 20; one more run first, not\n"
-         "  counted), the largest peak resident memory and the shared libraries loaded.\n"
+         "  counted; the runs take the cases in turn), the largest peak resident memory and the shared\n"
+         "  libraries loaded.\n"
          "  --ground PATH: the ama-ground to time (repeatable, side by side; default the one beside this\n"
          "  program). The machine's load average is printed: wall time includes waiting for a CPU.\n";
 }
@@ -142,30 +144,41 @@ int main(int argc, char** argv) {
               model.c_str());
   std::printf("%-44s %-8s %6s %12s %12s %14s\n", "ama-ground", "command", "libs", "wall [ms]", "cpu [ms]",
               "peak RSS [MiB]");
-  int failed = 0;
-  for (const auto& g : grounds) {
-    const int libs = libraries(g);
+  // One case: a binary and a command. The runs go round the cases in turn, so that a change of the
+  // machine's load during the benchmark falls on every case alike.
+  struct Case {
+    std::string ground, name;
+    std::vector<std::string> command;
+    std::vector<double> wall, cpu;
+    long peak = 0;
+    int status = 0;
+  };
+  std::vector<Case> cases;
+  for (const auto& g : grounds)
     for (const auto& [name, args] : commands) {
-      std::vector<std::string> command{g};
-      command.insert(command.end(), args.begin(), args.end());
-      std::vector<double> wall, cpu;
-      long peak = 0;
-      int status = run(command).status;  // warm-up: the page cache holds the binary and the libraries
-      for (int r = 0; r < runs && status == 0; ++r) {
-        const Sample s = run(command);
-        status = s.status;
-        wall.push_back(s.wall);
-        cpu.push_back(s.cpu);
-        peak = std::max(peak, s.peak_kib);
-      }
-      if (status != 0) {
-        std::fprintf(stderr, "ama_startup_bench: %s %s exited with %d\n", g.c_str(), name.c_str(), status);
-        ++failed;
-        continue;
-      }
-      std::printf("%-44s %-8s %6d %12.1f %12.1f %14.1f\n", g.c_str(), name.c_str(), libs, 1e3 * median(wall),
-                  1e3 * median(cpu), static_cast<double>(peak) / 1024.0);
+      Case c{g, name, {g}, {}, {}, 0, 0};
+      c.command.insert(c.command.end(), args.begin(), args.end());
+      c.status = run(c.command).status;  // warm-up: the page cache holds the binary and the libraries
+      cases.push_back(std::move(c));
     }
+  for (int r = 0; r < runs; ++r)
+    for (auto& c : cases) {
+      if (c.status != 0) continue;
+      const Sample s = run(c.command);
+      c.status = s.status;
+      c.wall.push_back(s.wall);
+      c.cpu.push_back(s.cpu);
+      c.peak = std::max(c.peak, s.peak_kib);
+    }
+  int failed = 0;
+  for (const auto& c : cases) {
+    if (c.status != 0) {
+      std::fprintf(stderr, "ama_startup_bench: %s %s exited with %d\n", c.ground.c_str(), c.name.c_str(), c.status);
+      ++failed;
+      continue;
+    }
+    std::printf("%-44s %-8s %6d %12.1f %12.1f %14.1f\n", c.ground.c_str(), c.name.c_str(), libraries(c.ground),
+                1e3 * median(c.wall), 1e3 * median(c.cpu), static_cast<double>(c.peak) / 1024.0);
   }
   std::printf("load average after: %s\n", load_average().c_str());
   return failed == 0 ? 0 : 1;
