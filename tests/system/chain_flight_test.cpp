@@ -19,7 +19,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::VehicleMode;
+using ama::VehicleMode;
 using onboard::LogKind;
 
 const std::string kMission = AMA_SOURCE_DIR "/tests/system/data/chain_mission.json";
@@ -179,7 +179,7 @@ TEST_P(ChainedHotSwaps, EveryNoFlyZoneInForceKeptAndTheFinalGoalsVisited) {
   EXPECT_EQ(f.core().status().controller_id, to_bottom.update_controller.id().value);
   ASSERT_TRUE(f.run_until([&] { return f.in_force() == 2 && f.count(LogKind::phase, "reconfigured") == 1; }, 120.0))
       << "ToBottom never completed: " << ::testing::PrintToString(f.phases()) << ", "
-      << onboard::to_string(f.core().status().mode) << ", " << f.core().status().last_error;
+      << ama::to_string(f.core().status().mode) << ", " << f.core().status().last_error;
   f.run_for(GetParam().second);
   const auto r2 = f.core().update(c.to_left);
   ASSERT_TRUE(r2.accepted) << r2.reason;
@@ -189,7 +189,7 @@ TEST_P(ChainedHotSwaps, EveryNoFlyZoneInForceKeptAndTheFinalGoalsVisited) {
   ASSERT_TRUE(f.run_until([&] { return f.in_force() == 4 && f.arrivals_in_force(0) >= 2 && f.arrivals_in_force(6) >= 2; },
                           300.0))
       << "final mission: " << f.arrivals_in_force(0) << " arrivals at 0, " << f.arrivals_in_force(6) << " at 6; "
-      << ::testing::PrintToString(f.phases()) << ", " << onboard::to_string(f.core().status().mode) << ", "
+      << ::testing::PrintToString(f.phases()) << ", " << ama::to_string(f.core().status().mode) << ", "
       << f.core().status().last_error;
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
   EXPECT_EQ(f.outside(), 0);

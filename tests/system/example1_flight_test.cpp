@@ -15,7 +15,7 @@
 namespace ama::test {
 namespace {
 
-using onboard::VehicleMode;
+using ama::VehicleMode;
 using onboard::LogKind;
 
 // Package type -> cell, as the two specifications say.
@@ -217,7 +217,7 @@ TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepe
   const auto st = d.core().status();
   EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(*st.update_phase, ama::UpdatePhase::new_started);
   EXPECT_EQ(d.count(LogKind::phase, "old_stopped"), 1u);
   EXPECT_EQ(d.count(LogKind::phase, "new_started"), 1u);
   EXPECT_EQ(d.count(LogKind::fallback), 0u);

@@ -15,7 +15,7 @@
 namespace ama::test {
 namespace {
 
-using onboard::VehicleMode;
+using ama::VehicleMode;
 using onboard::LogKind;
 
 struct Mission : LockstepMission {
@@ -149,7 +149,7 @@ TEST_P(Example2HotSwap, ReconfiguresInASharedCellThenDeliversP4WithTheNewModules
   const auto st = f.core().status();
   EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(*st.update_phase, ama::UpdatePhase::new_started);
 }
 
 INSTANTIATE_TEST_SUITE_P(TenMoments, Example2HotSwap, ::testing::ValuesIn(moments()));

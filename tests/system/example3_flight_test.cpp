@@ -24,7 +24,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::VehicleMode;
+using ama::VehicleMode;
 using onboard::LogKind;
 using onboard::OnboardCore;
 
@@ -162,7 +162,7 @@ TEST_P(Example3HotSwap, NeverInAForbiddenCellAndNewPatrolVisitedRepeatedly) {
   const auto st = f.core().status();
   EXPECT_EQ(st.mode, VehicleMode::running);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(*st.update_phase, ama::UpdatePhase::new_started);
   EXPECT_EQ(f.count(LogKind::phase, "old_stopped"), 1u);
   EXPECT_EQ(f.count(LogKind::phase, "reconfigured"), 1u);
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
@@ -351,7 +351,7 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
   EXPECT_EQ(f.core().status().mode, VehicleMode::idle);
   EXPECT_TRUE(f.state().landed);
 
-  const auto r = f.core().command(onboard::OperatorCommand::start);
+  const auto r = f.core().command(ama::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_NE(r.detail.find("resuming update " + m.update.update_id), std::string::npos) << r.detail;
   // Launched, started, and the update hot-swapped from the old controller's initial state at once.
@@ -379,7 +379,7 @@ TEST(Example3Flight, RestartAfterAnInFlightUpdateResumesTheUpdatedMissionAtStart
   EXPECT_EQ(st.mode, VehicleMode::running);
   EXPECT_EQ(st.controller_id, m.update.update_controller.id().value);
   ASSERT_TRUE(st.update_phase.has_value());
-  EXPECT_EQ(*st.update_phase, onboard::UpdatePhase::new_started);
+  EXPECT_EQ(*st.update_phase, ama::UpdatePhase::new_started);
   EXPECT_EQ(st.bound_modules, (std::vector<std::string>{"camera", "motion"}));
 }
 
@@ -431,7 +431,7 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   ASSERT_TRUE(f.core().stored_controller().has_value());
   EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
   EXPECT_FALSE(f.core().stored_update().has_value());
-  const auto s = f.core().command(onboard::OperatorCommand::start);
+  const auto s = f.core().command(ama::OperatorCommand::start);
   ASSERT_TRUE(s.accepted) << s.reason;
   EXPECT_EQ(s.detail.find("resum"), std::string::npos) << s.detail;
   ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running; }, 60.0));
@@ -474,7 +474,7 @@ void expect_update_ignored_and_old_patrol_starts(Flight& f, const std::string& w
   ASSERT_TRUE(f.core().stored_controller().has_value());
   EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
   EXPECT_FALSE(f.core().stored_update().has_value());
-  const auto r = f.core().command(onboard::OperatorCommand::start);
+  const auto r = f.core().command(ama::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_EQ(r.detail.find("resum"), std::string::npos) << r.detail;
   ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running; }, 60.0));
@@ -543,7 +543,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   const auto early = f.core().update(back_to_old_patrol());
   EXPECT_FALSE(early.accepted);
   EXPECT_NE(early.reason.find("update_in_transition"), std::string::npos) << early.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_phase == onboard::UpdatePhase::new_started; }, 120.0));
+  ASSERT_TRUE(f.run_until([&] { return f.core().status().update_phase == ama::UpdatePhase::new_started; }, 120.0));
   f.run_for(0.5);
   const auto r2 = f.core().update(back_to_old_patrol());
   ASSERT_TRUE(r2.accepted) << r2.reason;
@@ -554,7 +554,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   ASSERT_EQ(f.core().stored_updates().size(), 2u);
   EXPECT_EQ(f.core().stored_updates()[0].update_id, m.update.update_id);
   EXPECT_EQ(f.core().stored_update()->update_id, "BackToOld");
-  const auto r = f.core().command(onboard::OperatorCommand::start);
+  const auto r = f.core().command(ama::OperatorCommand::start);
   ASSERT_TRUE(r.accepted) << r.reason;
   // The second update of the chain is swapped in once the first completed, as in flight.
   ASSERT_TRUE(f.run_until([&] { return f.count(LogKind::hot_swap) == 2u; }, 120.0));

@@ -117,7 +117,7 @@ class LockstepFlight {
   bool start(const Controller& c) {
     const auto r = core_->deploy(c);
     EXPECT_TRUE(r.accepted) << r.reason;
-    return r.accepted && run_until([&] { return core_->status().mode == onboard::VehicleMode::running; }, 60.0);
+    return r.accepted && run_until([&] { return core_->status().mode == ama::VehicleMode::running; }, 60.0);
   }
   /// Log entries of `kind` (with `label`, when given).
   [[nodiscard]] std::size_t count(onboard::LogKind kind, const std::string& label = {}) const {

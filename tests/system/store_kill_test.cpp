@@ -27,7 +27,7 @@ namespace ama::test {
 namespace {
 
 namespace fs = std::filesystem;
-using onboard::VehicleMode;
+using ama::VehicleMode;
 using onboard::OnboardCore;
 
 const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillance.lts";
