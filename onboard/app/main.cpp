@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <thread>
@@ -14,6 +15,7 @@
 
 namespace {
 std::atomic<bool> g_stop{false};
+constexpr int kShutdownBoundSeconds = 10;
 void on_signal(int) { g_stop.store(true); }
 
 // --supervise: the supervisor's child and whether a stop was asked for.
@@ -175,7 +177,18 @@ int run_onboard(const std::vector<std::string>& args) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     ama::onboard::OnboardNode node(opt);
-    return node.run(g_stop);
+    const int rc = node.run(g_stop);
+    // The flight record is written and the vehicle stopped; what is left is DDS's teardown, which
+    // waits for its receive threads. When the network interface has gone away (a radio unplugged,
+    // a namespace deleted) those never wake up: exit anyway after a bound instead of hanging.
+    std::thread([rc] {
+      std::this_thread::sleep_for(std::chrono::seconds(kShutdownBoundSeconds));
+      std::fprintf(stderr, "ama-onboard: DDS shutdown did not finish within %d s (network interface gone?); exiting\n",
+                   kShutdownBoundSeconds);
+      std::fflush(stderr);
+      std::_Exit(rc);
+    }).detach();
+    return rc;
   } catch (const ama::cli::UsageError& e) {
     std::cerr << "ama-onboard: " << e.what() << "\n" << kUsage;
     return 2;

@@ -26,10 +26,18 @@ tmp="$(mktemp -d)"
 onboard_pid=""
 flyer_pid=""
 watch_pid=""
+# Stops a process and waits for it (SIGKILL after 15 s): before the namespaces go, so that no
+# process outlives the test.
+stop_pid() {
+  [ -n "$1" ] || return 0
+  kill "$1" 2>/dev/null || return 0
+  for _ in $(seq 75); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.2; done
+  kill -9 "$1" 2>/dev/null || true
+}
 cleanup() {
-  [ -n "$watch_pid" ] && kill "$watch_pid" 2>/dev/null || true
-  [ -n "$onboard_pid" ] && kill "$onboard_pid" 2>/dev/null || true
-  [ -n "$flyer_pid" ] && kill "$flyer_pid" 2>/dev/null || true
+  stop_pid "$watch_pid"
+  stop_pid "$onboard_pid"
+  stop_pid "$flyer_pid"
   ip netns del "$gnd" 2>/dev/null || true
   ip netns del "$veh" 2>/dev/null || true
   rm -rf "$tmp"
@@ -145,6 +153,8 @@ during=$(tail -c +"$mark" "$tmp/flyer.log" | grep -c "event .*arrived\[" || true
 echo "watch saw events #$first..#$last ($count, each once, in order; $during arrivals flown during and after the 15 s cut)"
 [ "$count" -ge 10 ] || flyfail "too few events watched ($count)"
 echo "two-host slice: 3 passed, 0 failed"
+
+stop_pid "$flyer_pid"; flyer_pid=""
 
 # --- DDS Security across the two hosts.
 unset AMA_SIGNING_KEY
