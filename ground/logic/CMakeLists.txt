@@ -4,6 +4,4 @@ target_include_directories(ama_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ama_logic PUBLIC ama_common PRIVATE ama_warnings)
 target_link_libraries(ama_ground_all INTERFACE ama_logic)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/logic_test.cpp)
-  ama_add_gtest(logic_test SOURCES test/logic_test.cpp LIBS ama_logic)
-endif()
+ama_add_gtest(logic_test SOURCES test/logic_test.cpp LIBS ama_logic)

@@ -5,11 +5,9 @@ target_include_directories(ama_lts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ama_lts PUBLIC ama_common ama_spec ama_logic PRIVATE ama_warnings)
 target_link_libraries(ama_ground_all INTERFACE ama_lts)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/lts_test.cpp)
-  ama_add_gtest(lts_test SOURCES test/lts_test.cpp test/model_test.cpp LIBS ama_lts)
-endif()
+ama_add_gtest(lts_test SOURCES test/lts_test.cpp test/model_test.cpp LIBS ama_lts)
 
-if(AMA_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/lts_bench.cpp)
+if(AMA_BUILD_BENCHMARKS)
   add_executable(ama_lts_bench bench/lts_bench.cpp)
   target_link_libraries(ama_lts_bench PRIVATE ama_lts ama_warnings)
   target_compile_definitions(ama_lts_bench PRIVATE AMA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

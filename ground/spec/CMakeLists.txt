@@ -4,6 +4,4 @@ target_include_directories(ama_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ama_spec PRIVATE ama_warnings)
 target_link_libraries(ama_ground_all INTERFACE ama_spec)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/parser_test.cpp)
-  ama_add_gtest(spec_test SOURCES test/parser_test.cpp LIBS ama_spec)
-endif()
+ama_add_gtest(spec_test SOURCES test/parser_test.cpp LIBS ama_spec)

@@ -145,10 +145,8 @@ int run_onboard(const std::vector<std::string>& args) {
     opt.vehicle_id = parsed.required("--vehicle");
     opt.state_dir = parsed.required("--state-dir");
     for (const auto& k : parsed.values("--trust-key")) opt.trust_keys.emplace_back(k);
-    const char* env_domain = std::getenv("AMA_DDS_DOMAIN");
-    const double domain = parsed.number_or("--domain", env_domain ? std::atof(env_domain) : 0);
-    if (domain < 0 || domain > 232) throw ama::cli::UsageError("--domain must be between 0 and 232");
-    opt.domain = static_cast<std::uint32_t>(domain);
+    const std::uint32_t domain = ama::cli::dds_domain(parsed);
+    opt.domain = domain;
     opt.vehicle_domain = static_cast<std::uint32_t>(parsed.number_or("--vehicle-domain", domain));
     const auto link = parsed.value("--vehicle-link");
     if (parsed.flag("--sim") && link) throw ama::cli::UsageError("--sim and --vehicle-link exclude each other");
