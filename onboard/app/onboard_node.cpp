@@ -222,17 +222,22 @@ void OnboardNode::send_ack(std::uint64_t seq, const std::string& id, const std::
 // The intake thread checks (signature, sequence number) and decodes each package; the flight
 // loop applies the result between two ticks and answers. Nothing of a package is decoded on the loop.
 
+OnboardNode::Applied OnboardNode::refusal(const char* what, std::uint64_t seq, std::string id, std::string hash,
+                                          std::string reason) {
+  return [this, what, seq, id = std::move(id), hash = std::move(hash), reason = std::move(reason)] {
+    last_error_ = std::string("refused ") + what + " '" + id + "': " + reason;
+    log(last_error_);
+    send_ack(seq, id, hash, Reply::refused(reason));
+  };
+}
+
 OnboardNode::Applied OnboardNode::intake_controller(const ama_wire_ControllerPackage& m) {
   const std::string claimed_id = answerable(m.controller.controller_id);
   const std::string claimed_hash = answerable(m.controller.hash);
   const std::uint64_t seq = m.sequence_number;
   // Signature and sequence number first: nothing of an unauthorised package is parsed.
   if (auto admitted = admit(m, seq); !admitted)
-    return [this, seq, claimed_id, claimed_hash, reason = admitted.reason()] {
-      last_error_ = "refused controller '" + claimed_id + "': " + reason;
-      log(last_error_);
-      send_ack(seq, claimed_id, claimed_hash, Reply::refused(reason));
-    };
+    return refusal("controller", seq, claimed_id, claimed_hash, admitted.reason());
   auto received = std::make_shared<Result<wire::ReceivedControllerPackage>>(wire::from_wire(m));
   return [this, seq, claimed_id, claimed_hash, received] {
     Reply reply;
@@ -265,11 +270,7 @@ OnboardNode::Applied OnboardNode::intake_update(const ama_wire_UpdatePackage& m)
   const std::string claimed_hash = answerable(m.update_controller.hash);
   const std::uint64_t seq = m.sequence_number;
   if (auto admitted = admit(m, seq); !admitted)
-    return [this, seq, claimed_id, claimed_hash, reason = admitted.reason()] {
-      last_error_ = "refused update '" + claimed_id + "': " + reason;
-      log(last_error_);
-      send_ack(seq, claimed_id, claimed_hash, Reply::refused(reason));
-    };
+    return refusal("update", seq, claimed_id, claimed_hash, admitted.reason());
   auto received = std::make_shared<Result<wire::ReceivedUpdatePackage>>(wire::from_wire(m));
   return [this, seq, claimed_id, claimed_hash, received] {
     Reply reply;

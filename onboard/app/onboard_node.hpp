@@ -64,6 +64,8 @@ class OnboardNode {
   void handle_inputs();
   void intake_loop();
   bool wait_for_packages(std::chrono::milliseconds timeout);
+  /// The answer to a package the guard did not admit (signature, sequence number, rate).
+  Applied refusal(const char* what, std::uint64_t seq, std::string id, std::string hash, std::string reason);
   Applied intake_controller(const ama_wire_ControllerPackage& m);
   Applied intake_update(const ama_wire_UpdatePackage& m);
   Applied intake_module(const ama_wire_ModulePackage& m);
