@@ -4,7 +4,7 @@
 #   localhost/ama-runtime:bookworm   + the runtime packages (deploy/containers/runtime-packages.txt)
 #   localhost/ama-ground:TAG         + ama-ground, its picture plugin (render, watch --png) and the
 #                                    mission files
-#   localhost/ama-onboard:TAG        + ama-onboard
+#   localhost/ama-onboard:TAG        + ama-onboard and its in-process simulator plugin (--sim)
 #   localhost/ama-sim:TAG            + ama-sim (a vehicle link served apart: ama-sim serve)
 # The base is made once and kept; the package layer is rebuilt only when the package list changes
 # (podman's layer cache), so a rebuild after a code change only copies the new binaries in.
@@ -101,9 +101,14 @@ fi
 for b in ama-ground ama-onboard ama-sim; do
   [ -x "$bin/$b" ] || { echo "build-images: $bin/$b missing (build it, or pass --bin DIR)" >&2; exit 1; }
 done
-# The ground's picture plugin, loaded from beside ama-ground by render and watch --png.
-plugin=libama_viewer_plugin.so
-[ -f "$bin/$plugin" ] || { echo "build-images: $bin/$plugin missing (built with ama-ground)" >&2; exit 1; }
+# The plugins each program loads from beside itself: the ground's pictures (render, watch --png),
+# the onboard's in-process simulator (--sim).
+declare -A plugins=([ground]="libama_viewer_plugin.so" [onboard]="libama_sim_vehicle.so" [sim]="")
+for app in "${!plugins[@]}"; do
+  for p in ${plugins[$app]}; do
+    [ -f "$bin/$p" ] || { echo "build-images: $bin/$p missing (built with ama-$app)" >&2; exit 1; }
+  done
+done
 
 step "runtime packages layer (deploy/containers/runtime-packages.txt)"
 mkdir -p "$work/runtime"
@@ -113,17 +118,17 @@ podman build --layers --quiet --network host -f "$here/Containerfile.runtime" -t
 
 # The application images, one after the other (side by side is slower with vfs): the stripped binaries (and, for the ground, the
 # picture plugin and the mission files), one layer on top of the runtime image (no intermediate layers: with vfs each one
-# is a full copy). Each is checked: every library its binary (and the ground's picture plugin) and the DDS Security plugins need is
+# is a full copy). Each is checked: every library its binary (and its plugins) and the DDS Security plugins need is
 # there, and it runs.
 build_app() {
   local app="$1" ctx="$work/ctx-$1" check libs="/usr/local/bin/ama-$1"
   mkdir -p "$ctx"
   strip --strip-unneeded -o "$ctx/ama-$app" "$bin/ama-$app"
-  if [ "$app" = ground ]; then
-    strip --strip-unneeded -o "$ctx/$plugin" "$bin/$plugin"
-    cp -r "$root/deploy/missions" "$ctx/missions"
-    libs="$libs /usr/local/bin/$plugin"
-  fi
+  for p in ${plugins[$app]}; do
+    strip --strip-unneeded -o "$ctx/$p" "$bin/$p"
+    libs="$libs /usr/local/bin/$p"
+  done
+  [ "$app" != ground ] || cp -r "$root/deploy/missions" "$ctx/missions"
   podman build --layers=false --quiet -f "$here/Containerfile.$app" -t "localhost/ama-$app:$tag" "$ctx" \
     > "$work/$app.log" 2>&1 || { tail -n 30 "$work/$app.log" >&2; return 1; }
   if ! check="$(podman run --rm --network none --entrypoint /bin/sh "localhost/ama-$app:$tag" -c \

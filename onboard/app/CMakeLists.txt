@@ -11,5 +11,9 @@ target_include_directories(ama_onboard_guard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ama_onboard_guard PUBLIC ama_dds ama_common PRIVATE ama_warnings)
 ama_add_gtest(onboard_guard_test SOURCES package_guard_test.cpp LIBS ama_onboard_guard ama_test_support)
 
+# The vehicle: over DDS (ama_vehicle_dds), or the in-process simulator from its plugin, loaded only
+# with --sim (ama-onboard links no physics).
 add_executable(ama-onboard main.cpp onboard_node.cpp flight_record.cpp)
-target_link_libraries(ama-onboard PRIVATE ama_onboard_guard ama_onboard_core ama_sim ama_sim_link_dds ama_dds ama_common ama_warnings)
+target_link_libraries(ama-onboard PRIVATE ama_onboard_guard ama_onboard_core ama_vehicle_dds ama_sim_vehicle_loader
+  ama_dds ama_common ama_warnings)
+add_dependencies(ama-onboard ama_sim_vehicle)

@@ -80,7 +80,7 @@ void FlightRecord::write_line(const std::string& line) {
   }
 }
 
-void FlightRecord::append(const LockstepRuntime& runtime, double sync_period_s) {
+void FlightRecord::append(const OnboardRuntime& runtime, double sync_period_s) {
   const auto& log = runtime.log();
   for (; log_cursor_ < log.size(); ++log_cursor_) write_line(nlohmann::json{{"log", to_json(log[log_cursor_])}}.dump());
   const auto& trajectory = runtime.trajectory();
@@ -92,7 +92,7 @@ void FlightRecord::append(const LockstepRuntime& runtime, double sync_period_s) 
   }
 }
 
-Result<bool> FlightRecord::finish(const LockstepRuntime& runtime) {
+Result<bool> FlightRecord::finish(const OnboardRuntime& runtime) {
   append(runtime, 0.0);
   nlohmann::json j;
   j["vehicle"] = vehicle_id_;

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ama/common/result.hpp"
-#include "ama/onboard/lockstep_runtime.hpp"
+#include "ama/onboard/onboard_runtime.hpp"
 
 namespace ama::onboard {
 
@@ -27,9 +27,9 @@ class FlightRecord {
 
   /// Appends what the runtime recorded since the last call; flushed to the file at once, synced to
   /// the disk at most once per `sync_period_s` of wall time.
-  void append(const LockstepRuntime& runtime, double sync_period_s = 1.0);
+  void append(const OnboardRuntime& runtime, double sync_period_s = 1.0);
   /// Writes the whole record as DIR/flight-N.json and points DIR/flight.json at it.
-  [[nodiscard]] Result<bool> finish(const LockstepRuntime& runtime);
+  [[nodiscard]] Result<bool> finish(const OnboardRuntime& runtime);
 
   [[nodiscard]] const std::filesystem::path& lines_path() const { return lines_path_; }
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
@@ -65,12 +66,44 @@ ModuleRegistry onboard_module_registry() {
   return r;
 }
 
+/// What the runtime flies when no vehicle is attached: on the ground, never moving; every
+/// command is rejected.
+class OnboardCore::NoVehicle final : public vehicle::VehicleLink {
+ public:
+  [[nodiscard]] std::string vehicle_id() const override { return "no vehicle"; }
+  void send(const vehicle::VehicleCommand& command) override {
+    notifications_.push_back({state_.time, vehicle::NotificationKind::rejected, command.id, "no vehicle attached"});
+  }
+  void send_heartbeat() override {}
+  void advance(double dt) override { state_.time += dt; }
+  [[nodiscard]] vehicle::VehicleState state() const override { return state_; }
+  std::vector<vehicle::VehicleNotification> take_notifications() override { return std::exchange(notifications_, {}); }
+  std::optional<vehicle::CameraFrame> take_frame() override { return std::nullopt; }
+
+ private:
+  vehicle::VehicleState state_;
+  std::vector<vehicle::VehicleNotification> notifications_;
+};
+
 OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state_dir, CoreOptions options)
+    : OnboardCore(nullptr, &link, std::move(state_dir), std::move(options)) {}
+
+OnboardCore::OnboardCore(std::filesystem::path state_dir, CoreOptions options)
+    : OnboardCore(std::make_unique<NoVehicle>(), nullptr, std::move(state_dir), std::move(options)) {}
+
+OnboardCore::OnboardCore(std::unique_ptr<vehicle::VehicleLink> own, vehicle::VehicleLink* link,
+                         std::filesystem::path state_dir, CoreOptions options)
     : state_dir_(std::move(state_dir)),
       options_(std::move(options)),
-      link_(std::make_unique<LaunchLink>(link)),
-      runtime_(std::make_unique<LockstepRuntime>(*link_, onboard_module_registry(), options_.runtime)),
+      attached_(link != nullptr),
+      no_vehicle_(std::move(own)),
+      link_(std::make_unique<LaunchLink>(link != nullptr ? *link : *no_vehicle_)),
+      runtime_(std::make_unique<OnboardRuntime>(*link_, onboard_module_registry(), options_.runtime)),
       store_(state_dir_) {
+  load_stored();
+}
+
+void OnboardCore::load_stored() {
   for (const auto& f : remove_interrupted_writes(state_dir_))
     load_notes_.push_back("removed " + f + " (a write interrupted before it completed; the file it was for is intact)");
   auto loaded = store_.load();
@@ -93,27 +126,15 @@ OnboardCore::OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state
     if (std::filesystem::exists(store_.update_path(1), ec))
       load_errors_.push_back("stored update update.json ignored: no stored controller to apply it to");
   }
-  const auto dir = state_dir_ / "modules";
-  std::error_code ec;
-  if (std::filesystem::is_directory(dir, ec)) {
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      auto text = read_file(f);
-      auto p = text ? module_package_from_json(text.value()) : Result<ModulePackage>(Failure{text.reason()});
-      if (!p) {
-        load_errors_.push_back("stored module " + f.filename().string() + " ignored: " + p.reason());
-        continue;
-      }
-      auto s = runtime_->store_module(p.value());
-      if (!s) {
-        load_errors_.push_back("stored module " + p.value().id + " ignored: " + s.reason());
-        continue;
-      }
-      modules_[p.value().id] = std::move(p).value();
+  auto modules = store_.load_modules();
+  for (const auto& e : modules.errors) load_errors_.push_back("stored module " + e);
+  for (auto& p : modules.modules) {
+    if (auto s = runtime_->store_module(p); !s) {
+      load_errors_.push_back("stored module " + p.id + " ignored: " + s.reason());
+      continue;
     }
+    const std::string id = p.id;
+    modules_[id] = std::move(p);
   }
 }
 
@@ -174,7 +195,20 @@ std::optional<std::string> OnboardCore::launch_point_problem(const Controller& c
   return std::nullopt;
 }
 
+namespace {
+constexpr const char* kNoVehicle = "no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)";
+}  // namespace
+
 Reply OnboardCore::deploy(Controller controller, bool replace) {
+  if (!attached_) {
+    // Kept for a later start with a vehicle (or START); the previous controller's updates go.
+    if (auto s = store_.store(controller); !s) return Reply::refused("cannot store: " + s.reason());
+    stored_ = std::move(controller);
+    updates_.clear();
+    if (auto cleared = store_.clear_updates(); !cleared)
+      return Reply::ok("stored; stored updates of the previous controller not removed: " + cleared.reason());
+    return Reply::ok("stored");
+  }
   if (auto m = missing_module(controller))
     return Reply::refused("controller needs module '" + *m + "', which is not stored (publish it first)");
   const auto in_flight = flying();
@@ -276,6 +310,7 @@ std::string OnboardCore::resume_updates() {
 }
 
 Reply OnboardCore::update(ControllerUpdate update) {
+  if (!attached_) return Reply::refused(kNoVehicle);
   if (pending_launch_) return Reply::refused("the vehicle is still launching; no controller runs yet");
   const std::string id = update.update_id;
   const ControllerUpdate package = update;
@@ -332,22 +367,14 @@ Reply OnboardCore::store_module(const ama::ModuleContent& module) {
     return Reply::refused("module '" + p.id + "' (" + p.kind + "): " + e.what());
   }
   if (auto s = runtime_->check_module(p); !s) return Reply::refused(s.reason());
-  std::string text;
-  try {
-    text = module_package_to_json(p);
-  } catch (const std::exception& e) {
-    return Reply::refused(std::string("module '") + p.id + "' cannot be stored: " + e.what());
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(state_dir_ / "modules", ec);
-  if (auto w = write_file_atomic(state_dir_ / "modules" / (p.id + ".json"), text); !w)
-    return Reply::refused("cannot store module: " + w.reason());
+  if (auto w = store_.store_module(p); !w) return Reply::refused("cannot store module: " + w.reason());
   if (auto s = runtime_->store_module(p); !s) return Reply::refused(s.reason());
   modules_[p.id] = std::move(p);
   return Reply::ok("stored");
 }
 
 Reply OnboardCore::command(OperatorCommand command, const std::string& argument) {
+  if (!attached_) return Reply::refused(kNoVehicle);
   const auto st = runtime_->status();
   const std::string why = argument.empty() ? std::string("operator") : "operator: " + argument;
   switch (command) {
@@ -392,6 +419,7 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
 }
 
 Reply OnboardCore::resume_stored() {
+  if (!attached_) return Reply::refused(kNoVehicle);
   if (!stored_) return Reply::refused("no stored controller to resume");
   if (!link_->state().landed) {
     pending_replace_ = *stored_;
@@ -403,6 +431,7 @@ Reply OnboardCore::resume_stored() {
 }
 
 void OnboardCore::step() {
+  if (!attached_) return;
   if (pending_replace_ && link_->state().landed) {
     const RuntimeStatus st = runtime_->status();
     if (!st.deployed || st.finished) {

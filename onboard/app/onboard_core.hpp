@@ -15,7 +15,7 @@
 
 #include "ama/common/controller.hpp"
 #include "ama/onboard/controller_store.hpp"
-#include "ama/onboard/lockstep_runtime.hpp"
+#include "ama/onboard/onboard_runtime.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "ama/common/vehicle_messages.hpp"
 
@@ -59,8 +59,11 @@ struct CoreOptions {
 class OnboardCore {
  public:
   /// `state_dir` holds controller.json, the updates hot-swapped on top of it (update.json,
-  /// update-2.json, ...) and modules/<id>.json; all are loaded again.
+  /// update-2.json, ...) and modules/<id>.json (ControllerStore); all are loaded again.
   OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state_dir, CoreOptions options = {});
+  /// No vehicle attached: packages are checked and stored as with one (a deployed controller is
+  /// stored, not started), updates and commands are refused, nothing flies.
+  explicit OnboardCore(std::filesystem::path state_dir, CoreOptions options = {});
   ~OnboardCore();
   OnboardCore(const OnboardCore&) = delete;
   OnboardCore& operator=(const OnboardCore&) = delete;
@@ -88,11 +91,13 @@ class OnboardCore {
   /// process was down, its state in the controller unknown) it first returns home and lands.
   Reply resume_stored();
 
-  /// One tick of the runtime (and of the launch, when one is under way).
+  /// One tick of the runtime (and of the launch, when one is under way); nothing without a vehicle.
   void step();
+  /// False when made without a vehicle.
+  [[nodiscard]] bool attached() const { return attached_; }
 
   [[nodiscard]] CoreStatus status() const;
-  [[nodiscard]] const LockstepRuntime& runtime() const { return *runtime_; }
+  [[nodiscard]] const OnboardRuntime& runtime() const { return *runtime_; }
   [[nodiscard]] vehicle::VehicleState vehicle_state() const;
   /// The stored controller found at start-up, if any (it is not flown until deployed again or START).
   [[nodiscard]] const std::optional<Controller>& stored_controller() const { return stored_; }
@@ -112,6 +117,10 @@ class OnboardCore {
 
  private:
   class LaunchLink;
+  class NoVehicle;
+  OnboardCore(std::unique_ptr<vehicle::VehicleLink> own, vehicle::VehicleLink* link, std::filesystem::path state_dir,
+              CoreOptions options);
+  void load_stored();
   std::optional<std::string> missing_module(const Controller& c) const;
   /// What the vehicle is flying ("flying X (state s)", "launching X", ...), if it is airborne or launching.
   std::optional<std::string> flying() const;
@@ -126,8 +135,10 @@ class OnboardCore {
 
   std::filesystem::path state_dir_;
   CoreOptions options_;
+  bool attached_ = true;
+  std::unique_ptr<vehicle::VehicleLink> no_vehicle_;  ///< the link when none is attached
   std::unique_ptr<LaunchLink> link_;
-  std::unique_ptr<LockstepRuntime> runtime_;
+  std::unique_ptr<OnboardRuntime> runtime_;
   ControllerStore store_;
   std::optional<Controller> stored_;
   std::vector<ControllerUpdate> updates_;  ///< as stored: update.json, update-2.json, ...

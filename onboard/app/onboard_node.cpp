@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "ama/common/controller_file.hpp"
-#include "ama/sim/dds_vehicle_link.hpp"
-#include "ama/sim/simulation.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
+#include "ama/sim/simulated_vehicle.hpp"
 #include "ama/wire/adapter.hpp"
 #include "ama/wire/topics.hpp"
 #include "flight_record.hpp"
@@ -71,12 +71,6 @@ struct OnboardNode::Dds {
   dds::Writer<ama_wire_Telemetry> telemetry_writer;
 };
 
-/// The vehicle behind the link: the in-process simulator, or the DDS client of `ama-sim serve`.
-struct OnboardNode::Vehicle {
-  std::unique_ptr<sim::Simulation> simulation;
-  std::unique_ptr<vehicle::VehicleLink> link;
-};
-
 namespace {
 // Creates the state directory and installs the keys to trust before the guard reads them.
 std::filesystem::path prepared_state_dir(const OnboardOptions& o) {
@@ -94,7 +88,6 @@ std::filesystem::path prepared_state_dir(const OnboardOptions& o) {
 
 OnboardNode::OnboardNode(OnboardOptions options)
     : options_(std::move(options)),
-      store_(options_.state_dir),
       guard_(prepared_state_dir(options_)),
       start_time_(now_s()) {
   if (!wire::valid_vehicle_id(options_.vehicle_id))
@@ -104,61 +97,40 @@ OnboardNode::OnboardNode(OnboardOptions options)
         ": every package and command will be refused (add one with --trust-key KEY.pub)");
   else
     for (const auto& id : guard_.trusted().ids()) log("trusting ground key " + id);
-  if (options_.link == VehicleLinkKind::none) {
-    for (const auto& f : remove_interrupted_writes(options_.state_dir))
-      log("removed " + f + " (a write interrupted before it completed)");
-    auto loaded = store_.load();
-    if (!loaded) {
-      last_error_ = "stored controller ignored: " + loaded.reason();
-      log(last_error_);
-    } else if (loaded.value()) {
-      controller_ = std::move(*loaded.value());
-      log("resumed with stored controller " + controller_->id().value);
-    }
-  } else {
-    vehicle_ = std::make_unique<Vehicle>();
-    if (options_.link == VehicleLinkKind::sim) {
-      sim::WorldSpec world;
-      if (!options_.world_file.empty()) {
-        auto w = sim::load_world(options_.world_file);
-        if (!w) throw std::runtime_error(w.reason());
-        world = w.value();
-      }
-      sim::VehicleSpec spec;
-      spec.id = options_.vehicle_id;
-      for (const auto& v : world.vehicles)
-        if (v.id == options_.vehicle_id) spec = v;
-      world.vehicles.clear();
-      if (options_.home) spec.home = Eigen::Vector3d((*options_.home)[0], (*options_.home)[1], 0.0);
-      auto airframe = sim::load_airframe(spec.airframe);
-      if (!airframe) throw std::runtime_error(airframe.reason());
-      airframe.value().camera.enabled = options_.camera;  // the gimbal camera, for image-processing modules
-      sim::SimulationOptions so;
-      so.seed = options_.seed;
-      so.cameras = options_.camera;
-      vehicle_->simulation = std::make_unique<sim::Simulation>(world, so);
-      const std::size_t v = vehicle_->simulation->add_vehicle(spec, airframe.value());
-      vehicle_->link = std::make_unique<sim::SimVehicleLink>(*vehicle_->simulation, v);
-    } else {
-      auto link = std::make_unique<sim::DdsVehicleLink>(options_.vehicle_id, options_.vehicle_domain);
-      log("waiting for vehicle " + options_.vehicle_id + " on DDS domain " + std::to_string(options_.vehicle_domain));
-      if (!link->wait_for_vehicle(std::chrono::seconds(30))) log("no vehicle state yet; going on and listening");
-      vehicle_->link = std::move(link);
-    }
-    core_ = std::make_unique<OnboardCore>(*vehicle_->link, options_.state_dir);
+  if (options_.link == VehicleLinkKind::sim) {
+    sim::SimulatedVehicleOptions so;
+    so.vehicle_id = options_.vehicle_id;
+    so.world_file = options_.world_file;
+    so.seed = options_.seed;
+    so.home = options_.home;
+    so.camera = options_.camera;
+    auto link = sim::load_simulated_vehicle(so);
+    if (!link) throw std::runtime_error(link.reason());
+    vehicle_ = std::move(link).value();
+  } else if (options_.link == VehicleLinkKind::dds) {
+    auto link = std::make_unique<vehicle::DdsVehicleLink>(options_.vehicle_id, options_.vehicle_domain);
+    log("waiting for vehicle " + options_.vehicle_id + " on DDS domain " + std::to_string(options_.vehicle_domain));
+    if (!link->wait_for_vehicle(std::chrono::seconds(30))) log("no vehicle state yet; going on and listening");
+    vehicle_ = std::move(link);
+  }
+  core_ = vehicle_ ? std::make_unique<OnboardCore>(*vehicle_, options_.state_dir)
+                   : std::make_unique<OnboardCore>(options_.state_dir);
+  if (vehicle_) {
     record_ = std::make_unique<FlightRecord>(options_.state_dir, options_.vehicle_id);
     if (!record_->error().empty()) log(record_->error() + " (the flight record is written at exit only)");
-    for (const auto& e : core_->load_errors()) log(e);
-    for (const auto& n : core_->load_notes()) log(n);
-    if (options_.resume && core_->stored_controller()) {
-      const Reply r = core_->resume_stored();
-      log(r.accepted ? "resuming the stored mission " + core_->stored_controller()->id().value + ": " + r.detail
-                     : "cannot resume the stored mission: " + r.reason);
-    } else if (core_->stored_controller())
-      log("resumed with stored controller " + core_->stored_controller()->id().value +
-          (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +
-                                        " (not flying; deploy, or START to resume the update)"
-                                  : std::string(" (not flying; deploy or START)")));
+  }
+  for (const auto& e : core_->load_errors()) log(e);
+  for (const auto& n : core_->load_notes()) log(n);
+  if (options_.resume && vehicle_ && core_->stored_controller()) {
+    const Reply r = core_->resume_stored();
+    log(r.accepted ? "resuming the stored mission " + core_->stored_controller()->id().value + ": " + r.detail
+                   : "cannot resume the stored mission: " + r.reason);
+  } else if (core_->stored_controller()) {
+    log("resumed with stored controller " + core_->stored_controller()->id().value +
+        (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +
+                                      " (not flying; deploy, or START to resume the update)"
+         : vehicle_             ? std::string(" (not flying; deploy or START)")
+                                : std::string(" (no vehicle attached)")));
   }
   dds_ = std::make_unique<Dds>(options_.domain, options_.vehicle_id);
 }
@@ -170,15 +142,8 @@ void OnboardNode::log(const std::string& line) const {
 }
 
 CoreStatus OnboardNode::current_status() const {
-  if (core_) return core_->status();
-  CoreStatus s;
-  s.time = now_s() - start_time_;
-  if (controller_) {
-    s.controller_id = controller_->id().value;
-    s.controller_hash = controller_->hash();
-    s.state = controller_->lts().initial();
-  }
-  s.last_error = last_error_;
+  CoreStatus s = core_->status();
+  if (!core_->attached()) s.time = now_s() - start_time_;  // nothing flies: the node's own clock
   return s;
 }
 
@@ -243,13 +208,8 @@ OnboardNode::Applied OnboardNode::intake_controller(const ama_wire_ControllerPac
     Reply reply;
     if (!*received) {
       reply = Reply::refused(received->reason());
-    } else if (core_) {
-      reply = core_->deploy(received->value().controller, received->value().replace);
-    } else if (auto stored = store_.store(received->value().controller); !stored) {
-      reply = Reply::refused("cannot store: " + stored.reason());
     } else {
-      controller_ = received->value().controller;
-      reply = Reply::ok("stored");
+      reply = core_->deploy(received->value().controller, received->value().replace);
     }
     if (reply.accepted) {
       last_error_.clear();
@@ -276,8 +236,6 @@ OnboardNode::Applied OnboardNode::intake_update(const ama_wire_UpdatePackage& m)
     Reply reply;
     if (!*received)
       reply = Reply::refused(received->reason());
-    else if (!core_)
-      reply = Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
     else
       reply = core_->update(std::move(*received).value().update);
     if (reply.accepted) {
@@ -307,8 +265,7 @@ OnboardNode::Applied OnboardNode::intake_module(const ama_wire_ModulePackage& m)
       reply = Reply::refused(received->reason());
     } else {
       hash = ama::module_content_hash(received->value().module);
-      reply = core_ ? core_->store_module(received->value().module)
-                    : Reply::refused("no vehicle attached (start ama-onboard with --sim or --vehicle-link dds)");
+      reply = core_->store_module(received->value().module);
     }
     if (reply.accepted)
       log("stored module " + claimed_id + " (" + received->value().module.kind + ")");
@@ -334,8 +291,6 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
   }
   if (auto command = wire::from_wire(m); !command) {
     reply = Reply::refused(command.reason());
-  } else if (!core_) {
-    reply = Reply::refused("no vehicle attached");
   } else {
     reply = core_->command(command.value().kind, command.value().argument);
   }
@@ -531,10 +486,10 @@ int OnboardNode::run(const std::atomic<bool>& stop) {
   } join{intake_stop_, intake};
   double last_status = now_s();
   const double wall0 = now_s();
-  const double sim0 = core_ ? core_->status().time : 0.0;
+  const double sim0 = core_->status().time;
   while (!stop.load()) {
     try {
-      if (!core_) {
+      if (!core_->attached()) {
         // No vehicle: packages only. Wake up for a package or every 100 ms.
         (void)wait_for_packages(std::chrono::milliseconds(100));
         handle_inputs();

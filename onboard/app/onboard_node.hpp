@@ -1,6 +1,6 @@
 #pragma once
 /// The onboard process's DDS side: receives controller, update and module packages and operator
-/// commands for its vehicle, hands them to the OnboardCore (when a vehicle is attached) and
+/// commands for its vehicle, hands them to the OnboardCore (with or without a vehicle attached) and
 /// acknowledges each one; publishes status (2 Hz and on change), every executed discrete action
 /// and event, and telemetry (10 Hz of vehicle time). Never throws out of its loop for a bad message;
 /// keeps flying when the ground is gone.
@@ -22,7 +22,6 @@
 
 #include "ama/common/controller.hpp"
 #include "ama/dds/dds.hpp"
-#include "ama/onboard/controller_store.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "onboard_core.hpp"
 #include "package_guard.hpp"
@@ -58,7 +57,6 @@ class OnboardNode {
 
  private:
   struct Dds;
-  struct Vehicle;
   // What the flight loop does with a checked, decoded package (apply it, answer).
   using Applied = std::function<void()>;
   void handle_inputs();
@@ -99,17 +97,15 @@ class OnboardNode {
   void log(const std::string& line) const;
 
   OnboardOptions options_;
-  ControllerStore store_;
   PackageGuard guard_;        // shared by the intake thread and the loop, under guard_mutex_
   std::mutex guard_mutex_;
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   std::deque<Applied> decoded_;  // from the intake thread to the loop, in arrival order
   std::atomic<bool> intake_stop_{false};
-  std::optional<Controller> controller_;  // without a vehicle: the last accepted controller
   std::string last_error_;
   std::unique_ptr<Dds> dds_;
-  std::unique_ptr<Vehicle> vehicle_;
+  std::unique_ptr<vehicle::VehicleLink> vehicle_;  ///< none: no vehicle attached
   std::unique_ptr<OnboardCore> core_;
   double start_time_ = 0;
   std::unique_ptr<class FlightRecord> record_;  ///< this run's flight record (with a vehicle)

@@ -4,8 +4,8 @@
 #include <thread>
 
 #include "ama/dds/dds.hpp"
-#include "ama/sim/vehicle_topics.hpp"
-#include "ama/sim/vehicle_wire.hpp"
+#include "ama/vehicle/vehicle_topics.hpp"
+#include "ama/vehicle/vehicle_wire.hpp"
 
 namespace ama::sim {
 
@@ -17,7 +17,7 @@ struct VehicleServer::Dds {
         state_writer(topics.state),
         notification_writer(topics.notification),
         camera_writer(topics.camera) {}
-  VehicleTopics topics;
+  vehicle::VehicleTopics topics;
   dds::Reader<ama_vehicle_wire_VehicleCommand> command_reader;
   dds::Reader<ama_vehicle_wire_VehicleHeartbeat> heartbeat_reader;
   dds::Writer<ama_vehicle_wire_VehicleState> state_writer;
@@ -39,7 +39,7 @@ void VehicleServer::step() {
   const auto mine = [&](const char* id) { return id && vehicle_id_ == id; };
   dds_->command_reader.take([&](const ama_vehicle_wire_VehicleCommand& m) {
     if (!mine(m.vehicle_id)) return;
-    auto c = wire::from_wire(m);
+    auto c = vehicle::wire::from_wire(m);
     if (!c) {
       ++stats_.rejected;
       return;
@@ -48,7 +48,7 @@ void VehicleServer::step() {
     sim_.send(vehicle_, c.value());
   });
   dds_->heartbeat_reader.take([&](const ama_vehicle_wire_VehicleHeartbeat& m) {
-    if (!mine(m.vehicle_id) || m.schema_version != wire::kSchemaVersion) return;
+    if (!mine(m.vehicle_id) || m.schema_version != vehicle::wire::kSchemaVersion) return;
     ++stats_.heartbeats;
     sim_.heartbeat(vehicle_);
   });
@@ -57,16 +57,16 @@ void VehicleServer::step() {
     sim_.set_consumption_factor(vehicle_, schedule[next_consumption_++].second);
   sim_.step();
   for (const auto& n : sim_.take_notifications(vehicle_)) {
-    dds_->notification_writer.write(wire::to_wire(n, vehicle_id_, stats_.notifications));
+    dds_->notification_writer.write(vehicle::wire::to_wire(n, vehicle_id_, stats_.notifications));
     ++stats_.notifications;
   }
   if (sim_.time() + 1e-9 >= next_state_) {
     next_state_ += options_.state_rate > 0.0 ? 1.0 / options_.state_rate : 0.0;
-    dds_->state_writer.write(wire::to_wire(sim_.state(vehicle_), vehicle_id_));
+    dds_->state_writer.write(vehicle::wire::to_wire(sim_.state(vehicle_), vehicle_id_));
     ++stats_.states;
   }
   if (auto f = sim_.take_frame(vehicle_)) {
-    dds_->camera_writer.write(wire::to_wire(*f, vehicle_id_));
+    dds_->camera_writer.write(vehicle::wire::to_wire(*f, vehicle_id_));
     ++stats_.frames;
   }
 }

@@ -12,7 +12,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "ama/sim/dds_vehicle_link.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
 
 namespace {
 
@@ -83,7 +83,7 @@ TEST(Cli, ServeRunsTheVehicleInItsOwnProcess) {
     ::_exit(127);
   }
   {
-    ama::sim::DdsVehicleLink link(id, 39);
+    ama::vehicle::DdsVehicleLink link(id, 39);
     ASSERT_TRUE(link.wait_for_vehicle(std::chrono::seconds(15)));
     const auto fly = [&](const ama::vehicle::VehicleCommand& c) {
       link.send(c);
@@ -119,7 +119,7 @@ TEST(Cli, ServeTakesItsDomainFromAmaDdsDomain) {
     ::_exit(127);
   }
   {
-    ama::sim::DdsVehicleLink link(id, 41);
+    ama::vehicle::DdsVehicleLink link(id, 41);
     EXPECT_TRUE(link.wait_for_vehicle(std::chrono::seconds(15)));
   }
   ::kill(child, SIGTERM);

@@ -5,14 +5,16 @@
 #include <cstring>
 #include <thread>
 
-#include "ama/sim/dds_vehicle_link.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
 #include "ama/sim/vehicle_server.hpp"
-#include "ama/sim/vehicle_wire.hpp"
+#include "ama/vehicle/vehicle_wire.hpp"
 
 namespace ama::sim::test {
 namespace {
 
+using vehicle::DdsVehicleLink;
 using vehicle::VehicleCommand;
+namespace wire = vehicle::wire;
 
 TEST(VehicleWire, RoundTripsEveryMessage) {
   const std::string id = "uav7";

@@ -10,6 +10,7 @@
 #include "ama/sim/simulation.hpp"
 #include "lockstep_flight.hpp"
 #include "onboard_core.hpp"
+#include "test_controllers.hpp"
 
 namespace ama::test {
 namespace {
@@ -76,6 +77,46 @@ TEST_P(ModulePackages, ParametersAreRangeCheckedAndARefusalLeavesNothing) {
   auto text = read_file(dir_ / "modules" / "m.json");
   ASSERT_TRUE(text.ok());
   EXPECT_EQ(onboard::module_package_from_json(text.value()).value().parameters, nlohmann::json::parse(c.good));
+}
+
+// Without a vehicle the core keeps the same store: packages are checked and stored alike, a
+// deployed controller is stored (not started), updates and commands are refused, and a core with a
+// vehicle on the same state directory finds all of it.
+TEST(ModulePackagesWithoutAVehicle, AreCheckedAndStoredAndAVehicleFindsThemLater) {
+  const fs::path dir = fs::temp_directory_path() / ("ama_modpkg_detached_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Controller c = patrol_controller(3, "Stored");
+  {
+    onboard::OnboardCore core(dir);
+    EXPECT_FALSE(core.attached());
+    EXPECT_FALSE(core.store_module({"m", "spin", R"({"rate_deg_s": 0})", {}}).accepted);
+    const auto good = core.store_module({"m", "spin", R"({"rate_deg_s": 90, "turns": 1})", {}});
+    EXPECT_TRUE(good.accepted) << good.reason;
+    const auto deployed = core.deploy(c);
+    EXPECT_TRUE(deployed.accepted) << deployed.reason;
+    EXPECT_EQ(deployed.detail, "stored");
+    core.step();
+    EXPECT_EQ(core.status().mode, VehicleMode::idle);
+    EXPECT_EQ(core.status().controller_id, c.id().value);
+    const auto start = core.command(OperatorCommand::start);
+    EXPECT_FALSE(start.accepted);
+    EXPECT_NE(start.reason.find("no vehicle attached"), std::string::npos) << start.reason;
+    ControllerUpdate u;
+    u.update_id = "u1";
+    u.old_controller_id = c.id();
+    u.old_controller_hash = c.hash();
+    u.update_controller = patrol_controller(4, "Next");
+    u.state_map = StateMap(std::vector<StateId>(c.lts().num_states(), 0));
+    EXPECT_FALSE(core.update(u).accepted);
+  }
+  GroundedVehicle vehicle;
+  onboard::OnboardCore with(*vehicle.link, dir);
+  EXPECT_TRUE(with.attached());
+  EXPECT_TRUE(with.load_errors().empty()) << with.load_errors().front();
+  ASSERT_TRUE(with.stored_controller().has_value());
+  EXPECT_EQ(with.stored_controller()->hash(), c.hash());
+  EXPECT_TRUE(fs::exists(dir / "modules" / "m.json"));
+  fs::remove_all(dir);
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.kind) + "_" + std::to_string(i.index); }

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ama/onboard/lockstep_runtime.hpp"
+#include "ama/onboard/onboard_runtime.hpp"
 #include "ama/onboard/red_detector.hpp"
 #include "ama/sim/simulation.hpp"
 #include "onboard_test_controllers.hpp"
@@ -22,20 +22,20 @@ struct SimFlight {
   sim::Simulation simulation{sim::WorldSpec{}, sim::SimulationOptions{240.0, 3, false}};
   std::size_t v = 0;
   std::unique_ptr<sim::SimVehicleLink> link;
-  std::unique_ptr<LockstepRuntime> rt;
+  std::unique_ptr<OnboardRuntime> rt;
   SimFlight() {
     auto a = sim::load_airframe("large_quad");
     if (!a) throw std::runtime_error(a.reason());
     v = simulation.add_vehicle(sim::VehicleSpec{}, a.value());
     link = std::make_unique<sim::SimVehicleLink>(simulation, v);
-    rt = std::make_unique<LockstepRuntime>(*link);
+    rt = std::make_unique<OnboardRuntime>(*link);
     test::store_patrol_modules(*rt);
     auto d = rt->deploy(test::flying_patrol(kCells));
     if (!d) throw std::runtime_error(d.reason());
   }
 };
 
-void expect_arrivals_in_their_cells(const LockstepRuntime& rt) {
+void expect_arrivals_in_their_cells(const OnboardRuntime& rt) {
   const GridGeometry g = grid_geometry_from_json(test::grid_params()).value();
   std::size_t n = 0;
   for (const auto* e : entries(rt, LogKind::event)) {
@@ -140,7 +140,7 @@ TEST(RuntimeOnSim, SearchLandsOnTheRedObject) {
   sim::SimVehicleLink link(simulation, v);
   ModuleRegistry registry = builtin_module_registry();
   register_vision_modules(registry);
-  LockstepRuntime rt(link, std::move(registry));
+  OnboardRuntime rt(link, std::move(registry));
   test::store_patrol_modules(rt, 6.0);  // at 6 m the camera sees about 6 m around: cell 2 only
   ASSERT_TRUE(rt.store_module(ModulePackage{"gimbal", "gimbal", nlohmann::json::object(), {}}));
   ASSERT_TRUE(rt.store_module(ModulePackage{"red", "red_detector", nlohmann::json::object(), {}}));

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/onboard/module_loader.hpp"
 
 namespace ama::onboard {
 namespace {
@@ -156,6 +157,40 @@ Result<bool> ControllerStore::remove_updates_from(std::size_t first) const {
   }
   sync_directory(dir_);
   return true;
+}
+
+StoredModules ControllerStore::load_modules() const {
+  StoredModules out;
+  const auto dir = dir_ / "modules";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return out;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    auto text = read_file(f);
+    auto p = text ? module_package_from_json(text.value()) : Result<ModulePackage>(Failure{text.reason()});
+    if (!p)
+      out.errors.push_back(f.filename().string() + " ignored: " + p.reason());
+    else
+      out.modules.push_back(std::move(p).value());
+  }
+  return out;
+}
+
+Result<bool> ControllerStore::store_module(const ModulePackage& p) const {
+  if (!valid_module_id(p.id)) return Failure{"module id is not a plain name"};
+  std::string text;
+  try {
+    text = module_package_to_json(p);
+  } catch (const std::exception& e) {
+    return Failure{std::string("module '") + p.id + "' cannot be written: " + e.what()};
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir_ / "modules", ec);
+  if (ec) return Failure{"cannot create " + (dir_ / "modules").string() + ": " + ec.message()};
+  return write_file_atomic(module_path(p.id), text);
 }
 
 }  // namespace ama::onboard

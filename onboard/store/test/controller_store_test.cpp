@@ -188,5 +188,43 @@ TEST_F(ControllerStoreTest, UpdateAfterAGapIsReportedNotUsed) {
   EXPECT_NE(r.errors[0].find("update-3.json ignored: update-2.json is missing"), std::string::npos) << r.errors[0];
 }
 
+TEST_F(ControllerStoreTest, ModulesAreStoredAndLoadedInFileNameOrder) {
+  ControllerStore s(dir_);
+  EXPECT_TRUE(s.load_modules().modules.empty());
+  ModulePackage b{"motion", "grid_motion", nlohmann::json{{"cell_size", 10}}, {}};
+  ModulePackage a{"camera", "gimbal", nlohmann::json{{"angles_deg", {-90, 0}}}, {1, 2, 3}};
+  ASSERT_TRUE(s.store_module(b).ok());
+  ASSERT_TRUE(s.store_module(a).ok());
+  b.parameters["cell_size"] = 20;  // the same id again replaces it
+  ASSERT_TRUE(s.store_module(b).ok());
+  const auto loaded = ControllerStore(dir_).load_modules();
+  EXPECT_TRUE(loaded.errors.empty());
+  ASSERT_EQ(loaded.modules.size(), 2U);
+  EXPECT_EQ(loaded.modules[0].id, "camera");
+  EXPECT_EQ(loaded.modules[0].payload, (std::vector<std::uint8_t>{1, 2, 3}));
+  EXPECT_EQ(loaded.modules[1].id, "motion");
+  EXPECT_EQ(loaded.modules[1].parameters["cell_size"], 20);
+}
+
+TEST_F(ControllerStoreTest, AModuleIdThatIsNotAPlainNameIsNotStored) {
+  ControllerStore s(dir_);
+  for (const char* id : {"../escape", "", ".hidden", "a/b"}) {
+    EXPECT_FALSE(s.store_module({id, "gimbal", nlohmann::json::object(), {}}).ok()) << id;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "escape.json"));
+  EXPECT_TRUE(s.load_modules().modules.empty());
+}
+
+TEST_F(ControllerStoreTest, ACorruptModuleFileIsReportedAndTheOthersLoad) {
+  ControllerStore s(dir_);
+  ASSERT_TRUE(s.store_module({"good", "gimbal", nlohmann::json::object(), {}}).ok());
+  std::ofstream(s.module_path("bad")) << "{ truncated";
+  const auto loaded = s.load_modules();
+  ASSERT_EQ(loaded.modules.size(), 1U);
+  EXPECT_EQ(loaded.modules[0].id, "good");
+  ASSERT_EQ(loaded.errors.size(), 1U);
+  EXPECT_NE(loaded.errors[0].find("bad.json ignored"), std::string::npos) << loaded.errors[0];
+}
+
 }  // namespace
 }  // namespace ama::onboard

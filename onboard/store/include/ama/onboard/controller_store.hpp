@@ -1,6 +1,6 @@
 #pragma once
-/// Durable storage of the accepted controller, and of the updates hot-swapped on top of it, under
-/// the onboard's state directory.
+/// Durable storage under the onboard's state directory: the accepted controller, the updates
+/// hot-swapped on top of it, and the module packages.
 
 #include <cstddef>
 #include <filesystem>
@@ -10,6 +10,7 @@
 
 #include "ama/common/controller.hpp"
 #include "ama/common/result.hpp"
+#include "ama/onboard/module.hpp"
 
 namespace ama::onboard {
 
@@ -23,6 +24,12 @@ struct StoredUpdates {
   std::vector<std::string> removed;
 };
 
+/// The stored module packages as loaded: in file-name order, and why any file was left out.
+struct StoredModules {
+  std::vector<ModulePackage> modules;
+  std::vector<std::string> errors;
+};
+
 /// Removes what an interrupted write leaves behind in `dir` and `dir`/modules: the temporary files
 /// of write_file_atomic (NAME.tmp.PID) and of the flight record's link. Returns their names.
 [[nodiscard]] std::vector<std::string> remove_interrupted_writes(const std::filesystem::path& dir);
@@ -31,7 +38,7 @@ struct StoredUpdates {
 /// restarted onboard resumes with what it had. The updates accepted in flight on top of it are kept
 /// in order as DIR/update.json, DIR/update-2.json, ... (each an update document, written
 /// atomically): the first replaces the stored controller, each next one the previous update's
-/// controller.
+/// controller. Module packages are kept as DIR/modules/<id>.json.
 class ControllerStore {
 public:
   explicit ControllerStore(std::filesystem::path dir);
@@ -56,6 +63,15 @@ public:
   [[nodiscard]] Result<bool> clear_updates() const { return remove_updates_from(1); }
   /// DIR/update.json for index 1, DIR/update-<index>.json after it.
   [[nodiscard]] std::filesystem::path update_path(std::size_t index) const;
+
+  /// Loads every DIR/modules/*.json; a file that is not a module package is reported in `errors`.
+  [[nodiscard]] StoredModules load_modules() const;
+  /// Stores `p` atomically as DIR/modules/<id>.json (replacing the package of the same id). Its
+  /// id must be a plain name (valid_module_id): it becomes a file name.
+  [[nodiscard]] Result<bool> store_module(const ModulePackage& p) const;
+  [[nodiscard]] std::filesystem::path module_path(const std::string& id) const {
+    return dir_ / "modules" / (id + ".json");
+  }
 
 private:
   /// Removes the stored updates of index `first` and after.

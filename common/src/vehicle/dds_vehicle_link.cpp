@@ -1,13 +1,13 @@
-#include "ama/sim/dds_vehicle_link.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
 
 #include <cstring>
 #include <thread>
 
 #include "ama/dds/dds.hpp"
-#include "ama/sim/vehicle_topics.hpp"
-#include "ama/sim/vehicle_wire.hpp"
+#include "ama/vehicle/vehicle_topics.hpp"
+#include "ama/vehicle/vehicle_wire.hpp"
 
-namespace ama::sim {
+namespace ama::vehicle {
 
 struct DdsVehicleLink::Dds {
   explicit Dds(std::uint32_t domain)
@@ -118,4 +118,4 @@ bool DdsVehicleLink::wait_for_vehicle(std::chrono::milliseconds timeout) {
   return connected_ && dds_->command_writer.matched_readers() > 0;
 }
 
-}  // namespace ama::sim
+}  // namespace ama::vehicle

@@ -1,4 +1,4 @@
-#include "ama/onboard/lockstep_runtime.hpp"
+#include "ama/onboard/onboard_runtime.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ constexpr int kCells = 3;
 
 struct Flight {
   FakeVehicle vehicle;
-  LockstepRuntime rt{vehicle};
+  OnboardRuntime rt{vehicle};
   Flight() {
     test::store_patrol_modules(rt);
     auto d = rt.deploy(test::flying_patrol(kCells));
@@ -28,7 +28,7 @@ struct Flight {
   }
 };
 
-TEST(LockstepRuntime, FliesThePatrolAndLogsIt) {
+TEST(OnboardRuntime, FliesThePatrolAndLogsIt) {
   Flight f;
   f.rt.run_for(60.0);
   EXPECT_FALSE(f.rt.status().fallback.has_value());
@@ -57,7 +57,7 @@ TEST(LockstepRuntime, FliesThePatrolAndLogsIt) {
   EXPECT_FALSE(format_log_entry(f.rt.log().back()).empty());
 }
 
-TEST(LockstepRuntime, DeterministicLogs) {
+TEST(OnboardRuntime, DeterministicLogs) {
   Flight a;
   Flight b;
   a.rt.run_for(30.0);
@@ -66,9 +66,9 @@ TEST(LockstepRuntime, DeterministicLogs) {
   for (std::size_t i = 0; i < a.rt.log().size(); ++i) EXPECT_EQ(to_json(a.rt.log()[i]), to_json(b.rt.log()[i]));
 }
 
-TEST(LockstepRuntime, DeployNeedsStoredModules) {
+TEST(OnboardRuntime, DeployNeedsStoredModules) {
   FakeVehicle v;
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   const auto r = rt.deploy(test::flying_patrol(2));
   ASSERT_FALSE(r);
   EXPECT_NE(r.reason().find("not stored"), std::string::npos);
@@ -119,7 +119,7 @@ TEST_P(HotSwapMoment, CompletesAndFliesTheNewPatrol) {
 
 // The ground's DCU ships C' alone (no beginUpdate, f into C') and without the old bindings:
 // the update keeps the running controller's modules for the actions it does not bind.
-TEST(LockstepRuntime, DirectUpdateInheritsBindings) {
+TEST(OnboardRuntime, DirectUpdateInheritsBindings) {
   Flight f;
   f.rt.run_for(5.5);
   auto u = test::patrol_update(test::flying_patrol(kCells), kCells,
@@ -145,7 +145,7 @@ TEST(LockstepRuntime, DirectUpdateInheritsBindings) {
 INSTANTIATE_TEST_SUITE_P(Moments, HotSwapMoment,
                          ::testing::Values(0.0, 0.05, 0.5, 1.0, 1.3, 2.2, 3.7, 4.1, 5.0, 6.6, 7.9, 9.4, 11.0, 13.3));
 
-TEST(LockstepRuntime, StaleUpdateRejectedWhileFlyingOn) {
+TEST(OnboardRuntime, StaleUpdateRejectedWhileFlyingOn) {
   Flight f;
   f.rt.run_for(10.0);
   auto stale = test::patrol_update(test::flying_patrol(kCells, "SomeOtherPatrol"), kCells);
@@ -159,11 +159,11 @@ TEST(LockstepRuntime, StaleUpdateRejectedWhileFlyingOn) {
   EXPECT_FALSE(f.rt.status().fallback.has_value());
 }
 
-TEST(LockstepRuntime, UnexpectedEventFallsBackAndLandsSafely) {
+TEST(OnboardRuntime, UnexpectedEventFallsBackAndLandsSafely) {
   FakeVehicle v;
   v.drain_pct_per_s = 2.0;
   v.mutable_state().home = {0, 0, 0};
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.store_module(ModulePackage{"battery", "battery_monitor", {{"threshold_pct", 70.0}}, {}}));
   // The patrol's alphabet knows battery_low (bound to the monitor) but no state enables it.
@@ -198,9 +198,9 @@ TEST(LockstepRuntime, UnexpectedEventFallsBackAndLandsSafely) {
   EXPECT_EQ(rt.submit_update(test::patrol_update(base, kCells)).status, UpdateStatus::fallback_active);
 }
 
-TEST(LockstepRuntime, ModuleFaultFallsBack) {
+TEST(OnboardRuntime, ModuleFaultFallsBack) {
   FakeVehicle v;
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   // The grid has only 2 cells: go[2] cannot be flown.
   ASSERT_TRUE(rt.store_module(ModulePackage{
       "motion", "grid_motion", {{"cell_size", 10.0}, {"columns", 2}, {"rows", 1}, {"altitude", 5.0}}, {}}));
@@ -214,7 +214,7 @@ TEST(LockstepRuntime, ModuleFaultFallsBack) {
   EXPECT_TRUE(v.state().landed);
 }
 
-TEST(LockstepRuntime, ReconfigureWithMissingModuleFallsBack) {
+TEST(OnboardRuntime, ReconfigureWithMissingModuleFallsBack) {
   Flight f;
   f.rt.run_for(5.0);
   auto u = test::patrol_update(test::flying_patrol(kCells), kCells, {.with_spin = true});
@@ -225,7 +225,7 @@ TEST(LockstepRuntime, ReconfigureWithMissingModuleFallsBack) {
   EXPECT_NE(f.rt.status().fallback->detail.find("camera_never_uploaded"), std::string::npos);
 }
 
-TEST(LockstepRuntime, OperatorAbortAndRedeploy) {
+TEST(OnboardRuntime, OperatorAbortAndRedeploy) {
   Flight f;
   f.rt.run_for(8.0);
   f.rt.abort("operator");
@@ -240,9 +240,9 @@ TEST(LockstepRuntime, OperatorAbortAndRedeploy) {
   EXPECT_GE(go_targets(f.rt, test::index_of(f.rt, LogKind::finished, "")).size(), 1u);
 }
 
-TEST(LockstepRuntime, EventFromTheWrongModuleIsIgnored) {
+TEST(OnboardRuntime, EventFromTheWrongModuleIsIgnored) {
   FakeVehicle v;
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.store_module(ModulePackage{"battery", "battery_monitor", {{"threshold_pct", 100.0}}, {}}));
   // battery_low is bound to the flight module, but the battery monitor reports it.
@@ -255,9 +255,9 @@ TEST(LockstepRuntime, EventFromTheWrongModuleIsIgnored) {
   EXPECT_FALSE(rt.status().fallback.has_value());
 }
 
-TEST(LockstepRuntime, FinishedWhenLandedWithNothingLeft) {
+TEST(OnboardRuntime, FinishedWhenLandedWithNothingLeft) {
   FakeVehicle v;
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt);
   auto c = test::make_controller(
       "Hop", {{"takeoff", true}, {"takeoff_done", false}, {"land", true}, {"landed", false}}, 5, 0,
@@ -277,9 +277,9 @@ namespace ama::onboard {
 namespace {
 
 // Iterator-based cover of region A: for each location, ask the sensor, fly there if in A.
-TEST(LockstepRuntime, IteratorCoverVisitsRegionCellsInOrderThenLands) {
+TEST(OnboardRuntime, IteratorCoverVisitsRegionCellsInOrderThenLands) {
   test::FakeVehicle v;
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.store_module(ModulePackage{"iter", "iterator", {{"locations", {0, 1, 2, 3, 4, 5}}}, {}}));
   ASSERT_TRUE(rt.store_module(ModulePackage{"sensor_a", "region_sensor", {{"region", "A"}, {"cells", {1, 4, 5}}}, {}}));
@@ -326,10 +326,10 @@ Controller run_once(const std::string& name, const std::vector<test::ActionSpec>
 }
 
 // Delivery (Example 1 in small): pick the package in cell 1, drop it in cell 2, land at cell 0.
-TEST(LockstepRuntime, DeliveryWithTheGripper) {
+TEST(OnboardRuntime, DeliveryWithTheGripper) {
   test::FakeVehicle v;
   v.payloads = {{15.0, 5.0, 0.0}};  // centre of cell 1
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt, 1.0);
   ASSERT_TRUE(rt.store_module(ModulePackage{"gripper", "gripper", nlohmann::json::object(), {}}));
   const std::vector<test::ActionSpec> actions{{"takeoff", true},      {"takeoff_done", false}, {"go[1]", true},
@@ -351,10 +351,10 @@ TEST(LockstepRuntime, DeliveryWithTheGripper) {
 // As in the paper's Example 1, the model has no `grabbed` / `released` events: grab and release
 // are single controllable actions. The runtime still waits for the gripper to finish before the
 // controller's next action (a departure with the gripper still closing would lose the package).
-TEST(LockstepRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
+TEST(OnboardRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
   test::FakeVehicle v;
   v.payloads = {{15.0, 5.0, 0.0}};  // centre of cell 1
-  LockstepRuntime rt(v);
+  OnboardRuntime rt(v);
   test::store_patrol_modules(rt, 1.0);
   ASSERT_TRUE(rt.store_module(ModulePackage{"gripper", "gripper", nlohmann::json::object(), {}}));
   const std::vector<test::ActionSpec> actions{{"takeoff", true}, {"takeoff_done", false}, {"go[1]", true},
@@ -396,11 +396,11 @@ TEST(LockstepRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
 namespace ama::onboard {
 namespace {
 
-TEST(LockstepRuntime, CustomFallbackLandsWhereItIs) {
+TEST(OnboardRuntime, CustomFallbackLandsWhereItIs) {
   test::FakeVehicle v;
   auto land_now = test::make_controller("LandNow", {{"land", true}, {"landed", false}}, 3, 0,
                                         {{0, "land", 1}, {1, "landed", 2}}, {{"land", "lander"}, {"landed", "lander"}});
-  LockstepRuntime rt(v, builtin_module_registry(), {}, land_now,
+  OnboardRuntime rt(v, builtin_module_registry(), {}, land_now,
                      {ModulePackage{"lander", "flight", nlohmann::json::object(), {}}});
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.deploy(test::flying_patrol(3)));
@@ -418,9 +418,9 @@ TEST(LockstepRuntime, CustomFallbackLandsWhereItIs) {
 // A controller that cycles through actions taking no time (here an unbound `ping` after the first
 // arrival, answered by nothing physical) would spin at the tick's full rate: the guard hands over
 // to the fallback, which lands the vehicle; a patrol of physical moves never trips it.
-TEST(LockstepRuntime, ZeroTimeLoopHandsOverToTheFallback) {
+TEST(OnboardRuntime, ZeroTimeLoopHandsOverToTheFallback) {
   FakeVehicle vehicle;
-  LockstepRuntime rt(vehicle);
+  OnboardRuntime rt(vehicle);
   test::store_patrol_modules(rt);
   const Controller spin = test::make_controller(
       "Spinner", {{"takeoff", true}, {"takeoff_done", false}, {"go[1]", true}, {"arrived[1]", false}, {"ping", true}},
@@ -446,18 +446,18 @@ TEST(LockstepRuntime, ZeroTimeLoopHandsOverToTheFallback) {
   FakeVehicle v2;
   RuntimeOptions o;
   o.max_steps_per_second = 0;
-  LockstepRuntime free_rt(v2, builtin_module_registry(), o);
+  OnboardRuntime free_rt(v2, builtin_module_registry(), o);
   test::store_patrol_modules(free_rt);
   ASSERT_TRUE(free_rt.deploy(spin));
   free_rt.run_for(30.0);
   EXPECT_FALSE(free_rt.status().fallback.has_value());
 }
 
-TEST(LockstepRuntime, PhysicalPatrolNeverTripsTheZeroTimeGuard) {
+TEST(OnboardRuntime, PhysicalPatrolNeverTripsTheZeroTimeGuard) {
   FakeVehicle vehicle;
   RuntimeOptions o;
   o.max_steps_per_second = 3;  // even a tight bound: each move ends with the vehicle's completion
-  LockstepRuntime rt(vehicle, builtin_module_registry(), o);
+  OnboardRuntime rt(vehicle, builtin_module_registry(), o);
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.deploy(test::flying_patrol(kCells)));
   rt.run_for(60.0);

@@ -5,9 +5,9 @@
 #include <cstdint>
 
 #include "ama/dds/dds.hpp"
-#include "ama/sim/vehicle_wire.hpp"
+#include "ama/vehicle/vehicle_wire.hpp"
 
-namespace ama::sim {
+namespace ama::vehicle {
 
 struct VehicleTopics {
   explicit VehicleTopics(std::uint32_t domain)
@@ -26,4 +26,4 @@ struct VehicleTopics {
   dds::Topic<ama_vehicle_wire_CameraFrame> camera;
 };
 
-}  // namespace ama::sim
+}  // namespace ama::vehicle

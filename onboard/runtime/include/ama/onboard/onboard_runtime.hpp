@@ -1,7 +1,8 @@
 #pragma once
-/// The lockstep onboard runtime: Enactor + Update Manager + Fallback Manager + Module Loader over
-/// one VehicleLink, advanced by step() in fixed ticks of simulated time. Records the event log and
-/// the trajectory. No DDS, no threads; deterministic for a deterministic vehicle link.
+/// The onboard runtime: Enactor + Update Manager + Fallback Manager + Module Loader over one
+/// VehicleLink, advanced by step() in fixed ticks of vehicle time (in lockstep with a simulator,
+/// or paced by the wall clock of a real vehicle link). Records the event log and the trajectory.
+/// No DDS, no threads; deterministic for a deterministic vehicle link.
 
 #include <array>
 #include <cstdint>
@@ -92,9 +93,9 @@ struct RuntimeStatus {
   std::string last_error;
 };
 
-class LockstepRuntime {
+class OnboardRuntime {
  public:
-  LockstepRuntime(vehicle::VehicleLink& link, ModuleRegistry registry = builtin_module_registry(),
+  OnboardRuntime(vehicle::VehicleLink& link, ModuleRegistry registry = builtin_module_registry(),
                   RuntimeOptions options = {}, Controller fallback = default_fallback_controller(),
                   std::vector<ModulePackage> fallback_modules = default_fallback_modules());
 

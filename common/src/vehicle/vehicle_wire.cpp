@@ -1,11 +1,11 @@
-#include "ama/sim/vehicle_wire.hpp"
+#include "ama/vehicle/vehicle_wire.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-namespace ama::sim::wire {
+namespace ama::vehicle::wire {
 namespace {
 
 char* str(const std::string& s) { return const_cast<char*>(s.c_str()); }
@@ -189,4 +189,4 @@ Result<vehicle::CameraFrame> from_wire(const ama_vehicle_wire_CameraFrame& m) {
   return f;
 }
 
-}  // namespace ama::sim::wire
+}  // namespace ama::vehicle::wire

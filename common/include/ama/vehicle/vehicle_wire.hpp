@@ -10,7 +10,7 @@
 #include "ama/vehicle/vehicle_link.hpp"
 #include "vehicle.h"
 
-namespace ama::sim::wire {
+namespace ama::vehicle::wire {
 
 inline constexpr std::uint32_t kSchemaVersion = ama_vehicle_wire_SCHEMA_VERSION;
 inline constexpr std::uint32_t kMaxFrameSide = 8192;  ///< [px]
@@ -34,4 +34,4 @@ inline constexpr const char* kCameraTopic = "ama_vehicle_camera";
 [[nodiscard]] ama_vehicle_wire_CameraFrame to_wire(const vehicle::CameraFrame& f, const std::string& vehicle_id);
 [[nodiscard]] Result<vehicle::CameraFrame> from_wire(const ama_vehicle_wire_CameraFrame& m);
 
-}  // namespace ama::sim::wire
+}  // namespace ama::vehicle::wire

@@ -13,7 +13,7 @@
 
 #include "ama/vehicle/vehicle_link.hpp"
 
-namespace ama::sim {
+namespace ama::vehicle {
 
 class DdsVehicleLink final : public vehicle::VehicleLink {
  public:
@@ -50,4 +50,4 @@ class DdsVehicleLink final : public vehicle::VehicleLink {
   std::uint64_t rejected_ = 0;
 };
 
-}  // namespace ama::sim
+}  // namespace ama::vehicle

@@ -1,4 +1,4 @@
-#include "ama/onboard/lockstep_runtime.hpp"
+#include "ama/onboard/onboard_runtime.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -67,7 +67,7 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-LockstepRuntime::LockstepRuntime(vehicle::VehicleLink& link, ModuleRegistry registry, RuntimeOptions options,
+OnboardRuntime::OnboardRuntime(vehicle::VehicleLink& link, ModuleRegistry registry, RuntimeOptions options,
                                  Controller fallback, std::vector<ModulePackage> fallback_modules)
     : link_(link),
       options_(std::move(options)),
@@ -82,9 +82,9 @@ LockstepRuntime::LockstepRuntime(vehicle::VehicleLink& link, ModuleRegistry regi
   observe();
 }
 
-Result<bool> LockstepRuntime::store_module(ModulePackage package) { return loader_.store(std::move(package)); }
+Result<bool> OnboardRuntime::store_module(ModulePackage package) { return loader_.store(std::move(package)); }
 
-Result<bool> LockstepRuntime::deploy(Controller controller) {
+Result<bool> OnboardRuntime::deploy(Controller controller) {
   BindingTable table(controller);
   for (const auto& m : table.modules())
     if (!loader_.is_stored(m)) return Failure{"controller needs module '" + m + "', which is not stored"};
@@ -109,7 +109,7 @@ Result<bool> LockstepRuntime::deploy(Controller controller) {
   return true;
 }
 
-UpdateDecision LockstepRuntime::submit_update(ControllerUpdate update) {
+UpdateDecision OnboardRuntime::submit_update(ControllerUpdate update) {
   UpdateDecision d;
   if (!enactor_) {
     d.status = UpdateStatus::no_running_controller;
@@ -137,13 +137,13 @@ UpdateDecision LockstepRuntime::submit_update(ControllerUpdate update) {
   return d;
 }
 
-void LockstepRuntime::abort(std::string why) {
+void OnboardRuntime::abort(std::string why) {
   if (!enactor_) return;
   engage_fallback(FallbackReason::operator_request, std::move(why));
   enact();
 }
 
-void LockstepRuntime::add_log(LogKind kind, StateId before, StateId after, std::string label, std::string module,
+void OnboardRuntime::add_log(LogKind kind, StateId before, StateId after, std::string label, std::string module,
                               std::string detail) {
   LogEntry e;
   e.time = time_;
@@ -158,7 +158,7 @@ void LockstepRuntime::add_log(LogKind kind, StateId before, StateId after, std::
   log_.push_back(std::move(e));
 }
 
-void LockstepRuntime::observe() {
+void OnboardRuntime::observe() {
   context_.observe(link_.state(), link_.take_notifications(), link_.take_frame());
   time_ = context_.time();
   for (const auto& n : context_.notifications()) {
@@ -174,7 +174,7 @@ void LockstepRuntime::observe() {
   }
 }
 
-void LockstepRuntime::step() {
+void OnboardRuntime::step() {
   if (enactor_ && !finished_) {
     reports_.clear();
     loader_.poll(context_, reports_);
@@ -194,12 +194,12 @@ void LockstepRuntime::step() {
   observe();
 }
 
-void LockstepRuntime::run_for(double seconds) {
+void OnboardRuntime::run_for(double seconds) {
   const double until = time_ + seconds;
   while (time_ + 1e-9 < until) step();
 }
 
-void LockstepRuntime::accept_event(const std::string& module, const std::string& name) {
+void OnboardRuntime::accept_event(const std::string& module, const std::string& name) {
   const Controller& c = enactor_->controller();
   const auto label = c.alphabet().find(name);
   const bool modelled = label && table_.binds(*label, module);
@@ -222,7 +222,7 @@ void LockstepRuntime::accept_event(const std::string& module, const std::string&
   enactor_->post_event(name);
 }
 
-void LockstepRuntime::enact() {
+void OnboardRuntime::enact() {
   for (std::size_t i = 0; i < options_.max_transitions_per_tick && !finished_; ++i) {
     const EnactorStep s = enactor_->step(awaited_.empty());
     switch (s.kind) {
@@ -260,7 +260,7 @@ void LockstepRuntime::enact() {
   }
 }
 
-void LockstepRuntime::dispatch(const EnactorStep& s) {
+void OnboardRuntime::dispatch(const EnactorStep& s) {
   const std::string& name = enactor_->controller().alphabet().name(*s.label);
   const std::string* module = table_.performer_of(*s.label, loader_);
   add_log(LogKind::action, s.from, s.to, name, module ? *module : std::string{});
@@ -307,7 +307,7 @@ void LockstepRuntime::dispatch(const EnactorStep& s) {
   for (const auto& e : r.events) accept_event(*module, e);
 }
 
-void LockstepRuntime::engage_fallback(FallbackReason reason, std::string detail) {
+void OnboardRuntime::engage_fallback(FallbackReason reason, std::string detail) {
   if (fallback_.active()) return;
   const StateId before = enactor_->state();
   fallback_.engage(*enactor_, reason, detail, time_);
@@ -321,7 +321,7 @@ void LockstepRuntime::engage_fallback(FallbackReason reason, std::string detail)
   add_log(LogKind::fallback, before, enactor_->state(), to_string(reason), {}, std::move(detail));
 }
 
-bool LockstepRuntime::count_step() {
+bool OnboardRuntime::count_step() {
   if (options_.max_steps_per_second == 0 || fallback_.active()) return false;
   burst_.push_back(time_);
   const auto recent = std::lower_bound(burst_.begin(), burst_.end(), time_ - 1.0 + 1e-9);
@@ -336,7 +336,7 @@ bool LockstepRuntime::count_step() {
   return true;
 }
 
-RuntimeStatus LockstepRuntime::status() const {
+RuntimeStatus OnboardRuntime::status() const {
   RuntimeStatus s;
   s.time = time_;
   s.deployed = enactor_ != nullptr;
