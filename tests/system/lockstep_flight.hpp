@@ -40,12 +40,17 @@ inline LockstepMission make_lockstep_mission(const std::string& model_path, cons
   if (!model.ok()) throw std::runtime_error(model_path + " does not compile");
   auto old = synthesis::synthesise_in_model(model, old_name);
   if (!old || !old.value().controller) throw std::runtime_error(old_name + " not synthesised");
+  // Checked by the independent verifier before anything flies.
+  if (!old.value().verification || !old.value().verification->ok())
+    throw std::runtime_error(old_name + ": the verifier does not confirm the controller");
   out.old_controller = station::with_bindings(*old.value().controller, out.modules);
   for (const auto& name : update_names) {
     dcu::ModelUpdateOptions options;
     options.deployed = &out.old_controller;
     auto upd = dcu::synthesise_update_in_model(model, name, options);
     if (!upd || !upd.value().outcome.update) throw std::runtime_error(name + " not synthesised");
+    if (!upd.value().outcome.verification || !upd.value().outcome.verification->ok())
+      throw std::runtime_error(name + ": the verifier does not confirm the update from every hot-swap point");
     ControllerUpdate u = *upd.value().outcome.update;
     u.update_controller = station::with_update_bindings(u.update_controller, out.modules);
     u.modules_bind = out.modules.update_bind;

@@ -63,7 +63,16 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
       (std::string(key) == "patrol" ? g.patrol : g.no_fly).push_back(name);
     }
   }
-  if (g.patrol.empty()) throw InputError("at least one region to patrol at " + j.path() + ".patrol");
+  if (auto c = j.find("cover")) {
+    g.cover = c->string();
+    if (!m.regions.count(g.cover)) c->fail("unknown region '" + g.cover + "'");
+    if (!g.patrol.empty() || !g.no_fly.empty())
+      c->fail("a mission covers a region or patrols regions, not both (a cover mission has no patrol nor no_fly)");
+    return g;
+  }
+  if (g.patrol.empty())
+    throw InputError("at least one region to patrol at " + j.path() + ".patrol (or a region to cover at " + j.path() +
+                     ".cover)");
   return g;
 }
 
@@ -106,7 +115,9 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
     at.fail(std::string(what) + " '" + name + "' must be a process name: an upper-case letter, then letters, digits, _");
   static const std::set<std::string> reserved{"STOP", "END", "ERROR", "Drone", "DRONE", "MAP", "GROUND", "TAKEOFF",
                                               "Cells", "Cell", "Controllable", "OldSpec", "MapEnvironment",
-                                              "StopOldSpec", "StartNewSpec", "Reconfigure"};
+                                              "StopOldSpec", "StartNewSpec", "Reconfigure", "ITERATOR", "HOME", "AT", "MV", "DOWN",
+                                              "HasNext", "Exhausted", "Reached", "Landed", "IteratorReset", "Updating",
+                                              "PARKED"};
   auto numbered = [&](const std::string& prefix) {
     return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
            name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
@@ -114,13 +125,32 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
   auto prefixed = [&](const std::string& prefix) { return name.rfind(prefix, 0) == 0; };
   if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") ||
       (numbered("AT") && name.size() > 2) || (numbered("MV") && name.size() > 2) || prefixed("N_") ||
-      prefixed("In_") || prefixed("OldSpec_") || prefixed("NewSpec") || prefixed("Transition_"))
+      prefixed("In_") || prefixed("OldSpec_") || prefixed("NewSpec") || prefixed("Transition") ||
+      prefixed("SENSOR_") || prefixed("SWITCH") || prefixed("NewDrone") || prefixed("NextIn_") ||
+      prefixed("NextOut_") || prefixed("Sensing_"))
     at.fail(std::string(what) + " '" + name + "' is a name the model of the mission uses itself; choose another");
 }
 
 }  // namespace
 
 std::size_t Mission::free_cells() const { return static_cast<std::size_t>(std::count(free.begin(), free.end(), true)); }
+
+std::vector<std::uint32_t> Mission::iterator_locations() const {
+  std::vector<bool> covered(cells(), false);
+  auto mark = [&](const std::string& region) {
+    if (region.empty()) return;
+    for (auto c : regions.at(region)) covered[c] = true;
+  };
+  mark(mission.cover);
+  for (const auto& u : updates) mark(u.goals.cover);
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t r = 0; r < rows; ++r)
+    for (std::uint32_t k = 0; k < columns; ++k) {
+      const std::uint32_t c = r * columns + (r % 2 == 0 ? k : columns - 1 - k);
+      if (covered[c]) out.push_back(c);
+    }
+  return out;
+}
 
 Result<Mission> mission_from_json(std::string_view text) {
   try {
@@ -162,7 +192,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     }
     RegionPaths no_fly_at, patrol_at;
     const auto mission = j.at("mission");
-    mission.keys({"controller", "patrol", "no_fly"});
+    mission.keys({"controller", "patrol", "no_fly", "cover"});
     m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
     check_model_name(mission.find("controller") ? mission.at("controller") : mission, m.mission.controller,
                      "controller name");
@@ -186,7 +216,8 @@ Result<Mission> mission_from_json(std::string_view text) {
     for (std::size_t i = 0; i < updates.size(); ++i) {
       const JsonAt& u = updates[i];
       if (!u.json().is_object()) u.fail("an update is an object");
-      u.keys({"name", "controller", "patrol", "no_fly", "transition_no_fly", "always_under_a_mission"});
+      u.keys({"name", "controller", "patrol", "no_fly", "cover", "transition_no_fly", "always_under_a_mission",
+              "reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt"});
       const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
       up.name = u.string_or("name", "Update" + suffix);
@@ -209,8 +240,21 @@ Result<Mission> mission_from_json(std::string_view text) {
           up.transition_no_fly.push_back(name);
         }
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
+      if (up.goals.cover.empty() != m.mission.cover.empty())
+        u.fail(m.covers() ? "the update of a cover mission is a cover mission (give \"cover\")"
+                          : "the update of a patrol mission is a patrol mission (give \"patrol\")");
+      for (const char* key : {"reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt"})
+        if (!m.covers() && u.has(key)) u.at(key).fail("only a cover mission's update has this transition option");
+      if (m.covers() && !up.transition_no_fly.empty())
+        u.at("transition_no_fly").fail("a cover mission flies straight to the iterator's locations: no transition_no_fly");
+      up.reconfigure_when_sensors_idle = u.boolean_or("reconfigure_when_sensors_idle", true);
+      up.reset_iterator = u.boolean_or("reset_iterator", false);
+      up.hold_in_transition = u.boolean_or("hold_in_transition", false);
+      up.prompt = u.boolean_or("prompt", true);
       m.updates.push_back(std::move(up));
     }
+    if (m.covers() && m.updates.size() > 1)
+      throw InputError("a cover mission has one update at $.update (its modules file binds one region sensor)");
     return m;
   } catch (const InputError& e) {
     return Failure{e.what()};
@@ -280,9 +324,141 @@ void spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_
   o << "    controllable = {Controllable}\n}\n";
 }
 
+/// The sensor of region r: is_next_in_r answered yes_next_in_r or no_next_in_r.
+std::string sensor_answer(const std::string& r, const std::string& then) {
+  return "(yes_next_in_" + r + " -> " + then + " | no_next_in_" + r + " -> " + then + ")";
+}
+
+/// The safety and liveness of covering region r under spec `spec_name`.
+void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name, bool takeoff) {
+  const std::string& r = g.cover;
+  o << "ltl_property " << spec_name << "_AskWhenNext = [](is_next_in_" << r << " -> HasNext)\n";
+  o << "ltl_property " << spec_name << "_GoOnlyInto_" << r << " = [](go.next -> (HasNext && NextIn_" << r << "))\n";
+  o << "ltl_property " << spec_name << "_RemoveWhenDone = [](remove_next -> (NextOut_" << r << " || (NextIn_" << r
+    << " && Reached)))\n";
+  o << "ltl_property " << spec_name << "_HomeWhenCovered = [](return_to_launch -> Exhausted)\n";
+  if (takeoff) o << "ltl_property " << spec_name << "_OffOnlyToCover = [](takeoff -> !Exhausted)\n";
+  o << "ltl_property " << spec_name << "_ParkedWhenDown = []((has_next || remove_next || is_next_in_" << r
+    << ") -> !Landed)\n";
+  o << "assert " << spec_name << "_Covered = Landed\n";
+  o << "controllerSpec " << spec_name << " = {\n";
+  o << "    safety = {" << spec_name << "_AskWhenNext, " << spec_name << "_GoOnlyInto_" << r << ", " << spec_name
+    << "_RemoveWhenDone, " << spec_name << "_HomeWhenCovered" << (takeoff ? ", " + spec_name + "_OffOnlyToCover" : "")
+    << ", " << spec_name << "_ParkedWhenDown}\n";
+  o << "    liveness = {" << spec_name << "_Covered}\n";
+  o << "    controllable = {Controllable}\n}\n";
+}
+
+/// Iterator-based cover (docs/discretizer.md, "Cover missions"): the drone flies to the iterator's
+/// next location (go.next, arrived.next); the iterator counts the locations left; one sensor per
+/// region answers whether the next location is in it.
+std::string cover_model(const Mission& m) {
+  std::ostringstream o;
+  const auto locations = m.iterator_locations();
+  std::vector<std::string> covered{m.mission.cover};
+  for (const auto& u : m.updates)
+    if (std::find(covered.begin(), covered.end(), u.goals.cover) == covered.end()) covered.push_back(u.goals.cover);
+  o << "// Mission '" << m.name << "': cover with the iterator on a " << m.columns << " x " << m.rows << " grid of "
+    << m.cell_size << " m cells at " << m.altitude << " m.\n";
+  o << "// The iterator goes through the " << locations.size()
+    << " cells of the regions covered, row by row in alternating directions; go.next flies\n"
+       "// to its next location, a region sensor says whether that location is in its region.\n\n";
+  o << "const Locations = " << locations.size() << "\n";
+  std::string sensing;
+  for (const auto& r : covered) sensing += ", is_next_in_" + r;
+  o << "set Controllable = {" << (m.takeoff ? "takeoff, " : "") << "go.next, has_next, remove_next, reset_iterator"
+    << sensing << ", return_to_launch, park}\n\n";
+  o << "DRONE = " << (m.takeoff ? "GROUND" : "AT") << ",\n";
+  if (m.takeoff) o << "GROUND = (takeoff -> TAKEOFF),\nTAKEOFF = (takeoff_done -> AT),\n";
+  o << "AT = (go.next -> MV | return_to_launch -> HOME),\n";
+  o << "MV = (arrived.next -> AT),\n";
+  o << "// On the ground after the mission: parked (the vehicle waits there; on_ground never comes), or off\n"
+       "// again for a mission given while it was down.\n";
+  o << "HOME = (landed -> DOWN),\n";
+  o << "DOWN = (park -> PARKED" << (m.takeoff ? " | takeoff -> TAKEOFF" : "") << "),\n";
+  o << "PARKED = (on_ground -> DOWN).\n\n";
+  o << "// The locations left: has_next answers truthfully; remove_next takes the next location off, once\n"
+       "// has_next said there is one.\n";
+  o << "ITERATOR = IT[Locations],\n";
+  o << "IT[k:0..Locations] = (has_next -> ANS[k] | reset_iterator -> IT[Locations]),\n";
+  o << "ANS[k:0..Locations] = (when (k > 0) yes_next -> NXT[k] | when (k == 0) no_next -> IT[k]),\n";
+  o << "NXT[k:0..Locations] = (when (k > 0) remove_next -> IT[k - 1] | has_next -> ANS[k] | reset_iterator -> "
+       "IT[Locations]).\n\n";
+  for (const auto& r : covered)
+    o << "SENSOR_" << r << " = (is_next_in_" << r << " -> " << sensor_answer(r, "SENSOR_" + r) << ").\n";
+  o << "\n||Drone = (DRONE || ITERATOR || SENSOR_" << m.mission.cover << ").\n\n";
+  o << "// What the controller knows of the next location. A property's condition on an action uses fluents the\n"
+       "// action itself leaves alone (an action's own fluent changes hold where it happens).\n";
+  o << "fluent HasNext = <yes_next, {remove_next, reset_iterator, beginUpdate}>\n";
+  o << "fluent Exhausted = <no_next, reset_iterator>\n";
+  o << "fluent Reached = <arrived.next, {go.next, has_next, reset_iterator, beginUpdate}>\n";
+  o << "fluent Landed = <landed, {" << (m.takeoff ? "takeoff, " : "") << "reset_iterator}>\n";
+  for (const auto& r : covered) {
+    o << "fluent NextIn_" << r << " = <yes_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
+    o << "fluent NextOut_" << r << " = <no_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
+    o << "fluent Sensing_" << r << " = <is_next_in_" << r << ", {yes_next_in_" << r << ", no_next_in_" << r << "}>\n";
+  }
+  o << "\n// The mission: cover " << m.mission.cover << ", then return to launch.\n";
+  cover_spec(o, m.mission, "OldSpec", m.takeoff);
+  o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
+  o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
+  if (m.updates.empty()) return o.str();
+  const MissionUpdate& u = m.updates.front();
+  const std::string& from = m.mission.cover;
+  const std::string& to = u.goals.cover;
+  o << "\n// The update (" << u.name << "): cover " << to << ", then return to launch. At reconfigure the sensor of "
+    << from << "\n// gives way to the sensor of " << to
+    << " in its initial state; the drone and the iterator keep their state.\n";
+  cover_spec(o, u.goals, "NewSpec", m.takeoff);
+  o << "||NewDrone = (DRONE || ITERATOR || SENSOR_" << to << ").\n";
+  o << "controller ||" << u.goals.controller << " = NewDrone~{NewSpec}.\n";
+  o << "SWITCH = (is_next_in_" << from << " -> " << sensor_answer(from, "SWITCH") << " | reconfigure -> SWITCHED),\n";
+  o << "SWITCHED = (is_next_in_" << to << " -> " << sensor_answer(to, "SWITCHED") << ").\n";
+  o << "||MapEnvironment = (DRONE || ITERATOR || SWITCH).\n\n";
+  o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
+  o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
+  std::vector<std::string> theta;
+  if (u.always_under_a_mission) {
+    o << "ltl_property Transition_Empty = [](!StopOldSpec || StartNewSpec)\n";
+    theta.push_back("Transition_Empty");
+  }
+  if (u.prompt) {
+    o << "fluent Updating = <beginUpdate, startNewSpec>\n";
+    o << "ltl_property Transition_Prompt = []((go.next || return_to_launch) -> !Updating)\n";
+    theta.push_back("Transition_Prompt");
+  }
+  if (u.reconfigure_when_sensors_idle) {
+    o << "ltl_property Transition_SensorIdle = [](reconfigure -> !Sensing_" << from << ")\n";
+    theta.push_back("Transition_SensorIdle");
+  }
+  if (u.reset_iterator) {
+    o << "fluent IteratorReset = <reset_iterator, {has_next, beginUpdate}>\n";
+    o << "ltl_property Transition_ResetFirst = [](startNewSpec -> IteratorReset)\n";
+    theta.push_back("Transition_ResetFirst");
+  }
+  if (u.hold_in_transition) {
+    o << "ltl_property Transition_Hold = []((StopOldSpec && !StartNewSpec) -> !(go.next || has_next || remove_next"
+      << sensing << "))\n";
+    theta.push_back("Transition_Hold");
+  }
+  o << "updatingController " << u.name << " = {\n";
+  o << "    oldController = " << m.mission.controller << "System,\n";
+  o << "    mapping = MapEnvironment,\n";
+  o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
+  if (!theta.empty()) {
+    std::string t;
+    for (const auto& x : theta) t += (t.empty() ? "" : ", ") + x;
+    o << "    transition = {" << t << "},\n";
+  }
+  o << "    nonblocking\n}\n";
+  o << "||UPDATE = " << u.name << ".\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::string mission_model(const Mission& m) {
+  if (m.covers()) return cover_model(m);
   std::ostringstream o;
   o << "// Mission '" << m.name << "': a " << m.columns << " x " << m.rows << " grid of " << m.cell_size
     << " m cells at " << m.altitude << " m, " << m.free_cells() << " cells in the workspace.\n";
@@ -343,17 +519,55 @@ std::string mission_model(const Mission& m) {
   return o.str();
 }
 
+namespace {
+
+/// The grid_motion parameters of the mission's grid.
+json grid_parameters(const Mission& m) {
+  return {{"origin", {m.origin_x, m.origin_y}}, {"cell_size", m.cell_size}, {"columns", m.columns},
+          {"rows", m.rows},  {"altitude", m.altitude},           {"speed", m.speed},
+          {"start_cell", m.start}};
+}
+
+json sensor_module(const Mission& m, const std::string& r) {
+  return {{"id", "sensor_" + r},
+          {"kind", "region_sensor"},
+          {"parameters", {{"region", r}, {"cells", m.regions.at(r)}}},
+          {"actions", {"is_next_in_" + r, "yes_next_in_" + r, "no_next_in_" + r}}};
+}
+
+std::string cover_modules(const Mission& m) {
+  json modules = json::array();
+  modules.push_back({{"id", "motion"}, {"kind", "grid_motion"}, {"parameters", grid_parameters(m)},
+                     {"actions", {"go.*", "arrived.*"}}});
+  modules.push_back({{"id", "flight"},
+                     {"kind", "flight"},
+                     {"parameters", {{"takeoff_altitude", m.altitude}, {"heights", json::array()}}},
+                     {"actions", {"takeoff", "takeoff_done"}}});
+  modules.push_back({{"id", "iterator"},
+                     {"kind", "iterator"},
+                     {"parameters", {{"locations", m.iterator_locations()}}},
+                     {"actions", {"has_next", "yes_next", "no_next", "remove_next", "reset_iterator"}}});
+  modules.push_back(sensor_module(m, m.mission.cover));
+  modules.push_back({{"id", "safety"}, {"kind", "safety"}, {"parameters", json::object()},
+                     {"actions", {"return_to_launch", "landed", "on_ground"}}});
+  json bind = json::array(), unbind = json::array();
+  if (!m.updates.empty() && m.updates.front().goals.cover != m.mission.cover) {
+    const std::string& to = m.updates.front().goals.cover;
+    modules.push_back(sensor_module(m, to));
+    bind.push_back("sensor_" + to);
+    unbind.push_back("sensor_" + m.mission.cover);
+  }
+  json out = {{"modules", modules}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
+  return out.dump(2) + "\n";
+}
+
+}  // namespace
+
 std::string mission_modules(const Mission& m) {
+  if (m.covers()) return cover_modules(m);
   json motion = {{"id", "motion"},
                  {"kind", "grid_motion"},
-                 {"parameters",
-                  {{"origin", {m.origin_x, m.origin_y}},
-                   {"cell_size", m.cell_size},
-                   {"columns", m.columns},
-                   {"rows", m.rows},
-                   {"altitude", m.altitude},
-                   {"speed", m.speed},
-                   {"start_cell", m.start}}},
+                 {"parameters", grid_parameters(m)},
                  {"actions", {"go[*]", "arrived[*]"}}};
   json flight = {{"id", "flight"},
                  {"kind", "flight"},

@@ -236,5 +236,88 @@ TEST(Mission, PaperScenarioS1Has163CellsAndSynthesises) {
       << ama::synthesis::describe(upd.value().outcome.verification);
 }
 
+const char* kCover = R"({
+  "name": "cover",
+  "grid": {"columns": 6, "rows": 4, "cell_size": 30, "altitude": 40},
+  "start": 0,
+  "regions": {"A": {"rows": [1, 2], "columns": [1, 4]}, "B": {"rows": [1, 1], "columns": [1, 4]},
+              "C": [23, 22]},
+  "mission": {"controller": "CoverA", "cover": "A"},
+  "update": {"name": "Degrade", "controller": "CoverB", "cover": "B", "always_under_a_mission": true}
+})";
+
+TEST(CoverMission, IteratorOverTheCoveredCellsInSerpentineOrderAndOneSensorPerRegion) {
+  auto m = mission_from_json(kCover);
+  ASSERT_TRUE(m.ok()) << m.reason();
+  EXPECT_TRUE(m.value().covers());
+  // Rows 1 and 2 of A: row 1 right to left (odd rows run backwards), row 2 left to right.
+  EXPECT_EQ(m.value().iterator_locations(), (std::vector<std::uint32_t>{10, 9, 8, 7, 13, 14, 15, 16}));
+  const auto modules = nlohmann::json::parse(mission_modules(m.value()));
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& mod : modules.at("modules")) by_id[mod.at("id")] = mod;
+  EXPECT_EQ(by_id.at("iterator").at("parameters").at("locations").size(), 8u);
+  EXPECT_EQ(by_id.at("sensor_A").at("parameters").at("cells"), nlohmann::json({7, 8, 9, 10, 13, 14, 15, 16}));
+  EXPECT_EQ(by_id.at("sensor_B").at("kind"), "region_sensor");
+  EXPECT_EQ(modules.at("update_modules").at("bind"), nlohmann::json({"sensor_B"}));
+  EXPECT_EQ(modules.at("update_modules").at("unbind"), nlohmann::json({"sensor_A"}));
+}
+
+TEST(CoverMission, BothControllersSynthesiseAndTheUpdateStartsBeforeTheNextMove) {
+  auto m = mission_from_json(kCover);
+  ASSERT_TRUE(m.ok()) << m.reason();
+  auto model = lts::compile_model_text(mission_model(m.value()), "cover.lts");
+  for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
+  ASSERT_TRUE(model.ok());
+  auto cover = synthesis::synthesise_in_model(model, "CoverA");
+  ASSERT_TRUE(cover.ok()) << cover.reason();
+  ASSERT_TRUE(cover.value().realizable) << cover.value().reason();
+  ASSERT_TRUE(ama::synthesis::verified(cover.value().verification))
+      << ama::synthesis::describe(cover.value().verification);
+  auto upd = dcu::synthesise_update_in_model(model, "Degrade");
+  ASSERT_TRUE(upd.ok()) << upd.reason();
+  const auto& o = upd.value().outcome;
+  ASSERT_TRUE(o.realizable) << o.reason();
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
+  // From every state of the old controller: startNewSpec before any go.next or return_to_launch,
+  // never stopOldSpec before startNewSpec, and no go.next into a location B's sensor said no to.
+  const auto& u = *o.update;
+  for (StateId s = 0; s < upd.value().old_controller.lts().num_states(); ++s) {
+    const auto t = walk(u.update_controller, u.state_map.at(s), 300);
+    const auto start = std::find(t.begin(), t.end(), "startNewSpec");
+    const auto stop = std::find(t.begin(), t.end(), "stopOldSpec");
+    ASSERT_NE(start, t.end()) << "from " << s;
+    ASSERT_NE(stop, t.end()) << "from " << s;
+    EXPECT_LE(start - t.begin(), stop - t.begin()) << "from " << s;
+    const auto move = std::find_if(t.begin(), t.end(), [](const std::string& a) {
+      return a == "go.next" || a == "return_to_launch";
+    });
+    EXPECT_LT(start - t.begin(), move - t.begin()) << "from " << s;
+  }
+}
+
+TEST(CoverMission, RefusesMixedKindsWithThePath) {
+  const std::string head = R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0, 1], "B": [4], "Z": [8]}, )";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + R"("mission": {"cover": "A", "patrol": ["B"]}})", "covers a region or patrols regions, not both"},
+      {head + R"("mission": {"cover": "Q"}})", "unknown region 'Q' at $.mission.cover"},
+      {head + R"("mission": {"cover": "A"}, "update": {"patrol": ["B"]}})",
+       "the update of a cover mission is a cover mission"},
+      {head + R"("mission": {"patrol": ["A"]}, "update": {"cover": "B"}})",
+       "the update of a patrol mission is a patrol mission"},
+      {head + R"("mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "reset_iterator": true}})",
+       "only a cover mission's update has this transition option at $.update.reset_iterator"},
+      {head + R"("mission": {"cover": "A"}, "update": {"cover": "B", "transition_no_fly": ["Z"]}})",
+       "no transition_no_fly at $.update.transition_no_fly"},
+      {head + R"("mission": {"cover": "A"}, "updates": [{"cover": "B"}, {"cover": "A"}]})",
+       "a cover mission has one update"},
+      {head + R"("mission": {"controller": "ITERATOR", "cover": "A"}})", "is a name the model of the mission uses"},
+  };
+  for (const auto& [text, want] : cases) {
+    auto m = mission_from_json(text);
+    ASSERT_FALSE(m.ok()) << text;
+    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
+  }
+}
+
 }  // namespace
 }  // namespace ama::discretizer

@@ -13,11 +13,13 @@
 
 namespace ama::discretizer {
 
-/// Goals of one mission: cells to visit again and again, regions never to enter.
+/// Goals of one mission: a patrol (regions to visit again and again, regions never to enter) or a
+/// cover (every cell of one region visited once, with the iterator, then back to launch).
 struct MissionGoals {
   std::string controller;                 ///< name of the controller definition
   std::vector<std::string> patrol;        ///< regions, each visited infinitely often
   std::vector<std::string> no_fly;        ///< regions never entered
+  std::string cover;                      ///< the region covered (a cover mission; patrol and no_fly empty)
 };
 
 struct MissionUpdate {
@@ -27,6 +29,16 @@ struct MissionUpdate {
   std::vector<std::string> transition_no_fly;
   /// Theta_empty ([](!StopOldSpec || StartNewSpec)) in addition.
   bool always_under_a_mission = false;
+  /// Cover missions: reconfigure only while no region sensor is answering ([](reconfigure -> !Sensing_R)).
+  bool reconfigure_when_sensors_idle = true;
+  /// Cover missions: startNewSpec only right after the iterator was reset (the new region covered
+  /// from the first location on).
+  bool reset_iterator = false;
+  /// Cover missions: nothing moves nor senses between stopOldSpec and startNewSpec.
+  bool hold_in_transition = false;
+  /// Cover missions: the new mission starts before the next move (go.next, return_to_launch) after
+  /// the hot swap, rather than whenever the update controller likes (e.g. after the old mission).
+  bool prompt = true;
 };
 
 struct Mission {
@@ -47,6 +59,11 @@ struct Mission {
 
   [[nodiscard]] std::uint32_t cells() const { return columns * rows; }
   [[nodiscard]] std::size_t free_cells() const;
+  /// A cover mission (and its updates): iterator-based, go.next to the iterator's next location.
+  [[nodiscard]] bool covers() const { return !mission.cover.empty(); }
+  /// The iterator's locations: the cells of the regions covered (the mission's and its update's),
+  /// row by row in alternating directions (serpentine).
+  [[nodiscard]] std::vector<std::uint32_t> iterator_locations() const;
 };
 
 /// Reads a mission file (JSON). Errors name the offending field.
