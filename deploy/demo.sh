@@ -21,6 +21,9 @@
 # world sim/worlds/reconfiguring_delivery.json): patrol 0 and 2 of a 3 x 2 grid, then p4 deliveries
 # from D (9) to 6 in a re-discretised workspace, its motion module and the p4 gripper bound at the
 # reconfigure in a shared cell.
+# With AMA_DEMO_MISSION=s2: scenario S2 from deploy/missions/s2_cover.json (1,251 cells of 60 m at
+# 100 m): cover A with the iterator and its region sensor; in flight, the degraded cover of B (half
+# of A), sensor B bound and sensor A unbound at the reconfigure; every cell of B, then home.
 # With AMA_DEMO_MISSION=s4: scenario S4 (tests/system/models/s4_search_and_rescue_48.lts, 48 cells,
 # world sim/worlds/s4_search.json): patrol at 20 m, then down to 4 m, the camera pointed down and
 # the OpenCV red detector bound at the reconfigure, every cell looked at until the red object is
@@ -33,7 +36,7 @@
 #
 # usage: deploy/demo.sh [--insecure]   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
-#        AMA_DEMO_MISSION (s1, example3, example1, example2 or s4; default s1 when the discretizer exists),
+#        AMA_DEMO_MISSION (s1, s2, example3, example1, example2 or s4; default s1 when the discretizer exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
@@ -157,11 +160,24 @@ case "$mission" in
     no_fly_old=""; no_fly_new=""; old_goals=(0 47); new_goals=(27); done_event="landed"
     rate="${AMA_DEMO_RATE:-20}"
     ;;
-  *) echo "demo: unknown mission '$mission' (s1, example3, example1, example2 or s4)"; exit 2 ;;
+  s2)
+    echo "== ground: discretize deploy/missions/s2_cover.json"
+    "$bin/ama-ground" discretize "$root/deploy/missions/s2_cover.json" -o "$work/s2" | tee "$work/discretize.txt"
+    model="$work/s2/model.lts"; modules="$work/s2/modules.json"
+    old_name=CoverA; upd_name=Degrade; home="30,30"
+    no_fly_old=""; no_fly_new=""; goal_event=cover; old_goals=(6); new_goals=(); done_event="landed"
+    rate="${AMA_DEMO_RATE:-20}"
+    ;;
+  *) echo "demo: unknown mission '$mission' (s1, s2, example3, example1, example2 or s4)"; exit 2 ;;
 esac
 # Whether the watch log, from the line matching $1 on, has an arrival in each comma-separated cell set of $2...
+# (a cover mission: at least $2 arrivals at the iterator's locations).
 visited_all() {
   local from="$1" set c hit; shift
+  if [ "$goal_event" = cover ]; then
+    [ "$#" -eq 0 ] || [ "$(sed -n "/$from/,\$p" "$out/watch.log" | grep -c "arrived\.next")" -ge "$1" ]
+    return
+  fi
   for set in "$@"; do
     hit=0
     for c in ${set//,/ }; do
@@ -196,7 +212,7 @@ echo "== ground: deploy $old_name (mission: $mission)"
 # Let it fly the old patrol: every patrol goal reached, then the first one again.
 wait_for "$out/watch.log" 60 "event "
 wait_visits 100 "event " "${old_goals[@]}"
-wait_visits 100 "$goal_event\[\(${old_goals[-1]//,/\\|}\)\]" "${old_goals[0]}"
+[ "$goal_event" = cover ] || wait_visits 100 "$goal_event\[\(${old_goals[-1]//,/\\|}\)\]" "${old_goals[0]}"
 
 echo "== ground: update $upd_name in flight"
 "$bin/ama-ground" update "$model" --controller "$upd_name" --vehicle uav1 --modules "$modules"

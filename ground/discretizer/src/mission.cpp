@@ -330,21 +330,19 @@ std::string sensor_answer(const std::string& r, const std::string& then) {
 }
 
 /// The safety and liveness of covering region r under spec `spec_name`.
-void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name, bool takeoff) {
+void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name) {
   const std::string& r = g.cover;
   o << "ltl_property " << spec_name << "_AskWhenNext = [](is_next_in_" << r << " -> HasNext)\n";
   o << "ltl_property " << spec_name << "_GoOnlyInto_" << r << " = [](go.next -> (HasNext && NextIn_" << r << "))\n";
   o << "ltl_property " << spec_name << "_RemoveWhenDone = [](remove_next -> (NextOut_" << r << " || (NextIn_" << r
     << " && Reached)))\n";
   o << "ltl_property " << spec_name << "_HomeWhenCovered = [](return_to_launch -> Exhausted)\n";
-  if (takeoff) o << "ltl_property " << spec_name << "_OffOnlyToCover = [](takeoff -> !Exhausted)\n";
-  o << "ltl_property " << spec_name << "_ParkedWhenDown = []((has_next || remove_next || is_next_in_" << r
-    << ") -> !Landed)\n";
+  o << "ltl_property " << spec_name << "_ParkedWhenDown = []((has_next || remove_next || reset_iterator || is_next_in_"
+    << r << ") -> !Landed)\n";
   o << "assert " << spec_name << "_Covered = Landed\n";
   o << "controllerSpec " << spec_name << " = {\n";
   o << "    safety = {" << spec_name << "_AskWhenNext, " << spec_name << "_GoOnlyInto_" << r << ", " << spec_name
-    << "_RemoveWhenDone, " << spec_name << "_HomeWhenCovered" << (takeoff ? ", " + spec_name + "_OffOnlyToCover" : "")
-    << ", " << spec_name << "_ParkedWhenDown}\n";
+    << "_RemoveWhenDone, " << spec_name << "_HomeWhenCovered, " << spec_name << "_ParkedWhenDown}\n";
   o << "    liveness = {" << spec_name << "_Covered}\n";
   o << "    controllable = {Controllable}\n}\n";
 }
@@ -372,10 +370,9 @@ std::string cover_model(const Mission& m) {
   if (m.takeoff) o << "GROUND = (takeoff -> TAKEOFF),\nTAKEOFF = (takeoff_done -> AT),\n";
   o << "AT = (go.next -> MV | return_to_launch -> HOME),\n";
   o << "MV = (arrived.next -> AT),\n";
-  o << "// On the ground after the mission: parked (the vehicle waits there; on_ground never comes), or off\n"
-       "// again for a mission given while it was down.\n";
+  o << "// On the ground after the mission: parked (the vehicle waits there; on_ground never comes).\n";
   o << "HOME = (landed -> DOWN),\n";
-  o << "DOWN = (park -> PARKED" << (m.takeoff ? " | takeoff -> TAKEOFF" : "") << "),\n";
+  o << "DOWN = (park -> PARKED),\n";
   o << "PARKED = (on_ground -> DOWN).\n\n";
   o << "// The locations left: has_next answers truthfully; remove_next takes the next location off, once\n"
        "// has_next said there is one.\n";
@@ -392,14 +389,14 @@ std::string cover_model(const Mission& m) {
   o << "fluent HasNext = <yes_next, {remove_next, reset_iterator, beginUpdate}>\n";
   o << "fluent Exhausted = <no_next, reset_iterator>\n";
   o << "fluent Reached = <arrived.next, {go.next, has_next, reset_iterator, beginUpdate}>\n";
-  o << "fluent Landed = <landed, {" << (m.takeoff ? "takeoff, " : "") << "reset_iterator}>\n";
+  o << "fluent Landed = <landed, go.next>\n";
   for (const auto& r : covered) {
     o << "fluent NextIn_" << r << " = <yes_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
     o << "fluent NextOut_" << r << " = <no_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
     o << "fluent Sensing_" << r << " = <is_next_in_" << r << ", {yes_next_in_" << r << ", no_next_in_" << r << "}>\n";
   }
   o << "\n// The mission: cover " << m.mission.cover << ", then return to launch.\n";
-  cover_spec(o, m.mission, "OldSpec", m.takeoff);
+  cover_spec(o, m.mission, "OldSpec");
   o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
   o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
   if (m.updates.empty()) return o.str();
@@ -409,7 +406,7 @@ std::string cover_model(const Mission& m) {
   o << "\n// The update (" << u.name << "): cover " << to << ", then return to launch. At reconfigure the sensor of "
     << from << "\n// gives way to the sensor of " << to
     << " in its initial state; the drone and the iterator keep their state.\n";
-  cover_spec(o, u.goals, "NewSpec", m.takeoff);
+  cover_spec(o, u.goals, "NewSpec");
   o << "||NewDrone = (DRONE || ITERATOR || SENSOR_" << to << ").\n";
   o << "controller ||" << u.goals.controller << " = NewDrone~{NewSpec}.\n";
   o << "SWITCH = (is_next_in_" << from << " -> " << sensor_answer(from, "SWITCH") << " | reconfigure -> SWITCHED),\n";
@@ -433,7 +430,8 @@ std::string cover_model(const Mission& m) {
   }
   if (u.reset_iterator) {
     o << "fluent IteratorReset = <reset_iterator, {has_next, beginUpdate}>\n";
-    o << "ltl_property Transition_ResetFirst = [](startNewSpec -> IteratorReset)\n";
+    // Landed: the old mission is over and nothing is asked on the ground any more.
+    o << "ltl_property Transition_ResetFirst = [](startNewSpec -> (IteratorReset || Landed))\n";
     theta.push_back("Transition_ResetFirst");
   }
   if (u.hold_in_transition) {
@@ -557,7 +555,10 @@ std::string cover_modules(const Mission& m) {
     bind.push_back("sensor_" + to);
     unbind.push_back("sensor_" + m.mission.cover);
   }
-  json out = {{"modules", modules}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
+  // park (on the ground after the mission) is bookkeeping: no module performs it.
+  json out = {{"modules", modules},
+              {"logical", {"park"}},
+              {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
   return out.dump(2) + "\n";
 }
 
