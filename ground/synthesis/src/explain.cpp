@@ -5,12 +5,53 @@
 
 namespace ama::synthesis {
 
-std::string Unrealizability::summary() const {
-  auto join = [](const std::vector<std::string>& v) {
+namespace {
+
+/// Actions for people: a block of up to 8 actions repeated 3 times or more in a row becomes
+/// "(block) x N"; past 60 items, the middle is left out with its count.
+std::string join_actions(const std::vector<std::string>& v) {
+  auto plain = [](auto first, auto last) {
     std::string out;
-    for (const auto& a : v) out += (out.empty() ? "" : ", ") + a;
-    return out.empty() ? std::string("(no action)") : out;
+    for (auto it = first; it != last; ++it) out += (out.empty() ? "" : ", ") + *it;
+    return out;
   };
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < v.size();) {
+    std::size_t best_len = 0, best_reps = 0;
+    for (std::size_t len = 1; len <= 8 && i + 3 * len <= v.size(); ++len) {
+      std::size_t reps = 1;
+      while (i + (reps + 1) * len <= v.size() &&
+             std::equal(v.begin() + static_cast<std::ptrdiff_t>(i), v.begin() + static_cast<std::ptrdiff_t>(i + len),
+                        v.begin() + static_cast<std::ptrdiff_t>(i + reps * len)))
+        ++reps;
+      if (reps >= 3 && reps * len > best_reps * best_len) {
+        best_len = len;
+        best_reps = reps;
+      }
+    }
+    if (best_len == 0) {
+      items.push_back(v[i++]);
+      continue;
+    }
+    const auto from = v.begin() + static_cast<std::ptrdiff_t>(i);
+    items.push_back("(" + plain(from, from + static_cast<std::ptrdiff_t>(best_len)) + ") x " +
+                    std::to_string(best_reps));
+    i += best_len * best_reps;
+  }
+  constexpr std::size_t kShown = 60, kEnds = 20;
+  if (items.size() > kShown) {
+    const std::size_t left_out = items.size() - 2 * kEnds;
+    items.erase(items.begin() + kEnds, items.end() - kEnds);
+    items.insert(items.begin() + kEnds, "... (" + std::to_string(left_out) + " more) ...");
+  }
+  const std::string out = plain(items.begin(), items.end());
+  return out.empty() ? std::string("(no action)") : out;
+}
+
+}  // namespace
+
+std::string Unrealizability::summary() const {
+  const auto join = join_actions;
   if (kind == LossKind::kSafety)
     return (culprits.empty() ? std::string() : culprits + "; ") + "safety: the environment can force " + ending +
            " from the initial state: " + join(trace) + " -> " + ending;

@@ -239,5 +239,31 @@ TEST(Gr1Rules, ControllerIsDeterministicInControllableChoices) {
   }
 }
 
+// A long play is told briefly: repeated blocks counted, the middle of a very long one left out.
+TEST(Explanation, RepeatedBlocksAreCountedAndLongPlaysShortened) {
+  Unrealizability u;
+  u.kind = LossKind::kLiveness;
+  u.failed_part = "Done";
+  for (int i = 0; i < 1200; ++i)
+    for (const char* a : {"has_next", "yes_next", "remove_next"}) u.trace.emplace_back(a);
+  u.trace.emplace_back("no_next");
+  u.cycle = {"tick"};
+  const std::string s = u.summary();
+  EXPECT_NE(s.find("e.g. (has_next, yes_next, remove_next) x 1200, no_next, then (tick) forever"), std::string::npos)
+      << s;
+  Unrealizability v;
+  v.kind = LossKind::kSafety;
+  v.ending = "ERROR";
+  for (int i = 0; i < 200; ++i) v.trace.push_back("a" + std::to_string(i));
+  const std::string t = v.summary();
+  EXPECT_NE(t.find("a19, ... (160 more) ..., a180"), std::string::npos) << t;
+  EXPECT_LT(t.size(), 600u);
+  Unrealizability w;
+  w.kind = LossKind::kSafety;
+  w.ending = "ERROR";
+  w.trace = {"a", "b", "a", "b"};  // twice is not shortened
+  EXPECT_NE(w.summary().find("a, b, a, b -> ERROR"), std::string::npos) << w.summary();
+}
+
 }  // namespace
 }  // namespace ama::synthesis
