@@ -311,7 +311,7 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
   };
   auto error_state = [&]() -> Result<StateId> {
     if (!error) {
-      auto e = add(2, {}, Owner::kEnvironment, true);
+      auto e = add(2, {}, Owner::environment, true);
       if (!e) return e;
       error = e.value();
     }
@@ -381,7 +381,7 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
         b.add_move(k, e.label, t.value());
       }
     } else if (!std::any_of(members.begin(), members.end(), [&](StateId m) { return g.owner(m) != g.owner(members[0]); })) {
-      const bool environment = g.owner(members[0]) == Owner::kEnvironment;
+      const bool environment = g.owner(members[0]) == Owner::environment;
       by_label.clear();
       offered_by.clear();
       for (StateId m : members)

@@ -68,7 +68,7 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
     for (std::size_t q = 0; q < queue.size(); ++q)
       for (StateId p : g.in(queue[q])) {
         if (rank[p] != Gr1Solution::kInfinite) continue;
-        if (g.owner(p) == Owner::kEnvironment || --remaining[p] == 0) {
+        if (g.owner(p) == Owner::environment || --remaining[p] == 0) {
           rank[p] = static_cast<std::uint32_t>(queue.size());
           queue.push_back(p);
         }
@@ -134,7 +134,7 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
       return na ? dist[next_assumption][t] : 0;
     };
     for (const auto& e : g.out(s)) {
-      if (g.owner(s) == Owner::kController) {
+      if (g.owner(s) == Owner::controller) {
         pick = &e;  // every controller move stays outside Z; take the first
         break;
       }

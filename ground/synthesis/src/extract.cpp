@@ -57,7 +57,7 @@ Result<ExtractedController> extract_controller(const Game& game, const Gr1Soluti
       ++transitions;
       return true;
     };
-    if (game.owner(s) == Owner::kEnvironment) {
+    if (game.owner(s) == Owner::environment) {
       for (const auto& e : out)
         if (!emit(e)) return Failure{"internal: the strategy leaves the winning region at an environment state"};
     } else {

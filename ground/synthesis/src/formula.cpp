@@ -4,24 +4,24 @@
 
 namespace ama::synthesis {
 
-FluentFormula::FluentFormula() : nodes_{Node{Op::kTrue, 0, 0, 0}} {}
+FluentFormula::FluentFormula() : nodes_{Node{Op::true_, 0, 0, 0}} {}
 
 FluentFormula FluentFormula::constant(bool value) {
   FluentFormula f;
-  f.nodes_[0].op = value ? Op::kTrue : Op::kFalse;
+  f.nodes_[0].op = value ? Op::true_ : Op::false_;
   return f;
 }
 
 FluentFormula FluentFormula::fluent(std::uint32_t index) {
   FluentFormula f;
-  f.nodes_[0] = Node{Op::kFluent, index, 0, 0};
+  f.nodes_[0] = Node{Op::fluent, index, 0, 0};
   return f;
 }
 
 FluentFormula FluentFormula::negation(const FluentFormula& a) {
   FluentFormula f = a;
   const auto root = static_cast<std::uint32_t>(f.nodes_.size() - 1);
-  f.nodes_.push_back(Node{Op::kNot, 0, root, 0});
+  f.nodes_.push_back(Node{Op::not_, 0, root, 0});
   return f;
 }
 
@@ -30,7 +30,7 @@ FluentFormula FluentFormula::binary(Op op, const FluentFormula& a, const FluentF
   const auto lhs = static_cast<std::uint32_t>(f.nodes_.size() - 1);
   const auto shift = static_cast<std::uint32_t>(f.nodes_.size());
   for (Node n : b.nodes_) {
-    if (n.op == Op::kNot || n.op == Op::kAnd || n.op == Op::kOr || n.op == Op::kImplies || n.op == Op::kIff) {
+    if (n.op == Op::not_ || n.op == Op::and_ || n.op == Op::or_ || n.op == Op::implies || n.op == Op::iff) {
       n.lhs += shift;
       n.rhs += shift;
     }
@@ -42,36 +42,36 @@ FluentFormula FluentFormula::binary(Op op, const FluentFormula& a, const FluentF
 }
 
 FluentFormula FluentFormula::conjunction(const FluentFormula& a, const FluentFormula& b) {
-  return binary(Op::kAnd, a, b);
+  return binary(Op::and_, a, b);
 }
 FluentFormula FluentFormula::disjunction(const FluentFormula& a, const FluentFormula& b) {
-  return binary(Op::kOr, a, b);
+  return binary(Op::or_, a, b);
 }
 FluentFormula FluentFormula::implication(const FluentFormula& a, const FluentFormula& b) {
-  return binary(Op::kImplies, a, b);
+  return binary(Op::implies, a, b);
 }
 FluentFormula FluentFormula::equivalence(const FluentFormula& a, const FluentFormula& b) {
-  return binary(Op::kIff, a, b);
+  return binary(Op::iff, a, b);
 }
 
 bool FluentFormula::eval_node(std::uint32_t n, std::span<const std::uint64_t> words) const {
   const Node& node = nodes_[n];
   switch (node.op) {
-    case Op::kTrue:
+    case Op::true_:
       return true;
-    case Op::kFalse:
+    case Op::false_:
       return false;
-    case Op::kFluent:
+    case Op::fluent:
       return (node.arg >> 6) < words.size() && ((words[node.arg >> 6] >> (node.arg & 63)) & 1U);
-    case Op::kNot:
+    case Op::not_:
       return !eval_node(node.lhs, words);
-    case Op::kAnd:
+    case Op::and_:
       return eval_node(node.lhs, words) && eval_node(node.rhs, words);
-    case Op::kOr:
+    case Op::or_:
       return eval_node(node.lhs, words) || eval_node(node.rhs, words);
-    case Op::kImplies:
+    case Op::implies:
       return !eval_node(node.lhs, words) || eval_node(node.rhs, words);
-    case Op::kIff:
+    case Op::iff:
       return eval_node(node.lhs, words) == eval_node(node.rhs, words);
   }
   return false;
@@ -84,7 +84,7 @@ bool FluentFormula::evaluate(std::span<const std::uint64_t> words) const {
 std::uint32_t FluentFormula::fluent_bound() const {
   std::uint32_t bound = 0;
   for (const auto& n : nodes_)
-    if (n.op == Op::kFluent) bound = std::max(bound, n.arg + 1);
+    if (n.op == Op::fluent) bound = std::max(bound, n.arg + 1);
   return bound;
 }
 
@@ -101,13 +101,13 @@ std::string FluentFormula::node_string(std::uint32_t n, const std::vector<std::s
     out.append(")");
   };
   switch (node.op) {
-    case Op::kTrue:
+    case Op::true_:
       out.append("true");
       break;
-    case Op::kFalse:
+    case Op::false_:
       out.append("false");
       break;
-    case Op::kFluent:
+    case Op::fluent:
       if (node.arg < names.size()) {
         out.append(names[node.arg]);
       } else {
@@ -115,20 +115,20 @@ std::string FluentFormula::node_string(std::uint32_t n, const std::vector<std::s
         out.append(std::to_string(node.arg));
       }
       break;
-    case Op::kNot:
+    case Op::not_:
       out.append("!");
       out.append(node_string(node.lhs, names));
       break;
-    case Op::kAnd:
+    case Op::and_:
       bin("&&");
       break;
-    case Op::kOr:
+    case Op::or_:
       bin("||");
       break;
-    case Op::kImplies:
+    case Op::implies:
       bin("->");
       break;
-    case Op::kIff:
+    case Op::iff:
       bin("<->");
       break;
   }
@@ -144,28 +144,28 @@ logic::FormulaPtr FluentFormula::to_formula() const {
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& n = nodes_[i];
     switch (n.op) {
-      case Op::kTrue:
+      case Op::true_:
         built[i] = logic::make_constant(true);
         break;
-      case Op::kFalse:
+      case Op::false_:
         built[i] = logic::make_constant(false);
         break;
-      case Op::kFluent:
+      case Op::fluent:
         built[i] = logic::make_fluent(n.arg);
         break;
-      case Op::kNot:
+      case Op::not_:
         built[i] = logic::make_unary(logic::Op::not_, built[n.lhs]);
         break;
-      case Op::kAnd:
+      case Op::and_:
         built[i] = logic::make_binary(logic::Op::and_, built[n.lhs], built[n.rhs]);
         break;
-      case Op::kOr:
+      case Op::or_:
         built[i] = logic::make_binary(logic::Op::or_, built[n.lhs], built[n.rhs]);
         break;
-      case Op::kImplies:
+      case Op::implies:
         built[i] = logic::make_binary(logic::Op::implies, built[n.lhs], built[n.rhs]);
         break;
-      case Op::kIff:
+      case Op::iff:
         built[i] = logic::make_binary(logic::Op::iff, built[n.lhs], built[n.rhs]);
         break;
     }

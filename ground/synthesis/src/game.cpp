@@ -411,7 +411,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
     cand_labels.clear();
     cand_error.clear();
     cand_tuples.clear();
-    g.owner_.push_back(static_cast<std::uint8_t>(env ? Owner::kEnvironment : Owner::kController));
+    g.owner_.push_back(static_cast<std::uint8_t>(env ? Owner::environment : Owner::controller));
     const std::size_t begin = g.edges_.size();
     g.edges_.insert(g.edges_.end(), row.begin(), row.end());
     sort_row(g.edges_, begin);

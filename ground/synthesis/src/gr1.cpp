@@ -78,7 +78,7 @@ class Solver {
     for (std::size_t q = 0; q < queue.size(); ++q) {
       for (StateId p : g_.in(queue[q])) {
         if (bad[p]) continue;
-        if (g_.owner(p) == Owner::kEnvironment || --remaining[p] == 0) {
+        if (g_.owner(p) == Owner::environment || --remaining[p] == 0) {
           bad[p] = 1;
           queue.push_back(p);
         }
@@ -106,7 +106,7 @@ class Solver {
     for (std::size_t q = 0; q < work_.size(); ++q) {
       for (StateId p : g_.in(work_[q])) {
         if (!in_z_[p] || in_y_[p]) continue;
-        if (g_.owner(p) == Owner::kController || --counter_[p] == 0) add(p, next_rank_++, rank);
+        if (g_.owner(p) == Owner::controller || --counter_[p] == 0) add(p, next_rank_++, rank);
       }
     }
     work_.clear();
@@ -128,7 +128,7 @@ class Solver {
       if (goal && !goal->test(s)) continue;
       // CPre(Z): some successor in Z (controller), all successors in Z (environment).
       bool cpre;
-      if (g_.owner(s) == Owner::kController) {
+      if (g_.owner(s) == Owner::controller) {
         cpre = std::any_of(out.begin(), out.end(), [&](const Edge& e) { return in_z_[e.target] != 0; });
       } else {
         cpre = std::all_of(out.begin(), out.end(), [&](const Edge& e) { return in_z_[e.target] != 0; });
@@ -163,7 +163,7 @@ class Solver {
       bool is_bad = a.test(s);
       if (!is_bad) {
         const auto out = g_.out(s);
-        if (g_.owner(s) == Owner::kEnvironment) {
+        if (g_.owner(s) == Owner::environment) {
           is_bad = std::any_of(out.begin(), out.end(), [&](const Edge& e) { return !in_z_[e.target]; });
         } else {
           std::uint32_t c = 0;
@@ -180,7 +180,7 @@ class Solver {
     for (std::size_t q = 0; q < bad_queue_.size(); ++q) {
       for (StateId p : g_.in(bad_queue_[q])) {
         if (!in_z_[p] || in_y_[p] || bad_[p]) continue;
-        if (g_.owner(p) == Owner::kEnvironment || --counter2_[p] == 0) {
+        if (g_.owner(p) == Owner::environment || --counter2_[p] == 0) {
           bad_[p] = 1;
           bad_queue_.push_back(p);
         }

@@ -18,10 +18,10 @@ TEST(BuildGame, MixedStateBelongsToEnvironmentAndKeepsOnlyUncontrollableMoves) {
   ASSERT_TRUE(built.ok()) << built.reason();
   const Game& g = built.value().game;
   ASSERT_EQ(g.num_states(), 2U);  // plant state 1 is only reachable by the dropped move
-  EXPECT_EQ(g.owner(0), Owner::kEnvironment);
+  EXPECT_EQ(g.owner(0), Owner::environment);
   ASSERT_EQ(g.out(0).size(), 1U);
   EXPECT_EQ(g.alphabet().name(g.out(0)[0].label), "u");
-  EXPECT_EQ(g.owner(g.out(0)[0].target), Owner::kController);
+  EXPECT_EQ(g.owner(g.out(0)[0].target), Owner::controller);
   // The controllable move from the mixed state is dropped, so plant state 1 is unreachable.
   EXPECT_EQ(g.num_transitions(), 2U);
 }
@@ -117,8 +117,8 @@ TEST(GameBuilder, SortsMovesAndRejectsBadIds) {
   a.intern("x");
   a.intern("y");
   GameBuilder b(a, {true, false}, {}, {"G"});
-  const auto s0 = b.add_state(Owner::kController);
-  const auto s1 = b.add_state(Owner::kEnvironment);
+  const auto s0 = b.add_state(Owner::controller);
+  const auto s1 = b.add_state(Owner::environment);
   b.add_move(s0, 1, s1);
   b.add_move(s0, 0, s1);
   b.add_move(s1, 1, s0);
@@ -130,7 +130,7 @@ TEST(GameBuilder, SortsMovesAndRejectsBadIds) {
   EXPECT_EQ(g.in(s1).size(), 2U);
 
   GameBuilder bad(a, {true, false}, {}, {});
-  bad.add_state(Owner::kController);
+  bad.add_state(Owner::controller);
   bad.add_move(0, 0, 5);
   EXPECT_THROW((void)std::move(bad).build(), std::invalid_argument);
 }

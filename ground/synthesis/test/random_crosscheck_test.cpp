@@ -135,7 +135,7 @@ TEST(RandomCrossCheck, RawGamesWithArbitraryOwners) {
     std::vector<char> err(static_cast<std::size_t>(n));
     for (int s = 0; s < n; ++s) {
       err[static_cast<std::size_t>(s)] = rng() % 10 == 0;
-      b.add_state(rng() % 2 ? Owner::kController : Owner::kEnvironment, err[static_cast<std::size_t>(s)] != 0);
+      b.add_state(rng() % 2 ? Owner::controller : Owner::environment, err[static_cast<std::size_t>(s)] != 0);
     }
     for (int s = 0; s < n; ++s) {
       if (err[static_cast<std::size_t>(s)]) continue;
@@ -163,9 +163,9 @@ TEST(RandomCrossCheck, RawGamesWithArbitraryOwners) {
           ASSERT_TRUE(g.guarantees().empty() || g.guarantees()[j].test(s));
           continue;
         }
-        bool ok = g.owner(s) == Owner::kEnvironment;
+        bool ok = g.owner(s) == Owner::environment;
         for (const auto& e : g.out(s)) {
-          if (g.owner(s) == Owner::kController)
+          if (g.owner(s) == Owner::controller)
             ok = ok || sol.rank[j][e.target] <= r;
           else
             ok = ok && sol.rank[j][e.target] <= r;

@@ -20,7 +20,7 @@ inline Set cpre(const Game& g, const Set& s) {
       any = any || s[e.target];
       all = all && s[e.target];
     }
-    out[v] = g.owner(v) == Owner::kController ? any : all;
+    out[v] = g.owner(v) == Owner::controller ? any : all;
   }
   return out;
 }

@@ -14,7 +14,7 @@ namespace ama::synthesis {
 /// Immutable value; composed with the static constructors.
 class FluentFormula {
  public:
-  enum class Op : std::uint8_t { kTrue, kFalse, kFluent, kNot, kAnd, kOr, kImplies, kIff };
+  enum class Op : std::uint8_t { true_, false_, fluent, not_, and_, or_, implies, iff };
 
   /// The constant true (the default).
   FluentFormula();
@@ -40,7 +40,7 @@ class FluentFormula {
  private:
   struct Node {
     Op op;
-    std::uint32_t arg;  ///< fluent index for kFluent
+    std::uint32_t arg;  ///< fluent index for Op::fluent
     std::uint32_t lhs;  ///< node indices into nodes_ (children precede parents)
     std::uint32_t rhs;
     friend bool operator==(const Node&, const Node&) = default;

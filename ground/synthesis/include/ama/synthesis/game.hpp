@@ -16,7 +16,7 @@ namespace ama::synthesis {
 
 /// Who moves in a game state. A state with at least one uncontrollable move belongs to the
 /// environment (only its uncontrollable moves are kept); the others belong to the controller.
-enum class Owner : std::uint8_t { kController, kEnvironment };
+enum class Owner : std::uint8_t { controller, environment };
 
 /// Progress reports of long computations: a stage name and a count (states so far).
 using ProgressFn = std::function<void(const char* stage, std::size_t count)>;
