@@ -4,6 +4,7 @@ add_library(ama_lts STATIC src/operators.cpp src/model.cpp src/model_expr.cpp sr
 target_include_directories(ama_lts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ama_lts PUBLIC ama_common ama_spec ama_logic PRIVATE ama_warnings)
 target_link_libraries(ama_ground_all INTERFACE ama_lts)
+ama_check_headers(TARGET ama_lts DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 ama_add_gtest(lts_test SOURCES test/lts_test.cpp test/model_test.cpp LIBS ama_lts)
 
