@@ -1,11 +1,35 @@
 # ama-ground: one executable, one file per subcommand (each cmd_*.cpp registers itself).
-file(GLOB AMA_GROUND_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(ama-ground main.cpp update_cli.cpp plot_setup.cpp ${AMA_GROUND_COMMANDS})
+# The commands that talk to vehicles or sign (Cyclone DDS, OpenSSL) are the station plugin,
+# libama_station_plugin.so, loaded with dlopen from beside the executable when one of them runs;
+# ama-ground keeps their help (station_commands.cpp) and links neither DDS nor OpenSSL.
+set(AMA_GROUND_STATION_COMMANDS cmd_command.cpp cmd_deploy.cpp cmd_keygen.cpp cmd_update.cpp cmd_upload.cpp cmd_watch.cpp)
+file(GLOB AMA_GROUND_COMMANDS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} cmd_*.cpp)
+list(REMOVE_ITEM AMA_GROUND_COMMANDS ${AMA_GROUND_STATION_COMMANDS})
+
+# The picture's frame from a modules file: render (in the executable) and watch --png (in the plugin).
+add_library(ama_ground_plot_setup STATIC plot_setup.cpp)
+target_include_directories(ama_ground_plot_setup PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ama_ground_plot_setup PUBLIC ama_viewer ama_station_files ama_common PRIVATE ama_warnings)
+
+add_executable(ama-ground main.cpp update_cli.cpp station_commands.cpp ${AMA_GROUND_COMMANDS})
 target_include_directories(ama-ground PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ama-ground PRIVATE ama_ground_all ama_dds ama_common ama_warnings)
-# The commands that draw load the picture plugin from beside the executable: built with it, installed with it.
-add_dependencies(ama-ground ama_viewer_plugin)
+target_link_libraries(ama-ground PRIVATE ama_ground_all ama_ground_plot_setup ama_plugin ama_common ama_warnings)
+# The plugins are loaded from beside the executable: built with it, installed with it.
+add_dependencies(ama-ground ama_viewer_plugin ama_station_plugin)
 install(TARGETS ama-ground RUNTIME DESTINATION bin)
+
+# The station plugin: only its two entry points are visible; nothing of the static libraries inside.
+add_library(ama_station_plugin MODULE station_plugin.cpp ${AMA_GROUND_STATION_COMMANDS})
+target_include_directories(ama_station_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ama_station_plugin PRIVATE ama_ground_all ama_ground_plot_setup ama_station ama_dds ama_plugin
+                                                 ama_common ama_warnings)
+target_link_options(ama_station_plugin PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(ama_station_plugin PROPERTIES
+  OUTPUT_NAME ama_station_plugin
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+install(TARGETS ama_station_plugin LIBRARY DESTINATION bin)
 
 # ama_startup_bench: ama-ground's start-up as whole processes (a program that prints figures, not a test).
 if(AMA_BUILD_BENCHMARKS)

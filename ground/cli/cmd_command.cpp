@@ -1,11 +1,13 @@
 // ama-ground command KIND --vehicle ID: an operator command (start, abort, hold, land, rtl, resume),
 // signed and numbered like a package, and the vehicle's answer.
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <iostream>
 
 #include "ama/common/cli.hpp"
 #include "ama/station/station.hpp"
 #include "refused.hpp"
 #include "station_cli.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -29,14 +31,6 @@ int run_command(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{ama::cli::Command{
-    "command", "send an operator command (start, abort, hold, land, rtl, resume) to a vehicle",
-    "command KIND --vehicle ID [--argument A] [--timeout S] [--domain N] [--signing-key KEY.pem | --unsigned]\n"
-    "  Sends START, ABORT, HOLD, LAND, RTL or RESUME to vehicle ID and waits up to S seconds (default 10)\n"
-    "  for its answer.\n" +
-        std::string(ama::kSigningUsage) +
-        "  --unsigned sends it without a signature (to test that vehicles refuse it).\n"
-        "  Exit 0 accepted, 3 rejected (reason printed), 4 no answer, 1 no signing key, 2 usage.",
-    run_command}};
+const ama::cli::station_plugin::Registration reg{"command", run_command};
 
 }  // namespace

@@ -1,5 +1,6 @@
 // ama-ground deploy MODEL --controller NAME --vehicle ID [--modules modules.json]: synthesise, verify,
 // bind, publish the modules then the controller, wait for the acks, keep a copy in the cache.
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <iostream>
 
 #include "ama/common/cli.hpp"
@@ -13,6 +14,7 @@
 #include "domain.hpp"
 #include "station_cli.hpp"
 #include "refused.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -102,30 +104,6 @@ int run_deploy(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{ama::cli::Command{
-    "deploy", "synthesise a controller, publish it with its modules to a vehicle and start it",
-    "deploy MODEL --controller NAME --vehicle ID [--modules modules.json] [--replace] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
-    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
-    "  Synthesises the controller NAME of MODEL (GR(1) with safety), verifies it independently, binds\n"
-    "  its actions to the hybrid modules of modules.json (patterns, `*` matches one index), publishes\n"
-    "  every module of the file, then the controller, and waits up to S seconds (default 20) for each\n"
-    "  acknowledgement. The controller is kept in the cache (--cache, $AMA_CACHE, ~/.cache/ama) under\n"
-    "  its id, for `ama-ground update`. Prints the controller id.\n"
-    "  A vehicle that is flying (airborne or launching) refuses a deploy: change its mission with\n"
-    "  `ama-ground update`, or give --replace: the vehicle then hands over to its fallback (hold,\n"
-    "  return to launch, land) and starts the new controller from its initial state on the ground.\n"
-    "  A vehicle whose launch point is not the start cell of the mission (grid_motion start_cell)\n"
-    "  refuses it.\n"
-    + std::string(ama::kSigningUsage) + ama::cli::kModelUsage +
-    "  Every controllable action the controller takes must be performed by a module of the file, or\n"
-    "  be listed in its \"logical\" patterns (bookkeeping actions; the DCU actions beginUpdate,\n"
-    "  stopOldSpec, reconfigure, startNewSpec always are): otherwise deploy refuses, listing them.\n"
-    "  Without --modules only logical actions may be controllable.\n"
-    "  A controller that can cycle forever through actions that take no time on board (bound to no\n"
-    "  module, or only to iterator / region_sensor modules) gets a warning; --strict refuses it.\n"
-    "  Exit 0 accepted, 1 model/synthesis error or an action no module performs, 3 rejected (reason\n"
-    "  printed), 4 no answer, 2 usage.",
-    run_deploy}};
+const ama::cli::station_plugin::Registration reg{"deploy", run_deploy};
 
 }  // namespace

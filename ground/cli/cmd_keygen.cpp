@@ -1,8 +1,10 @@
 // ama-ground keygen KEY.pem: a fresh Ed25519 package signing key for a ground station.
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <iostream>
 
 #include "ama/common/cli.hpp"
 #include "ama/common/signing.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -30,11 +32,6 @@ int run_keygen(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{ama::cli::Command{
-    "keygen", "make an Ed25519 key pair for signing packages and commands",
-    "keygen KEY.pem [--force]\n"
-    "  Writes a fresh Ed25519 private key to KEY.pem (mode 0600) and its public key to KEY.pem.pub,\n"
-    "  and prints the key id (ed25519:<16 hex>). deploy/security/make-pki.sh makes the same with openssl.",
-    run_keygen}};
+const ama::cli::station_plugin::Registration reg{"keygen", run_keygen};
 
 }  // namespace

@@ -1,5 +1,6 @@
 // ama-ground update MODEL --controller UPD --vehicle ID [--modules modules.json]: synthesise a
 // Dynamic Controller Update against the controller the vehicle runs, publish it, wait for the hot-swap.
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <iostream>
 #include <map>
 
@@ -14,6 +15,7 @@
 #include "domain.hpp"
 #include "station_cli.hpp"
 #include "refused.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -166,29 +168,6 @@ int run_update(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{ama::cli::Command{
-    "update", "synthesise an update against the controller a vehicle runs, publish it, wait for the hot-swap",
-    "update MODEL --controller UPD --vehicle ID [--modules modules.json] [--cache DIR]\n"
-    "                         [--timeout S] [--domain N] [--signing-key KEY.pem] [--strict]\n"
-    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
-    "  Reads the running controller's id and hash from the vehicle's status, takes that controller\n"
-    "  from the cache (written by `ama-ground deploy`; --cache, $AMA_CACHE, ~/.cache/ama), synthesises\n"
-    "  the updatingController UPD of MODEL pinned to it (C' and f), verifies it, binds C' to the\n"
-    "  modules of modules.json (else as the running controller binds the same actions), publishes\n"
-    "  the modules and the update and waits for the vehicle's hot-swap. Prints the state mapping used:\n"
-    "  old state -> f(old state) -> state after beginUpdate.\n"
-    "  When the vehicle runs an update's C', UPD names that update as oldController (a chain, see\n"
-    "  docs/dcu.md): the chain the vehicle flew is taken from the cache (every update published is\n"
-    "  cached), checked against the model, and the vehicle accepts the update once the running one\n"
-    "  completed (else it refuses: update_in_transition).\n"
-    + std::string(ama::kSigningUsage) + ama::cli::kModelUsage +
-    "  Every controllable action of C' must be performed by a module (bound) or be logical (the modules\n"
-    "  file's \"logical\" patterns; without --modules, those the running controller takes unbound; the\n"
-    "  DCU actions beginUpdate, stopOldSpec, reconfigure, startNewSpec always are), else it is refused.\n"
-    "  A C' that can cycle forever through actions that take no time on board gets a warning;\n"
-    "  --strict refuses it (as for deploy).\n"
-    "  Exit 0 hot-swapped, 1 model/synthesis/cache error or an action no module performs, 3 rejected\n"
-    "  (reason printed), 4 no answer, 2 usage.",
-    run_update}};
+const ama::cli::station_plugin::Registration reg{"update", run_update};
 
 }  // namespace

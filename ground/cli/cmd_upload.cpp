@@ -1,4 +1,5 @@
 // ama-ground upload FILE --vehicle ID [--timeout S] [--domain N]
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <iostream>
 
 #include "ama/common/cli.hpp"
@@ -7,6 +8,7 @@
 #include "domain.hpp"
 #include "station_cli.hpp"
 #include "refused.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -55,14 +57,6 @@ int run_upload(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{{"upload", "publish a controller file to a vehicle and wait for its ack",
-                                  "upload FILE --vehicle ID [--timeout S] [--domain N] [--unchecked] [--signing-key KEY.pem | --unsigned]\n\n"
-                                  "Publishes the controller in FILE (the format of docs/controller-format.md) to\n"
-                                  "vehicle ID and waits up to S seconds (default 10) for its acknowledgement.\n"
-                                  "The file is validated first; --unchecked sends it as it stands (to test a vehicle's checks).\n"
-                                  + std::string(ama::kSigningUsage) +
-                                  "  --unsigned sends it without a signature (to test that vehicles refuse it).\n"
-                                  "Exit 0 accepted, 3 rejected (reason printed), 4 no answer, 1 bad file, 2 usage.",
-                                  run_upload}};
+const ama::cli::station_plugin::Registration reg{"upload", run_upload};
 
 }  // namespace

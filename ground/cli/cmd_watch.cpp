@@ -1,5 +1,6 @@
 // ama-ground watch --vehicle ID [--duration S]: live status, discrete events and position of a vehicle;
 // optionally the trajectory picture (old / update / new segments) at the end.
+// It runs in the station plugin; its help is in station_commands.cpp.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "ama/viewer/plugin.hpp"
 #include "domain.hpp"
 #include "plot_setup.hpp"
+#include "station_plugin.hpp"
 
 namespace {
 
@@ -146,22 +148,6 @@ int run_watch(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const ama::cli::Registration reg{ama::cli::Command{
-    "watch", "show a vehicle's status, discrete events and position live",
-    "watch --vehicle ID [--duration S] [--domain N] [--position-period S] [--quiet-position]\n"
-    "                        [--until-done] [--png FILE --modules modules.json [--no-fly-old CELLS] [--no-fly-new "
-    "CELLS]\n"
-    "                        [--marks NAMES]]\n"
-    "  Prints every status change, every discrete action and event the vehicle executes (each once,\n"
-    "  in order, including those of a link cut, fetched when it heals; a \"gap\" line names any that\n"
-    "  were older than the vehicle's last 4096), and its\n"
-    "  position every S seconds of vehicle time (default 1), for --duration seconds (default: until\n"
-    "  interrupted; --until-done stops when the mission is over). With --png, writes the trajectory\n"
-    "  seen (old mission / update / new mission / fallback in four colours) over the grid of the\n"
-    "  grid_motion module of modules.json, with the no-fly cells (comma-separated lists) hatched,\n"
-    "  and a square where each action named in --marks happened (comma-separated base names,\n"
-    "  default grab,release,red_found; \"\" for none), listed per cell with their counts.\n"
-    "  Exit 0 when the vehicle was heard, 4 when not (\"no vehicle ID heard\" is printed).",
-    run_watch}};
+const ama::cli::station_plugin::Registration reg{"watch", run_watch};
 
 }  // namespace

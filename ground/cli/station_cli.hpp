@@ -43,9 +43,4 @@ inline station::Station cli_station(const cli::Args& args, bool unsigned_ok = fa
   return station::Station(cli_domain(args), cli_signing_key(args, unsigned_ok));
 }
 
-/// Usage lines shared by the publishing commands.
-inline constexpr const char* kSigningUsage =
-    "  Packages and commands are signed with --signing-key KEY.pem (Ed25519 private key; default\n"
-    "  $AMA_SIGNING_KEY); vehicles trust the matching public key (ama-onboard --trust-key KEY.pem.pub).\n";
-
 }  // namespace ama

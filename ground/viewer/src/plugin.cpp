@@ -2,22 +2,16 @@
 // Nothing thrown leaves the plugin: failures come back as text.
 #include "ama/viewer/plugin.hpp"
 
-#include <algorithm>
-#include <cstring>
 #include <exception>
 #include <string>
 
+#include "ama/plugin/plugin.hpp"
 #include "ama/viewer/draw.hpp"
 
 namespace {
 
 int fail(const std::string& reason, char* error, std::size_t error_size) {
-  if (error != nullptr && error_size > 0) {
-    const std::size_t n = std::min(reason.size(), error_size - 1);
-    std::memcpy(error, reason.data(), n);
-    error[n] = '\0';
-  }
-  return 1;
+  return ama::plugin::copy_reason(reason, error, error_size, 1);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 #include "ama/common/controller.hpp"
 #include "ama/common/result.hpp"
 #include "ama/common/module_parameters.hpp"
-#include "ama/wire/adapter.hpp"
+#include "ama/common/vehicle_messages.hpp"
 
 namespace ama::station {
 
