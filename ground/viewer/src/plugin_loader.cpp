@@ -10,8 +10,8 @@ namespace {
 using WriteFn = int (*)(const TrajectoryPlot*, const char*, char*, std::size_t);
 
 Result<plugin::Plugin> load(const std::filesystem::path& file) {
-  static const plugin::Spec spec{"picture", "ama_viewer_plugin", "ama_viewer_plugin_interface", kPluginInterface,
-                                 {"ama_viewer_write_png"}};
+  static const plugin::Spec spec{
+      "picture", "ama_viewer_plugin", "ama_viewer_plugin_interface", kPluginInterface, {"ama_viewer_write_png"}};
   return plugin::load(file, spec);
 }
 

@@ -16,10 +16,10 @@ namespace ama::plugin {
 
 /// What is checked when a plugin is loaded, and how the failures name it.
 struct Spec {
-  std::string what;               ///< "picture": failures say "the picture plugin FILE ..."
-  std::string target;             ///< the build target of the plugin, named when the file is missing
-  std::string interface_symbol;   ///< `int f()` returning the plugin's interface version
-  int interface = 0;              ///< the version this program needs
+  std::string what;                       ///< "picture": failures say "the picture plugin FILE ..."
+  std::string target;                     ///< the build target of the plugin, named when the file is missing
+  std::string interface_symbol;           ///< `int f()` returning the plugin's interface version
+  int interface = 0;                      ///< the version this program needs
   std::vector<std::string> entry_points;  ///< the other symbols the program calls
 };
 
@@ -29,7 +29,7 @@ struct Spec {
 
 /// A loaded plugin; it stays loaded for the life of the process.
 class Plugin {
-public:
+ public:
   explicit Plugin(void* handle) : handle_(handle) {}
   /// The symbol `name`, or nullptr.
   [[nodiscard]] void* symbol(const std::string& name) const;
@@ -40,7 +40,7 @@ public:
     return reinterpret_cast<Fn>(symbol(name));
   }
 
-private:
+ private:
   void* handle_;
 };
 
