@@ -1,14 +1,12 @@
-#include "ama/common/plugin.hpp"
+#include "ama/plugin/plugin.hpp"
 
 #include <dlfcn.h>
 
-#include <algorithm>
-#include <cstring>
 #include <map>
 #include <mutex>
 #include <system_error>
 
-namespace ama {
+namespace ama::plugin {
 
 std::filesystem::path beside_executable(const std::string& file) {
   std::error_code ec;
@@ -16,46 +14,40 @@ std::filesystem::path beside_executable(const std::string& file) {
   return (ec ? std::filesystem::path(".") : exe.parent_path()) / file;
 }
 
-Result<Plugin> Plugin::load(const std::filesystem::path& file, const PluginSpec& spec) {
+void* Plugin::symbol(const std::string& name) const { return ::dlsym(handle_, name.c_str()); }
+
+Result<Plugin> load(const std::filesystem::path& file, const Spec& spec) {
   static std::mutex mutex;
   static std::map<std::filesystem::path, void*> loaded;
   const std::lock_guard lock(mutex);
-  if (const auto it = loaded.find(file); it != loaded.end()) return Plugin(it->second);
+  if (const auto it = loaded.find(file); it != loaded.end()) return Plugin{it->second};
   const std::string name = file.string();
+  const std::string the = "the " + spec.what + " plugin " + name;
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
-    return Failure{spec.what + " " + name + " is missing (it is " + spec.built_by + ", and belongs beside the executable)"};
+    return Failure{the + " is missing (it is built with " + spec.built_with + ", target " + spec.target +
+                   ", and belongs beside the executable)"};
   void* handle = ::dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = ::dlerror();
-    return Failure{"cannot load " + spec.what + " " + name + ": " + (why != nullptr ? why : "unknown error")};
+    return Failure{"cannot load " + the + ": " + (why != nullptr ? why : "unknown error")};
   }
-  const auto interface = reinterpret_cast<int (*)()>(::dlsym(handle, spec.interface_symbol.c_str()));
-  const bool complete = interface != nullptr && std::all_of(spec.entries.begin(), spec.entries.end(), [&](const auto& e) {
-                          return ::dlsym(handle, e.c_str()) != nullptr;
-                        });
+  const Plugin plugin{handle};
+  using InterfaceFn = int (*)();
+  const auto interface = plugin.function<InterfaceFn>(spec.interface_symbol);
+  bool complete = interface != nullptr;
+  for (const auto& entry : spec.entry_points) complete = complete && plugin.symbol(entry) != nullptr;
   if (!complete) {
     ::dlclose(handle);
-    return Failure{spec.what + " " + name + " lacks its entry points (not an AMA plugin of this kind?)"};
+    return Failure{the + " lacks its entry points (not an AMA " + spec.what + " plugin?)"};
   }
-  if (const int version = interface(); version != spec.interface_version) {
+  if (const int version = interface(); version != spec.interface) {
     ::dlclose(handle);
-    return Failure{spec.what + " " + name + " has interface " + std::to_string(version) + ", this program needs " +
-                   std::to_string(spec.interface_version) + " (rebuild or reinstall them together)"};
+    return Failure{the + " has interface " + std::to_string(version) + ", this program needs " +
+                   std::to_string(spec.interface) + " (rebuild or reinstall them together)"};
   }
   loaded.emplace(file, handle);
-  return Plugin(handle);
+  return plugin;
 }
 
-void* Plugin::symbol(const char* name) const { return ::dlsym(handle_, name); }
-
-int plugin_failure(const std::string& reason, char* error, std::size_t error_size) {
-  if (error != nullptr && error_size > 0) {
-    const std::size_t n = std::min(reason.size(), error_size - 1);
-    std::memcpy(error, reason.data(), n);
-    error[n] = '\0';
-  }
-  return 1;
-}
-
-}  // namespace ama
+}  // namespace ama::plugin

@@ -3,7 +3,7 @@
 #include <exception>
 #include <string>
 
-#include "ama/common/plugin.hpp"
+#include "ama/plugin/plugin.hpp"
 #include "ama/sim/simulated_vehicle.hpp"
 
 extern "C" __attribute__((visibility("default"))) int ama_sim_vehicle_interface() {
@@ -15,18 +15,18 @@ extern "C" __attribute__((visibility("default"))) int ama_sim_vehicle_interface(
 extern "C" __attribute__((visibility("default"))) ama::vehicle::VehicleLink* ama_sim_make_vehicle(
     const ama::sim::SimulatedVehicleOptions* options, char* error, std::size_t error_size) {
   if (options == nullptr) {
-    (void)ama::plugin_failure("no options", error, error_size);
+    (void)ama::plugin::copy_reason("no options", error, error_size, 1);
     return nullptr;
   }
   try {
     auto link = ama::sim::make_simulated_vehicle(*options);
     if (!link) {
-      (void)ama::plugin_failure(link.reason(), error, error_size);
+      (void)ama::plugin::copy_reason(link.reason(), error, error_size, 1);
       return nullptr;
     }
     return std::move(link).value().release();
   } catch (const std::exception& e) {
-    (void)ama::plugin_failure(std::string("simulator: ") + e.what(), error, error_size);
+    (void)ama::plugin::copy_reason(std::string("simulator: ") + e.what(), error, error_size, 1);
     return nullptr;
   }
 }
