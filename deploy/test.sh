@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds incrementally and runs the whole test suite with ctest.
+# Installs what is missing, checks the sources' formatting (deploy/format.sh), builds
+# incrementally and runs the whole test suite with ctest.
 # usage: deploy/test.sh [PRESET...]   (default: "default"; AMA_TEST_PRESETS="default asan" for both)
 # Then a bounded fuzz stage: every fuzz target of tests/fuzz for AMA_FUZZ_SECONDS (default 15) each
 # under ASan + UBSan (deploy/fuzz.sh); AMA_FUZZ_SECONDS=0 leaves it out.
@@ -12,6 +13,8 @@ else
 fi
 "$root/deploy/install-deps.sh"
 status=0
+echo "== formatting (clang-format, .clang-format)"
+"$root/deploy/format.sh" || status=1
 for preset in "${presets[@]}"; do
   echo "== building preset $preset"
   "$root/deploy/build.sh" "$preset"

@@ -1,11 +1,11 @@
 #include "ama/common/cli.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <iostream>
+
+#include "ama/common/progress.hpp"
 
 namespace ama::cli {
 
@@ -108,7 +108,8 @@ int run_main(const std::string& program, const std::string& description, int arg
   std::sort(cmds.begin(), cmds.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
   auto print_help = [&](std::ostream& os) {
     os << "usage: " << program << " COMMAND [ARGS...]\n\n" << description << "\n\ncommands:\n";
-    for (const auto& c : cmds) os << "  " << c.name << std::string(c.name.size() < 10 ? 10 - c.name.size() : 1, ' ') << c.summary << "\n";
+    for (const auto& c : cmds)
+      os << "  " << c.name << std::string(c.name.size() < 10 ? 10 - c.name.size() : 1, ' ') << c.summary << "\n";
     os << "\n" << program << " COMMAND --help shows a command's usage.\n";
   };
   if (argc < 2) {
@@ -143,8 +144,8 @@ int run_main(const std::string& program, const std::string& description, int arg
     return 2;
   } catch (const std::bad_alloc&) {
     const std::string what = progress::failed_activity();
-    std::cerr << program << " " << name << ": error: out of memory"
-              << (what.empty() ? std::string() : " while " + what) << "\n";
+    std::cerr << program << " " << name << ": error: out of memory" << (what.empty() ? std::string() : " while " + what)
+              << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << program << " " << name << ": error: " << e.what() << "\n";

@@ -77,8 +77,7 @@ Result<Controller> Controller::make(std::string name, Alphabet actions, std::vec
                    std::to_string(actions.size()) + " actions"};
   if (lts.num_states() == 0) return Failure{"controller has no states"};
   for (const auto& e : lts.edges())
-    if (e.label >= actions.size())
-      return Failure{"transition label " + std::to_string(e.label) + " is not an action"};
+    if (e.label >= actions.size()) return Failure{"transition label " + std::to_string(e.label) + " is not an action"};
   for (const auto& b : bindings)
     if (!actions.find(b.action)) return Failure{"binding names unknown action '" + b.action + "'"};
   Controller c;

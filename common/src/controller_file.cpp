@@ -22,11 +22,21 @@ void append_json_string(std::string& out, std::string_view s) {
   for (char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -93,7 +103,8 @@ const json& field(const json& j, const char* key) {
 std::uint32_t index_field(const json& v, const char* what, std::uint64_t limit) {
   if (!v.is_number_unsigned()) throw Invalid{std::string(what) + " must be a non-negative integer"};
   const auto x = v.get<std::uint64_t>();
-  if (x >= limit) throw Invalid{std::string(what) + " " + std::to_string(x) + " out of range (< " + std::to_string(limit) + ")"};
+  if (x >= limit)
+    throw Invalid{std::string(what) + " " + std::to_string(x) + " out of range (< " + std::to_string(limit) + ")"};
   return static_cast<std::uint32_t>(x);
 }
 const std::string& string_field(const json& j, const char* key) {
@@ -168,7 +179,8 @@ void check_header(const json& j, const char* format) {
 std::string controller_to_json(const Controller& c) {
   std::string out;
   out.reserve(256 + c.lts().num_transitions() * 20);
-  out += "{\n  \"format\": \"ama-controller\",\n  \"schema_version\": " + std::to_string(kControllerFileVersion) + ",\n";
+  out +=
+      "{\n  \"format\": \"ama-controller\",\n  \"schema_version\": " + std::to_string(kControllerFileVersion) + ",\n";
   append_controller_body(out, c, "  ");
   out += "\n}\n";
   return out;
@@ -242,7 +254,8 @@ Result<ControllerUpdate> update_from_json(std::string_view text) {
     if (!sm.is_array()) throw Invalid{"'state_map' must be an array"};
     std::vector<StateId> targets;
     targets.reserve(sm.size());
-    for (const auto& t : sm) targets.push_back(index_field(t, "state_map target", u.update_controller.lts().num_states()));
+    for (const auto& t : sm)
+      targets.push_back(index_field(t, "state_map target", u.update_controller.lts().num_states()));
     u.state_map = StateMap(std::move(targets));
     return u;
   } catch (const json_input::InputError& e) {

@@ -33,7 +33,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t i = 1; i <= n; ++i)
     for (std::size_t k = 1; k <= m; ++k) {
       d[i][k] = std::min({d[i - 1][k] + 1, d[i][k - 1] + 1, d[i - 1][k - 1] + (a[i - 1] == b[k - 1] ? 0 : 1)});
-      if (i > 1 && k > 1 && a[i - 1] == b[k - 2] && a[i - 2] == b[k - 1]) d[i][k] = std::min(d[i][k], d[i - 2][k - 2] + 1);
+      if (i > 1 && k > 1 && a[i - 1] == b[k - 2] && a[i - 2] == b[k - 1])
+        d[i][k] = std::min(d[i][k], d[i - 2][k - 2] + 1);
     }
   return d[n][m];
 }
@@ -59,7 +60,8 @@ const JsonAt& JsonAt::keys(const std::vector<std::string>& known) const {
   for (const auto& [k, v] : j_->items()) {
     if (std::find(known.begin(), known.end(), k) != known.end()) continue;
     std::string msg = "unknown key \"" + k + "\" at " + path_;
-    if (auto c = closest_key(k, known)) msg += "; did you mean \"" + *c + "\"?";
+    if (auto c = closest_key(k, known))
+      msg += "; did you mean \"" + *c + "\"?";
     else {
       msg += "; known keys:";
       for (const auto& n : known) msg += " \"" + n + "\"";
@@ -171,9 +173,12 @@ std::optional<std::string> depth_error(std::string_view text, std::size_t max_de
       column = 0;
     }
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') {

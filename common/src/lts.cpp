@@ -19,9 +19,7 @@ std::size_t Lts::memory_bytes() const {
          alphabet_.capacity() * sizeof(LabelId);
 }
 
-void LtsBuilder::add_transition(StateId from, LabelId label, StateId to) {
-  triples_.push_back({from, label, to});
-}
+void LtsBuilder::add_transition(StateId from, LabelId label, StateId to) { triples_.push_back({from, label, to}); }
 
 Lts LtsBuilder::build() && {
   if (num_states_ == 0) num_states_ = 1;

@@ -16,7 +16,7 @@ namespace {
 
 using json_input::JsonAt;
 
-constexpr double kMaxCoordinate = 1e6;  // [m]
+constexpr double kMaxCoordinate = 1e6;   // [m]
 constexpr double kMaxAltitude = 10'000;  // [m]
 
 /// A cell number: a non-negative integer that fits the onboard's 32-bit cells.
@@ -49,9 +49,8 @@ void grid(const JsonAt& g, std::vector<std::string> extra) {
     const auto members = c->members();
     if (members.empty()) c->fail("cells maps cell numbers to centres [x, y]; it is empty");
     for (const auto& [key, centre] : members) {
-      const bool digits = !key.empty() && key.size() <= 10 && std::all_of(key.begin(), key.end(), [](char ch) {
-        return ch >= '0' && ch <= '9';
-      });
+      const bool digits = !key.empty() && key.size() <= 10 &&
+                          std::all_of(key.begin(), key.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
       if (!digits || std::stoull(key) >= kMaxGridCells) centre.fail("'" + key + "' is not a cell number");
       xy(centre);
     }
@@ -60,8 +59,8 @@ void grid(const JsonAt& g, std::vector<std::string> extra) {
   const auto columns = g.at("columns").integer(1, kMaxGridCells);
   const auto rows = g.at("rows").integer(1, kMaxGridCells);
   if (columns * rows > static_cast<std::int64_t>(kMaxGridCells))
-    g.fail("a grid has at most " + std::to_string(kMaxGridCells) + " cells (columns x rows = " +
-           std::to_string(columns * rows) + ")");
+    g.fail("a grid has at most " + std::to_string(kMaxGridCells) +
+           " cells (columns x rows = " + std::to_string(columns * rows) + ")");
 }
 
 void angles(const JsonAt& p, const char* key) {
@@ -117,10 +116,12 @@ const std::vector<std::pair<std::string, Check>>& kinds() {
          p.keys({"types", "pick_height", "grid", "tolerance", "timeout_s", "names"});
          if (auto t = p.find("types"))
            for (const auto& [index, type] : t->members()) {
-             if (index.empty() || !std::all_of(index.begin(), index.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+             if (index.empty() ||
+                 !std::all_of(index.begin(), index.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
                type.fail("'" + index + "' is not an index");
              if (type.string().size() > vehicle::kMaxPayloadTypeLength)
-               type.fail("a payload type has at most " + std::to_string(vehicle::kMaxPayloadTypeLength) + " characters");
+               type.fail("a payload type has at most " + std::to_string(vehicle::kMaxPayloadTypeLength) +
+                         " characters");
            }
          positive(p, "pick_height", kMaxAltitude);
          if (auto g = p.find("grid")) grid(*g, {});

@@ -87,7 +87,8 @@ bool PublicKey::verify(std::string_view message, const std::uint8_t* signature, 
 
 std::string PublicKey::pem() const {
   Bio bio(BIO_new(BIO_s_mem()));
-  if (PEM_write_bio_PUBKEY(bio.b, key_.get()) != 1) throw std::runtime_error("cannot write a public key: " + openssl_error());
+  if (PEM_write_bio_PUBKEY(bio.b, key_.get()) != 1)
+    throw std::runtime_error("cannot write a public key: " + openssl_error());
   return bio.text();
 }
 
@@ -126,9 +127,9 @@ std::vector<std::uint8_t> PrivateKey::sign(std::string_view message) const {
   std::vector<std::uint8_t> sig(kSignatureSize);
   std::size_t n = sig.size();
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  const bool ok = ctx != nullptr && EVP_DigestSignInit(ctx, nullptr, nullptr, nullptr, key_.get()) == 1 &&
-                  EVP_DigestSign(ctx, sig.data(), &n, reinterpret_cast<const unsigned char*>(message.data()),
-                                 message.size()) == 1;
+  const bool ok =
+      ctx != nullptr && EVP_DigestSignInit(ctx, nullptr, nullptr, nullptr, key_.get()) == 1 &&
+      EVP_DigestSign(ctx, sig.data(), &n, reinterpret_cast<const unsigned char*>(message.data()), message.size()) == 1;
   EVP_MD_CTX_free(ctx);
   if (!ok || n != kSignatureSize) throw std::runtime_error("Ed25519 signing failed: " + openssl_error());
   return sig;

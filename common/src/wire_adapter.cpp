@@ -1,14 +1,12 @@
-#include "ama/wire/adapter.hpp"
-
 #include <nlohmann/json.hpp>
 
 #include "ama/common/json_input.hpp"
 #include "ama/common/sha256.hpp"
+#include "ama/wire/adapter.hpp"
 
 namespace ama::wire {
 
-BodyStorage::BodyStorage(const Controller& c)
-    : id_(c.id().value), name_(c.name()), hash_(c.hash()) {
+BodyStorage::BodyStorage(const Controller& c) : id_(c.id().value), name_(c.name()), hash_(c.hash()) {
   const auto& alpha = c.alphabet();
   action_names_ = alpha.names();
   actions_.resize(alpha.size());
@@ -31,15 +29,16 @@ BodyStorage::BodyStorage(const Controller& c)
                    actions_.data(), false};
   body_.num_states = static_cast<std::uint32_t>(lts.num_states());
   body_.initial_state = lts.initial();
-  body_.transitions = {static_cast<std::uint32_t>(transitions_.size()),
-                       static_cast<std::uint32_t>(transitions_.size()), transitions_.data(), false};
+  body_.transitions = {static_cast<std::uint32_t>(transitions_.size()), static_cast<std::uint32_t>(transitions_.size()),
+                       transitions_.data(), false};
   body_.bindings = {static_cast<std::uint32_t>(bindings_.size()), static_cast<std::uint32_t>(bindings_.size()),
                     bindings_.data(), false};
 }
 
 BodyStorage::BodyStorage(RawBody raw) : id_(std::move(raw.id)), name_(std::move(raw.name)), hash_(std::move(raw.hash)) {
   for (auto& [n, c] : raw.actions) action_names_.push_back(n);
-  for (std::size_t i = 0; i < raw.actions.size(); ++i) actions_.push_back({wire_str(action_names_[i]), raw.actions[i].second});
+  for (std::size_t i = 0; i < raw.actions.size(); ++i)
+    actions_.push_back({wire_str(action_names_[i]), raw.actions[i].second});
   transitions_ = std::move(raw.transitions);
   body_.controller_id = wire_str(id_);
   body_.name = wire_str(name_);
@@ -48,8 +47,8 @@ BodyStorage::BodyStorage(RawBody raw) : id_(std::move(raw.id)), name_(std::move(
                    actions_.data(), false};
   body_.num_states = raw.num_states;
   body_.initial_state = raw.initial_state;
-  body_.transitions = {static_cast<std::uint32_t>(transitions_.size()),
-                       static_cast<std::uint32_t>(transitions_.size()), transitions_.data(), false};
+  body_.transitions = {static_cast<std::uint32_t>(transitions_.size()), static_cast<std::uint32_t>(transitions_.size()),
+                       transitions_.data(), false};
   body_.bindings = {0, 0, nullptr, false};
 }
 
@@ -60,11 +59,13 @@ Result<RawBody> raw_body_from_json(std::string_view text) {
     r.id = j.at("id").get<std::string>();
     r.name = j.at("name").get<std::string>();
     r.hash = j.at("hash").get<std::string>();
-    for (const auto& a : j.at("actions")) r.actions.emplace_back(a.at("name").get<std::string>(), a.at("controllable").get<bool>());
+    for (const auto& a : j.at("actions"))
+      r.actions.emplace_back(a.at("name").get<std::string>(), a.at("controllable").get<bool>());
     r.num_states = j.at("states").get<std::uint32_t>();
     r.initial_state = j.at("initial").get<std::uint32_t>();
     for (const auto& t : j.at("transitions"))
-      r.transitions.push_back({t.at(0).get<std::uint32_t>(), t.at(1).get<std::uint32_t>(), t.at(2).get<std::uint32_t>()});
+      r.transitions.push_back(
+          {t.at(0).get<std::uint32_t>(), t.at(1).get<std::uint32_t>(), t.at(2).get<std::uint32_t>()});
     return r;
   } catch (const std::exception& e) {
     return Failure{std::string("cannot read controller document: ") + e.what()};
@@ -230,8 +231,8 @@ OutgoingModulePackage::OutgoingModulePackage(ModuleContent m, std::string vehicl
   msg_.sequence_number = sequence_number;
   msg_.kind = wire_str(content_.kind);
   msg_.parameters_json = wire_str(content_.parameters_json);
-  msg_.payload = {static_cast<std::uint32_t>(content_.payload.size()), static_cast<std::uint32_t>(content_.payload.size()),
-                  content_.payload.data(), false};
+  msg_.payload = {static_cast<std::uint32_t>(content_.payload.size()),
+                  static_cast<std::uint32_t>(content_.payload.size()), content_.payload.data(), false};
 }
 
 Result<ReceivedModulePackage> from_wire(const ama_wire_ModulePackage& m) {
@@ -432,7 +433,8 @@ Result<VehicleStatus> from_wire(const ama_wire_OnboardStatus& m) {
   if (!phase) return Failure{"status with unknown update phase " + std::to_string(as_int(m.update_phase))};
   v.update_phase = *phase;
   if (m.bound_modules._buffer)
-    for (std::uint32_t i = 0; i < m.bound_modules._length; ++i) v.bound_modules.push_back(from_wire_str(m.bound_modules._buffer[i]));
+    for (std::uint32_t i = 0; i < m.bound_modules._length; ++i)
+      v.bound_modules.push_back(from_wire_str(m.bound_modules._buffer[i]));
   v.last_error = from_wire_str(m.last_error);
   v.last_sequence = m.last_sequence;
   return v;

@@ -1,8 +1,7 @@
-#include "ama/wire/signing.hpp"
-
 #include <string_view>
 
 #include "ama/common/sha256.hpp"
+#include "ama/wire/signing.hpp"
 
 namespace ama::wire {
 namespace {

@@ -1,8 +1,9 @@
+#include "ama/common/controller_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "ama/common/controller_file.hpp"
 #include "test_controllers.hpp"
 
 namespace ama {

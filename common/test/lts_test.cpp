@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "ama/common/lts.hpp"
+
+#include <gtest/gtest.h>
 
 namespace ama {
 namespace {

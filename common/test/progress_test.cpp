@@ -68,7 +68,8 @@ TEST(Progress, TheMemoryBudgetStopsTheWorkNamingItAndTheOption) {
     FAIL() << "no BudgetExceeded";
   } catch (const BudgetExceeded& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("memory budget of 0 MB exceeded while composing 'SYS' (m.lts:3:1) (4,096 states"), std::string::npos)
+    EXPECT_NE(m.find("memory budget of 0 MB exceeded while composing 'SYS' (m.lts:3:1) (4,096 states"),
+              std::string::npos)
         << m;
     EXPECT_NE(m.find("raise it with --max-memory MB"), std::string::npos) << m;
   }

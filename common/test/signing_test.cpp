@@ -1,10 +1,11 @@
 // Ed25519 keys and the signed fields of packages and commands.
+#include "ama/common/signing.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 
-#include "ama/common/signing.hpp"
 #include "ama/wire/adapter.hpp"
 #include "ama/wire/signing.hpp"
 #include "test_controllers.hpp"

@@ -108,8 +108,9 @@ TEST(WireAdapter, ModulePackageRoundTripAndChecks) {
 
 // Every topic besides the packages: one value type, one conversion each way, the same value back.
 TEST(WireAdapter, StatusEventTelemetryAcksAndCommandsRoundTrip) {
-  VehicleStatus st{"uav1", 12.5, VehicleMode::updating, "Patrol@1", "sha256:ab", 7, "Upd@2",
-                   UpdatePhase::old_stopped, {"camera", "motion"}, "", 99};
+  VehicleStatus st{"uav1", 12.5,    VehicleMode::updating,    "Patrol@1",           "sha256:ab",
+                   7,      "Upd@2", UpdatePhase::old_stopped, {"camera", "motion"}, "",
+                   99};
   const OutgoingStatus out_st(st);
   auto in_st = from_wire(out_st.message());
   ASSERT_TRUE(in_st.ok()) << in_st.reason();

@@ -2,7 +2,7 @@
 # Builds the AMA container images offline from Debian packages (no image registry needed):
 #   localhost/ama-base:bookworm      Debian 12 from `debootstrap --variant=minbase`, imported into podman
 #   localhost/ama-runtime:bookworm   + the runtime packages (deploy/containers/runtime-packages.txt)
-#   localhost/ama-ground:TAG         + ama-ground, its picture plugin (render, watch --png) and the
+#   localhost/ama-ground:TAG         + ama-ground, its picture and station plugins and the
 #                                    mission files
 #   localhost/ama-onboard:TAG        + ama-onboard and its in-process simulator plugin (--sim)
 #   localhost/ama-sim:TAG            + ama-sim (a vehicle link served apart: ama-sim serve)
@@ -101,9 +101,10 @@ fi
 for b in ama-ground ama-onboard ama-sim; do
   [ -x "$bin/$b" ] || { echo "build-images: $bin/$b missing (build it, or pass --bin DIR)" >&2; exit 1; }
 done
-# The plugins each program loads from beside itself: the ground's pictures (render, watch --png),
-# the onboard's in-process simulator (--sim).
-declare -A plugins=([ground]="libama_viewer_plugin.so" [onboard]="libama_sim_vehicle.so" [sim]="")
+# The plugins each program loads from beside itself: the ground's pictures (render, watch --png) and
+# station (the commands that talk to vehicles or sign: deploy, update, upload, command, watch,
+# keygen), the onboard's in-process simulator (--sim).
+declare -A plugins=([ground]="libama_viewer_plugin.so libama_station_plugin.so" [onboard]="libama_sim_vehicle.so" [sim]="")
 for app in "${!plugins[@]}"; do
   for p in ${plugins[$app]}; do
     [ -f "$bin/$p" ] || { echo "build-images: $bin/$p missing (built with ama-$app)" >&2; exit 1; }

@@ -5,21 +5,28 @@
 #include "ama/common/cli.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
-#include "model_cli.hpp"
 #include "ama/lts/operators.hpp"
+#include "model_cli.hpp"
 
 namespace {
 
 const char* kind_name(ama::lts::DefinitionKind k) {
   using K = ama::lts::DefinitionKind;
   switch (k) {
-    case K::process: return "process";
-    case K::composite: return "composite";
-    case K::ltl_property: return "ltl_property";
-    case K::constraint: return "constraint";
-    case K::controller: return "controller";
-    case K::heuristic: return "heuristic";
-    case K::updating_controller: return "updatingController";
+    case K::process:
+      return "process";
+    case K::composite:
+      return "composite";
+    case K::ltl_property:
+      return "ltl_property";
+    case K::constraint:
+      return "constraint";
+    case K::controller:
+      return "controller";
+    case K::heuristic:
+      return "heuristic";
+    case K::updating_controller:
+      return "updatingController";
   }
   return "?";
 }
@@ -147,10 +154,10 @@ const ama::cli::Registration kCheck{ama::cli::Command{
     "  (runs are fair, as in LTSA and MTSA, unless --no-fair-choice)\n"
     "  A COMPOSITE that names `controller`, `heuristic` or `updatingController` definitions\n"
     "  (e.g. ||Sys = (DirectedController || Plant). or ||UPDATE_CONTROLLER = UpdCont.) has them\n"
-    "  synthesised and verified first; an unrealizable one is reported instead of a verdict.\n"
-    + std::string(ama::cli::kModelUsage) +
-    "Exit status: 0 when the model compiles (and the assert holds), 1 on model errors or a violated\n"
-    "assert, 2 on usage errors.",
+    "  synthesised and verified first; an unrealizable one is reported instead of a verdict.\n" +
+        std::string(ama::cli::kModelUsage) +
+        "Exit status: 0 when the model compiles (and the assert holds), 1 on model errors or a violated\n"
+        "assert, 2 on usage errors.",
     run_check}};
 
 }  // namespace

@@ -26,8 +26,8 @@ int run_command(const std::vector<std::string>& argv) {
   const auto out = station.command(*kind, vehicle, std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)),
                                    args.value_or("--argument", ""));
   if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
-  std::cout << "accepted " << args.positionals()[0] << " by " << vehicle << (out.reason.empty() ? "" : ": " + out.reason)
-            << "\n";
+  std::cout << "accepted " << args.positionals()[0] << " by " << vehicle
+            << (out.reason.empty() ? "" : ": " + out.reason) << "\n";
   return 0;
 }
 

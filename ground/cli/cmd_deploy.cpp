@@ -5,23 +5,23 @@
 
 #include "ama/common/cli.hpp"
 #include "ama/lts/model.hpp"
-#include "model_cli.hpp"
 #include "ama/station/controller_cache.hpp"
 #include "ama/station/modules_file.hpp"
-#include "ama/station/zero_time.hpp"
 #include "ama/station/station.hpp"
+#include "ama/station/zero_time.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "domain.hpp"
-#include "station_cli.hpp"
+#include "model_cli.hpp"
 #include "refused.hpp"
+#include "station_cli.hpp"
 #include "station_plugin.hpp"
 
 namespace {
 
 int run_deploy(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      ama::cli::with_model_options(
-                          ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
+                      ama::cli::with_model_options(ama::with_station_options(
+                          {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
                       ama::cli::with_model_flags({"--strict", "--replace"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];

@@ -2,10 +2,10 @@
 // vehicle's flight record (written by ama-onboard at exit), after the fact.
 #include <iostream>
 
-#include "ama/common/vehicle_messages.hpp"
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
+#include "ama/common/vehicle_messages.hpp"
 #include "ama/viewer/plugin.hpp"
 #include "plot_setup.hpp"
 
@@ -56,7 +56,8 @@ nlohmann::json lines_to_document(const std::string& text, const std::string& fil
   while (at < text.size()) {
     const auto end = text.find('\n', at);
     if (end == std::string::npos) {
-      std::cerr << file << ":" << line + 1 << ": note: last line cut short (the run ended while writing it); left out\n";
+      std::cerr << file << ":" << line + 1
+                << ": note: last line cut short (the run ended while writing it); left out\n";
       break;
     }
     const std::string l = text.substr(at, end - at);
@@ -105,7 +106,8 @@ int run_render(const std::vector<std::string>& argv) {
   try {
     const auto first = nlohmann::json::parse(text.value().substr(0, text.value().find('\n')), nullptr, false, false);
     const bool lines = first.is_object() && first.contains("record") && text.value().find('\n') != std::string::npos;
-    const nlohmann::json doc = lines ? lines_to_document(text.value(), record_file) : ama::json_input::parse(text.value());
+    const nlohmann::json doc =
+        lines ? lines_to_document(text.value(), record_file) : ama::json_input::parse(text.value());
     const JsonAt root(doc);
     root.keys({"vehicle", "log", "trajectory"});
     const std::string vehicle = root.at("vehicle").string();
@@ -120,7 +122,8 @@ int run_render(const std::vector<std::string>& argv) {
       const std::string kind = e.at("kind").string();
       const std::string label = e.at("label").string();
       if (kind == "hot_swap") segment = PathSegment::update;
-      if (kind == "phase" && ama::update_phase_from_string(label) == ama::UpdatePhase::new_started) segment = PathSegment::new_mission;
+      if (kind == "phase" && ama::update_phase_from_string(label) == ama::UpdatePhase::new_started)
+        segment = PathSegment::new_mission;
       if (kind == "fallback") segment = PathSegment::fallback;
       if (kind == "deployed") segment = PathSegment::old_mission;
       std::string mark = phase_mark(kind, label);

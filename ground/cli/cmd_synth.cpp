@@ -10,10 +10,10 @@
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/lts/model.hpp"
-#include "model_cli.hpp"
 #include "ama/station/modules_file.hpp"
 #include "ama/station/zero_time.hpp"
 #include "ama/synthesis/model_spec.hpp"
+#include "model_cli.hpp"
 #include "update_cli.hpp"
 
 namespace {
@@ -31,7 +31,8 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 int run_synth(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules"}),
+  ama::cli::Args args(argv,
+                      ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules"}),
                       ama::cli::with_model_flags({"--json", "--no-verify", "--strict"}));
   const bool strict = args.flag("--strict");
   std::optional<ama::station::ModulesFile> modules;
@@ -107,8 +108,8 @@ int run_synth(const std::vector<std::string>& argv) {
     j["reason"] = o.reason();
     if (o.verification) {
       j["verified"] = o.verification->ok();
-    j["checked"] = o.verification->checked;
-    j["verified_states"] = o.verification->product_states;
+      j["checked"] = o.verification->checked;
+      j["verified_states"] = o.verification->product_states;
       if (!o.verification->ok()) {
         j["verification_failure"] =
             std::string(ama::synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;
@@ -187,10 +188,10 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  written). --modules decides by the bindings: actions bound to no module or only to iterator /\n"
     "  region_sensor modules take no time; without it, by those actions' names (docs/synthesis.md).\n"
     "  An updatingController whose oldController is another one is an update of that update: the\n"
-    "  chain is synthesised from the model and f is over the earlier update's C' (docs/dcu.md).\n"
-    + std::string(ama::cli::kModelUsage) +
-    "  Exit status: 0 on definite answers, 1 on model errors, a failed verification or (--strict) a\n"
-    "  zero-time loop.",
+    "  chain is synthesised from the model and f is over the earlier update's C' (docs/dcu.md).\n" +
+        std::string(ama::cli::kModelUsage) +
+        "  Exit status: 0 on definite answers, 1 on model errors, a failed verification or (--strict) a\n"
+        "  zero-time loop.",
     run_synth}};
 
 }  // namespace

@@ -7,14 +7,14 @@
 #include "ama/common/cli.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
-#include "model_cli.hpp"
 #include "ama/station/controller_cache.hpp"
 #include "ama/station/modules_file.hpp"
-#include "ama/station/zero_time.hpp"
 #include "ama/station/station.hpp"
+#include "ama/station/zero_time.hpp"
 #include "domain.hpp"
-#include "station_cli.hpp"
+#include "model_cli.hpp"
 #include "refused.hpp"
+#include "station_cli.hpp"
 #include "station_plugin.hpp"
 
 namespace {
@@ -33,8 +33,8 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
 
 int run_update(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      ama::cli::with_model_options(
-                          ama::with_station_options({"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
+                      ama::cli::with_model_options(ama::with_station_options(
+                          {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
                       ama::cli::with_model_flags({"--strict"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
@@ -64,8 +64,8 @@ int run_update(const std::vector<std::string>& argv) {
     std::cout << "vehicle " << vehicle << " runs no controller; deploy one first\n";
     return 3;
   }
-  std::cerr << vehicle << " runs " << status->controller_id << " (" << ama::to_string(status->mode)
-            << ", state " << status->controller_state << ")\n";
+  std::cerr << vehicle << " runs " << status->controller_id << " (" << ama::to_string(status->mode) << ", state "
+            << status->controller_state << ")\n";
   auto running = cache.load(status->controller_id, status->controller_hash);
   if (!running) {
     std::cerr << "ama-ground update: " << running.reason() << "\n";
@@ -114,7 +114,8 @@ int run_update(const std::vector<std::string>& argv) {
     // modules file, or without one those the running controller takes unbound (accepted when it
     // was deployed).
     ama::station::ModulesFile logical;
-    if (modules) logical = *modules;
+    if (modules)
+      logical = *modules;
     else
       logical.logical = ama::station::unperformed_actions(running.value(), ama::station::ModulesFile{});
     const auto missing = ama::station::unperformed_actions(u.update_controller, logical);

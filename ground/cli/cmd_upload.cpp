@@ -6,14 +6,15 @@
 #include "ama/common/controller_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
-#include "station_cli.hpp"
 #include "refused.hpp"
+#include "station_cli.hpp"
 #include "station_plugin.hpp"
 
 namespace {
 
 int run_upload(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, ama::with_station_options({"--vehicle", "--timeout", "--domain"}), {"--unchecked", "--unsigned"});
+  ama::cli::Args args(argv, ama::with_station_options({"--vehicle", "--timeout", "--domain"}),
+                      {"--unchecked", "--unsigned"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one controller FILE");
   const std::string file = args.positionals()[0];
   const std::string vehicle = args.required("--vehicle");

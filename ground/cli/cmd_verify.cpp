@@ -5,10 +5,10 @@
 #include "ama/common/cli.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/lts/model.hpp"
-#include "model_cli.hpp"
 #include "ama/synthesis/model_spec.hpp"
 #include "ama/synthesis/verify.hpp"
 #include "ama/verify/model_loop.hpp"
+#include "model_cli.hpp"
 #include "update_cli.hpp"
 
 namespace {
@@ -21,7 +21,8 @@ void print_actions(const char* title, const std::vector<std::string>& v) {
 }
 
 int run_verify(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv, ama::cli::with_model_options({"--controller", "--old-controller"}), ama::cli::with_model_flags({}));
+  ama::cli::Args args(argv, ama::cli::with_model_options({"--controller", "--old-controller"}),
+                      ama::cli::with_model_flags({}));
   if (args.positionals().size() != 2) throw ama::cli::UsageError("expected MODEL and CONTROLLER_FILE");
   const std::string name = args.required("--controller");
   auto model = ama::cli::compile_model(args, args.positionals()[0]);
@@ -58,21 +59,21 @@ int run_verify(const std::vector<std::string>& argv) {
   }
   std::cout << "failed: " << ama::synthesis::to_string(report.failed) << ": " << report.message << "\n";
   print_actions("trace", report.trace);
-  if (report.failed == ama::synthesis::VerifyCheck::kFairCycle) print_actions("cycle", report.cycle);
+  if (report.failed == ama::synthesis::VerifyCheck::fair_cycle) print_actions("cycle", report.cycle);
   return 1;
 }
 
-const ama::cli::Registration kVerify{ama::cli::Command{
-    "verify", "check a controller file against a model's controller definition",
-    "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
-    "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
-    "  Composes the controller with the environment of NAME's definition and checks: no ERROR,\n"
-    "  no deadlock, no blocked uncontrollable action, every cycle that meets all assumptions meets\n"
-    "  all guarantees. For an `updatingController` NAME, CONTROLLER_FILE is an update file: C_u is\n"
-    "  rebuilt from the old controller, f and C' and checked from every hot-swap point.\n"
-    + std::string(ama::cli::kModelUsage) +
-    "  Exit status: 0 when every check holds, 1 naming the failed check with a\n"
-    "  counterexample, 2 when the model or the file cannot be read.",
-    run_verify}};
+const ama::cli::Registration kVerify{
+    ama::cli::Command{"verify", "check a controller file against a model's controller definition",
+                      "verify MODEL --controller NAME CONTROLLER_FILE [--old-controller DEPLOYED.json]\n"
+                      "                         [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
+                      "  Composes the controller with the environment of NAME's definition and checks: no ERROR,\n"
+                      "  no deadlock, no blocked uncontrollable action, every cycle that meets all assumptions meets\n"
+                      "  all guarantees. For an `updatingController` NAME, CONTROLLER_FILE is an update file: C_u is\n"
+                      "  rebuilt from the old controller, f and C' and checked from every hot-swap point.\n" +
+                          std::string(ama::cli::kModelUsage) +
+                          "  Exit status: 0 when every check holds, 1 naming the failed check with a\n"
+                          "  counterexample, 2 when the model or the file cannot be read.",
+                      run_verify}};
 
 }  // namespace

@@ -73,10 +73,9 @@ int run_watch(const std::vector<std::string>& argv) {
                          last->last_error != s.last_error || last->update_id != s.update_id;
     if (changed) {
       std::printf("%9.2f status   %s controller %s state %u update %s phase %s modules [%s]%s%s\n", s.time,
-                  ama::to_string(s.mode), s.controller_id.empty() ? "-" : s.controller_id.c_str(),
-                  s.controller_state, s.update_id.empty() ? "-" : s.update_id.c_str(),
-                  ama::to_string(s.update_phase), join(s.bound_modules).c_str(),
-                  s.last_error.empty() ? "" : " error: ", s.last_error.c_str());
+                  ama::to_string(s.mode), s.controller_id.empty() ? "-" : s.controller_id.c_str(), s.controller_state,
+                  s.update_id.empty() ? "-" : s.update_id.c_str(), ama::to_string(s.update_phase),
+                  join(s.bound_modules).c_str(), s.last_error.empty() ? "" : " error: ", s.last_error.c_str());
       std::fflush(stdout);
     }
     last = s;

@@ -4,7 +4,6 @@
 #include <cstddef>
 #include <iostream>
 #include <string>
-
 #include <vector>
 
 #include "ama/common/cli.hpp"

@@ -32,7 +32,8 @@ std::vector<std::uint32_t> cell_list(const std::string& option, const std::strin
 
 std::string mark_base(const std::string& action) { return action.substr(0, action.find_first_of("[.")); }
 
-Result<std::set<std::string>> setup_plot(const Args& args, const std::string& modules_file, viewer::TrajectoryPlot& plot) {
+Result<std::set<std::string>> setup_plot(const Args& args, const std::string& modules_file,
+                                         viewer::TrajectoryPlot& plot) {
   if (auto plugin = viewer::load_plugin(); !plugin) return Failure{plugin.reason()};
   auto f = station::read_modules_file(modules_file);
   if (!f) return Failure{f.reason()};

@@ -18,7 +18,7 @@ inline const std::vector<std::string> kPlotOptions{"--modules", "--no-fly-old", 
 /// no-fly cells from --no-fly-old / --no-fly-new (comma-separated cell numbers; UsageError when
 /// malformed) and returns the base names of --marks (default grab,release,red_found).
 [[nodiscard]] Result<std::set<std::string>> setup_plot(const Args& args, const std::string& modules_file,
-                                                      viewer::TrajectoryPlot& plot);
+                                                       viewer::TrajectoryPlot& plot);
 
 /// "grab" for "grab[2]" or "grab.1": the name --marks lists.
 [[nodiscard]] std::string mark_base(const std::string& action);

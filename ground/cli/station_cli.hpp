@@ -32,8 +32,9 @@ inline std::shared_ptr<const signing::PrivateKey> cli_signing_key(const cli::Arg
   if (file.empty())
     if (const char* env = std::getenv("AMA_SIGNING_KEY")) file = env;
   if (file.empty())
-    throw SigningKeyError("no signing key: give --signing-key KEY.pem or set AMA_SIGNING_KEY (make one with "
-                          "`ama-ground keygen KEY.pem` or deploy/security/make-pki.sh)");
+    throw SigningKeyError(
+        "no signing key: give --signing-key KEY.pem or set AMA_SIGNING_KEY (make one with "
+        "`ama-ground keygen KEY.pem` or deploy/security/make-pki.sh)");
   auto key = signing::PrivateKey::load(file);
   if (!key) throw SigningKeyError("signing key: " + key.reason());
   return std::make_shared<const signing::PrivateKey>(std::move(key).value());

@@ -34,8 +34,9 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-int synth_update(lts::CompiledModel& model, const std::string& name, const std::optional<std::string>& old_controller_file,
-                 const std::optional<std::string>& out, bool json, nlohmann::json& j) {
+int synth_update(lts::CompiledModel& model, const std::string& name,
+                 const std::optional<std::string>& old_controller_file, const std::optional<std::string>& out,
+                 bool json, nlohmann::json& j) {
   auto deployed = read_deployed(old_controller_file);
   if (!deployed) {
     std::cerr << "error: " << deployed.reason() << "\n";
@@ -80,7 +81,8 @@ int synth_update(lts::CompiledModel& model, const std::string& name, const std::
     j["checked"] = o.verification->checked;
     j["verified_states"] = o.verification->product_states;
     if (!o.verification->ok()) {
-      j["verification_failure"] = std::string(synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;
+      j["verification_failure"] =
+          std::string(synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;
       status = 1;
     }
   }
@@ -126,8 +128,8 @@ int synth_update(lts::CompiledModel& model, const std::string& name, const std::
         std::cout << "  verified: all checks hold from every hot-swap point (" << o.verification->product_states
                   << " states of C_u || update environment)\n";
       else
-        std::cout << "  verification FAILED: " << j["verification_failure"].get<std::string>() << "\n    trace: "
-                  << join(o.verification->trace) << "\n";
+        std::cout << "  verification FAILED: " << j["verification_failure"].get<std::string>()
+                  << "\n    trace: " << join(o.verification->trace) << "\n";
     }
   }
   return status;

@@ -170,7 +170,8 @@ std::optional<std::string> OnboardCore::flying() const {
   if (r.deployed && !r.finished && !r.fallback)
     return vehicle + " is flying " + runtime_->enactor()->controller().id().value + " (state " +
            std::to_string(r.state) + ")";
-  if (r.deployed && !r.finished) return vehicle + " is airborne under the fallback (" + to_string(r.fallback->reason) + ")";
+  if (r.deployed && !r.finished)
+    return vehicle + " is airborne under the fallback (" + to_string(r.fallback->reason) + ")";
   return vehicle + " is airborne";
 }
 
@@ -408,7 +409,8 @@ Reply OnboardCore::command(OperatorCommand command, const std::string& argument)
     case OperatorCommand::start: {
       if (st.deployed && !st.finished && !st.fallback) return Reply::refused("a controller is already running");
       if (!stored_) return Reply::refused("no stored controller to start");
-      if (auto f = flying()) return Reply::refused(*f + "; START starts the stored controller on the ground (land first)");
+      if (auto f = flying())
+        return Reply::refused(*f + "; START starts the stored controller on the ground (land first)");
       pending_replace_.reset();
       return start_controller(*stored_, true);
     }

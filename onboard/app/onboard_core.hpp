@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "ama/common/controller.hpp"
+#include "ama/common/vehicle_messages.hpp"
 #include "ama/onboard/controller_store.hpp"
 #include "ama/onboard/onboard_runtime.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
-#include "ama/common/vehicle_messages.hpp"
 
 namespace ama::onboard {
 
@@ -31,8 +31,6 @@ struct Reply {
   static Reply ok(std::string detail = {}) { return {true, {}, std::move(detail), 0, 0}; }
   static Reply refused(std::string reason) { return {false, std::move(reason), {}, 0, 0}; }
 };
-
-
 
 struct CoreStatus {
   double time = 0.0;  ///< [s] vehicle time

@@ -2,14 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <deque>
+#include <iostream>
 #include <mutex>
 #include <thread>
 
 #include "ama/common/controller_file.hpp"
-#include "ama/vehicle/dds_vehicle_link.hpp"
 #include "ama/sim/simulated_vehicle.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
 #include "ama/wire/adapter.hpp"
 #include "ama/wire/topics.hpp"
 #include "flight_record.hpp"
@@ -87,9 +87,7 @@ std::filesystem::path prepared_state_dir(const OnboardOptions& o) {
 }  // namespace
 
 OnboardNode::OnboardNode(OnboardOptions options)
-    : options_(std::move(options)),
-      guard_(prepared_state_dir(options_)),
-      start_time_(now_s()) {
+    : options_(std::move(options)), guard_(prepared_state_dir(options_)), start_time_(now_s()) {
   if (!wire::valid_vehicle_id(options_.vehicle_id))
     throw std::runtime_error("vehicle id '" + options_.vehicle_id + "': use 1 to 64 of A-Z a-z 0-9 _ -");
   if (guard_.trusted().size() == 0)
@@ -129,8 +127,8 @@ OnboardNode::OnboardNode(OnboardOptions options)
     log("resumed with stored controller " + core_->stored_controller()->id().value +
         (core_->stored_update() ? " and stored update " + core_->stored_update()->update_id +
                                       " (not flying; deploy, or START to resume the update)"
-         : vehicle_             ? std::string(" (not flying; deploy or START)")
-                                : std::string(" (no vehicle attached)")));
+         : vehicle_ ? std::string(" (not flying; deploy or START)")
+                    : std::string(" (no vehicle attached)")));
   }
   dds_ = std::make_unique<Dds>(options_.domain, options_.vehicle_id);
 }
@@ -303,11 +301,10 @@ void OnboardNode::handle_command(const ama_wire_Command& m) {
 
 void OnboardNode::send_command_ack(std::uint64_t id, const Reply& reply) {
   const wire::OutgoingCommandAck out(CommandAnswer{options_.vehicle_id, id,
-                                                  reply.accepted ? AckResult::accepted : AckResult::rejected,
-                                                  reply.accepted ? reply.detail : reply.reason});
+                                                   reply.accepted ? AckResult::accepted : AckResult::rejected,
+                                                   reply.accepted ? reply.detail : reply.reason});
   dds_->command_ack_writer.write(out.message());
 }
-
 
 void OnboardNode::refuse(const ama_wire_ControllerPackage& m, const std::string& reason) {
   send_ack(m.sequence_number, answerable(m.controller.controller_id), answerable(m.controller.hash),

@@ -6,16 +6,16 @@
 /// keeps flying when the ground is gone.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
-#include <functional>
-#include <mutex>
-#include <atomic>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,12 +35,12 @@ struct OnboardOptions {
   std::filesystem::path state_dir;
   std::uint32_t domain = 0;
   VehicleLinkKind link = VehicleLinkKind::none;
-  std::string world_file;                     ///< --sim: world JSON (empty: the default world)
-  std::uint64_t seed = 1;                     ///< --sim: simulation seed
-  std::optional<std::array<double, 2>> home;  ///< --sim: launch point, ENU [m] (default: the world's)
-  double rate = 1.0;                          ///< --sim: times real time; 0 = as fast as possible
-  bool camera = true;                         ///< --sim: render the gimbal camera (--no-camera: off)
-  std::uint32_t vehicle_domain = 0;           ///< --vehicle-link dds: the vehicle's DDS domain
+  std::string world_file;                         ///< --sim: world JSON (empty: the default world)
+  std::uint64_t seed = 1;                         ///< --sim: simulation seed
+  std::optional<std::array<double, 2>> home;      ///< --sim: launch point, ENU [m] (default: the world's)
+  double rate = 1.0;                              ///< --sim: times real time; 0 = as fast as possible
+  bool camera = true;                             ///< --sim: render the gimbal camera (--no-camera: off)
+  std::uint32_t vehicle_domain = 0;               ///< --vehicle-link dds: the vehicle's DDS domain
   std::vector<std::filesystem::path> trust_keys;  ///< ground public keys to add to STATE/trusted_keys
   bool resume = false;  ///< fly the stored mission at start (a restart after a crash; --resume)
 };
@@ -97,7 +97,7 @@ class OnboardNode {
   void log(const std::string& line) const;
 
   OnboardOptions options_;
-  PackageGuard guard_;        // shared by the intake thread and the loop, under guard_mutex_
+  PackageGuard guard_;  // shared by the intake thread and the loop, under guard_mutex_
   std::mutex guard_mutex_;
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;

@@ -20,9 +20,12 @@ PackageGuard::PackageGuard(std::filesystem::path state_dir, RateLimit limit)
     try {
       std::size_t used = 0;
       last_ = std::stoull(text.value(), &used);
-      if (text.value().find_first_not_of(" \n", used) != std::string::npos) throw std::invalid_argument("trailing text");
+      if (text.value().find_first_not_of(" \n", used) != std::string::npos)
+        throw std::invalid_argument("trailing text");
     } catch (const std::exception&) {
-      throw std::runtime_error(file.string() + ": not a sequence number; refusing to start (a lost counter would let old packages be replayed)");
+      throw std::runtime_error(
+          file.string() +
+          ": not a sequence number; refusing to start (a lost counter would let old packages be replayed)");
     }
   }
 }
@@ -35,8 +38,7 @@ bool PackageGuard::within_rate(const std::string& publisher, double now) {
   if (b.tokens < 1.0) return false;
   b.tokens -= 1.0;
   // Forget idle participants now and then so that the table stays small.
-  if (buckets_.size() > 1024)
-    std::erase_if(buckets_, [&](const auto& kv) { return now - kv.second.time > 60.0; });
+  if (buckets_.size() > 1024) std::erase_if(buckets_, [&](const auto& kv) { return now - kv.second.time > 60.0; });
   return true;
 }
 

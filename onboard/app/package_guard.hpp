@@ -19,8 +19,8 @@
 namespace ama::onboard {
 
 struct RateLimit {
-  double burst = 32;       ///< messages a participant may send at once
-  double per_second = 8;   ///< sustained messages per second and participant
+  double burst = 32;      ///< messages a participant may send at once
+  double per_second = 8;  ///< sustained messages per second and participant
 };
 
 class PackageGuard {

@@ -1,12 +1,12 @@
-#include "ama/common/controller_file.hpp"
 #include "ama/sim/airframe.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "builtin_airframes.hpp"
+#include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
+#include "builtin_airframes.hpp"
 #include "json_fields.hpp"
 
 namespace ama::sim {
@@ -19,11 +19,11 @@ using detail::read_deg;
 constexpr double kBig = 1e6;
 
 void read_fc(const JsonAt& j, FlightControllerConfig& c) {
-  j.keys({"position_p",      "velocity_p",        "velocity_i",      "velocity_i_limit", "accel_max",
-          "max_tilt_deg",    "climb_speed_max",   "descent_speed_max", "attitude_p_tilt", "attitude_p_yaw",
-          "rate_p_tilt",     "rate_i_tilt",       "rate_p_yaw",      "rate_max_tilt",    "yaw_rate_max_deg_s",
-          "waypoint_speed",  "waypoint_radius",   "reached_speed",   "takeoff_speed",    "land_speed",
-          "land_speed_high", "land_slow_height",  "rtl_altitude",    "yaw_reached_deg",  "battery_low_pct",
+  j.keys({"position_p",           "velocity_p",        "velocity_i",        "velocity_i_limit", "accel_max",
+          "max_tilt_deg",         "climb_speed_max",   "descent_speed_max", "attitude_p_tilt",  "attitude_p_yaw",
+          "rate_p_tilt",          "rate_i_tilt",       "rate_p_yaw",        "rate_max_tilt",    "yaw_rate_max_deg_s",
+          "waypoint_speed",       "waypoint_radius",   "reached_speed",     "takeoff_speed",    "land_speed",
+          "land_speed_high",      "land_slow_height",  "rtl_altitude",      "yaw_reached_deg",  "battery_low_pct",
           "battery_critical_pct", "link_hold_timeout", "link_rtl_timeout"});
   read(j, "position_p", c.position_p, 0.0, kBig);
   read(j, "velocity_p", c.velocity_p, 0.0, kBig);

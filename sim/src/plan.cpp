@@ -1,4 +1,3 @@
-#include "ama/common/controller_file.hpp"
 #include "ama/sim/plan.hpp"
 
 #include <chrono>
@@ -9,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
 #include "json_fields.hpp"
 
@@ -34,14 +34,19 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, c
 /// The fields of each plan command besides "cmd" and "timeout".
 const std::vector<std::pair<std::string, std::vector<std::string>>>& command_fields() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> k{
-      {"arm", {}},          {"disarm", {}},
+      {"arm", {}},
+      {"disarm", {}},
       {"takeoff", {"altitude"}},
       {"goto", {"x", "y", "z", "speed"}},
       {"set_yaw", {"yaw_deg", "rate_deg_s", "turns"}},
-      {"hold", {}},         {"land", {}},
-      {"rtl", {}},          {"gimbal", {"pitch_deg"}},
-      {"grab", {}},         {"release", {}},
-      {"wait", {"seconds"}}, {"set_consumption", {"factor"}},
+      {"hold", {}},
+      {"land", {}},
+      {"rtl", {}},
+      {"gimbal", {"pitch_deg"}},
+      {"grab", {}},
+      {"release", {}},
+      {"wait", {"seconds"}},
+      {"set_consumption", {"factor"}},
       {"set_battery", {"pct"}}};
   return k;
 }

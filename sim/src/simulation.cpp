@@ -155,10 +155,10 @@ struct Simulation::Impl {
       }
       case CommandKind::gripper_grab: {
         if (v.held_payloads.size() >= v.airframe.payload_capacity)
-          return note(NotificationKind::rejected, v.airframe.payload_capacity == 1
-                                                      ? std::string("already holding a payload")
-                                                      : "already holding " + std::to_string(v.held_payloads.size()) +
-                                                            " payloads (the capacity)");
+          return note(NotificationKind::rejected,
+                      v.airframe.payload_capacity == 1
+                          ? std::string("already holding a payload")
+                          : "already holding " + std::to_string(v.held_payloads.size()) + " payloads (the capacity)");
         const double reach = v.airframe.grab_reach;
         // The nearest free payload (of the type asked for) within reach below the body.
         std::optional<std::size_t> best;
@@ -169,8 +169,8 @@ struct Simulation::Impl {
           if (!c.payload.empty() && o.type != c.payload) continue;
           bool held_elsewhere = false;
           for (const auto& other : vehicles)
-            held_elsewhere |= std::find(other->held_payloads.begin(), other->held_payloads.end(), i) !=
-                              other->held_payloads.end();
+            held_elsewhere |=
+                std::find(other->held_payloads.begin(), other->held_payloads.end(), i) != other->held_payloads.end();
           if (held_elsewhere) continue;
           const Eigen::Vector3d d = in.position - (o.position + Eigen::Vector3d(0, 0, o.size.z()));
           if (d.head<2>().norm() <= std::max(0.5, 0.5 * reach) && d.z() >= -0.2 && d.z() <= reach &&
@@ -185,8 +185,9 @@ struct Simulation::Impl {
           note(NotificationKind::accepted, "");
           return note(NotificationKind::completed, "grabbed " + objects[*best].id);
         }
-        return note(NotificationKind::rejected, c.payload.empty() ? std::string("no payload within reach")
-                                                                  : "no payload of type '" + c.payload + "' within reach");
+        return note(NotificationKind::rejected, c.payload.empty()
+                                                    ? std::string("no payload within reach")
+                                                    : "no payload of type '" + c.payload + "' within reach");
       }
       case CommandKind::gripper_release: {
         if (v.held_payloads.empty()) return note(NotificationKind::rejected, "not holding a payload");

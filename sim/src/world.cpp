@@ -1,4 +1,3 @@
-#include "ama/common/controller_file.hpp"
 #include "ama/sim/world.hpp"
 
 #include <algorithm>
@@ -6,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "ama/common/controller_file.hpp"
 #include "ama/common/json_input.hpp"
 #include "ama/vehicle/vehicle_link.hpp"
 #include "json_fields.hpp"
@@ -28,10 +28,14 @@ const std::vector<std::string>& fields_of(ObjectKind k) {
   static const std::vector<std::string> no_fly{"kind", "id", "polygon"};
   static const std::vector<std::string> payload{"kind", "id", "position", "size", "mass", "type", "count"};
   switch (k) {
-    case ObjectKind::red_object: return red;
-    case ObjectKind::obstacle: return obstacle;
-    case ObjectKind::no_fly: return no_fly;
-    case ObjectKind::payload: return payload;
+    case ObjectKind::red_object:
+      return red;
+    case ObjectKind::obstacle:
+      return obstacle;
+    case ObjectKind::no_fly:
+      return no_fly;
+    case ObjectKind::payload:
+      return payload;
   }
   return red;
 }
@@ -70,7 +74,8 @@ void read_object(const JsonAt& o, std::vector<WorldObject>& out) {
   if (obj.type.size() > vehicle::kMaxPayloadTypeLength)
     o.at("type").fail("a payload type has at most " + std::to_string(vehicle::kMaxPayloadTypeLength) + " characters");
   if (auto p = o.find("polygon"))
-    for (const auto& corner : p->elements()) obj.polygon.push_back(detail::vec2(corner, -kMaxCoordinate, kMaxCoordinate));
+    for (const auto& corner : p->elements())
+      obj.polygon.push_back(detail::vec2(corner, -kMaxCoordinate, kMaxCoordinate));
   if (obj.kind == ObjectKind::no_fly && obj.polygon.size() < 3)
     o.fail("no_fly '" + obj.id + "' needs a polygon of at least 3 corners");
   if (obj.kind == ObjectKind::payload && !o.has("size")) obj.size = Eigen::Vector3d(0.3, 0.3, 0.2);

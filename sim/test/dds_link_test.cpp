@@ -5,8 +5,8 @@
 #include <cstring>
 #include <thread>
 
-#include "ama/vehicle/dds_vehicle_link.hpp"
 #include "ama/sim/vehicle_server.hpp"
+#include "ama/vehicle/dds_vehicle_link.hpp"
 #include "ama/vehicle/vehicle_wire.hpp"
 
 namespace ama::sim::test {

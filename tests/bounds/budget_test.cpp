@@ -38,7 +38,8 @@ TEST(BudgetCli, TheStateLimitIsALocatedErrorNamingTheOption) {
   const auto model = write_model("endless", kEndless);
   const auto r = run_ground("check " + model.string() + " --max-states 50000 --quiet", "2>&1");
   EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find(model.string() + ":3:10: error: process 'P' exceeds the limit of 50,000 states (--max-states N raises it)"),
+  EXPECT_NE(r.out.find(model.string() +
+                       ":3:10: error: process 'P' exceeds the limit of 50,000 states (--max-states N raises it)"),
             std::string::npos)
       << r.out;
   const auto game = write_model("endless_game", std::string(kEndless) +
@@ -48,7 +49,8 @@ TEST(BudgetCli, TheStateLimitIsALocatedErrorNamingTheOption) {
                                                     "controller ||C = P~{G}.\n");
   const auto s = run_ground("synth " + game.string() + " --max-states 50000 --quiet", "2>&1");
   EXPECT_EQ(s.status, 1) << s.out;
-  EXPECT_NE(s.out.find(game.string() + ":3:10: error: process 'P' exceeds the limit of 50,000 states"), std::string::npos)
+  EXPECT_NE(s.out.find(game.string() + ":3:10: error: process 'P' exceeds the limit of 50,000 states"),
+            std::string::npos)
       << s.out;
   fs::remove(model);
   fs::remove(game);

@@ -114,8 +114,8 @@ TEST(DeepJson, RenderRefusesADeepFlightRecord) {
   fs::create_directories(dir);
   std::ofstream(dir / "flight.json") << deep_in("events");
   const std::string cmd = std::string(AMA_BINARY_DIR) + "/bin/ama-ground render " + (dir / "flight.json").string() +
-                          " --modules " + AMA_SOURCE_DIR "/tests/system/data/example3_modules.json" + " -o " + (dir / "out.png").string() +
-                          " > " + (dir / "out.txt").string() + " 2>&1";
+                          " --modules " + AMA_SOURCE_DIR "/tests/system/data/example3_modules.json" + " -o " +
+                          (dir / "out.png").string() + " > " + (dir / "out.txt").string() + " 2>&1";
   const int st = std::system(cmd.c_str());
   std::ifstream in(dir / "out.txt");
   const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

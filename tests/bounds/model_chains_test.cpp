@@ -169,16 +169,18 @@ TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
   sets += "set S" + std::to_string(n - 1) + " = {a}\nP = (S0 -> P).\n";
   std::string asserts = "fluent F = <a, b>\n";
   for (int i = 0; i + 1 < n; ++i) asserts += "assert A" + std::to_string(i) + " = A" + std::to_string(i + 1) + "\n";
-  asserts += "assert A" + std::to_string(n - 1) + " = F\nP = (a -> b -> P).\nltl_property Safe = [](A0 || !A0)\n||S = (P || Safe).\n";
+  asserts += "assert A" + std::to_string(n - 1) +
+             " = F\nP = (a -> b -> P).\nltl_property Safe = [](A0 || !A0)\n||S = (P || Safe).\n";
   std::string composites = "P0 = (a -> P0).\n";
   for (int i = 0; i + 1 < n; ++i) composites += "||C" + std::to_string(i) + " = (C" + std::to_string(i + 1) + ").\n";
   composites += "||C" + std::to_string(n - 1) + " = (P0).\n";
   struct Case {
     std::string text, name, what;
   };
-  for (const auto& c : {Case{consts, "P", "nests more than 5000 levels"}, Case{sets, "P", "defined through more than 1000"},
-                        Case{asserts, "S", "defined through more than 1000"},
-                        Case{composites, "C0", "chain of more than 1000 definitions"}}) {
+  for (const auto& c :
+       {Case{consts, "P", "nests more than 5000 levels"}, Case{sets, "P", "defined through more than 1000"},
+        Case{asserts, "S", "defined through more than 1000"},
+        Case{composites, "C0", "chain of more than 1000 definitions"}}) {
     auto m = compile_model_text(c.text, "chain.lts");
     auto l = m.lts(c.name);
     EXPECT_FALSE(m.ok() && l.ok()) << c.what;
@@ -223,15 +225,16 @@ TEST(ModelChains, GroundCheckOnTheFourChains) {
     std::string text;
     const char* expect;
   };
-  for (const auto& c : {Case{"and.lts", and_chain(), "S (composite)"}, Case{"plus.lts", plus_chain(), "P (process)"},
-                        Case{"prefix.lts", prefix_chain(), "30000 states"},
-                        Case{"hide.lts", hiding_chain(), "C (composite)"}}) {
+  for (const auto& c :
+       {Case{"and.lts", and_chain(), "S (composite)"}, Case{"plus.lts", plus_chain(), "P (process)"},
+        Case{"prefix.lts", prefix_chain(), "30000 states"}, Case{"hide.lts", hiding_chain(), "C (composite)"}}) {
     std::ofstream(dir / c.file) << c.text;
     const auto r = run(bin + " check " + (dir / c.file).string());
     EXPECT_EQ(r.status, 0) << c.file << ": " << r.out.substr(0, 400);
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.file << ": " << r.out.substr(0, 400);
   }
-  std::ofstream(dir / "deep.lts") << "const N = " + std::string(50000, '(') + "1" + std::string(50000, ')') + "\nP = (a -> P).\n";
+  std::ofstream(dir / "deep.lts") << "const N = " + std::string(50000, '(') + "1" + std::string(50000, ')') +
+                                         "\nP = (a -> P).\n";
   const auto r = run(bin + " check " + (dir / "deep.lts").string());
   EXPECT_EQ(r.status, 1) << r.out.substr(0, 400);
   EXPECT_NE(r.out.find("deep.lts:1:"), std::string::npos) << r.out.substr(0, 400);

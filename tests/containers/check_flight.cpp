@@ -56,10 +56,14 @@ long cell_at(const Mission& m, const nlohmann::json& pos) {
 enum class InForce { none, old_mission, transition, new_mission };
 const char* name(InForce f) {
   switch (f) {
-    case InForce::none: return "none";
-    case InForce::old_mission: return "old mission";
-    case InForce::transition: return "transition";
-    case InForce::new_mission: return "new mission";
+    case InForce::none:
+      return "none";
+    case InForce::old_mission:
+      return "old mission";
+    case InForce::transition:
+      return "transition";
+    case InForce::new_mission:
+      return "new mission";
   }
   return "?";
 }

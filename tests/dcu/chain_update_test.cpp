@@ -109,7 +109,8 @@ TEST(ChainedUpdate, SecondUpdateIsOverTheRunningUpdateControllersStates) {
   EXPECT_LE(done.size() + o.not_swappable_states, running.lts().num_states() + 0u);
   // The verifier read the old goals from this update's hot swap on.
   bool old_safety_checked = false;
-  for (const auto& line : o.verification->checked) old_safety_checked = old_safety_checked || line.find("(1) old safety NewSpec_NoFly_0") != std::string::npos;
+  for (const auto& line : o.verification->checked)
+    old_safety_checked = old_safety_checked || line.find("(1) old safety NewSpec_NoFly_0") != std::string::npos;
   EXPECT_TRUE(old_safety_checked);
   // From every state of the running C' once Update1 completed: NewSpec (no 0) until stopOldSpec,
   // not 2 in the transition, not 3 from startNewSpec, and 0 and 1 visited.

@@ -15,7 +15,7 @@ const std::string kGround = AMA_BINARY_DIR "/bin/ama-ground";
 const std::string kModel = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillance.lts";
 
 class CliUpdate : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("ama_cli_update_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
@@ -59,8 +59,8 @@ TEST_F(CliUpdate, UnrealizableReportedAsADefiniteAnswer) {
 TEST_F(CliUpdate, RefusesAnOldControllerThatDoesNotFit) {
   const auto wrong = (dir_ / "new.json").string();
   ASSERT_EQ(ground({"synth", kModel, "--controller", "NewController", "-o", wrong}).first, 0);
-  auto [rc, out] = ground({"synth", kModel, "--controller", "UpdBottom", "--old-controller", wrong, "-o",
-                           (dir_ / "x.json").string()});
+  auto [rc, out] = ground(
+      {"synth", kModel, "--controller", "UpdBottom", "--old-controller", wrong, "-o", (dir_ / "x.json").string()});
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("does not match"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir_ / "x.json"));

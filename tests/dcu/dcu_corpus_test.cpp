@@ -33,7 +33,8 @@ TEST_P(TseCaseStudy, OldNewAndUpdateControllersSynthesiseAndVerify) {
     ASSERT_TRUE(r.ok()) << c.name << ": " << r.reason();
     EXPECT_TRUE(r.value().realizable) << c.name << ": " << r.value().reason();
     ASSERT_TRUE(r.value().verification.has_value());
-    EXPECT_TRUE(ama::synthesis::verified(r.value().verification)) << c.name << ": " << ama::synthesis::describe(r.value().verification);
+    EXPECT_TRUE(ama::synthesis::verified(r.value().verification))
+        << c.name << ": " << ama::synthesis::describe(r.value().verification);
   }
   for (const auto& u : model.updating_controllers()) {
     auto r = synthesise_update_in_model(model, u.name);
@@ -70,13 +71,12 @@ TEST_P(TseCaseStudy, OldNewAndUpdateControllersSynthesiseAndVerify) {
   std::cout << GetParam().filename().string() << ": " << checked << " test formulas checked\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, TseCaseStudy, ::testing::ValuesIn(case_studies()),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param.stem().string();
-                           for (auto& ch : n)
-                             if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Corpus, TseCaseStudy, ::testing::ValuesIn(case_studies()), [](const auto& param_info) {
+  std::string n = param_info.param.stem().string();
+  for (auto& ch : n)
+    if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+});
 
 }  // namespace
 }  // namespace ama::dcu

@@ -105,10 +105,9 @@ Controller mutate(const Controller& c, std::size_t which, bool redirect) {
 }
 
 TEST(HotSwapKnowledge, MutatedUpdatesAreCaughtWithATrace) {
-  const std::vector<std::pair<std::string, std::string>> cases{
-      {kModels + "example3_surveillance.lts", "UpdBottom"},
-      {kModels + "example1_delivery.lts", "Upd"},
-      {kModels + "untracked_fluent.lts", "Upd"}};
+  const std::vector<std::pair<std::string, std::string>> cases{{kModels + "example3_surveillance.lts", "UpdBottom"},
+                                                               {kModels + "example1_delivery.lts", "Upd"},
+                                                               {kModels + "untracked_fluent.lts", "Upd"}};
   for (const auto& [file, name] : cases) {
     auto model = lts::compile_model_file(file);
     ASSERT_TRUE(model.ok()) << file;
@@ -160,11 +159,13 @@ TEST(HotSwapKnowledge, SynthesisAndVerificationAgreeOnEveryUpdate) {
       }
       ++realizable;
       ASSERT_TRUE(o.verification.has_value()) << file.filename() << " " << u.name;
-      EXPECT_TRUE(ama::synthesis::verified(o.verification)) << file.filename() << " " << u.name << ": " << ama::synthesis::describe(o.verification);
+      EXPECT_TRUE(ama::synthesis::verified(o.verification))
+          << file.filename() << " " << u.name << ": " << ama::synthesis::describe(o.verification);
       auto problem = update_problem_from_model(model, u.name);
       ASSERT_TRUE(problem.ok()) << problem.reason();
       const auto again = verify_update(problem.value().problem, *o.update);
-      EXPECT_EQ(again.ok(), ama::synthesis::verified(o.verification)) << file.filename() << " " << u.name << ": " << again.message;
+      EXPECT_EQ(again.ok(), ama::synthesis::verified(o.verification))
+          << file.filename() << " " << u.name << ": " << again.message;
     }
   }
   EXPECT_GE(checked, 20u);

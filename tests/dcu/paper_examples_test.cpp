@@ -136,7 +136,8 @@ TEST(PaperExample3, VerifierAcceptsTheUpdateAndCatchesATamperedStateMap) {
   auto solved = solve_update(problem.value().problem);
   ASSERT_TRUE(solved.ok() && solved.value().realizable);
   const ControllerUpdate good = *solved.value().update;
-  EXPECT_TRUE(verify_update(problem.value().problem, good).ok()) << verify_update(problem.value().problem, good).message;
+  EXPECT_TRUE(verify_update(problem.value().problem, good).ok())
+      << verify_update(problem.value().problem, good).message;
   // Map some old state where another one goes: the verifier must notice that this breaks a requirement.
   bool any_failure = false;
   for (StateId c = 0; c < good.state_map.size() && !any_failure; ++c) {
@@ -189,7 +190,8 @@ TEST(PaperExample2, ReconfigureOnlyInASharedCellThenTheNewModuleDelivers) {
     // Afterwards: only new cells, and p4 delivered again and again from D (9) to 6.
     const std::vector<std::string> after(reconf, t.end());
     for (const auto& a : after)
-      for (const char* old_only : {"arrived[0]", "arrived[1]", "arrived[3]", "arrived[4]"}) EXPECT_NE(a, old_only) << "from " << c;
+      for (const char* old_only : {"arrived[0]", "arrived[1]", "arrived[3]", "arrived[4]"})
+        EXPECT_NE(a, old_only) << "from " << c;
     EXPECT_GE(count(after, "grab[4]"), 2u) << "from " << c;
     EXPECT_GE(count(after, "release[4]"), 2u) << "from " << c;
     EXPECT_GE(count(after, "arrived[9]"), 2u) << "from " << c;

@@ -9,10 +9,10 @@ namespace ama::fuzz {
 
 using Target = int (*)(const std::uint8_t* data, std::size_t size);
 
-int fsp(const std::uint8_t* data, std::size_t size);            ///< parse + compile a model text
-int mission(const std::uint8_t* data, std::size_t size);        ///< mission file reader
-int modules(const std::uint8_t* data, std::size_t size);        ///< modules file reader
-int world(const std::uint8_t* data, std::size_t size);          ///< simulator world file reader
+int fsp(const std::uint8_t* data, std::size_t size);              ///< parse + compile a model text
+int mission(const std::uint8_t* data, std::size_t size);          ///< mission file reader
+int modules(const std::uint8_t* data, std::size_t size);          ///< modules file reader
+int world(const std::uint8_t* data, std::size_t size);            ///< simulator world file reader
 int wire_controller(const std::uint8_t* data, std::size_t size);  ///< ControllerPackage decoder
 int wire_update(const std::uint8_t* data, std::size_t size);      ///< UpdatePackage decoder
 int wire_module(const std::uint8_t* data, std::size_t size);      ///< ModulePackage decoder

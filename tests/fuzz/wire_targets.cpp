@@ -63,8 +63,10 @@ int wire_controller(const std::uint8_t* data, std::size_t size) {
   signature(in, m.signer, m.signature);
   check_signature(m);
   auto r = wire::from_wire(m);
-  if (r) require(r.value().controller.lts().num_states() == m.controller.num_states, "states as claimed");
-  else require(!r.reason().empty(), "a refused package says why");
+  if (r)
+    require(r.value().controller.lts().num_states() == m.controller.num_states, "states as claimed");
+  else
+    require(!r.reason().empty(), "a refused package says why");
   return 0;
 }
 
@@ -101,8 +103,10 @@ int wire_module(const std::uint8_t* data, std::size_t size) {
   signature(in, m.signer, m.signature);
   check_signature(m);
   auto r = wire::from_wire(m);
-  if (r) require(!r.value().module.module_id.empty() && !r.value().module.kind.empty(), "a module has an id and a kind");
-  else require(!r.reason().empty(), "a refused package says why");
+  if (r)
+    require(!r.value().module.module_id.empty() && !r.value().module.kind.empty(), "a module has an id and a kind");
+  else
+    require(!r.reason().empty(), "a refused package says why");
   return 0;
 }
 

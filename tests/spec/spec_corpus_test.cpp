@@ -141,8 +141,8 @@ TEST(SpecCorpus, UndefinedLocalProcessesAreErrorsUnlessReadAsStop) {
     EXPECT_TRUE(lenient.ok()) << diags(lenient);
     bool warned = false;
     for (const auto& d : lenient.diagnostics())
-      warned = warned || (d.severity == ama::spec::Severity::warning &&
-                          d.message.find("treated as STOP") != std::string::npos);
+      warned = warned ||
+               (d.severity == ama::spec::Severity::warning && d.message.find("treated as STOP") != std::string::npos);
     EXPECT_TRUE(warned);
   }
   EXPECT_EQ(undefined, 17u);
@@ -200,12 +200,9 @@ TEST(SpecGolden, CorpusPlants) {
     std::size_t transitions;
   };
   const Case cases[] = {
-      {"gr1/realizable/GR1Test10.lts", "Plant", 3, 4},
-      {"gr1/realizable/GR1test1.lts", "Plant", 3, 3},
-      {"dcs/DP-2-2.fsp", "Plant", 140, 273},
-      {"dcs/DP-3-3.fsp", "Plant", 2496, 6792},
-      {"dcs/TL-2-2.fsp", "Plant", 241, 962},
-      {"dcs/TL-3-3.fsp", "Plant", 12285, 71662},
+      {"gr1/realizable/GR1Test10.lts", "Plant", 3, 4}, {"gr1/realizable/GR1test1.lts", "Plant", 3, 3},
+      {"dcs/DP-2-2.fsp", "Plant", 140, 273},           {"dcs/DP-3-3.fsp", "Plant", 2496, 6792},
+      {"dcs/TL-2-2.fsp", "Plant", 241, 962},           {"dcs/TL-3-3.fsp", "Plant", 12285, 71662},
   };
   for (const auto& c : cases) {
     auto m = ama::lts::compile_model_file(kCorpus / c.file);
@@ -292,7 +289,8 @@ TEST(SpecBad, UpdatingControllerNamesAreCheckedWhereTheyAreWritten) {
   }
   bool warned = false;
   for (const auto& d : m.diagnostics())
-    warned = warned || (d.severity == ama::spec::Severity::warning && d.message.find("nonblockng") != std::string::npos);
+    warned =
+        warned || (d.severity == ama::spec::Severity::warning && d.message.find("nonblockng") != std::string::npos);
   EXPECT_TRUE(warned) << "a misspelt flag is reported";
   // The names that exist (oldGoal Old, transition NewSafe) are not reported.
   for (const auto& d : m.diagnostics()) {

@@ -3,8 +3,6 @@
 // verified) first. Check of every gr1/realizable model on Sys, TEST_FORMULA1..3 of every TSE case
 // study on UPDATE_CONTROLLER; an unrealizable controller is reported instead of a verdict.
 #include <gtest/gtest.h>
-
-#include "run_ground.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -13,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "run_ground.hpp"
 
 namespace {
 

@@ -1,7 +1,5 @@
 // ama-ground synth / verify on corpus models: exit codes, JSON keys, and verify on what synth wrote.
 #include <gtest/gtest.h>
-
-#include "run_ground.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "run_ground.hpp"
 
 namespace {
 
@@ -83,8 +83,8 @@ TEST(DeployCli, AControllableActionNoModulePerformsIsRefused) {
   const std::string key = (dir / "key.pem").string();
   ASSERT_EQ(ama::test::run_ground("keygen " + key, "2>&1").status, 0);
   const std::string model = AMA_SOURCE_DIR "/tests/dcu/models/example3_surveillance.lts";
-  const std::string common = " --controller OldController --vehicle uav1 --timeout 1 --domain 231 --signing-key " + key +
-                             " --cache " + (dir / "cache").string();
+  const std::string common = " --controller OldController --vehicle uav1 --timeout 1 --domain 231 --signing-key " +
+                             key + " --cache " + (dir / "cache").string();
   const auto bare = ama::test::run_ground("deploy " + model + common, "2>&1");
   EXPECT_EQ(bare.status, 1) << bare.out;
   EXPECT_NE(bare.out.find("refused: controller OldController: no module performs the controllable actions go["),
@@ -99,7 +99,8 @@ TEST(DeployCli, AControllableActionNoModulePerformsIsRefused) {
     ASSERT_NE(f, nullptr);
     std::fputs(R"({"modules": [{"id": "motion", "kind": "grid_motion",
       "parameters": {"origin": [-5, -5], "cell_size": 10, "columns": 2, "rows": 3, "altitude": 10},
-      "actions": ["goto[*]", "arrived[*]"]}]})", f);
+      "actions": ["goto[*]", "arrived[*]"]}]})",
+               f);
     std::fclose(f);
   }
   const auto wrong = ama::test::run_ground("deploy " + model + common + " --modules " + typo.string(), "2>&1");
@@ -120,12 +121,12 @@ TEST(DeployCli, AControllableActionNoModulePerformsIsRefused) {
                f);
     std::fclose(f);
   }
-  const auto strict = ama::test::run_ground("deploy " AMA_SOURCE_DIR "/tests/synthesis/models/iterator_zero_time.lts" +
-                                                std::string(" --controller ZeroController --vehicle uav1 --timeout 1 "
-                                                            "--domain 231 --strict --signing-key ") +
-                                                key + " --cache " + (dir / "cache").string() + " --modules " +
-                                                loop_modules.string(),
-                                            "2>&1");
+  const auto strict =
+      ama::test::run_ground("deploy " AMA_SOURCE_DIR "/tests/synthesis/models/iterator_zero_time.lts" +
+                                std::string(" --controller ZeroController --vehicle uav1 --timeout 1 "
+                                            "--domain 231 --strict --signing-key ") +
+                                key + " --cache " + (dir / "cache").string() + " --modules " + loop_modules.string(),
+                            "2>&1");
   EXPECT_EQ(strict.status, 1) << strict.out;
   EXPECT_NE(strict.out.find("ama-ground deploy: refused: controller ZeroController can cycle forever through actions "
                             "that take no time on board: has_next, no_next"),
@@ -141,7 +142,8 @@ TEST(SynthCli, ZeroTimeLoopsAreWarnedAboutAndRefusedWhenStrict) {
   const std::string model = AMA_SOURCE_DIR "/tests/synthesis/models/iterator_zero_time.lts";
   const fs::path out = fs::temp_directory_path() / "ama_zero_time_test.json";
   fs::remove(out);
-  const auto warned = ama::test::run_ground("synth " + model + " --controller ZeroController -o " + out.string(), "2>&1");
+  const auto warned =
+      ama::test::run_ground("synth " + model + " --controller ZeroController -o " + out.string(), "2>&1");
   EXPECT_EQ(warned.status, 0) << warned.out;
   EXPECT_NE(warned.out.find("ZeroController: realizable"), std::string::npos) << warned.out;
   EXPECT_NE(warned.out.find("warning: controller ZeroController can cycle forever through actions that take no time "
@@ -228,8 +230,8 @@ TEST(GroundCli, RenderDrawsWithThePluginBesideTheExecutableAndNamesItWhenMissing
                f);
     std::fclose(f);
   }
-  const std::string args = "render " + (dir / "flight.json").string() + " --modules " AMA_SOURCE_DIR
-                           "/tests/system/data/example3_modules.json -o ";
+  const std::string args = "render " + (dir / "flight.json").string() +
+                           " --modules " AMA_SOURCE_DIR "/tests/system/data/example3_modules.json -o ";
   const auto drawn = ama::test::run_ground(args + (dir / "drawn.png").string(), "2>&1");
   EXPECT_EQ(drawn.status, 0) << drawn.out;
   EXPECT_TRUE(fs::exists(dir / "drawn.png") && fs::file_size(dir / "drawn.png") > 1000) << drawn.out;

@@ -67,7 +67,7 @@ TEST_P(Unrealizable, NoControllerAndAReason) {
   EXPECT_FALSE(out.value().realizable);
   EXPECT_FALSE(out.value().controller.has_value());
   ASSERT_TRUE(out.value().explanation);
-  EXPECT_NE(out.value().explanation->kind, LossKind::kNone);
+  EXPECT_NE(out.value().explanation->kind, LossKind::none);
   EXPECT_FALSE(out.value().reason().empty());
 }
 

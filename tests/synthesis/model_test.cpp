@@ -80,7 +80,7 @@ controller ||S = Plant~{Safe}.
   const auto live = synth(m, "L");
   EXPECT_FALSE(live.realizable);  // after a, the environment picks c or d: it can avoid d forever
   ASSERT_TRUE(live.explanation);
-  EXPECT_EQ(live.explanation->kind, LossKind::kLiveness);
+  EXPECT_EQ(live.explanation->kind, LossKind::liveness);
   const auto safe = synth(m, "S");
   EXPECT_TRUE(safe.realizable);  // never play a
 }

@@ -6,8 +6,8 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 
@@ -60,9 +60,18 @@ class AdaptiveFlight : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
   std::unique_ptr<ChildProcess> start_onboard(const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(),
-                                  "--domain", std::to_string(domain_), "--sim", "--rate", "8",
-                                  "--trust-key", (dir_ / "ground.pem.pub").string()};
+    std::vector<std::string> argv{kBin + "ama-onboard",
+                                  "--vehicle",
+                                  "uav1",
+                                  "--state-dir",
+                                  (dir_ / "uav1").string(),
+                                  "--domain",
+                                  std::to_string(domain_),
+                                  "--sim",
+                                  "--rate",
+                                  "8",
+                                  "--trust-key",
+                                  (dir_ / "ground.pem.pub").string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto p = std::make_unique<ChildProcess>(argv, dir_ / "onboard.log", env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 30s)) << p->output();
@@ -189,9 +198,10 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
 
   // The first record drawn after the fact: the path, the hot-swap and the update's phases marked.
   const auto png = dir_ / "flight-1.png";
-  auto [rrc, rout] = run_command({kBin + "ama-ground", "render", (dir_ / "uav1" / "flight-1.json").string(), "--modules", kModules, "-o",
-                                  png.string(), "--no-fly-old", "1,3,5", "--no-fly-new", "0,2,4"},
-                                 dir_ / "render.log", env_, 60s);
+  auto [rrc, rout] =
+      run_command({kBin + "ama-ground", "render", (dir_ / "uav1" / "flight-1.json").string(), "--modules", kModules,
+                   "-o", png.string(), "--no-fly-old", "1,3,5", "--no-fly-new", "0,2,4"},
+                  dir_ / "render.log", env_, 60s);
   EXPECT_EQ(rrc, 0) << rout;
   EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 1000) << rout;
   EXPECT_NE(rout.find(std::to_string(j.at("trajectory").size()) + " samples"), std::string::npos) << rout;
@@ -199,9 +209,7 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
   // A damaged record is refused with the JSON path of the fault.
   auto damaged = j;
   damaged["trajectory"][3]["segment"] = "sideways";
-  {
-    std::ofstream(dir_ / "damaged.json") << damaged.dump();
-  }
+  { std::ofstream(dir_ / "damaged.json") << damaged.dump(); }
   auto [brc, bout] = run_command({kBin + "ama-ground", "render", (dir_ / "damaged.json").string(), "--modules",
                                   kModules, "-o", (dir_ / "damaged.png").string()},
                                  dir_ / "render-bad.log", env_, 60s);
@@ -214,14 +222,15 @@ TEST_F(AdaptiveFlight, DeployFlyUpdateInFlightAndAdapt) {
 // the chain the vehicle flew from the ground's cache.
 TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
   const auto mission_dir = dir_ / "mission";
-  auto [drc, dout] = run_command({kBin + "ama-ground", "discretize", AMA_SOURCE_DIR "/tests/system/data/chain_mission.json",
-                                  "-o", mission_dir.string()},
+  auto [drc, dout] = run_command({kBin + "ama-ground", "discretize",
+                                  AMA_SOURCE_DIR "/tests/system/data/chain_mission.json", "-o", mission_dir.string()},
                                  dir_ / "discretize.log", env_, 60s);
   ASSERT_EQ(drc, 0) << dout;
   EXPECT_NE(dout.find("update ToBottom, then ToLeft"), std::string::npos) << dout;
   const std::string model = (mission_dir / "model.lts").string(), modules = (mission_dir / "modules.json").string();
   auto onboard = start_onboard();
-  auto [rc, out] = ground({"deploy", model, "--controller", "Patrol", "--vehicle", "uav1", "--modules", modules}, "deploy");
+  auto [rc, out] =
+      ground({"deploy", model, "--controller", "Patrol", "--vehicle", "uav1", "--modules", modules}, "deploy");
   ASSERT_EQ(rc, 0) << out;
   station::Station s(domain_, key_);
   // Flying the mission (launched, the controller past its initial state).
@@ -237,7 +246,8 @@ TEST_F(AdaptiveFlight, UpdateOfARunningUpdateFromAMissionFile) {
   const std::regex mapping(R"(hot-swapped \S+ on uav1: old state (\d+) of (\S+) -> f = (\d+) -> state (\d+) of (\S+))");
   std::string running;
   for (const char* update : {"ToBottom", "ToLeft"}) {
-    auto [urc, uout] = ground({"update", model, "--controller", update, "--vehicle", "uav1", "--modules", modules}, update);
+    auto [urc, uout] =
+        ground({"update", model, "--controller", update, "--vehicle", "uav1", "--modules", modules}, update);
     ASSERT_EQ(urc, 0) << update << ": " << uout;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(uout, m, mapping)) << uout;
@@ -531,10 +541,10 @@ Controller red_search() {
   b.add_transition(11, l("landed"), 12);
   std::vector<ActionBinding> bindings;
   for (const auto& n : a.names()) {
-    const std::string m = n.rfind("camera", 0) == 0 ? "camera"
+    const std::string m = n.rfind("camera", 0) == 0                                    ? "camera"
                           : n.find("red") != std::string::npos || n == "process_image" ? "red"
-                          : n.rfind("land", 0) == 0                                     ? "flight"
-                                                                                        : "motion";
+                          : n.rfind("land", 0) == 0                                    ? "flight"
+                                                                                       : "motion";
     bindings.push_back({n, m});
   }
   return Controller::make("RedSearch", std::move(a), std::move(ctrl), std::move(b).build(), std::move(bindings))
@@ -563,7 +573,8 @@ const std::vector<std::string> kRedSearchModules{
     R"({"id": "flight", "kind": "flight", "parameters": {}})"};
 
 void write_red_world(const fs::path& path) {
-  std::ofstream(path) << R"({"objects": [{"kind": "red_object", "id": "casualty", "position": [10, 0, 0], "radius": 1.5}]})";
+  std::ofstream(path)
+      << R"({"objects": [{"kind": "red_object", "id": "casualty", "position": [10, 0, 0], "radius": 1.5}]})";
 }
 
 TEST_F(AdaptiveFlight, TheSimulatedCameraFeedsTheRedDetectorWhichFindsTheObjectAndLands) {
@@ -573,7 +584,8 @@ TEST_F(AdaptiveFlight, TheSimulatedCameraFeedsTheRedDetectorWhichFindsTheObjectA
   fly_red_search(s, kRedSearchModules);
   ASSERT_TRUE(onboard->wait_for_output("landed", 120s)) << onboard->output();
   const std::string log = onboard->output();
-  const std::regex event(R"(event\s+(red_found|red_not_found) \d+->\d+ \(RedSearch@\S+\) at \(([-0-9.]+), ([-0-9.]+),)");
+  const std::regex event(
+      R"(event\s+(red_found|red_not_found) \d+->\d+ \(RedSearch@\S+\) at \(([-0-9.]+), ([-0-9.]+),)");
   std::vector<std::smatch> seen;
   for (auto it = std::sregex_iterator(log.begin(), log.end(), event); it != std::sregex_iterator(); ++it)
     seen.push_back(*it);

@@ -26,7 +26,7 @@ const std::string kMission = AMA_SOURCE_DIR "/tests/system/data/chain_mission.js
 
 struct ChainMission {
   discretizer::Mission mission;
-  LockstepMission flight;  ///< the mission's controller and ToBottom, bound
+  LockstepMission flight;    ///< the mission's controller and ToBottom, bound
   ControllerUpdate to_left;  ///< synthesised against ToBottom's C' as the vehicle flew it, bound
 };
 
@@ -140,8 +140,8 @@ class ChainFlight : public LockstepFlight {
     for (auto z : zones) violated = violated || no_fly_[z].count(*cell) > 0;
     if (violated) {
       if (++violations_ == 1)
-        first_violation_ = "cell " + std::to_string(*cell) + " at t=" + std::to_string(s.time) + " (in force: " +
-                           std::to_string(in_force_) + ")";
+        first_violation_ = "cell " + std::to_string(*cell) + " at t=" + std::to_string(s.time) +
+                           " (in force: " + std::to_string(in_force_) + ")";
     }
   }
 
@@ -186,8 +186,8 @@ TEST_P(ChainedHotSwaps, EveryNoFlyZoneInForceKeptAndTheFinalGoalsVisited) {
   // ToLeft's state map is over the states of ToBottom's C', the controller the vehicle ran.
   EXPECT_EQ(c.to_left.state_map.size(), to_bottom.update_controller.lts().num_states());
   EXPECT_EQ(c.to_left.old_controller_hash, to_bottom.update_controller.hash());
-  ASSERT_TRUE(f.run_until([&] { return f.in_force() == 4 && f.arrivals_in_force(0) >= 2 && f.arrivals_in_force(6) >= 2; },
-                          300.0))
+  ASSERT_TRUE(f.run_until(
+      [&] { return f.in_force() == 4 && f.arrivals_in_force(0) >= 2 && f.arrivals_in_force(6) >= 2; }, 300.0))
       << "final mission: " << f.arrivals_in_force(0) << " arrivals at 0, " << f.arrivals_in_force(6) << " at 6; "
       << ::testing::PrintToString(f.phases()) << ", " << ama::to_string(f.core().status().mode) << ", "
       << f.core().status().last_error;

@@ -20,7 +20,7 @@ const std::string kBin = AMA_BINARY_DIR "/bin/";
 const std::string kTools = AMA_BINARY_DIR "/tests/";
 
 class DdsSlice : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     static int counter = 0;
     domain_ = std::to_string(1 + (::getpid() * 13 + counter++) % 200);
@@ -29,7 +29,8 @@ protected:
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // The station's signing key (ama-ground keygen); vehicles trust its public half.
-    ASSERT_EQ(run_command({kBin + "ama-ground", "keygen", (dir_ / "ground.pem").string()}, dir_ / "keygen.log").first, 0);
+    ASSERT_EQ(run_command({kBin + "ama-ground", "keygen", (dir_ / "ground.pem").string()}, dir_ / "keygen.log").first,
+              0);
     env_ = {"CYCLONEDDS_URI=file://" AMA_SOURCE_DIR "/deploy/cyclonedds/local.xml",
             "AMA_SIGNING_KEY=" + (dir_ / "ground.pem").string()};
   }
@@ -37,8 +38,15 @@ protected:
     if (!HasFailure()) fs::remove_all(dir_);
   }
   std::unique_ptr<ChildProcess> start_onboard(const std::string& id, const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", id, "--state-dir", (dir_ / id).string(),
-                                  "--domain", domain_, "--trust-key", (dir_ / "ground.pem.pub").string()};
+    std::vector<std::string> argv{kBin + "ama-onboard",
+                                  "--vehicle",
+                                  id,
+                                  "--state-dir",
+                                  (dir_ / id).string(),
+                                  "--domain",
+                                  domain_,
+                                  "--trust-key",
+                                  (dir_ / "ground.pem.pub").string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto p = std::make_unique<ChildProcess>(argv, dir_ / (id + ".log"), env_);
     EXPECT_TRUE(p->wait_for_output("on DDS domain", 10s)) << p->output();
@@ -52,7 +60,7 @@ protected:
   std::pair<int, std::string> upload(const fs::path& file, const std::string& vehicle,
                                      const std::vector<std::string>& extra = {}) {
     std::vector<std::string> argv = {kBin + "ama-ground", "upload", file.string(), "--vehicle", vehicle,
-                                     "--domain", domain_, "--timeout", "20"};
+                                     "--domain",          domain_,  "--timeout",   "20"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return run_command(argv, dir_ / ("upload_" + std::to_string(uploads_++) + ".log"), env_);
   }
@@ -114,10 +122,14 @@ TEST_F(DdsSlice, SurvivesMalformedMessagesAndKeepsController) {
   const Controller good = patrol_controller(5);
   ASSERT_EQ(upload(write_controller(good, "good.json"), "uav1").first, 0);
   const std::vector<std::pair<std::string, std::string>> kinds = {
-      {"version", "unknown schema version 77"},   {"huge-states", "more than the limit"},
-      {"dangling", "dangling transition"},         {"bad-initial", "initial state"},
-      {"garbage", "rejected controller"},          {"empty", "no states"},
-      {"hash", "hash mismatch"},                   {"huge-actions", "listed twice"},
+      {"version", "unknown schema version 77"},
+      {"huge-states", "more than the limit"},
+      {"dangling", "dangling transition"},
+      {"bad-initial", "initial state"},
+      {"garbage", "rejected controller"},
+      {"empty", "no states"},
+      {"hash", "hash mismatch"},
+      {"huge-actions", "listed twice"},
   };
   for (const auto& [kind, expect] : kinds) {
     // Only what the vehicle says after this message counts (an earlier refusal says "rejected" too).
@@ -142,8 +154,8 @@ TEST_F(DdsSlice, DeeplyNestedModuleParametersRefusedOverDds) {
   auto uav1 = start_onboard("uav1");
   const Controller good = patrol_controller(5);
   ASSERT_EQ(upload(write_controller(good, "good.json"), "uav1").first, 0);
-  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "deep-module", "--vehicle", "uav1", "--domain", domain_,
-                                "--signing-key", (dir_ / "ground.pem").string()},
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "deep-module", "--vehicle", "uav1", "--domain",
+                                domain_, "--signing-key", (dir_ / "ground.pem").string()},
                                dir_ / "raw_deep.log", env_);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_TRUE(uav1->wait_for_output("JSON nested deeper than 256 levels", 10s)) << uav1->output();
@@ -190,12 +202,14 @@ TEST_F(DdsSlice, UnsignedTamperedForeignAndReplayedPackagesRefused) {
   EXPECT_EQ(rc_foreign, 3) << out_foreign;
   EXPECT_NE(out_foreign.find("not a trusted ground key"), std::string::npos) << out_foreign;
   const std::string key = (dir_ / "ground.pem").string();
-  auto [rc_t, out_t] = run_command({kTools + "ama_test_publish_raw", "tampered", "--vehicle", "uav1", "--domain",
-                                    domain_, "--signing-key", key}, dir_ / "tampered.log", env_);
+  auto [rc_t, out_t] = run_command(
+      {kTools + "ama_test_publish_raw", "tampered", "--vehicle", "uav1", "--domain", domain_, "--signing-key", key},
+      dir_ / "tampered.log", env_);
   EXPECT_EQ(rc_t, 0) << out_t;
   EXPECT_NE(out_t.find("rejected: bad signature"), std::string::npos) << out_t;
   auto [rc_r, out_r] = run_command({kTools + "ama_test_publish_raw", "replay-controller", "--vehicle", "uav1",
-                                    "--domain", domain_, "--signing-key", key}, dir_ / "replay.log", env_);
+                                    "--domain", domain_, "--signing-key", key},
+                                   dir_ / "replay.log", env_);
   EXPECT_EQ(rc_r, 0) << out_r;
   EXPECT_NE(out_r.find("answer original seq"), std::string::npos) << out_r;
   EXPECT_NE(out_r.find(": accepted"), std::string::npos) << out_r;
@@ -205,8 +219,9 @@ TEST_F(DdsSlice, UnsignedTamperedForeignAndReplayedPackagesRefused) {
   EXPECT_EQ(upload(write_controller(good, "good2.json"), "uav1").first, 0);
   EXPECT_EQ(stored("uav1")->hash(), good.hash());
   // Operator commands are signed too.
-  auto [rc_c, out_c] = run_command({kBin + "ama-ground", "command", "land", "--vehicle", "uav1", "--domain", domain_,
-                                    "--unsigned"}, dir_ / "land.log", env_);
+  auto [rc_c, out_c] =
+      run_command({kBin + "ama-ground", "command", "land", "--vehicle", "uav1", "--domain", domain_, "--unsigned"},
+                  dir_ / "land.log", env_);
   EXPECT_EQ(rc_c, 3) << out_c;
   EXPECT_NE(out_c.find("unsigned"), std::string::npos) << out_c;
   EXPECT_TRUE(uav1->running());
@@ -214,8 +229,9 @@ TEST_F(DdsSlice, UnsignedTamperedForeignAndReplayedPackagesRefused) {
 
 TEST_F(DdsSlice, FloodFromOneParticipantDoesNotStarveAnother) {
   auto uav1 = start_onboard("uav1");
-  ChildProcess flood({kTools + "ama_test_publish_raw", "flood", "--vehicle", "uav1", "--domain", domain_, "--count",
-                      "3000"}, dir_ / "flood.log", env_);
+  ChildProcess flood(
+      {kTools + "ama_test_publish_raw", "flood", "--vehicle", "uav1", "--domain", domain_, "--count", "3000"},
+      dir_ / "flood.log", env_);
   ASSERT_TRUE(uav1->wait_for_output("rate limit: refusing messages", 30s)) << uav1->output();
   const Controller c = patrol_controller(5);
   auto [rc, out] = upload(write_controller(c, "c.json"), "uav1");
@@ -262,8 +278,8 @@ TEST_F(DdsSlice, BurstOfPackagesEachAnsweredOnce) {
 // controller binding one is refused at once (not accepted and then lost at restart).
 TEST_F(DdsSlice, UnstorableModuleIdsAnsweredAndLeaveNothing) {
   auto uav1 = start_onboard("uav1", {"--sim", "--no-camera"});
-  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "module-ids", "--vehicle", "uav1", "--domain",
-                                domain_, "--signing-key", (dir_ / "ground.pem").string(), "--timeout", "30"},
+  auto [rc, out] = run_command({kTools + "ama_test_publish_raw", "module-ids", "--vehicle", "uav1", "--domain", domain_,
+                                "--signing-key", (dir_ / "ground.pem").string(), "--timeout", "30"},
                                dir_ / "modules.log", env_);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("answer module-bad-utf8 seq"), std::string::npos) << out;
@@ -278,9 +294,10 @@ TEST_F(DdsSlice, UnstorableModuleIdsAnsweredAndLeaveNothing) {
 }
 
 TEST_F(DdsSlice, NoVehicleTimesOut) {
-  auto [rc, out] = run_command({kBin + "ama-ground", "upload", write_controller(patrol_controller(2), "c.json").string(),
-                                "--vehicle", "nobody", "--domain", domain_, "--timeout", "1"},
-                               dir_ / "timeout.log", env_);
+  auto [rc, out] =
+      run_command({kBin + "ama-ground", "upload", write_controller(patrol_controller(2), "c.json").string(),
+                   "--vehicle", "nobody", "--domain", domain_, "--timeout", "1"},
+                  dir_ / "timeout.log", env_);
   EXPECT_EQ(rc, 4) << out;
   EXPECT_NE(out.find("no acknowledgement from vehicle 'nobody'"), std::string::npos) << out;
 }
@@ -289,8 +306,10 @@ TEST_F(DdsSlice, UsageErrors) {
   EXPECT_EQ(run_command({kBin + "ama-onboard"}, dir_ / "u1.log").first, 2);
   EXPECT_EQ(run_command({kBin + "ama-onboard", "--help"}, dir_ / "u2.log").first, 0);
   EXPECT_EQ(run_command({kBin + "ama-ground", "upload"}, dir_ / "u3.log").first, 2);
-  EXPECT_EQ(run_command({kBin + "ama-ground", "upload", "x.json", "--vehicle", "v", "--bogus"}, dir_ / "u4.log").first, 2);
-  EXPECT_EQ(run_command({kBin + "ama-ground", "upload", "/nonexistent.json", "--vehicle", "v"}, dir_ / "u5.log").first, 1);
+  EXPECT_EQ(run_command({kBin + "ama-ground", "upload", "x.json", "--vehicle", "v", "--bogus"}, dir_ / "u4.log").first,
+            2);
+  EXPECT_EQ(run_command({kBin + "ama-ground", "upload", "/nonexistent.json", "--vehicle", "v"}, dir_ / "u5.log").first,
+            1);
 }
 
 }  // namespace

@@ -65,9 +65,7 @@ class Delivery : public LockstepFlight {
       : LockstepFlight("ex1_" + name, mission(), depots(), depots().vehicles.at(0), large_quad(),
                        sim::SimulationOptions{240.0, 5, false}) {}
 
-  Phase phase() const {
-    return stopped_old_ ? Phase::new_only : started_new_ ? Phase::both : Phase::old_only;
-  }
+  Phase phase() const { return stopped_old_ ? Phase::new_only : started_new_ ? Phase::both : Phase::old_only; }
   /// Releases of `type` in `phase`.
   int released(int type, Phase phase) const {
     int n = 0;
@@ -122,6 +120,7 @@ class Delivery : public LockstepFlight {
     if (moving_ && !s.payload_held) fail("flying empty at t=" + std::to_string(s.time));
     if (started_new_) max_held_new_ = std::max(max_held_new_, held());
   }
+
  private:
   bool stopped_old_ = false;
   bool started_new_ = false;
@@ -130,7 +129,6 @@ class Delivery : public LockstepFlight {
   int max_held_new_ = 0;
   std::vector<Release> releases_;
 };
-
 
 /// Every release was at the destination of the specification in force: the old one before
 /// startNewSpec, both between startNewSpec and stopOldSpec, the new one after stopOldSpec.
@@ -202,8 +200,8 @@ TEST_P(Example1HotSwap, NewDeliveryRelationsRespectedAndEachPackageDeliveredRepe
            d.released(3, Phase::new_only) >= 2;
   };
   ASSERT_TRUE(d.run_until(new_deliveries, 900.0))
-      << "new deliveries: p1 " << d.released(1, Phase::new_only) << ", p2 " << d.released(2, Phase::new_only)
-      << ", p3 " << d.released(3, Phase::new_only) << "; " << d.describe();
+      << "new deliveries: p1 " << d.released(1, Phase::new_only) << ", p2 " << d.released(2, Phase::new_only) << ", p3 "
+      << d.released(3, Phase::new_only) << "; " << d.describe();
   EXPECT_TRUE(d.failures().empty()) << d.describe();
   expect_destinations_respected(d);
   for (int type = 1; type <= 3; ++type) {
@@ -274,8 +272,8 @@ TEST(Example1Flight, CarryLimitCompletesTheOldDropsAtCBeforeSwitching) {
   ASSERT_TRUE(fly_until_heading_to_c_with_p1_and_p3(d, 1.0));
   const std::size_t before = d.releases().size();
   ASSERT_TRUE(d.core().update(m.updates.at("UpdLimit")).accepted);
-  ASSERT_TRUE(d.run_until([&] { return d.released(1, Phase::new_only) >= 1 && d.released(3, Phase::new_only) >= 1; },
-                          600.0))
+  ASSERT_TRUE(
+      d.run_until([&] { return d.released(1, Phase::new_only) >= 1 && d.released(3, Phase::new_only) >= 1; }, 600.0))
       << d.describe();
   EXPECT_TRUE(d.failures().empty()) << d.describe();
   expect_destinations_respected(d);

@@ -93,7 +93,8 @@ class Flight : public LockstepFlight {
       }
     }
     const auto old_cell = m.old_grid.cell_at(s.position[0], s.position[1]);
-    if (!reconfigured_ && !old_cell) fail("outside the old workspace before the reconfigure at t=" + std::to_string(s.time));
+    if (!reconfigured_ && !old_cell)
+      fail("outside the old workspace before the reconfigure at t=" + std::to_string(s.time));
     if (reconfigured_ && old_cell && *old_cell != 2 && *old_cell != 5)
       fail("in old-only cell " + std::to_string(*old_cell) + " after the reconfigure at t=" + std::to_string(s.time));
   }
@@ -137,7 +138,8 @@ TEST_P(Example2HotSwap, ReconfiguresInASharedCellThenDeliversP4WithTheNewModules
   EXPECT_TRUE(f.failures().empty()) << f.describe();
   ASSERT_TRUE(f.reconfigured());
   ASSERT_TRUE(f.reconfigured_in().has_value());
-  EXPECT_TRUE(*f.reconfigured_in() == 2 || *f.reconfigured_in() == 5) << "reconfigured in cell " << *f.reconfigured_in();
+  EXPECT_TRUE(*f.reconfigured_in() == 2 || *f.reconfigured_in() == 5)
+      << "reconfigured in cell " << *f.reconfigured_in();
   EXPECT_EQ(f.bound_after(), (std::vector<std::string>{"gripper4", "motion_new"}));
   // D is reached through the new cells; every box dropped lies in cell 6.
   for (int c : {6, 7, 8, 9}) EXPECT_TRUE(f.arrived_after().count(c)) << "cell " << c;

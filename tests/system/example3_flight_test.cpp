@@ -192,7 +192,7 @@ TEST(Example3Flight, HotSwapsFromEveryWaitingStateOfTheOldController) {
   std::set<StateId> swapped_from;
   for (int k = 0; k < 80 && swapped_from != waiting; ++k) {
     Flight f("every" + std::to_string(k));
-      ASSERT_TRUE(f.start(m.old_controller));
+    ASSERT_TRUE(f.start(m.old_controller));
     f.run_for(0.35 * k);
     const auto r = f.core().update(m.update);
     ASSERT_TRUE(r.accepted) << r.reason;
@@ -409,9 +409,12 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   const auto again = f.core().deploy(m.old_controller);
   EXPECT_FALSE(again.accepted);
   EXPECT_NE(again.reason.find("handing over to"), std::string::npos) << again.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.core().status().mode == VehicleMode::running &&
-                                       f.core().status().controller_id == m.old_controller.id().value; },
-                          200.0));
+  ASSERT_TRUE(f.run_until(
+      [&] {
+        return f.core().status().mode == VehicleMode::running &&
+               f.core().status().controller_id == m.old_controller.id().value;
+      },
+      200.0));
   // The new start came after the fallback had landed the vehicle at its launch point.
   const auto& log = f.core().runtime().log();
   std::size_t fallback = log.size(), finished = log.size(), deployed = log.size();

@@ -25,7 +25,7 @@ namespace ama::test {
 
 struct LockstepMission {
   station::ModulesFile modules;
-  Controller old_controller;                         ///< bound to the modules
+  Controller old_controller;                        ///< bound to the modules
   std::map<std::string, ControllerUpdate> updates;  ///< by updatingController name, bound
 };
 

@@ -35,8 +35,7 @@ const Case kCases[] = {
     {"gimbal", R"({"angles_deg": [-90, 0]})", R"({"angles_deg": [-90, 120]})", "parameters.angles_deg[1]"},
     {"gripper", R"({"types": {"0": "box"}, "pick_height": 1})", R"({"types": {"x": "box"}})", "is not an index"},
     {"iterator", R"({"locations": [0, 3, 5]})", R"({"locations": [0, -1]})", "parameters.locations[1]"},
-    {"region_sensor", R"({"region": "Fire", "cells": [1, 2]})", R"({"region": "", "cells": [1]})",
-     "parameters.region"},
+    {"region_sensor", R"({"region": "Fire", "cells": [1, 2]})", R"({"region": "", "cells": [1]})", "parameters.region"},
     {"battery_monitor", R"({"threshold_pct": 25})", R"({"threshold_pct": 140})", "parameters.threshold_pct"},
     {"safety", R"({"hold_time_s": 2})", R"({"hold_time_s": "long"})", "parameters.hold_time_s"},
     {"red_detector", R"({"min_fraction": 0.01, "hue_margin": 10})", R"({"min_fraction": 2})",
@@ -119,7 +118,9 @@ TEST(ModulePackagesWithoutAVehicle, AreCheckedAndStoredAndAVehicleFindsThemLater
   fs::remove_all(dir);
 }
 
-std::string case_name(const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.kind) + "_" + std::to_string(i.index); }
+std::string case_name(const ::testing::TestParamInfo<Case>& i) {
+  return std::string(i.param.kind) + "_" + std::to_string(i.index);
+}
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, ModulePackages, ::testing::ValuesIn(kCases), case_name);
 

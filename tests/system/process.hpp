@@ -22,7 +22,7 @@ namespace ama::test {
 
 /// A child process whose stdout and stderr go to `log`.
 class ChildProcess {
-public:
+ public:
   ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& log,
                const std::vector<std::string>& extra_env = {})
       : log_(log) {
@@ -113,7 +113,7 @@ public:
     return false;
   }
 
-private:
+ private:
   std::filesystem::path log_;
   pid_t pid_ = -1;
   bool exited_ = false;

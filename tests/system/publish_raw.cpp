@@ -26,10 +26,10 @@
 #include <cstring>
 #include <iostream>
 #include <map>
-#include <set>
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -46,11 +46,13 @@ using namespace std::chrono_literals;
 
 std::uint64_t clock_sequence() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 struct Wire {
-  Wire(std::uint32_t domain, const std::string& vehicle) : topics(domain), options{ama::wire::vehicle_partition(vehicle), 0} {}
+  Wire(std::uint32_t domain, const std::string& vehicle)
+      : topics(domain), options{ama::wire::vehicle_partition(vehicle), 0} {}
   ama::wire::FleetTopics topics;
   ama::dds::EndpointOptions options;
   std::optional<ama::dds::Reader<ama_wire_PackageAck>> acks;
@@ -128,8 +130,8 @@ int malformed(const std::string& kind, Wire& w, const std::string& vehicle,
     m.controller.initial_state = m.controller.num_states;
   } else if (kind == "garbage") {
     for (int i = 0; i < 5000; ++i)
-      garbage_transitions.push_back({static_cast<std::uint32_t>(rng()), static_cast<std::uint32_t>(rng()),
-                                     static_cast<std::uint32_t>(rng())});
+      garbage_transitions.push_back(
+          {static_cast<std::uint32_t>(rng()), static_cast<std::uint32_t>(rng()), static_cast<std::uint32_t>(rng())});
     m.controller.transitions = {5000, 5000, garbage_transitions.data(), false};
     for (int i = 0; i < 64; ++i) garbage_hash.push_back(static_cast<char>(1 + rng() % 255));
     m.controller.hash = ama::wire::wire_str(garbage_hash);
@@ -223,8 +225,10 @@ int attack(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signi
     std::optional<std::string> ans;
     while (!ans && std::chrono::steady_clock::now() < deadline) {
       if (a.command && !kw.empty()) kw.back()->write(land);
-      if (w.acks) ans = w.answer(a.seq, 500ms, a.command);
-      else std::this_thread::sleep_for(500ms);
+      if (w.acks)
+        ans = w.answer(a.seq, 500ms, a.command);
+      else
+        std::this_thread::sleep_for(500ms);
     }
     print_answer(a.what, a.seq, ans);
   }
@@ -358,8 +362,7 @@ int burst(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signin
   int accepted = 0;
   const std::string wrong = "sha256:" + std::string(64, '0');
   for (int i = 0; i < count; ++i) {
-    ama::wire::OutgoingControllerPackage pkg(ama::test::patrol_controller(3 + i, "Burst"), vehicle,
-                                             clock_sequence());
+    ama::wire::OutgoingControllerPackage pkg(ama::test::patrol_controller(3 + i, "Burst"), vehicle, clock_sequence());
     auto m = pkg.message();
     if (i % 2 == 1) m.controller.hash = ama::wire::wire_str(wrong);
     ama::wire::SignatureStorage s;
@@ -378,7 +381,11 @@ int burst(Wire& w, const std::string& vehicle, const std::shared_ptr<ama::signin
         4096);
     if (answers.size() == sent.size()) {
       std::this_thread::sleep_for(1s);  // a second answer to any of them would come now
-      w.acks->take([&](const ama_wire_PackageAck& a) { if (sent.count(a.sequence_number)) ++answers[a.sequence_number]; }, 4096);
+      w.acks->take(
+          [&](const ama_wire_PackageAck& a) {
+            if (sent.count(a.sequence_number)) ++answers[a.sequence_number];
+          },
+          4096);
       break;
     }
   }

@@ -119,7 +119,7 @@ class Cover : public LockstepFlight {
 
 TEST(S2Cover, TheMissionFileIsThePapersSize) {
   const auto& m = s2();
-  EXPECT_EQ(m.mission.free_cells(), 1251u);  // the workspace: 36 x 35 cells less a 3 x 3 block
+  EXPECT_EQ(m.mission.free_cells(), 1251u);               // the workspace: 36 x 35 cells less a 3 x 3 block
   EXPECT_EQ(m.mission.iterator_locations().size(), 48u);  // the cells covered: A, which holds B
   EXPECT_EQ(m.a.size(), 48u);
   EXPECT_EQ(m.b.size(), 24u);
@@ -132,7 +132,8 @@ TEST(S2Cover, TheMissionFileIsThePapersSize) {
 TEST(S2Cover, WithoutTheUpdateEveryCellOfAIsReachedThenHome) {
   Cover f("plain");
   ASSERT_TRUE(f.start());
-  ASSERT_TRUE(f.run_until([&] { return f.landed_home(); }, 3000.0)) << f.describe() << " reached " << f.reached().size();
+  ASSERT_TRUE(f.run_until([&] { return f.landed_home(); }, 3000.0))
+      << f.describe() << " reached " << f.reached().size();
   EXPECT_EQ(f.reached(), s2().a);
   EXPECT_TRUE(f.failures().empty()) << f.describe();
   EXPECT_EQ(f.count(LogKind::fallback), 0u);

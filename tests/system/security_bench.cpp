@@ -133,9 +133,10 @@ class Bench {
   Bench(fs::path dir, int runs, double telemetry_seconds)
       : dir_(std::move(dir)), runs_(runs), telemetry_seconds_(telemetry_seconds) {
     const std::string pki = (dir_ / "pki").string();
-    const std::string cmd = kSource + "/deploy/security/make-pki.sh " + pki +
-                            " --ground ground1 --vehicle uav1 >" + (dir_ / "pki.log").string() + " 2>&1";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("make-pki.sh failed (see " + (dir_ / "pki.log").string() + ")");
+    const std::string cmd = kSource + "/deploy/security/make-pki.sh " + pki + " --ground ground1 --vehicle uav1 >" +
+                            (dir_ / "pki.log").string() + " 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+      throw std::runtime_error("make-pki.sh failed (see " + (dir_ / "pki.log").string() + ")");
     key_ = std::make_shared<const ama::signing::PrivateKey>(
         ama::signing::PrivateKey::load(dir_ / "pki/ground1/package_key.pem").value());
     mission_ = example3();
@@ -155,12 +156,19 @@ class Bench {
 
  private:
   std::unique_ptr<ChildProcess> onboard(const Mode& m, const std::string& tag, const std::vector<std::string>& extra) {
-    std::vector<std::string> argv{kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / tag).string(),
-                                  "--domain", std::to_string(m.domain), "--trust-key",
+    std::vector<std::string> argv{kBin + "ama-onboard",
+                                  "--vehicle",
+                                  "uav1",
+                                  "--state-dir",
+                                  (dir_ / tag).string(),
+                                  "--domain",
+                                  std::to_string(m.domain),
+                                  "--trust-key",
                                   (dir_ / "pki/uav1/trusted/ground1.pem").string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     fs::remove_all(dir_ / tag);
-    auto p = std::make_unique<ChildProcess>(argv, dir_ / (tag + ".log"), std::vector<std::string>{"CYCLONEDDS_URI=" + m.vehicle_uri});
+    auto p = std::make_unique<ChildProcess>(argv, dir_ / (tag + ".log"),
+                                            std::vector<std::string>{"CYCLONEDDS_URI=" + m.vehicle_uri});
     if (!p->wait_for_output("on DDS domain", 60s)) throw std::runtime_error("onboard did not start: " + p->output());
     return p;
   }

@@ -94,8 +94,8 @@ void say(int fd, const std::string& line) {
       if (!v.core->store_module(station::module_content(m)).accepted) ::_exit(4);
     }
     const int rate = 10 + k % 50;
-    const ama::ModuleContent extra{"extra" + std::to_string(k), "spin",
-                                    "{\"rate_deg_s\": " + std::to_string(rate) + "}", {}};
+    const ama::ModuleContent extra{
+        "extra" + std::to_string(k), "spin", "{\"rate_deg_s\": " + std::to_string(rate) + "}", {}};
     if (!v.core->store_module(extra).accepted) ::_exit(4);
     say(fd, "ack module " + extra.module_id + " " + std::to_string(rate));
     const auto& stored = v.core->stored_controller();
@@ -245,9 +245,12 @@ TEST(StoreKill, EveryAcknowledgedPackageSurvivesAHundredKills) {
   // The kills covered every kind of package, some inside a package.
   EXPECT_TRUE(covered()) << cycle << " cycles, " << deploys << " deploys, " << updates_acked << " updates, "
                          << mid_package << " kills inside a package";
-  std::printf("one cycle %.0f ms; %d kills over %d cycles (%d deploys, %d updates acknowledged); %d inside a package, %d left a "
-              "temporary file; %d start-up notes\n",
-              static_cast<double>(cycle_us) / 1000.0, kills, cycle, deploys, updates_acked, mid_package, kills_in_a_write, notes);
+  std::printf(
+      "one cycle %.0f ms; %d kills over %d cycles (%d deploys, %d updates acknowledged); %d inside a package, %d left "
+      "a "
+      "temporary file; %d start-up notes\n",
+      static_cast<double>(cycle_us) / 1000.0, kills, cycle, deploys, updates_acked, mid_package, kills_in_a_write,
+      notes);
   if (!HasFailure()) fs::remove_all(dir);
 }
 

@@ -72,9 +72,9 @@ ama::discretizer::Mission scaled_s1(const ama::discretizer::Mission& s1, std::ui
     return out;
   };
   m.start = cell(1, 1);
-  m.regions = {{"A1", {cell(1, 1)}},           {"B1", {cell(k - 2, k - 2)}},      {"C1", {cell(1, k - 2)}},
-               {"D1", {cell(k - 2, 1)}},       {"NoF1", rect(4, 5, 4, 8)},         {"NoF2", rect(7, 8, 0, 3)},
-               {"NoF3", rect(6, 7, 5, 9)},     {"NoF4", rect(9, 10, 5, 7)}};
+  m.regions = {{"A1", {cell(1, 1)}},       {"B1", {cell(k - 2, k - 2)}}, {"C1", {cell(1, k - 2)}},
+               {"D1", {cell(k - 2, 1)}},   {"NoF1", rect(4, 5, 4, 8)},   {"NoF2", rect(7, 8, 0, 3)},
+               {"NoF3", rect(6, 7, 5, 9)}, {"NoF4", rect(9, 10, 5, 7)}};
   return m;
 }
 
@@ -87,17 +87,24 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> sizes = {33, 50, 100};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--runs") runs = std::max(1, std::atoi(v.c_str()));
-    else if (a == "--corpus") corpus = v;
-    else if (a == "--mission") mission_file = v;
+    if (a == "--runs")
+      runs = std::max(1, std::atoi(v.c_str()));
+    else if (a == "--corpus")
+      corpus = v;
+    else if (a == "--mission")
+      mission_file = v;
     else if (a == "--sizes") {
       sizes.clear();
       std::stringstream ss(v);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(static_cast<std::uint32_t>(std::stoul(s)));
     }
   }
-  std::printf("update synthesis (parse, compose, old controller, update game, solve, extract; no verification), median of %d runs\n", runs);
-  std::printf("%-44s %-12s %10s %9s %8s %10s %9s\n", "problem", "result", "game", "C' states", "|f|", "seconds", "peak MB");
+  std::printf(
+      "update synthesis (parse, compose, old controller, update game, solve, extract; no verification), median of %d "
+      "runs\n",
+      runs);
+  std::printf("%-44s %-12s %10s %9s %8s %10s %9s\n", "problem", "result", "game", "C' states", "|f|", "seconds",
+              "peak MB");
   if (fs::exists(corpus)) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(corpus))
@@ -111,10 +118,10 @@ int main(int argc, char** argv) {
     }
   }
   // The paper's models flown by the system tests (S4 at the paper's 48 cells, S3 small; Examples 1-3).
-  for (const char* f : {"/tests/system/models/s4_search_and_rescue_48.lts", "/tests/system/models/s3_lookout_to_cover.lts",
-                        "/tests/dcu/models/example1_delivery.lts",
-                        "/tests/dcu/models/example2_reconfiguring_delivery.lts",
-                        "/tests/dcu/models/example3_surveillance.lts"}) {
+  for (const char* f :
+       {"/tests/system/models/s4_search_and_rescue_48.lts", "/tests/system/models/s3_lookout_to_cover.lts",
+        "/tests/dcu/models/example1_delivery.lts", "/tests/dcu/models/example2_reconfiguring_delivery.lts",
+        "/tests/dcu/models/example3_surveillance.lts"}) {
     const std::string path = std::string(AMA_SOURCE_DIR) + f;
     auto t = ama::read_file(path);
     if (!t) continue;
@@ -136,7 +143,8 @@ int main(int argc, char** argv) {
       measure(ama::discretizer::mission_model(s1.value()), "s1.lts", "Update", runs));
   for (auto k : sizes) {
     const auto m = scaled_s1(s1.value(), k);
-    row("S1 layout on " + std::to_string(k) + "x" + std::to_string(k) + ", " + std::to_string(m.free_cells()) + " cells",
+    row("S1 layout on " + std::to_string(k) + "x" + std::to_string(k) + ", " + std::to_string(m.free_cells()) +
+            " cells",
         measure(ama::discretizer::mission_model(m), "s1_scaled.lts", "Update", runs));
   }
   return 0;

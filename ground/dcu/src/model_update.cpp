@@ -12,8 +12,9 @@ using synthesis::FluentFormula;
 
 /// A fluent-only formula (action atoms become fluents true just after the action) as a FluentFormula.
 class FluentConverter {
-public:
-  FluentConverter(std::vector<logic::Fluent>& fluents, const Alphabet& alphabet) : fluents_(fluents), alphabet_(alphabet) {}
+ public:
+  FluentConverter(std::vector<logic::Fluent>& fluents, const Alphabet& alphabet)
+      : fluents_(fluents), alphabet_(alphabet) {}
 
   Result<FluentFormula> convert(const logic::Formula& f, const std::string& where) {
     return synthesis::to_fluent_formula(
@@ -21,7 +22,7 @@ public:
         [this](const std::vector<LabelId>& labels) { return action_fluent(labels); }, where);
   }
 
-private:
+ private:
   std::uint32_t action_fluent(const std::vector<LabelId>& labels) {
     for (std::uint32_t i = 0; i < fluents_.size(); ++i)
       if (fluents_[i].name.rfind("@action", 0) == 0 && fluents_[i].initiating == labels) return i;
@@ -89,7 +90,8 @@ Result<ModelUpdateProblem> single_old_run(lts::CompiledModel& model, const lts::
   if (options.deployed && is_update_controller(*options.deployed))
     return Failure{name + ": the vehicle runs " + options.deployed->id().value +
                    ", the controller of an update; an update of it names that updatingController as its oldController "
-                   "(oldController = ..., docs/dcu.md), not " + def->old_controller};
+                   "(oldController = ..., docs/dcu.md), not " +
+                   def->old_controller};
   synthesis::SynthesisOptions so;
   so.verify = true;
   so.progress = options.update.progress;
@@ -144,8 +146,9 @@ Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts
     auto e_new = model.lts(def->new_environment);
     if (!e_new) return Failure{e_new.reason()};
     if (!(*e_old.value() == *e_new.value()))
-      return Failure{name + ": oldEnvironment and newEnvironment differ; give a mapping environment (mapping = ...) "
-                            "that says how the old environment is reconfigured into the new one"};
+      return Failure{name +
+                     ": oldEnvironment and newEnvironment differ; give a mapping environment (mapping = ...) "
+                     "that says how the old environment is reconfigured into the new one"};
     p.mapping_environment = identity_mapping(*e_old.value(), model.alphabet().intern(kReconfigure));
   } else {
     return Failure{name + ": needs mapping = ... (or oldEnvironment and newEnvironment)"};
@@ -166,8 +169,8 @@ Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts
   if (!theta) return Failure{theta.reason()};
   p.transition = std::move(theta).value();
   FluentConverter conv(p.fluents, p.alphabet);
-  for (const auto& [list, target] : {std::pair{&new_spec->assumptions, &p.new_assumptions},
-                                     std::pair{&new_spec->liveness, &p.new_guarantees}})
+  for (const auto& [list, target] :
+       {std::pair{&new_spec->assumptions, &p.new_assumptions}, std::pair{&new_spec->liveness, &p.new_guarantees}})
     for (const auto& a : *list) {
       const auto* f = model.find_assert(a);
       if (!f) return Failure{def->new_goal + " names '" + a + "', which is not an assert"};
@@ -179,10 +182,8 @@ Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts
   return result;
 }
 
-
-
-Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name, const ModelUpdateOptions& options,
-                                      std::vector<std::string>& visiting);
+Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name,
+                                      const ModelUpdateOptions& options, std::vector<std::string>& visiting);
 
 /// An update of a running update: the old run is the chain of `previous` (synthesised, or the one
 /// the vehicle flew, verified), the old controller its C', the old environment its mapping environment.
@@ -197,11 +198,12 @@ Result<ModelUpdateProblem> chained_old_run(lts::CompiledModel& model, const lts:
   const ControllerUpdate* flown = nullptr;
   if (options.deployed) {
     if (options.flown.empty())
-      return Failure{name + " updates the running update " + previous.name + ", but the updates the vehicle flew are not known" +
-                     (is_update_controller(*options.deployed)
-                          ? std::string(" (give the controller first deployed and the updates since)")
-                          : ": the vehicle runs " + options.deployed->id().value + ", which is not an update controller; " +
-                                "update it with an updatingController whose oldController is its controller")};
+      return Failure{
+          name + " updates the running update " + previous.name + ", but the updates the vehicle flew are not known" +
+          (is_update_controller(*options.deployed)
+               ? std::string(" (give the controller first deployed and the updates since)")
+               : ": the vehicle runs " + options.deployed->id().value + ", which is not an update controller; " +
+                     "update it with an updatingController whose oldController is its controller")};
     flown = &options.flown.back();
     if (flown->update_controller.hash() != options.deployed->hash())
       return Failure{name + ": the last update flown (" + flown->update_id + ") is not the one the vehicle runs (" +
@@ -223,7 +225,8 @@ Result<ModelUpdateProblem> chained_old_run(lts::CompiledModel& model, const lts:
     auto solved = solve_update(prev.value().problem, options.update);
     if (!solved) return Failure{previous.name + ": " + solved.reason()};
     const auto& o = solved.value();
-    if (!o.update) return Failure{name + ": the update it updates, " + previous.name + ", is unrealizable: " + o.reason()};
+    if (!o.update)
+      return Failure{name + ": the update it updates, " + previous.name + ", is unrealizable: " + o.reason()};
     if (o.verification && !o.verification->ok())
       return Failure{name + ": the update it updates, " + previous.name + ", fails verification: " +
                      synthesis::to_string(o.verification->failed) + ": " + o.verification->message};
@@ -243,8 +246,8 @@ Result<ModelUpdateProblem> chained_old_run(lts::CompiledModel& model, const lts:
   return result;
 }
 
-Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name, const ModelUpdateOptions& options,
-                                      std::vector<std::string>& visiting) {
+Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::string& name,
+                                      const ModelUpdateOptions& options, std::vector<std::string>& visiting) {
   const auto* def = model.find_updating_controller(name);
   if (!def) return Failure{"no updatingController named '" + name + "'"};
   if (std::find(visiting.begin(), visiting.end(), name) != visiting.end())
@@ -266,7 +269,6 @@ Result<ModelUpdateProblem> problem_of(lts::CompiledModel& model, const std::stri
   }
   return complete_problem(model, *def, *old_spec, *new_spec, std::move(result));
 }
-
 
 }  // namespace
 
@@ -310,15 +312,16 @@ lts::Resolver synthesising_resolver() {
       const auto& o = r.value().outcome;
       if (!o.full_controller) return Failure{"no update controller: " + o.reason()};
       if (o.verification && !o.verification->ok())
-        return Failure{"the update fails verification: " + std::string(synthesis::to_string(o.verification->failed)) + ": " +
-                       o.verification->message};
+        return Failure{"the update fails verification: " + std::string(synthesis::to_string(o.verification->failed)) +
+                       ": " + o.verification->message};
     } else {
       auto r = synthesis::synthesise_in_model(model, name);
       if (!r) return Failure{r.reason()};
       if (!r.value().realizable) return Failure{"unrealizable: " + r.value().reason()};
       if (r.value().verification && !r.value().verification->ok())
-        return Failure{"the controller fails verification: " + std::string(synthesis::to_string(r.value().verification->failed)) +
-                       ": " + r.value().verification->message};
+        return Failure{
+            "the controller fails verification: " + std::string(synthesis::to_string(r.value().verification->failed)) +
+            ": " + r.value().verification->message};
     }
     auto defined = model.lts(name);  // defined by the synthesis above
     if (!defined) return Failure{defined.reason()};

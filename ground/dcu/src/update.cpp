@@ -1,7 +1,5 @@
 #include "ama/dcu/update.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -9,9 +7,10 @@
 #include <set>
 #include <span>
 
+#include "ama/common/progress.hpp"
 #include "ama/common/sha256.hpp"
-#include "ama/synthesis/determinise.hpp"
 #include "ama/logic/automata.hpp"
+#include "ama/synthesis/determinise.hpp"
 #include "ama/verify/update_loop.hpp"
 
 namespace ama::dcu {
@@ -86,7 +85,8 @@ constexpr StateId kNoSwap = 0xFFFFFFFFU;
 /// from the start (but not an earlier update's own actions). Labels are model labels.
 struct OldSystem {
   Lts lts;
-  std::vector<StateId> swap_from;  ///< per state: the running controller's state when this update may be hot-swapped there, or kNoSwap
+  std::vector<StateId>
+      swap_from;  ///< per state: the running controller's state when this update may be hot-swapped there, or kNoSwap
 };
 
 Result<OldSystem> build_old_system(const UpdateProblem& p, Alphabet& alpha, const std::vector<LabelId>& dcu,
@@ -181,15 +181,16 @@ Result<OldSystem> build_old_system(const UpdateProblem& p, Alphabet& alpha, cons
           if (j == stage) {
             enabled = false;  // not enabled in the running controller || its environment
           } else {
-            return Failure{"the mapping environment of the update that follows controller " + controller(j - 1).id().value +
-                           " cannot follow the old run: '" + alpha.name(l) + "' is possible there but not in it (state " +
-                           std::to_string(e) + ")"};
+            return Failure{"the mapping environment of the update that follows controller " +
+                           controller(j - 1).id().value + " cannot follow the old run: '" + alpha.name(l) +
+                           "' is possible there but not in it (state " + std::to_string(e) + ")"};
           }
         }
       }
       if (!enabled) continue;
       if (cs.size() > 1 || options[0].size() > 1)
-        warnings.push_back("nondeterministic move '" + alpha.name(l) + "' in the old system: the state map takes the first");
+        warnings.push_back("nondeterministic move '" + alpha.name(l) +
+                           "' in the old system: the state map takes the first");
       StateId f2 = flags;
       if (stage > 0) {
         if (l == dcu[1]) f2 |= 1U;
@@ -220,7 +221,9 @@ Result<OldSystem> build_old_system(const UpdateProblem& p, Alphabet& alpha, cons
     // An earlier update, hot-swapped here: its C' continues from f's state in its mapping environment.
     if (stage + 1 < stages && complete) {
       const auto& f = p.earlier[stage].to_next;
-      if (c >= f.size()) return Failure{"the state map of the update after " + controller(stage).id().value + " has no entry for state " + std::to_string(c)};
+      if (c >= f.size())
+        return Failure{"the state map of the update after " + controller(stage).id().value +
+                       " has no entry for state " + std::to_string(c)};
       Key next{static_cast<StateId>(stage + 1), f.at(c), 0};
       next.insert(next.end(), key.begin() + 4, key.end());
       b.add_transition(h, begin, get(std::move(next)));
@@ -230,17 +233,18 @@ Result<OldSystem> build_old_system(const UpdateProblem& p, Alphabet& alpha, cons
   out.lts = std::move(b).build();
   out.swap_from.assign(keys.size(), kNoSwap);
   for (StateId h = 0; h < keys.size(); ++h)
-    if (!keys[h].empty() && keys[h][0] == stages - 1 && (stages == 1 || keys[h][2] == 7U)) out.swap_from[h] = keys[h][1];
+    if (!keys[h].empty() && keys[h][0] == stages - 1 && (stages == 1 || keys[h][2] == 7U))
+      out.swap_from[h] = keys[h][1];
   return out;
 }
 
 struct UpdateGame {
   using Warnings = std::vector<std::string>;
   synthesis::GameSpec spec;
-  PlantBuilder pb;                           // plant states' keys (phase, components)
-  std::vector<std::vector<StateId>> members; // game plant state -> plant states
-  std::map<LabelId, LabelId> twin;           // model label -> its copy for the old controller's moves
-  OldSystem old;                             // the old run (H): phase 1 follows it
+  PlantBuilder pb;                            // plant states' keys (phase, components)
+  std::vector<std::vector<StateId>> members;  // game plant state -> plant states
+  std::map<LabelId, LabelId> twin;            // model label -> its copy for the old controller's moves
+  OldSystem old;                              // the old run (H): phase 1 follows it
   LabelId begin = 0;
   std::size_t old_system_states = 0;
   bool theta_given = false;
@@ -380,7 +384,8 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
         if (!t) return Failure{t.reason()};
         b.add_move(k, e.label, t.value());
       }
-    } else if (!std::any_of(members.begin(), members.end(), [&](StateId m) { return g.owner(m) != g.owner(members[0]); })) {
+    } else if (!std::any_of(members.begin(), members.end(),
+                            [&](StateId m) { return g.owner(m) != g.owner(members[0]); })) {
       const bool environment = g.owner(members[0]) == Owner::environment;
       by_label.clear();
       offered_by.clear();
@@ -409,12 +414,12 @@ Result<KnowledgeGame> knowledge_game(const synthesis::BuiltGame& full, const std
   kg.built.tuples.assign(kind.size() * w, 0U);
   for (StateId k = 0; k < kind.size() && w; ++k)
     if (kind[k] != 2 && arena[first[k]] != full.error_state)
-      std::copy_n(full.tuples.data() + static_cast<std::size_t>(arena[first[k]]) * w, w, kg.built.tuples.data() + std::size_t{k} * w);
+      std::copy_n(full.tuples.data() + static_cast<std::size_t>(arena[first[k]]) * w, w,
+                  kg.built.tuples.data() + std::size_t{k} * w);
   kg.built.error_state = error ? *error : static_cast<StateId>(kind.size());
   kg.built.game = std::move(b).build();
   return kg;
 }
-
 
 /// The controllable flags of `out.full_alphabet`, as the update game has them.
 void set_full_controllable(const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
@@ -427,7 +432,8 @@ void set_full_controllable(const Alphabet& alpha, const synthesis::GameSpec& spe
 
 /// The whole update controller C_u (old part, beginUpdate, new part) with the old moves under their
 /// own names: what MTSA's `||U = UpdCont.` denotes.
-void whole_update_controller(const Controller& k, const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
+void whole_update_controller(const Controller& k, const Alphabet& alpha, const synthesis::GameSpec& spec,
+                             UpdateOutcome& out) {
   const Lts& k_lts = k.lts();
   std::vector<LabelId> to_full(k.alphabet().size());
   for (LabelId l = 0; l < k.alphabet().size(); ++l) {
@@ -446,12 +452,13 @@ void whole_update_controller(const Controller& k, const Alphabet& alpha, const s
 /// The update controller as the vehicle runs it: the old controller C (its moves under their own
 /// names), beginUpdate from each of its states c to f(c), then C'. What `||U = UpdCont.` denotes for
 /// a realizable update, so that asserts check the deployed object.
-void deployed_update_controller(const Controller& old_c, const ControllerUpdate& u, LabelId begin, const Alphabet& alpha,
-                                const synthesis::GameSpec& spec, UpdateOutcome& out) {
+void deployed_update_controller(const Controller& old_c, const ControllerUpdate& u, LabelId begin,
+                                const Alphabet& alpha, const synthesis::GameSpec& spec, UpdateOutcome& out) {
   out.full_alphabet = Alphabet{};
   std::vector<LabelId> from_old(old_c.alphabet().size()), from_new(u.update_controller.alphabet().size());
   for (LabelId l = 0; l < from_old.size(); ++l) from_old[l] = out.full_alphabet.intern(old_c.alphabet().name(l));
-  for (LabelId l = 0; l < from_new.size(); ++l) from_new[l] = out.full_alphabet.intern(u.update_controller.alphabet().name(l));
+  for (LabelId l = 0; l < from_new.size(); ++l)
+    from_new[l] = out.full_alphabet.intern(u.update_controller.alphabet().name(l));
   const LabelId b = out.full_alphabet.intern(alpha.name(begin));
   set_full_controllable(alpha, spec, out);
   const Lts& c = old_c.lts();
@@ -490,8 +497,7 @@ std::vector<std::string> untracked_fluents(const synthesis::BuiltGame& full, con
     for (std::size_t i = 1; i < members.size(); ++i) {
       const auto other = full.info(spec, members[i]).fluents;
       for (std::size_t f = 0; f < first.size() && f < other.size(); ++f)
-        if (first[f] != other[f] && relevant.count(static_cast<std::uint32_t>(f)))
-          names.insert(spec.fluents[f].name);
+        if (first[f] != other[f] && relevant.count(static_cast<std::uint32_t>(f))) names.insert(spec.fluents[f].name);
     }
   }
   return {names.begin(), names.end()};
@@ -580,7 +586,8 @@ Result<Lts> build_update_plant(const UpdateProblem& p, const UpdateLabels& u, Up
           ms.push_back(m);
         }
         if (ms.size() > 1)
-          warnings.push_back("nondeterministic move '" + alpha.name(l) + "' in the old system: the state map takes the first");
+          warnings.push_back("nondeterministic move '" + alpha.name(l) +
+                             "' in the old system: the state map takes the first");
         for (auto m2 : ms)
           pb.lts.add_transition(s, t, m_lts.is_error(m2) ? pb.error_state() : pb.get({1, edge.target, m2, 0}));
       }
@@ -651,7 +658,7 @@ Result<bool> add_update_monitors(const UpdateProblem& p, const UpdateLabels& u, 
     auto m = logic::build_safety_monitor(*f, fl.all, mo);
     if (!m) return Failure{name + ": " + m.reason()};
     g.spec.monitors.push_back({name,
-                               constraint ? synthesis::Monitor::Kind::kConstraint : synthesis::Monitor::Kind::kSafety,
+                               constraint ? synthesis::Monitor::Kind::constraint : synthesis::Monitor::Kind::safety,
                                std::move(m).value(), role});
     return true;
   };
@@ -662,17 +669,17 @@ Result<bool> add_update_monitors(const UpdateProblem& p, const UpdateLabels& u, 
   const FormulaPtr not_stopped =
       chained ? node(Op::and_, swapped, node(Op::not_, fluent_atom(fl.stop))) : node(Op::not_, fluent_atom(fl.stop));
   for (const auto& s : p.old_safety)
-    if (auto r = add_monitor("old safety " + s.name + " (until stopOldSpec)", synthesis::Monitor::Role::kOldSafety,
+    if (auto r = add_monitor("old safety " + s.name + " (until stopOldSpec)", synthesis::Monitor::Role::old_safety,
                              guarded_invariant(not_stopped, s.formula), s.constraint);
         !r)
       return Failure{r.reason()};
   for (const auto& s : p.transition)
-    if (auto r = add_monitor("transition requirement " + s.name, synthesis::Monitor::Role::kTransition,
+    if (auto r = add_monitor("transition requirement " + s.name, synthesis::Monitor::Role::transition,
                              guarded_invariant(swapped, s.formula), s.constraint);
         !r)
       return Failure{r.reason()};
   for (const auto& s : p.new_safety)
-    if (auto r = add_monitor("new safety " + s.name + " (from startNewSpec)", synthesis::Monitor::Role::kNewSafety,
+    if (auto r = add_monitor("new safety " + s.name + " (from startNewSpec)", synthesis::Monitor::Role::new_safety,
                              guarded_invariant(fluent_atom(fl.start), s.formula), s.constraint);
         !r)
       return Failure{r.reason()};
@@ -741,13 +748,13 @@ namespace {
 // The requirement of an update a monitor of its game stands for, or nullptr for the model's own.
 const char* update_part(synthesis::Monitor::Role role) {
   switch (role) {
-    case synthesis::Monitor::Role::kOldSafety:
+    case synthesis::Monitor::Role::old_safety:
       return "(1) old safety until stopOldSpec";
-    case synthesis::Monitor::Role::kTransition:
+    case synthesis::Monitor::Role::transition:
       return "(2) transition requirement";
-    case synthesis::Monitor::Role::kNewSafety:
+    case synthesis::Monitor::Role::new_safety:
       return "(3) new mission safety from startNewSpec";
-    case synthesis::Monitor::Role::kRequirement:
+    case synthesis::Monitor::Role::requirement:
       break;
   }
   return nullptr;
@@ -791,12 +798,13 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   if (!knowledge) return Failure{knowledge.reason()};
   KnowledgeGame& kg = knowledge.value();
   if (kg.sets > 0)
-    out.warnings.push_back("the vehicle knows only its old controller's state at the hot swap: " + std::to_string(kg.sets) +
-                           " states of the update game stand for several states of the full game (up to " +
-                           std::to_string(kg.largest_set) + ")" +
-                           (kg.undecided_sets ? "; " + std::to_string(kg.undecided_sets) +
-                                                    " of them are lost because the controller cannot tell whether it must act"
-                                              : std::string{}));
+    out.warnings.push_back(
+        "the vehicle knows only its old controller's state at the hot swap: " + std::to_string(kg.sets) +
+        " states of the update game stand for several states of the full game (up to " +
+        std::to_string(kg.largest_set) + ")" +
+        (kg.undecided_sets ? "; " + std::to_string(kg.undecided_sets) +
+                                 " of them are lost because the controller cannot tell whether it must act"
+                           : std::string{}));
   const synthesis::Game& game = kg.built.game;
   out.game_states = game.num_states();
   out.game_transitions = game.num_transitions();
@@ -813,10 +821,11 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
       for (const auto& n : untracked_fluents(full.value(), kg, spec, p)) names += (names.empty() ? "" : ", ") + n;
       out.failed_part = "no hot swap from the old controller's state";
       out.history_dependent = true;
-      out.history_note = "no update from the old controller's state alone: that state does not determine " +
-                         (names.empty() ? std::string("the fluents the requirements depend on") : names) +
-                         ", on which the requirements depend (an update controller that tracks them over the whole old run "
-                         "exists: MTSA's C_u, defined in the model for asserts)";
+      out.history_note =
+          "no update from the old controller's state alone: that state does not determine " +
+          (names.empty() ? std::string("the fluents the requirements depend on") : names) +
+          ", on which the requirements depend (an update controller that tracks them over the whole old run "
+          "exists: MTSA's C_u, defined in the model for asserts)";
     }
   }
   if (!out.realizable) {
@@ -824,7 +833,7 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
     if (out.explanation) {
       const auto& x = *out.explanation;
       // Which of the four requirements of an update fails.
-      if (x.kind == synthesis::LossKind::kSafety) {
+      if (x.kind == synthesis::LossKind::safety) {
         out.failed_part = "safety of the environment (ERROR or a dead end)";
         if (x.error_monitor)
           if (const auto part = update_part(spec.monitors[*x.error_monitor].role)) out.failed_part = part;
@@ -847,9 +856,9 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
       const bool completion_fails = std::find(d.goals.begin(), d.goals.end(), std::size_t{0}) != d.goals.end();
       if ((!d.goals.empty() || d.goals_together) && !completion_fails)
         out.failed_part = "(3) new mission liveness";
-      else if (blamed(synthesis::Monitor::Role::kNewSafety))
+      else if (blamed(synthesis::Monitor::Role::new_safety))
         out.failed_part = "(3) new mission safety from startNewSpec";
-      else if (blamed(synthesis::Monitor::Role::kTransition))
+      else if (blamed(synthesis::Monitor::Role::transition))
         out.failed_part = "(2) transition requirement";
     }
     if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;
@@ -867,7 +876,8 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   std::vector<std::optional<StateId>> f_k(c_lts.num_states());  // old state -> K state right after beginUpdate
   {
     std::vector<char> seen_k(k_lts.num_states(), 0);
-    std::deque<std::pair<StateId, StateId>> q;  // (knowledge game state, K state); K is a strategy, so its state decides
+    std::deque<std::pair<StateId, StateId>>
+        q;  // (knowledge game state, K state); K is a strategy, so its state decides
     q.emplace_back(game.initial(), k_lts.initial());
     seen_k[k_lts.initial()] = 1;
     while (!q.empty()) {
@@ -900,8 +910,9 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
       if (!like && t) like = t;
   if (!like)
     return Failure{p.earlier.empty() ? std::string("internal: no hot swap from the initial state")
-                                     : "the running update " + p.old_controller.id().value + " never completes (stopOldSpec, reconfigure and "
-                                       "startNewSpec), so it cannot be updated"};
+                                     : "the running update " + p.old_controller.id().value +
+                                           " never completes (stopOldSpec, reconfigure and "
+                                           "startNewSpec), so it cannot be updated"};
   for (auto& t : f_k)
     if (!t) {
       ++(p.earlier.empty() ? out.unreachable_old_states : out.not_swappable_states);
@@ -1014,7 +1025,7 @@ synthesis::VerifyReport verify_update(const UpdateProblem& p, const ControllerUp
   auto loop = verify::update_loop(r, *first, flown, u);
   if (!loop) {
     synthesis::VerifyReport bad;
-    bad.failed = synthesis::VerifyCheck::kAlphabet;
+    bad.failed = synthesis::VerifyCheck::alphabet;
     bad.message = loop.reason();
     return bad;
   }

@@ -1,9 +1,10 @@
 #include "ama/dcu/update.hpp"
-#include "ama/logic/automata.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
+
+#include "ama/logic/automata.hpp"
 
 namespace ama::dcu {
 namespace {
@@ -70,7 +71,8 @@ logic::FormulaPtr unary(logic::Op op, logic::FormulaPtr a) {
 }
 
 // Patrol of cells `targets` on a line of n cells, avoiding `forbidden` ([]!At[k]).
-synthesis::GameSpec patrol_spec(const Line& l, int n, const std::vector<int>& targets, const std::vector<int>& forbidden) {
+synthesis::GameSpec patrol_spec(const Line& l, int n, const std::vector<int>& targets,
+                                const std::vector<int>& forbidden) {
   synthesis::GameSpec s;
   s.name = "Patrol";
   s.alphabet = l.alpha;
@@ -78,13 +80,14 @@ synthesis::GameSpec patrol_spec(const Line& l, int n, const std::vector<int>& ta
   for (const auto& f : l.at) s.fluents.push_back({f.name, f.initiating, f.terminating, f.initially});
   s.controllable.assign(l.alpha.size(), false);
   for (auto g : l.go) s.controllable[g] = true;
-  for (int t : targets) s.guarantees.push_back({"At" + std::to_string(t), FluentFormula::fluent(static_cast<std::uint32_t>(t))});
+  for (int t : targets)
+    s.guarantees.push_back({"At" + std::to_string(t), FluentFormula::fluent(static_cast<std::uint32_t>(t))});
   // Forbidden cells as a monitor: go[k] leads to ERROR.
   for (int k : forbidden) {
     LtsBuilder m(2);
     m.set_error_state(1);
     m.add_transition(0, l.go[k], 1);
-    s.monitors.push_back({"NoFly" + std::to_string(k), synthesis::Monitor::Kind::kSafety, std::move(m).build()});
+    s.monitors.push_back({"NoFly" + std::to_string(k), synthesis::Monitor::Kind::safety, std::move(m).build()});
   }
   return s;
 }
@@ -94,7 +97,11 @@ TEST(SafetyMonitor, InvariantOverFluent) {
   std::vector<LabelId> labels;
   for (LabelId i = 0; i < l.alpha.size(); ++i) labels.push_back(i);
   // [] !At[2]
-  auto m = logic::build_safety_monitor(*unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(2))), l.at, [&] { logic::MonitorOptions o; o.labels = labels; return o; }());
+  auto m = logic::build_safety_monitor(*unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(2))), l.at, [&] {
+    logic::MonitorOptions o;
+    o.labels = labels;
+    return o;
+  }());
   ASSERT_TRUE(m.ok()) << m.reason();
   const Lts& lts = m.value();
   ASSERT_TRUE(lts.error_state().has_value());
@@ -127,7 +134,11 @@ TEST(SafetyMonitor, WeakUntilObligation) {
   imp->op = logic::Op::implies;
   imp->lhs = act(l.go[1]);
   imp->rhs = w;
-  auto m = logic::build_safety_monitor(*unary(logic::Op::always, imp), l.at, [&] { logic::MonitorOptions o; o.labels = labels; return o; }());
+  auto m = logic::build_safety_monitor(*unary(logic::Op::always, imp), l.at, [&] {
+    logic::MonitorOptions o;
+    o.labels = labels;
+    return o;
+  }());
   ASSERT_TRUE(m.ok()) << m.reason();
   const Lts& lts = m.value();
   auto run = [&](std::vector<LabelId> word) {
@@ -176,7 +187,9 @@ TEST(Update, PatrolToPatrolOnALineFromEveryState) {
   p.old_environment = line_env(l, n);
   for (auto g : l.go) p.controllable.push_back(g);
   // old: never At[4]; new: never At[0], patrol 3 and 4
-  auto never = [&](int k) { return unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(static_cast<std::uint32_t>(k)))); };
+  auto never = [&](int k) {
+    return unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(static_cast<std::uint32_t>(k))));
+  };
   p.old_safety = {{"NoFlyOld", never(4)}};
   p.new_safety = {{"NoFlyNew", never(0)}};
   p.new_guarantees = {{"At3", FluentFormula::fluent(3)}, {"At4", FluentFormula::fluent(4)}};
@@ -224,7 +237,9 @@ TEST(Update, InconsistentGoalsNeedATransitionRequirement) {
   p.old_controller = *old.value().controller;
   p.old_environment = line_env(l, n);
   for (auto g : l.go) p.controllable.push_back(g);
-  auto never = [&](int k) { return unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(static_cast<std::uint32_t>(k)))); };
+  auto never = [&](int k) {
+    return unary(logic::Op::always, unary(logic::Op::not_, fluent_formula(static_cast<std::uint32_t>(k))));
+  };
   p.old_safety = {{"NoFlyOld3", never(3)}, {"NoFlyOld4", never(4)}};
   for (int k = 0; k < 3; ++k) p.new_safety.push_back({"NoFlyNew" + std::to_string(k), never(k)});
   p.new_guarantees = {{"At3", FluentFormula::fluent(3)}, {"At4", FluentFormula::fluent(4)}};
@@ -240,12 +255,15 @@ TEST(Update, InconsistentGoalsNeedATransitionRequirement) {
     f->rhs = std::move(b);
     return logic::FormulaPtr(f);
   };
-  p.transition = {{"ThetaEmpty", unary(logic::Op::always, binary(logic::Op::or_, unary(logic::Op::not_, fluent_formula(so)), fluent_formula(sn)))}};
+  p.transition = {
+      {"ThetaEmpty", unary(logic::Op::always,
+                           binary(logic::Op::or_, unary(logic::Op::not_, fluent_formula(so)), fluent_formula(sn)))}};
   auto r = solve_update(p);
   ASSERT_TRUE(r.ok()) << r.reason();
   EXPECT_FALSE(r.value().realizable);
   // Safety can be kept forever by never switching: what fails is the completion of the update.
-  EXPECT_EQ(r.value().failed_part, "(4) update completion: stopOldSpec, startNewSpec and reconfigure") << r.value().reason();
+  EXPECT_EQ(r.value().failed_part, "(4) update completion: stopOldSpec, startNewSpec and reconfigure")
+      << r.value().reason();
 
   p.transition.clear();
   auto r2 = solve_update(p);

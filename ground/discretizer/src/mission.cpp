@@ -104,7 +104,8 @@ void check_goals_outside_no_fly(const Mission& m, const MissionGoals& g, const R
 
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
 /// A name the model defines at the top level (a controller, the system composed with it, an
@@ -112,22 +113,24 @@ bool is_identifier(const std::string& s) {
 /// of the model's own names or FSP's reserved ones.
 void check_model_name(const JsonAt& at, const std::string& name, const char* what) {
   if (!is_identifier(name) || !std::isupper(static_cast<unsigned char>(name[0])))
-    at.fail(std::string(what) + " '" + name + "' must be a process name: an upper-case letter, then letters, digits, _");
-  static const std::set<std::string> reserved{"STOP", "END", "ERROR", "Drone", "DRONE", "MAP", "GROUND", "TAKEOFF",
-                                              "Cells", "Cell", "Controllable", "OldSpec", "MapEnvironment",
-                                              "StopOldSpec", "StartNewSpec", "Reconfigure", "ITERATOR", "HOME", "AT", "MV", "DOWN",
-                                              "HasNext", "Exhausted", "Reached", "Landed", "IteratorReset", "Updating",
-                                              "PARKED"};
+    at.fail(std::string(what) + " '" + name +
+            "' must be a process name: an upper-case letter, then letters, digits, _");
+  static const std::set<std::string> reserved{"STOP",           "END",           "ERROR",        "Drone",
+                                              "DRONE",          "MAP",           "GROUND",       "TAKEOFF",
+                                              "Cells",          "Cell",          "Controllable", "OldSpec",
+                                              "MapEnvironment", "StopOldSpec",   "StartNewSpec", "Reconfigure",
+                                              "ITERATOR",       "HOME",          "AT",           "MV",
+                                              "DOWN",           "HasNext",       "Exhausted",    "Reached",
+                                              "Landed",         "IteratorReset", "Updating",     "PARKED"};
   auto numbered = [&](const std::string& prefix) {
     return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
            name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
   };
   auto prefixed = [&](const std::string& prefix) { return name.rfind(prefix, 0) == 0; };
-  if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") ||
-      (numbered("AT") && name.size() > 2) || (numbered("MV") && name.size() > 2) || prefixed("N_") ||
-      prefixed("In_") || prefixed("OldSpec_") || prefixed("NewSpec") || prefixed("Transition") ||
-      prefixed("SENSOR_") || prefixed("SWITCH") || prefixed("NewDrone") || prefixed("NextIn_") ||
-      prefixed("NextOut_") || prefixed("Sensing_"))
+  if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") || (numbered("AT") && name.size() > 2) ||
+      (numbered("MV") && name.size() > 2) || prefixed("N_") || prefixed("In_") || prefixed("OldSpec_") ||
+      prefixed("NewSpec") || prefixed("Transition") || prefixed("SENSOR_") || prefixed("SWITCH") ||
+      prefixed("NewDrone") || prefixed("NextIn_") || prefixed("NextOut_") || prefixed("Sensing_"))
     at.fail(std::string(what) + " '" + name + "' is a name the model of the mission uses itself; choose another");
 }
 
@@ -199,8 +202,8 @@ Result<Mission> mission_from_json(std::string_view text) {
     for (const auto& z : m.mission.no_fly) {
       const auto& zc = m.regions.at(z);
       if (std::binary_search(zc.begin(), zc.end(), m.start))
-        throw InputError("start cell " + std::to_string(m.start) + " at $.start is inside no-fly region '" + z +
-                         "' (" + no_fly_at.at(z) + ")");
+        throw InputError("start cell " + std::to_string(m.start) + " at $.start is inside no-fly region '" + z + "' (" +
+                         no_fly_at.at(z) + ")");
     }
     check_goals_outside_no_fly(m, m.mission, patrol_at, no_fly_at);
     const auto single = j.find("update"), list = j.find("updates");
@@ -228,7 +231,8 @@ Result<Mission> mission_from_json(std::string_view text) {
       for (const auto& [name, key] : {std::pair{up.name, "name"}, std::pair{up.goals.controller, "controller"},
                                       std::pair{up.goals.controller + "System", "controller"}}) {
         const auto [it, fresh] = named_at.emplace(name, u.path() + "." + key);
-        if (!fresh) throw InputError("name '" + name + "' at " + u.path() + "." + key + " is already used at " + it->second);
+        if (!fresh)
+          throw InputError("name '" + name + "' at " + u.path() + "." + key + " is already used at " + it->second);
       }
       check_goals_outside_no_fly(m, up.goals, new_patrol_at, new_no_fly_at);
       if (auto t = u.find("transition_no_fly"))
@@ -246,7 +250,8 @@ Result<Mission> mission_from_json(std::string_view text) {
       for (const char* key : {"reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt"})
         if (!m.covers() && u.has(key)) u.at(key).fail("only a cover mission's update has this transition option");
       if (m.covers() && !up.transition_no_fly.empty())
-        u.at("transition_no_fly").fail("a cover mission flies straight to the iterator's locations: no transition_no_fly");
+        u.at("transition_no_fly")
+            .fail("a cover mission flies straight to the iterator's locations: no transition_no_fly");
       up.reconfigure_when_sensors_idle = u.boolean_or("reconfigure_when_sensors_idle", true);
       up.reset_iterator = u.boolean_or("reset_iterator", false);
       up.hold_in_transition = u.boolean_or("hold_in_transition", false);
@@ -294,7 +299,8 @@ void drone_process(std::ostringstream& o, const Mission& m, const std::string& p
   for (std::uint32_t c = 0; c < m.cells(); ++c) {
     if (!m.free[c]) continue;
     std::string moves;
-    for (auto n : neighbours(m, c)) moves += (moves.empty() ? "" : " | ") + ("go[" + std::to_string(n) + "] -> " + p + "MV" + std::to_string(n));
+    for (auto n : neighbours(m, c))
+      moves += (moves.empty() ? "" : " | ") + ("go[" + std::to_string(n) + "] -> " + p + "MV" + std::to_string(n));
     if (moves.empty()) moves = "hover -> " + p + "AT" + std::to_string(c);
     def(p + "AT" + std::to_string(c) + " = (" + moves + reconf("AT" + std::to_string(c)) + ")");
     def(p + "MV" + std::to_string(c) + " = (arrived[" + std::to_string(c) + "] -> " + p + "AT" + std::to_string(c) +
@@ -492,7 +498,8 @@ std::string mission_model(const Mission& m) {
     const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
     const std::string spec_name = "NewSpec" + suffix;
     o << "\n// Update " << i + 1 << " (" << u.name << "): the new mission"
-      << (i == 0 ? std::string(", replacing the mission") : ", replacing the mission of " + m.updates[i - 1].name) << ".\n";
+      << (i == 0 ? std::string(", replacing the mission") : ", replacing the mission of " + m.updates[i - 1].name)
+      << ".\n";
     spec(o, u.goals, spec_name);
     o << "controller ||" << u.goals.controller << " = Drone~{" << spec_name << "}.\n";
     std::string theta;
@@ -508,7 +515,8 @@ std::string mission_model(const Mission& m) {
     o << "updatingController " << u.name << " = {\n";
     o << "    oldController = " << (i == 0 ? m.mission.controller + "System" : m.updates[i - 1].name) << ",\n";
     o << "    mapping = MapEnvironment,\n";
-    o << "    oldGoal = " << (i == 0 ? std::string("OldSpec") : "NewSpec" + (i == 1 ? std::string() : std::to_string(i)))
+    o << "    oldGoal = "
+      << (i == 0 ? std::string("OldSpec") : "NewSpec" + (i == 1 ? std::string() : std::to_string(i)))
       << ",\n    newGoal = " << spec_name << ",\n";
     if (!theta.empty()) o << "    transition = {" << theta << "},\n";
     o << "    nonblocking\n}\n";
@@ -521,8 +529,12 @@ namespace {
 
 /// The grid_motion parameters of the mission's grid.
 json grid_parameters(const Mission& m) {
-  return {{"origin", {m.origin_x, m.origin_y}}, {"cell_size", m.cell_size}, {"columns", m.columns},
-          {"rows", m.rows},  {"altitude", m.altitude},           {"speed", m.speed},
+  return {{"origin", {m.origin_x, m.origin_y}},
+          {"cell_size", m.cell_size},
+          {"columns", m.columns},
+          {"rows", m.rows},
+          {"altitude", m.altitude},
+          {"speed", m.speed},
           {"start_cell", m.start}};
 }
 
@@ -535,7 +547,9 @@ json sensor_module(const Mission& m, const std::string& r) {
 
 std::string cover_modules(const Mission& m) {
   json modules = json::array();
-  modules.push_back({{"id", "motion"}, {"kind", "grid_motion"}, {"parameters", grid_parameters(m)},
+  modules.push_back({{"id", "motion"},
+                     {"kind", "grid_motion"},
+                     {"parameters", grid_parameters(m)},
                      {"actions", {"go.*", "arrived.*"}}});
   modules.push_back({{"id", "flight"},
                      {"kind", "flight"},
@@ -546,7 +560,9 @@ std::string cover_modules(const Mission& m) {
                      {"parameters", {{"locations", m.iterator_locations()}}},
                      {"actions", {"has_next", "yes_next", "no_next", "remove_next", "reset_iterator"}}});
   modules.push_back(sensor_module(m, m.mission.cover));
-  modules.push_back({{"id", "safety"}, {"kind", "safety"}, {"parameters", json::object()},
+  modules.push_back({{"id", "safety"},
+                     {"kind", "safety"},
+                     {"parameters", json::object()},
                      {"actions", {"return_to_launch", "landed", "on_ground"}}});
   json bind = json::array(), unbind = json::array();
   if (!m.updates.empty() && m.updates.front().goals.cover != m.mission.cover) {
@@ -556,9 +572,7 @@ std::string cover_modules(const Mission& m) {
     unbind.push_back("sensor_" + m.mission.cover);
   }
   // park (on the ground after the mission) is bookkeeping: no module performs it.
-  json out = {{"modules", modules},
-              {"logical", {"park"}},
-              {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
+  json out = {{"modules", modules}, {"logical", {"park"}}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
   return out.dump(2) + "\n";
 }
 

@@ -4,8 +4,8 @@
 // shapes, blocked cells, overlapping regions and updates.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "ama/discretizer/mission.hpp"
@@ -16,14 +16,84 @@ namespace {
 
 using nlohmann::json;
 
-const std::vector<std::string> kNames{
-    "A", "Zone", "b_2", "Goal", "go", "arrived", "takeoff", "land", "const", "range", "set", "property", "fluent",
-    "assert", "ltl_property", "controller", "when", "if", "then", "else", "forall", "exists", "initially", "STOP",
-    "END", "ERROR", "Drone", "DRONE", "MAP", "GROUND", "AT0", "Mission", "NewMission", "OldSpec", "NewSpec",
-    "MapEnvironment", "UPDATE", "Update", "UpdCont", "beginUpdate", "stopOldSpec", "startNewSpec", "reconfigure",
-    "StopOldSpec", "StartNewSpec", "Reconfigure", "In_A", "OldSpec_NoFly_A", "Transition_Empty", "x", "X1", "tau",
-    "..", "->", "a b", "", "é", "1a", "_a", "a-b", "True", "False", "true", "false", "S", "T", "R", "E", "G", "P", "Q",
-    "Plant", "Environment", "System", "PatrolSystem", "heuristic", "nonblocking", "Env"};
+const std::vector<std::string> kNames{"A",
+                                      "Zone",
+                                      "b_2",
+                                      "Goal",
+                                      "go",
+                                      "arrived",
+                                      "takeoff",
+                                      "land",
+                                      "const",
+                                      "range",
+                                      "set",
+                                      "property",
+                                      "fluent",
+                                      "assert",
+                                      "ltl_property",
+                                      "controller",
+                                      "when",
+                                      "if",
+                                      "then",
+                                      "else",
+                                      "forall",
+                                      "exists",
+                                      "initially",
+                                      "STOP",
+                                      "END",
+                                      "ERROR",
+                                      "Drone",
+                                      "DRONE",
+                                      "MAP",
+                                      "GROUND",
+                                      "AT0",
+                                      "Mission",
+                                      "NewMission",
+                                      "OldSpec",
+                                      "NewSpec",
+                                      "MapEnvironment",
+                                      "UPDATE",
+                                      "Update",
+                                      "UpdCont",
+                                      "beginUpdate",
+                                      "stopOldSpec",
+                                      "startNewSpec",
+                                      "reconfigure",
+                                      "StopOldSpec",
+                                      "StartNewSpec",
+                                      "Reconfigure",
+                                      "In_A",
+                                      "OldSpec_NoFly_A",
+                                      "Transition_Empty",
+                                      "x",
+                                      "X1",
+                                      "tau",
+                                      "..",
+                                      "->",
+                                      "a b",
+                                      "",
+                                      "é",
+                                      "1a",
+                                      "_a",
+                                      "a-b",
+                                      "True",
+                                      "False",
+                                      "true",
+                                      "false",
+                                      "S",
+                                      "T",
+                                      "R",
+                                      "E",
+                                      "G",
+                                      "P",
+                                      "Q",
+                                      "Plant",
+                                      "Environment",
+                                      "System",
+                                      "PatrolSystem",
+                                      "heuristic",
+                                      "nonblocking",
+                                      "Env"};
 
 json random_mission(std::mt19937& r) {
   auto n = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(r); };

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
@@ -48,7 +48,8 @@ TEST(Mission, RefusesBadFilesWithTheField) {
       {R"({"mission": {}})", "grid"},
       {R"({"grid": {"columns": 2, "rows": 2}, "start": 9, "mission": {"patrol": []}})", "start"},
       {R"({"grid": {"columns": 2, "rows": 2}, "regions": {"A": [7]}, "mission": {"patrol": ["A"]}})", "outside"},
-      {R"({"grid": {"columns": 2, "rows": 2}, "regions": {"A": [1]}, "mission": {"patrol": ["Z"]}})", "unknown region 'Z'"},
+      {R"({"grid": {"columns": 2, "rows": 2}, "regions": {"A": [1]}, "mission": {"patrol": ["Z"]}})",
+       "unknown region 'Z'"},
       {R"({"grid": {"columns": 2, "rows": 2}, "regions": {"A": [1]}, "mission": {"patrol": []}})", "at least one"},
   };
   for (const auto& [text, expect] : cases) {
@@ -77,7 +78,8 @@ TEST(Mission, StrictKeysTypesValuesAndGoalsWithTheirPath) {
        "expected an integer, found a string at $.grid.columns"},
       {R"({"grid": {"columns": 3, "rows": 3, "cell_size": -2}, "mission": {"patrol": []}})",
        "out of range [0.001, 1000000] at $.grid.cell_size"},
-      {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fly": ["Z", 2]}})", "expected a string, found an integer at $.mission.no_fly[1]"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fly": ["Z", 2]}})",
+       "expected a string, found an integer at $.mission.no_fly[1]"},
       {"{" + grid + R"(, "mission": {"patrol": ["A"], "no_fly": ["Y"]}})", "unknown region 'Y' at $.mission.no_fly[0]"},
       {R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0, 9]}, "mission": {"patrol": ["A"]}})",
        "cell 9 is outside the 3x3 grid at $.regions.A[1]"},
@@ -91,7 +93,8 @@ TEST(Mission, StrictKeysTypesValuesAndGoalsWithTheirPath) {
        "goal region 'B' at $.mission.patrol[1] lies inside no-fly region 'Z' ($.mission.no_fly[0])"},
       {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "no_fly": ["Z"]}})",
        "goal region 'B' at $.update.patrol[0] lies inside no-fly region 'Z' ($.update.no_fly[0])"},
-      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "takeoff": "yes"})", "expected a boolean, found a string at $.takeoff"},
+      {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "takeoff": "yes"})",
+       "expected a boolean, found a string at $.takeoff"},
   };
   for (const auto& [text, want] : cases) {
     auto m = mission_from_json(text);
@@ -100,7 +103,8 @@ TEST(Mission, StrictKeysTypesValuesAndGoalsWithTheirPath) {
   }
   // A goal region only partly inside a no-fly zone can still be visited.
   EXPECT_TRUE(mission_from_json(R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [7, 8], "Z": [8]},
-      "mission": {"patrol": ["A", "B"], "no_fly": ["Z"]}})").ok());
+      "mission": {"patrol": ["A", "B"], "no_fly": ["Z"]}})")
+                  .ok());
 }
 
 /// One walk through `c` from `s`, each state's moves taken in turn.
@@ -180,7 +184,8 @@ TEST(Mission, AListOfUpdatesIsAChainOfUpdatingControllers) {
   ASSERT_EQ(m.value().updates.size(), 2u);
   EXPECT_EQ(m.value().updates[1].name, "Second");
   const std::string model_text = mission_model(m.value());
-  EXPECT_NE(model_text.find("updatingController Second = {\n    oldController = First,"), std::string::npos) << model_text;
+  EXPECT_NE(model_text.find("updatingController Second = {\n    oldController = First,"), std::string::npos)
+      << model_text;
   EXPECT_NE(model_text.find("oldGoal = NewSpec,\n    newGoal = NewSpec2,"), std::string::npos);
   auto model = lts::compile_model_text(model_text, "chain.lts");
   for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
@@ -192,9 +197,11 @@ TEST(Mission, AListOfUpdatesIsAChainOfUpdatingControllers) {
       << ama::synthesis::describe(second.value().outcome.verification);
   EXPECT_EQ(second.value().old_controller_name, "First");
 
-  const std::string grid = R"("grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [8]}, "mission": {"patrol": ["A"]})";
+  const std::string grid =
+      R"("grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [8]}, "mission": {"patrol": ["A"]})";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"{" + grid + R"(, "update": {"patrol": ["B"]}, "updates": [{"patrol": ["B"]}]})", "either $.update or $.updates"},
+      {"{" + grid + R"(, "update": {"patrol": ["B"]}, "updates": [{"patrol": ["B"]}]})",
+       "either $.update or $.updates"},
       {"{" + grid + R"(, "updates": []})", "a non-empty list of updates at $.updates"},
       {"{" + grid + R"(, "updates": [{"patrol": ["B"]}, {"patrol": ["A"], "no_fyl": []}]})",
        "unknown key \"no_fyl\" at $.updates[1]; did you mean \"no_fly\"?"},
@@ -288,9 +295,8 @@ TEST(CoverMission, BothControllersSynthesiseAndTheUpdateStartsBeforeTheNextMove)
     ASSERT_NE(start, t.end()) << "from " << s;
     ASSERT_NE(stop, t.end()) << "from " << s;
     EXPECT_LE(start - t.begin(), stop - t.begin()) << "from " << s;
-    const auto move = std::find_if(t.begin(), t.end(), [](const std::string& a) {
-      return a == "go.next" || a == "return_to_launch";
-    });
+    const auto move = std::find_if(t.begin(), t.end(),
+                                   [](const std::string& a) { return a == "go.next" || a == "return_to_launch"; });
     EXPECT_LT(start - t.begin(), move - t.begin()) << "from " << s;
   }
 }

@@ -1,6 +1,6 @@
-#include "ama/logic/automata.hpp"
-
 #include <algorithm>
+
+#include "ama/logic/automata.hpp"
 
 namespace ama::logic {
 

@@ -43,26 +43,40 @@ FormulaPtr make_binary(Op op, FormulaPtr a, FormulaPtr b) {
 std::string to_string(const Formula& f, const std::vector<Fluent>& fluents, const Alphabet& alphabet) {
   auto sub = [&](const FormulaPtr& p) { return p ? to_string(*p, fluents, alphabet) : std::string("?"); };
   switch (f.op) {
-    case Op::true_: return "true";
-    case Op::false_: return "false";
-    case Op::fluent: return f.fluent_index < fluents.size() ? fluents[f.fluent_index].name : "?";
+    case Op::true_:
+      return "true";
+    case Op::false_:
+      return "false";
+    case Op::fluent:
+      return f.fluent_index < fluents.size() ? fluents[f.fluent_index].name : "?";
     case Op::action: {
       if (f.labels.size() == 1) return alphabet.name(f.labels[0]);
       std::string s = "{";
       for (std::size_t i = 0; i < f.labels.size(); ++i) s += (i ? ", " : "") + alphabet.name(f.labels[i]);
       return s + "}";
     }
-    case Op::not_: return "!" + sub(f.lhs);
-    case Op::next: return "X " + sub(f.lhs);
-    case Op::always: return "[]" + sub(f.lhs);
-    case Op::eventually: return "<>" + sub(f.lhs);
-    case Op::and_: return "(" + sub(f.lhs) + " && " + sub(f.rhs) + ")";
-    case Op::or_: return "(" + sub(f.lhs) + " || " + sub(f.rhs) + ")";
-    case Op::implies: return "(" + sub(f.lhs) + " -> " + sub(f.rhs) + ")";
-    case Op::iff: return "(" + sub(f.lhs) + " <-> " + sub(f.rhs) + ")";
-    case Op::until: return "(" + sub(f.lhs) + " U " + sub(f.rhs) + ")";
-    case Op::weak_until: return "(" + sub(f.lhs) + " W " + sub(f.rhs) + ")";
-    case Op::release: return "(" + sub(f.lhs) + " R " + sub(f.rhs) + ")";
+    case Op::not_:
+      return "!" + sub(f.lhs);
+    case Op::next:
+      return "X " + sub(f.lhs);
+    case Op::always:
+      return "[]" + sub(f.lhs);
+    case Op::eventually:
+      return "<>" + sub(f.lhs);
+    case Op::and_:
+      return "(" + sub(f.lhs) + " && " + sub(f.rhs) + ")";
+    case Op::or_:
+      return "(" + sub(f.lhs) + " || " + sub(f.rhs) + ")";
+    case Op::implies:
+      return "(" + sub(f.lhs) + " -> " + sub(f.rhs) + ")";
+    case Op::iff:
+      return "(" + sub(f.lhs) + " <-> " + sub(f.rhs) + ")";
+    case Op::until:
+      return "(" + sub(f.lhs) + " U " + sub(f.rhs) + ")";
+    case Op::weak_until:
+      return "(" + sub(f.lhs) + " W " + sub(f.rhs) + ")";
+    case Op::release:
+      return "(" + sub(f.lhs) + " R " + sub(f.rhs) + ")";
   }
   return "?";
 }

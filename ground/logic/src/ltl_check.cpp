@@ -316,8 +316,8 @@ std::optional<std::uint32_t> accepting_component(const Product& p, const Lts& sy
   std::uint32_t count = 0;
   std::optional<std::uint32_t> found;
   strongly_connected_components(
-      n, [&](std::uint32_t v) { return p.adj[v].size(); }, [&](std::uint32_t v, std::size_t k) { return p.adj[v][k].target; },
-      [](std::uint32_t) { return false; },
+      n, [&](std::uint32_t v) { return p.adj[v].size(); },
+      [&](std::uint32_t v, std::size_t k) { return p.adj[v][k].target; }, [](std::uint32_t) { return false; },
       [&](const std::vector<std::uint32_t>& members) {
         const std::uint32_t c = count++;
         for (auto w : members) comp[w] = c;
@@ -364,7 +364,8 @@ void lasso(const Product& p, const std::vector<std::uint32_t>& comp, std::uint32
   std::vector<Product::Edge> prefix;
   std::uint32_t entry = p.initial;
   if (comp[p.initial] != c) {
-    prefix = bfs(p.initial, [&](const Product::Edge& e) { return comp[e.target] == c; }, false);
+    prefix = bfs(
+        p.initial, [&](const Product::Edge& e) { return comp[e.target] == c; }, false);
     entry = prefix.back().target;
   }
   std::vector<Product::Edge> cycle;
@@ -372,13 +373,15 @@ void lasso(const Product& p, const std::vector<std::uint32_t>& comp, std::uint32
   std::uint64_t covered = 0;
   for (unsigned bit = 0; bit < untils; ++bit) {
     if (covered >> bit & 1u) continue;
-    auto path = bfs(cur, [&](const Product::Edge& e) { return comp[e.target] == c && !(e.pending >> bit & 1u); }, true);
+    auto path = bfs(
+        cur, [&](const Product::Edge& e) { return comp[e.target] == c && !(e.pending >> bit & 1u); }, true);
     for (const auto& e : path) covered |= ~e.pending & full;
     cycle.insert(cycle.end(), path.begin(), path.end());
     if (!path.empty()) cur = path.back().target;
   }
   if (cycle.empty() || cur != entry) {
-    auto back = bfs(cur, [&](const Product::Edge& e) { return e.target == entry; }, true);
+    auto back = bfs(
+        cur, [&](const Product::Edge& e) { return e.target == entry; }, true);
     cycle.insert(cycle.end(), back.begin(), back.end());
   }
   for (const auto& e : prefix)

@@ -199,7 +199,8 @@ Result<Lts> build_safety_monitor(const Formula& f, const std::vector<Fluent>& fl
       }
   LtsBuilder out(order.size());
   out.set_initial(0);
-  if (small.error_state() && number[*small.error_state()] != kNoState) out.set_error_state(number[*small.error_state()]);
+  if (small.error_state() && number[*small.error_state()] != kNoState)
+    out.set_error_state(number[*small.error_state()]);
   for (LabelId l : labels) out.add_label(l);
   for (StateId s : order)
     for (const auto& [l, t] : moves[s]) out.add_transition(number[s], l, number[t]);

@@ -109,11 +109,16 @@ std::uint32_t Translation::nnf(const Formula& f, bool neg) {
 std::uint32_t Translation::nnf_uncached(const Formula& f, bool neg) {
   Table& t = table;
   switch (f.op) {
-    case Op::true_: return neg ? Table::kFalse : Table::kTrue;
-    case Op::false_: return neg ? Table::kTrue : Table::kFalse;
-    case Op::fluent: return t.lit(fluent_slot.at(f.fluent_index), !neg);
-    case Op::action: return t.lit(action_slot.at(f.labels), !neg);
-    case Op::not_: return nnf(*f.lhs, !neg);
+    case Op::true_:
+      return neg ? Table::kFalse : Table::kTrue;
+    case Op::false_:
+      return neg ? Table::kTrue : Table::kFalse;
+    case Op::fluent:
+      return t.lit(fluent_slot.at(f.fluent_index), !neg);
+    case Op::action:
+      return t.lit(action_slot.at(f.labels), !neg);
+    case Op::not_:
+      return nnf(*f.lhs, !neg);
     case Op::and_:
       return neg ? t.disj2(nnf(*f.lhs, true), nnf(*f.rhs, true)) : t.conj2(nnf(*f.lhs, false), nnf(*f.rhs, false));
     case Op::or_:
@@ -124,7 +129,8 @@ std::uint32_t Translation::nnf_uncached(const Formula& f, bool neg) {
       const auto a = nnf(*f.lhs, false), na = nnf(*f.lhs, true), b = nnf(*f.rhs, false), nb = nnf(*f.rhs, true);
       return neg ? t.disj2(t.conj2(a, nb), t.conj2(na, b)) : t.disj2(t.conj2(a, b), t.conj2(na, nb));
     }
-    case Op::next: return t.next(nnf(*f.lhs, neg));
+    case Op::next:
+      return t.next(nnf(*f.lhs, neg));
     case Op::always:  // []a = a W false ; ![]a = true U !a
       return neg ? t.until(Table::kTrue, nnf(*f.lhs, true)) : t.weak(nnf(*f.lhs, false), Table::kFalse);
     case Op::eventually:
@@ -156,8 +162,12 @@ std::uint32_t progress(Table& t, std::uint32_t id, const std::vector<bool>& v,
   std::uint32_t r = id;
   switch (n.k) {
     case K::t:
-    case K::f: r = id; break;
-    case K::lit: r = v[n.atom] == n.pos ? Table::kTrue : Table::kFalse; break;
+    case K::f:
+      r = id;
+      break;
+    case K::lit:
+      r = v[n.atom] == n.pos ? Table::kTrue : Table::kFalse;
+      break;
     case K::and_:
     case K::or_: {
       std::vector<std::uint32_t> ks;
@@ -166,7 +176,9 @@ std::uint32_t progress(Table& t, std::uint32_t id, const std::vector<bool>& v,
       r = n.k == K::and_ ? t.conj(std::move(ks)) : t.disj(std::move(ks));
       break;
     }
-    case K::x: r = n.kids[0]; break;
+    case K::x:
+      r = n.kids[0];
+      break;
     case K::u:
     case K::w: {
       const auto pa = progress(t, n.kids[0], v, memo), pb = progress(t, n.kids[1], v, memo);

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -50,9 +50,12 @@ int main(int argc, char** argv) {
   int runs = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--corpus" && i + 1 < argc) corpus = argv[++i];
-    else if (a == "--max-states" && i + 1 < argc) max_states = std::stoull(argv[++i]);
-    else if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::stoi(argv[++i]));
+    if (a == "--corpus" && i + 1 < argc)
+      corpus = argv[++i];
+    else if (a == "--max-states" && i + 1 < argc)
+      max_states = std::stoull(argv[++i]);
+    else if (a == "--runs" && i + 1 < argc)
+      runs = std::max(1, std::stoi(argv[++i]));
     else {
       std::cerr << "usage: ama_lts_bench [--corpus DIR] [--max-states N] [--runs R]\n";
       return 2;
@@ -77,7 +80,8 @@ int main(int argc, char** argv) {
       std::cerr << "missing " << src << "\n";
       continue;
     }
-    const fs::path file = out_dir / (std::string(inst.family) + "-" + std::to_string(inst.n) + "-" + std::to_string(inst.k) + ".fsp");
+    const fs::path file =
+        out_dir / (std::string(inst.family) + "-" + std::to_string(inst.n) + "-" + std::to_string(inst.k) + ".fsp");
     {
       std::ofstream o(file);
       o << with_sizes(read(src), inst.n, inst.k);
@@ -108,8 +112,8 @@ int main(int argc, char** argv) {
     std::sort(times.begin(), times.end());
     std::sort(cpu_times.begin(), cpu_times.end());
     const double median = times[times.size() / 2], cpu = cpu_times[cpu_times.size() / 2];
-    std::printf("%-8s %12zu %14zu %10.3f %10.3f %14.0f %10.2f %12.1f\n", file.stem().c_str(), states, transitions, median,
-                cpu, cpu > 0 ? static_cast<double>(states) / cpu : 0.0,
+    std::printf("%-8s %12zu %14zu %10.3f %10.3f %14.0f %10.2f %12.1f\n", file.stem().c_str(), states, transitions,
+                median, cpu, cpu > 0 ? static_cast<double>(states) / cpu : 0.0,
                 transitions ? static_cast<double>(bytes) / static_cast<double>(transitions) : 0.0,
                 static_cast<double>(peak_rss_kib()) / 1024.0);
     std::fflush(stdout);

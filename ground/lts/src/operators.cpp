@@ -1,12 +1,12 @@
 #include "ama/lts/operators.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <deque>
 #include <map>
 #include <optional>
 #include <unordered_map>
+
+#include "ama/common/progress.hpp"
 
 namespace ama::lts {
 
@@ -26,7 +26,9 @@ std::vector<LabelId> sorted_unique(std::vector<LabelId> v) {
   return v;
 }
 
-bool contains(const std::vector<LabelId>& sorted, LabelId l) { return std::binary_search(sorted.begin(), sorted.end(), l); }
+bool contains(const std::vector<LabelId>& sorted, LabelId l) {
+  return std::binary_search(sorted.begin(), sorted.end(), l);
+}
 
 // Rebuilds `lts` with each edge passed through `f(edge) -> optional label`, alphabet through `g`.
 template <class EdgeMap, class LabelMap>
@@ -44,7 +46,8 @@ Lts map_labels(const Lts& lts, EdgeMap f, LabelMap g) {
 
 }  // namespace
 
-Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states, const std::string& what) {
+Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size_t max_states,
+                    const std::string& what) {
   if (parts.empty()) {
     LtsBuilder b(1);
     return std::move(b).build();
@@ -189,7 +192,8 @@ Result<Lts> compose(const std::vector<const Lts*>& parts, LabelId tau, std::size
             enabled = false;
             break;
           }
-          choices.emplace_back(j, ej.subspan(static_cast<std::size_t>(lo - ej.begin()), static_cast<std::size_t>(hi - lo)));
+          choices.emplace_back(
+              j, ej.subspan(static_cast<std::size_t>(lo - ej.begin()), static_cast<std::size_t>(hi - lo)));
         }
         if (!enabled) continue;
         // Cartesian product of the participants' targets.
@@ -337,7 +341,8 @@ Lts determinise(const Lts& lts, LabelId tau, bool use_tau_closure) {
   LtsBuilder b;
   std::optional<StateId> error;
   auto get = [&](std::vector<StateId> set) -> StateId {
-    if (use_tau_closure) set = tau_closure(lts, std::move(set), tau);
+    if (use_tau_closure)
+      set = tau_closure(lts, std::move(set), tau);
     else {
       std::sort(set.begin(), set.end());
       set.erase(std::unique(set.begin(), set.end()), set.end());

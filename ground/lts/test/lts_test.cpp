@@ -45,7 +45,8 @@ TEST(Operators, ComposeErrorIsAbsorbing) {
 TEST(Operators, ComposeStateLimit) {
   Fixture f;
   std::vector<Lts> parts;
-  for (int i = 0; i < 12; ++i) parts.push_back(cycle({f.alpha.intern("x" + std::to_string(i)), f.alpha.intern("y" + std::to_string(i))}));
+  for (int i = 0; i < 12; ++i)
+    parts.push_back(cycle({f.alpha.intern("x" + std::to_string(i)), f.alpha.intern("y" + std::to_string(i))}));
   std::vector<const Lts*> ptrs;
   for (const auto& p : parts) ptrs.push_back(&p);
   auto r = lts::compose(ptrs, f.tau, 1000);

@@ -1,6 +1,7 @@
+#include "ama/lts/model.hpp"
+
 #include <gtest/gtest.h>
 
-#include "ama/lts/model.hpp"
 #include "ama/lts/operators.hpp"
 
 namespace {
@@ -74,17 +75,17 @@ TEST(Model, GoldenStateCounts) {
   check("AB", 1, 2, 2, false);
   check("COUNT", 4, 6, 2, false);
   check("E", 1, 2, 2, true);
-  check("SAFE", 2, 4, 2, true);     // two states plus ERROR, every state complete
+  check("SAFE", 2, 4, 2, true);  // two states plus ERROR, every state complete
   check("All", 1, 3, 3, false);
-  check("M", 1, 1, 1, false);       // a -> tau -> a ... is one state modulo weak bisimulation
+  check("M", 1, 1, 1, false);  // a -> tau -> a ... is one state modulo weak bisimulation
   check("Rel", 2, 2, 2, false);
   check("Two", 4, 8, 4, false);
   check("Shared", 2, 4, 4, false);
   check("Pr", 1, 1, 2, false);
   check("Low", 1, 1, 2, false);
-  check("XZ", 1, 1, 2, false);      // z is in X's alphabet but X never offers it
-  check("Chain", 2, 3, 3, false);   // {x,y} share one successor state
-  check("Bind", 3, 4, 4, false);    // the bound index keeps two successors apart
+  check("XZ", 1, 1, 2, false);     // z is in X's alphabet but X never offers it
+  check("Chain", 2, 3, 3, false);  // {x,y} share one successor state
+  check("Bind", 3, 4, 4, false);   // the bound index keeps two successors apart
   check("Iface", 4, 5, 1, false);
 }
 
@@ -103,8 +104,9 @@ TEST(Model, RelabelledAndInterfaceLabels) {
 // A reference to an undefined local process: an error at the reference (LTSA's "definition not
 // found"), or with undefined_as_stop a warning and STOP. Outside the defined indices: a warning.
 TEST(Model, UndefinedLocalIsAnErrorUnlessReadAsStop) {
-  const char* text = "const N = 2\nUndefined = (a -> Missing | b -> Undefined).\n"
-                     "Outside = B[0],\n  B[i:0..N] = (down -> B[i-1] | up -> B[i]).\n";
+  const char* text =
+      "const N = 2\nUndefined = (a -> Missing | b -> Undefined).\n"
+      "Outside = B[0],\n  B[i:0..N] = (down -> B[i-1] | up -> B[i]).\n";
   auto strict = compile_model_text(text, "undefined.lts");
   const auto r = strict.lts("Undefined");
   ASSERT_FALSE(r.ok());
@@ -141,8 +143,8 @@ TEST(Model, UndefinedLocalsAreFoundWithoutBuildingTheProcess) {
   EXPECT_FALSE(m.ok());
   bool located = false;
   for (const auto& d : m.diagnostics())
-    located = located || (d.severity == ama::spec::Severity::error && d.location.line == 3 &&
-                          d.location.column == 42 && d.message.find("'Nowhere' is not defined in 'Unused'") != std::string::npos);
+    located = located || (d.severity == ama::spec::Severity::error && d.location.line == 3 && d.location.column == 42 &&
+                          d.message.find("'Nowhere' is not defined in 'Unused'") != std::string::npos);
   EXPECT_TRUE(located) << diags(m);
   ama::lts::CompileOptions options;
   options.undefined_as_stop = true;
@@ -263,7 +265,8 @@ TEST(Model, CheckAssertHoldsAndViolated) {
   ASSERT_EQ(r.verdict, ama::lts::AssertCheck::Verdict::violated) << r.message;
   ASSERT_LT(r.loop_start, r.trace.size());
   for (std::size_t i = r.loop_start; i < r.trace.size(); ++i) EXPECT_EQ(r.trace[i], "c");
-  auto ok = compile_model_text("L = (a -> b -> L).\nfluent FB = <b, a>\nassert Check = []<>FB\nassert Bad = []FB\n", "x");
+  auto ok =
+      compile_model_text("L = (a -> b -> L).\nfluent FB = <b, a>\nassert Check = []<>FB\nassert Bad = []FB\n", "x");
   EXPECT_EQ(ama::lts::check_assert(ok, "Check", "L").verdict, ama::lts::AssertCheck::Verdict::holds);
   auto bad = ama::lts::check_assert(ok, "Bad", "L");
   ASSERT_EQ(bad.verdict, ama::lts::AssertCheck::Verdict::violated);

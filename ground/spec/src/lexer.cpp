@@ -8,9 +8,8 @@ namespace ama::spec::detail {
 
 namespace {
 constexpr std::array<std::string_view, 39> kPuncts = {
-    "<->", "->", "||", "|", "&&", "&", "!=", "!", "==", "<=", ">=", "<<", ">>", "<>", "[]", "..", "::",
-    ".",   ",",  ";",  ":", "=",  "(", ")", "[",  "]",  "{",  "}",  "<",  ">",  "+",  "-",  "*",  "/",
-    "%",   "\\", "?",  "@", "~"};
+    "<->", "->", "||", "|", "&&", "&", "!=", "!", "==", "<=", ">=", "<<", ">>", "<>", "[]", "..", "::", ".", ",", ";",
+    ":",   "=",  "(",  ")", "[",  "]", "{",  "}", "<",  ">",  "+",  "-",  "*",  "/",  "%",  "\\", "?",  "@", "~"};
 bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 }  // namespace
@@ -32,7 +31,9 @@ std::vector<Token> tokenize(std::string_view text, std::vector<Diagnostic>& diag
       }
     }
   };
-  auto excerpt = [&](int l) { return l >= 1 && static_cast<std::size_t>(l) <= lines.size() ? lines[l - 1] : std::string{}; };
+  auto excerpt = [&](int l) {
+    return l >= 1 && static_cast<std::size_t>(l) <= lines.size() ? lines[l - 1] : std::string{};
+  };
   while (i < text.size()) {
     const char c = text[i];
     if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
@@ -55,8 +56,7 @@ std::vector<Token> tokenize(std::string_view text, std::vector<Diagnostic>& diag
         }
         advance(1);
       }
-      if (!closed)
-        diagnostics.push_back({Severity::error, {file, l0, c0}, "unterminated comment", excerpt(l0)});
+      if (!closed) diagnostics.push_back({Severity::error, {file, l0, c0}, "unterminated comment", excerpt(l0)});
       continue;
     }
     Token t;
@@ -79,16 +79,18 @@ std::vector<Token> tokenize(std::string_view text, std::vector<Diagnostic>& diag
       bool overflow = false;
       while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) {
         const int d = text[j] - '0';
-        if (v > (std::numeric_limits<std::int64_t>::max() - d) / 10) overflow = true;
-        else v = v * 10 + d;
+        if (v > (std::numeric_limits<std::int64_t>::max() - d) / 10)
+          overflow = true;
+        else
+          v = v * 10 + d;
         ++j;
       }
       t.kind = Tok::integer;
       t.text = std::string(text.substr(i, j - i));
       t.value = v;
       if (overflow)
-        diagnostics.push_back({Severity::error, {file, t.line, t.column}, "integer literal too large: " + t.text,
-                               excerpt(t.line)});
+        diagnostics.push_back(
+            {Severity::error, {file, t.line, t.column}, "integer literal too large: " + t.text, excerpt(t.line)});
       advance(j - i);
       out.push_back(std::move(t));
       continue;

@@ -41,13 +41,28 @@ struct ParseError : std::exception {};
 
 bool is_upper(const std::string& s) { return !s.empty() && std::isupper(static_cast<unsigned char>(s[0])); }
 
-const std::unordered_set<std::string> kDefinitionKeywords = {
-    "const", "range", "set", "def", "fluent", "assert", "ltl_property", "constraint", "controllerSpec",
-    "updatingController", "controller", "heuristic", "property", "deterministic", "minimal", "progress",
-    "menu", "animation", "graphUpdate"};
+const std::unordered_set<std::string> kDefinitionKeywords = {"const",
+                                                             "range",
+                                                             "set",
+                                                             "def",
+                                                             "fluent",
+                                                             "assert",
+                                                             "ltl_property",
+                                                             "constraint",
+                                                             "controllerSpec",
+                                                             "updatingController",
+                                                             "controller",
+                                                             "heuristic",
+                                                             "property",
+                                                             "deterministic",
+                                                             "minimal",
+                                                             "progress",
+                                                             "menu",
+                                                             "animation",
+                                                             "graphUpdate"};
 
 class Parser {
-public:
+ public:
   Parser(std::string_view text, const std::string& file, std::size_t max_errors)
       : file_(file), max_errors_(max_errors) {
     std::size_t start = 0;
@@ -82,7 +97,7 @@ public:
     return r;
   }
 
-private:
+ private:
   std::string file_;
   std::size_t max_errors_;
   std::vector<std::string> lines_;
@@ -129,9 +144,12 @@ private:
   }
   std::string describe(const Token& t) const {
     switch (t.kind) {
-      case Tok::end: return "end of file";
-      case Tok::bad: return "unexpected character '" + t.text + "'";
-      default: return "'" + t.text + "'";
+      case Tok::end:
+        return "end of file";
+      case Tok::bad:
+        return "unexpected character '" + t.text + "'";
+      default:
+        return "'" + t.text + "'";
     }
   }
   [[noreturn]] void fail(const std::string& msg) { fail_at(peek(), msg); }
@@ -549,9 +567,12 @@ private:
       while (true) {
         const Token& t = peek(k);
         if (t.kind == Tok::end) return true;
-        if (t.kind == Tok::punct && t.text == "[") ++depth;
-        else if (t.kind == Tok::punct && t.text == "]") --depth;
-        else if (depth == 0) return !(t.kind == Tok::punct && (t.text == "->" || t.text == "\\"));
+        if (t.kind == Tok::punct && t.text == "[")
+          ++depth;
+        else if (t.kind == Tok::punct && t.text == "]")
+          --depth;
+        else if (depth == 0)
+          return !(t.kind == Tok::punct && (t.text == "->" || t.text == "\\"));
         ++k;
         if (k > 64) return true;
       }
@@ -701,9 +722,12 @@ private:
     }
     if (label_start()) {
       e->prefix = parse_label();
-      if (accept("::")) e->kind = CompExpr::Kind::share;
-      else if (accept(":")) e->kind = CompExpr::Kind::prefix;
-      else fail("expected ':' or '::' after a process label, found " + describe(peek()));
+      if (accept("::"))
+        e->kind = CompExpr::Kind::share;
+      else if (accept(":"))
+        e->kind = CompExpr::Kind::prefix;
+      else
+        fail("expected ':' or '::' after a process label, found " + describe(peek()));
       e->parts.push_back(parse_comp_item());
       return e;
     }

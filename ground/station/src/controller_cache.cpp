@@ -20,7 +20,9 @@ std::string file_name(const std::string& id) {
 }
 }  // namespace
 
-std::filesystem::path ControllerCache::path_of(const std::string& id) const { return dir_ / "controllers" / file_name(id); }
+std::filesystem::path ControllerCache::path_of(const std::string& id) const {
+  return dir_ / "controllers" / file_name(id);
+}
 
 Result<bool> ControllerCache::store_update(const ControllerUpdate& u) const {
   std::error_code ec;
@@ -29,7 +31,8 @@ Result<bool> ControllerCache::store_update(const ControllerUpdate& u) const {
   return write_file_atomic(dir_ / "updates" / file_name(u.update_controller.id().value), update_to_json(u));
 }
 
-Result<std::pair<Controller, std::vector<ControllerUpdate>>> ControllerCache::chain_of(const Controller& running) const {
+Result<std::pair<Controller, std::vector<ControllerUpdate>>> ControllerCache::chain_of(
+    const Controller& running) const {
   std::vector<ControllerUpdate> updates;
   Controller at = running;
   for (std::size_t n = 0; n < 1000; ++n) {

@@ -36,7 +36,8 @@ Result<ModulesFile> modules_file_from_json(std::string_view text) {
         if (!p->json().is_object()) p->fail("parameters of '" + s.id + "' must be an object");
         s.parameters = p->json();
       }
-      check_module_parameters(s.kind, m.at("kind"), m.find("parameters").value_or(JsonAt(s.parameters, m.path() + ".parameters")));
+      check_module_parameters(s.kind, m.at("kind"),
+                              m.find("parameters").value_or(JsonAt(s.parameters, m.path() + ".parameters")));
       if (auto a = m.find("actions"))
         for (const auto& pattern : a->elements()) {
           s.actions.push_back(pattern.string());
@@ -95,11 +96,13 @@ bool action_matches(std::string_view pattern, std::string_view action) {
 
 namespace {
 bool matches(const ModuleSpec& m, const std::string& action) {
-  return std::any_of(m.actions.begin(), m.actions.end(), [&](const std::string& p) { return action_matches(p, action); });
+  return std::any_of(m.actions.begin(), m.actions.end(),
+                     [&](const std::string& p) { return action_matches(p, action); });
 }
 
 Controller rebound(const Controller& c, std::vector<ActionBinding> bindings) {
-  auto made = Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(), std::move(bindings), c.id().value);
+  auto made =
+      Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(), std::move(bindings), c.id().value);
   if (!made) throw std::logic_error("rebinding a valid controller failed: " + made.reason());
   return std::move(made).value();
 }
@@ -144,7 +147,8 @@ std::vector<std::string> unperformed_actions(const Controller& c, const ModulesF
     const auto& name = c.alphabet().name(l);
     if (bound.count(name)) continue;
     if (std::find(kDcuLogicalActions.begin(), kDcuLogicalActions.end(), name) != kDcuLogicalActions.end()) continue;
-    if (std::any_of(file.logical.begin(), file.logical.end(), [&](const std::string& p) { return action_matches(p, name); }))
+    if (std::any_of(file.logical.begin(), file.logical.end(),
+                    [&](const std::string& p) { return action_matches(p, name); }))
       continue;
     out.push_back(name);
   }

@@ -17,7 +17,8 @@ namespace {
 // Microseconds of the wall clock: a sequence number that grows across station runs and stations.
 std::uint64_t clock_sequence() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 std::string seconds_text(std::chrono::milliseconds t) {
@@ -114,7 +115,8 @@ UploadOutcome Station::publish(M& message, const std::string& vehicle_id, std::c
   if (key_) wire::sign_message(message, *key_, signature);
   auto& writer = e.writer_for(message);
   writer.write(message);
-  return wait_for_ack(e, message.sequence_number, vehicle_id, timeout, [&writer] { return writer.matched_readers() > 0; });
+  return wait_for_ack(e, message.sequence_number, vehicle_id, timeout,
+                      [&writer] { return writer.matched_readers() > 0; });
 }
 
 UploadOutcome Station::upload(const Controller& c, const std::string& vehicle_id, std::chrono::milliseconds timeout,
@@ -244,9 +246,9 @@ struct VehicleMonitor::Dds {
   dds::Reader<ama_wire_OnboardStatus> status_reader;
   dds::Reader<ama_wire_DiscreteEvent> event_reader;
   dds::Reader<ama_wire_Telemetry> telemetry_reader;
-  std::string log_writer;            // participant whose log is being followed
-  std::uint64_t next_event = 0;      // the number expected next from it
-  std::set<std::string> told;        // reasons of unreadable samples already handed on
+  std::string log_writer;        // participant whose log is being followed
+  std::uint64_t next_event = 0;  // the number expected next from it
+  std::set<std::string> told;    // reasons of unreadable samples already handed on
 };
 
 VehicleMonitor::VehicleMonitor(std::uint32_t domain, std::string vehicle_id)

@@ -68,28 +68,28 @@ std::optional<std::vector<std::string>> zero_time_loop(const Controller& c, cons
       }
   }
   // Depth-first search of the zero-time subgraph; a back edge closes a cycle.
-  enum : unsigned char { kNew, kOnPath, kDone };
-  std::vector<unsigned char> colour(n, kNew);
+  enum class Colour : unsigned char { unseen, on_path, done };
+  std::vector<Colour> colour(n, Colour::unseen);
   struct Frame {
     StateId state;
     std::size_t next_edge;
     LabelId via;  // the label that entered this state
   };
   for (const StateId root : order) {
-    if (colour[root] != kNew) continue;
+    if (colour[root] != Colour::unseen) continue;
     std::vector<Frame> path{{root, 0, 0}};
-    colour[root] = kOnPath;
+    colour[root] = Colour::on_path;
     while (!path.empty()) {
       auto& top = path.back();
       const auto edges = lts.out(top.state);
       if (top.next_edge == edges.size()) {
-        colour[top.state] = kDone;
+        colour[top.state] = Colour::done;
         path.pop_back();
         continue;
       }
       const Edge e = edges[top.next_edge++];
       if (!zero[e.label] || lts.is_error(e.target)) continue;
-      if (colour[e.target] == kOnPath) {
+      if (colour[e.target] == Colour::on_path) {
         std::vector<std::string> loop;
         std::size_t i = 0;
         while (path[i].state != e.target) ++i;
@@ -97,8 +97,8 @@ std::optional<std::vector<std::string>> zero_time_loop(const Controller& c, cons
         loop.push_back(c.alphabet().name(e.label));
         return loop;
       }
-      if (colour[e.target] == kNew) {
-        colour[e.target] = kOnPath;
+      if (colour[e.target] == Colour::unseen) {
+        colour[e.target] = Colour::on_path;
         path.push_back({e.target, 0, e.label});
       }
     }

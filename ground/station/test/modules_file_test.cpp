@@ -75,7 +75,8 @@ TEST(ModulesFile, ModulesOfTheUpdateJoinOnlyTheUpdateControllersBindings) {
      "actions": ["go[*]", "arrived[*]"]},
     {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 3, "rows": 2, "altitude": 8},
      "actions": ["go[*]", "arrived[*]"]}],
-    "update_modules": {"bind": ["motion_new"], "unbind": ["motion"]}})").value();
+    "update_modules": {"bind": ["motion_new"], "unbind": ["motion"]}})")
+               .value();
   const Controller c = test::patrol_controller(2);
   for (const auto& b : bindings_for(c, f)) EXPECT_EQ(b.module, "motion") << b.action;
   const auto u = update_bindings_for(c, f);
@@ -97,9 +98,11 @@ TEST(ModulesFile, StrictKeysTypesAndValuesWithTheirPath) {
        "unknown key \"update_modlues\" at $; did you mean \"update_modules\"?"},
       {R"({"modules": [{"id": "m", "kind": "k", "acitons": ["go[*]"]}]})",
        "unknown key \"acitons\" at $.modules[0]; did you mean \"actions\"?"},
-      {R"({"modules": [{"id": "m", "kind": "k"}, {"id": 3, "kind": "k"}]})", "expected a string, found an integer at $.modules[1].id"},
+      {R"({"modules": [{"id": "m", "kind": "k"}, {"id": 3, "kind": "k"}]})",
+       "expected a string, found an integer at $.modules[1].id"},
       {R"({"modules": [{"id": "m", "kind": "k", "actions": ["go[*]", 7]}]})", "at $.modules[0].actions[1]"},
-      {R"({"modules": [{"id": "m", "kind": "k", "actions": [""]}]})", "an action pattern is empty at $.modules[0].actions[0]"},
+      {R"({"modules": [{"id": "m", "kind": "k", "actions": [""]}]})",
+       "an action pattern is empty at $.modules[0].actions[0]"},
       {R"({"modules": [{"id": "m", "kind": "k", "parameters": [1]}]})", "at $.modules[0].parameters"},
       {R"({"modules": [{"id": "m", "kind": "k"}], "update_modules": {"bind": ["x"]}})", "at $.update_modules.bind[0]"},
       {R"({"modules": [{"id": "m", "kind": "k"}], "update_modules": {"bnid": ["m"]}})", "did you mean \"bind\"?"},
@@ -121,20 +124,23 @@ TEST(ModulesFile, ParametersOfTheBuiltInKindsAreChecked) {
   const std::vector<std::tuple<const char*, const char*, const char*>> cases{
       {"grid_motion", R"({"cell_size": 0, "columns": 2, "rows": 2, "altitude": 5})",
        "cell_size must be positive at $.modules[0].parameters.cell_size"},
-      {"grid_motion", R"({"cell_size": -3, "columns": 2, "rows": 2, "altitude": 5})", "at $.modules[0].parameters.cell_size"},
+      {"grid_motion", R"({"cell_size": -3, "columns": 2, "rows": 2, "altitude": 5})",
+       "at $.modules[0].parameters.cell_size"},
       {"grid_motion", R"({"cell_size": 10, "columns": 2, "rows": 2, "altitude": 0})",
        "altitude must be positive at $.modules[0].parameters.altitude"},
       {"grid_motion", R"({"cell_size": 10, "columns": 70000, "rows": 70000, "altitude": 5})",
        "a grid has at most 4000000 cells (columns x rows = 4900000000) at $.modules[0].parameters"},
       {"grid_motion", R"({"cell_size": 10, "columns": 4294967297, "rows": 1, "altitude": 5})",
        "at $.modules[0].parameters.columns"},
-      {"grid_motion", R"({"cell_size": 10, "columns": 0, "rows": 2, "altitude": 5})", "at $.modules[0].parameters.columns"},
+      {"grid_motion", R"({"cell_size": 10, "columns": 0, "rows": 2, "altitude": 5})",
+       "at $.modules[0].parameters.columns"},
       {"grid_motion", R"({"cell_size": 10, "columns": 2.5, "rows": 2, "altitude": 5})",
        "expected an integer, found a number at $.modules[0].parameters.columns"},
       {"grid_motion", R"({"cell_size": 10, "columns": 2, "rows": 2, "altitude": 5, "speed": -1})",
        "at $.modules[0].parameters.speed"},
       {"grid_motion", R"({"cell_size": 10, "colums": 2, "rows": 2, "altitude": 5})", "did you mean \"columns\"?"},
-      {"grid_motion", R"({"cell_size": 10, "rows": 2, "altitude": 5})", "missing key \"columns\" at $.modules[0].parameters"},
+      {"grid_motion", R"({"cell_size": 10, "rows": 2, "altitude": 5})",
+       "missing key \"columns\" at $.modules[0].parameters"},
       {"grid_motion", R"({"cell_size": 10, "altitude": 5, "cells": {"x": [0, 0]}})",
        "'x' is not a cell number at $.modules[0].parameters.cells.x"},
       {"grid_motion", R"({"cell_size": 10, "altitude": 5, "cells": {"3": [0]}})", "at $.modules[0].parameters.cells.3"},
@@ -146,10 +152,12 @@ TEST(ModulesFile, ParametersOfTheBuiltInKindsAreChecked) {
       {"spin", R"({"rate_deg_s": 0})", "rate_deg_s must not be zero at $.modules[0].parameters.rate_deg_s"},
       {"spin", R"({"turns": -1})", "at $.modules[0].parameters.turns"},
       {"gimbal", R"({"angles_deg": [-90, 45]})", "at $.modules[0].parameters.angles_deg[1]"},
-      {"gimbal", R"({"on_bind_deg": "down"})", "expected a number, found a string at $.modules[0].parameters.on_bind_deg"},
+      {"gimbal", R"({"on_bind_deg": "down"})",
+       "expected a number, found a string at $.modules[0].parameters.on_bind_deg"},
       {"gripper", R"({"types": {"1": 7}})", "at $.modules[0].parameters.types.1"},
       {"gripper", R"({"types": {"1": "a-type-name-longer-than-thirty-two-chars"}})", "at most 32 characters"},
-      {"gripper", R"({"grid": {"cell_size": 10, "columns": 2, "rows": 2}})", "missing key \"altitude\" at $.modules[0].parameters.grid"},
+      {"gripper", R"({"grid": {"cell_size": 10, "columns": 2, "rows": 2}})",
+       "missing key \"altitude\" at $.modules[0].parameters.grid"},
       {"gripper", R"({"pick_height": 0})", "at $.modules[0].parameters.pick_height"},
       {"iterator", R"({"locations": [1, -2]})", "at $.modules[0].parameters.locations[1]"},
       {"iterator", R"({"location": [1]})", "did you mean \"locations\"?"},
@@ -168,7 +176,8 @@ TEST(ModulesFile, ParametersOfTheBuiltInKindsAreChecked) {
   // A missing parameters object is an empty one: grid_motion needs its grid.
   const auto bare = modules_file_from_json(R"({"modules": [{"id": "m", "kind": "grid_motion"}]})");
   ASSERT_FALSE(bare.ok());
-  EXPECT_NE(bare.reason().find("missing key \"cell_size\" at $.modules[0].parameters"), std::string::npos) << bare.reason();
+  EXPECT_NE(bare.reason().find("missing key \"cell_size\" at $.modules[0].parameters"), std::string::npos)
+      << bare.reason();
   // Kinds the ground does not know keep whatever parameters they have.
   EXPECT_TRUE(modules_file_from_json(one_module("lidar", R"({"range": -1})")).ok());
 }
@@ -236,7 +245,8 @@ TEST(ModulesFile, EveryControllableActionIsPerformedOrLogical) {
   EXPECT_NE(msg.find("\"logical\": [\"go[0]\", ...]"), std::string::npos) << msg;
 
   // No modules file: only the DCU actions are logical.
-  EXPECT_EQ(unperformed_actions(c, ModulesFile{}), (std::vector<std::string>{"go[0]", "go[1]", "reset_iterator", "log[1]"}));
+  EXPECT_EQ(unperformed_actions(c, ModulesFile{}),
+            (std::vector<std::string>{"go[0]", "go[1]", "reset_iterator", "log[1]"}));
   EXPECT_NE(unperformed_message("controller P", {"go[0]"}, false).find("Give --modules"), std::string::npos);
   // Uncontrollable actions (arrived[i]) never need a module here.
   EXPECT_TRUE(unperformed_actions(patrol_with({}), ModulesFile{{}, {"go[*]"}, {}, {}}).empty());

@@ -28,14 +28,14 @@ Controller make(const std::vector<std::pair<std::string, bool>>& labels, const s
   return Controller::make("C", std::move(alpha), std::move(ctrl), std::move(b).build()).value();
 }
 
-const std::vector<std::pair<std::string, bool>> kLabels{{"has_next", true},  {"yes_next", false}, {"no_next", false},
-                                                        {"go[1]", true},     {"arrived[1]", false},
-                                                        {"reset_iterator", true}, {"log", true}};
+const std::vector<std::pair<std::string, bool>> kLabels{
+    {"has_next", true},    {"yes_next", false},      {"no_next", false}, {"go[1]", true},
+    {"arrived[1]", false}, {"reset_iterator", true}, {"log", true}};
 
 TEST(ZeroTime, AHasNextNoNextLoopIsFound) {
   // 0 -has_next-> 1 -no_next-> 0, 1 -yes_next-> 2 -go[1]-> 3 -arrived[1]-> 0
-  const auto c = make(kLabels,
-                      {{0, "has_next", 1}, {1, "no_next", 0}, {1, "yes_next", 2}, {2, "go[1]", 3}, {3, "arrived[1]", 0}}, 4);
+  const auto c = make(
+      kLabels, {{0, "has_next", 1}, {1, "no_next", 0}, {1, "yes_next", 2}, {2, "go[1]", 3}, {3, "arrived[1]", 0}}, 4);
   const auto loop = zero_time_loop(c, nullptr);
   ASSERT_TRUE(loop.has_value());
   EXPECT_EQ(*loop, (std::vector<std::string>{"has_next", "no_next"}));
@@ -55,8 +55,8 @@ TEST(ZeroTime, AResetIteratorSelfLoopIsFound) {
 
 TEST(ZeroTime, ACycleThroughAPhysicalActionIsNot) {
   // no_next leads to a flight: every cycle has go[1] / arrived[1].
-  const auto c = make(kLabels,
-                      {{0, "has_next", 1}, {1, "no_next", 2}, {1, "yes_next", 2}, {2, "go[1]", 3}, {3, "arrived[1]", 0}}, 4);
+  const auto c = make(
+      kLabels, {{0, "has_next", 1}, {1, "no_next", 2}, {1, "yes_next", 2}, {2, "go[1]", 3}, {3, "arrived[1]", 0}}, 4);
   EXPECT_FALSE(zero_time_loop(c, nullptr).has_value());
 }
 
@@ -68,7 +68,8 @@ TEST(ZeroTime, WithAModulesFileTheBindingsDecide) {
       {"id": "motion", "kind": "grid_motion", "parameters": {"cell_size": 10, "columns": 2, "rows": 1, "altitude": 5},
        "actions": ["go[*]", "arrived[*]"]},
       {"id": "it", "kind": "iterator", "parameters": {"locations": [1]}, "actions": ["has_next", "yes_next", "no_next"]}],
-      "logical": ["log"]})").value();
+      "logical": ["log"]})")
+               .value();
   const auto bound = with_bindings(c, f);
   const auto loop = zero_time_loop(bound, &f);
   ASSERT_TRUE(loop.has_value());
@@ -78,7 +79,8 @@ TEST(ZeroTime, WithAModulesFileTheBindingsDecide) {
   const auto it = make(kLabels, {{0, "has_next", 1}, {1, "no_next", 0}}, 2);
   EXPECT_TRUE(zero_time_loop(with_bindings(it, f), &f).has_value());
   auto g = modules_file_from_json(R"({"modules": [
-      {"id": "slow", "kind": "safety", "actions": ["has_next", "no_next"]}]})").value();
+      {"id": "slow", "kind": "safety", "actions": ["has_next", "no_next"]}]})")
+               .value();
   EXPECT_FALSE(zero_time_loop(with_bindings(it, g), &g).has_value());
 }
 

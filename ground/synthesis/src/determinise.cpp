@@ -1,10 +1,10 @@
 #include "ama/synthesis/determinise.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <deque>
 #include <map>
+
+#include "ama/common/progress.hpp"
 
 namespace ama::synthesis {
 
@@ -66,7 +66,8 @@ Result<DeterminisedPlant> determinise_plant(const Lts& plant, const std::vector<
       moves.emplace_back(d, label, to_error ? kError : get(std::move(targets)));
     }
   }
-  const bool has_error = std::any_of(moves.begin(), moves.end(), [](const auto& m) { return std::get<2>(m) == kError; });
+  const bool has_error =
+      std::any_of(moves.begin(), moves.end(), [](const auto& m) { return std::get<2>(m) == kError; });
   const auto n = out.members.size();
   LtsBuilder b(n + (has_error ? 1 : 0));
   b.set_initial(0);

@@ -52,10 +52,10 @@ std::string join_actions(const std::vector<std::string>& v) {
 
 std::string Unrealizability::summary() const {
   const auto join = join_actions;
-  if (kind == LossKind::kSafety)
+  if (kind == LossKind::safety)
     return (culprits.empty() ? std::string() : culprits + "; ") + "safety: the environment can force " + ending +
            " from the initial state: " + join(trace) + " -> " + ending;
-  if (kind == LossKind::kLiveness) {
+  if (kind == LossKind::liveness) {
     std::string play = trace.empty() ? "from the start, (" + join(cycle) + ") forever"
                                      : join(trace) + ", then (" + join(cycle) + ") forever";
     return (culprits.empty() ? std::string() : culprits + "; ") + "liveness: the environment can avoid guarantee " +
@@ -75,7 +75,7 @@ std::string error_cause(const BuiltGame& built, const GameSpec* spec, StateId fr
   if (auto t = spec->plant.successor(info.plant, label); t && spec->plant.is_error(*t)) return "ERROR (plant)";
   for (std::size_t k = 0; k < spec->monitors.size(); ++k) {
     const auto& m = spec->monitors[k];
-    if (m.kind != Monitor::Kind::kSafety || !m.lts.has_label(label)) continue;
+    if (m.kind != Monitor::Kind::safety || !m.lts.has_label(label)) continue;
     if (auto t = m.lts.successor(info.monitors[k], label); t && m.lts.is_error(*t)) {
       monitor = k;
       return "ERROR (property " + m.name + " violated)";
@@ -93,8 +93,8 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
   if (solution.winning.test(s0)) return u;
   const std::size_t n = g.num_states();
   const auto& names = g.alphabet();
-  if (solution.loss[s0] == LossKind::kSafety) {
-    u.kind = LossKind::kSafety;
+  if (solution.loss[s0] == LossKind::safety) {
+    u.kind = LossKind::safety;
     u.failed_part = "safety";
     // Attractor ranks of the environment to ERROR / dead ends.
     std::vector<std::uint32_t> rank(n, Gr1Solution::kInfinite), remaining(n);
@@ -135,7 +135,7 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
     return u;
   }
   // Liveness: keep the play outside Z, steering towards the assumptions in turn.
-  u.kind = LossKind::kLiveness;
+  u.kind = LossKind::liveness;
   const std::uint32_t j = solution.failed_guarantee[s0];
   u.failed_part = j < g.guarantee_names().size() ? g.guarantee_names()[j] : "guarantee";
   const auto& assumptions = g.assumptions();
@@ -144,13 +144,13 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
   for (std::size_t i = 0; i < na; ++i) {
     std::vector<StateId> queue;
     for (StateId s = 0; s < n; ++s)
-      if (solution.loss[s] == LossKind::kLiveness && assumptions[i].test(s)) {
+      if (solution.loss[s] == LossKind::liveness && assumptions[i].test(s)) {
         dist[i][s] = 0;
         queue.push_back(s);
       }
     for (std::size_t q = 0; q < queue.size(); ++q)
       for (StateId p : g.in(queue[q]))
-        if (solution.loss[p] == LossKind::kLiveness && dist[i][p] == Gr1Solution::kInfinite) {
+        if (solution.loss[p] == LossKind::liveness && dist[i][p] == Gr1Solution::kInfinite) {
           dist[i][p] = dist[i][queue[q]] + 1;
           queue.push_back(p);
         }
@@ -170,8 +170,8 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
     const Edge* pick = nullptr;
     auto score = [&](const Edge& e) -> std::uint64_t {
       const auto t = e.target;
-      if (solution.loss[t] == LossKind::kNone) return ~std::uint64_t{0};
-      if (solution.loss[t] == LossKind::kSafety) return ~std::uint64_t{0} - 1;
+      if (solution.loss[t] == LossKind::none) return ~std::uint64_t{0};
+      if (solution.loss[t] == LossKind::safety) return ~std::uint64_t{0} - 1;
       return na ? dist[next_assumption][t] : 0;
     };
     for (const auto& e : g.out(s)) {
@@ -220,7 +220,7 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
     std::vector<std::string> names;
     std::vector<std::size_t> blamed;
     for (std::size_t k = 0; k < s.monitors.size(); ++k) {
-      if (s.monitors[k].kind != Monitor::Kind::kSafety) continue;
+      if (s.monitors[k].kind != Monitor::Kind::safety) continue;
       const auto r = realizable(without_monitor(s, k));
       if (r && *r) {
         names.push_back(s.monitors[k].name);

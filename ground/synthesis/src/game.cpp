@@ -1,10 +1,9 @@
 #include "ama/synthesis/game.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <stdexcept>
 
+#include "ama/common/progress.hpp"
 #include "huge_pages.hpp"
 
 namespace ama::synthesis {
@@ -273,7 +272,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
     num_states = 1;
     bool initial_error = spec.plant.is_error(spec.plant.initial());
     for (std::size_t k = 0; k < nm; ++k)
-      if (spec.monitors[k].kind == Monitor::Kind::kSafety && spec.monitors[k].lts.is_error(arena[1 + k]))
+      if (spec.monitors[k].kind == Monitor::Kind::safety && spec.monitors[k].lts.is_error(arena[1 + k]))
         initial_error = true;
     if (initial_error) error_id = 0;
   }
@@ -374,7 +373,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
             const StateId mt = ranges[r].first[monitor_pos[r]].target;
             next[1 + k] = mt;
             if (spec.monitors[k].lts.is_error(mt)) {
-              if (spec.monitors[k].kind == Monitor::Kind::kConstraint)
+              if (spec.monitors[k].kind == Monitor::Kind::constraint)
                 removed = true;
               else
                 to_error = true;

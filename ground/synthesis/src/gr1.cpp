@@ -1,9 +1,8 @@
 #include "ama/synthesis/gr1.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 
+#include "ama/common/progress.hpp"
 #include "huge_pages.hpp"
 
 namespace ama::synthesis {
@@ -26,7 +25,7 @@ class Solver {
 
   Gr1Solution run(const ProgressFn& progress) {
     Gr1Solution sol;
-    sol.loss.assign(n_, LossKind::kNone);
+    sol.loss.assign(n_, LossKind::none);
     sol.failed_guarantee.assign(n_, kInf);
     detail::assign_huge(in_z_, n_, std::uint8_t{0});
     safe_region(sol);
@@ -48,7 +47,7 @@ class Solver {
         for (std::size_t s = 0; s < n_; ++s) {
           if (in_z_[s] && !in_y_[s]) {
             in_z_[s] = 0;
-            sol.loss[s] = LossKind::kLiveness;
+            sol.loss[s] = LossKind::liveness;
             sol.failed_guarantee[s] = static_cast<std::uint32_t>(j);
             changed = true;
           }
@@ -88,7 +87,7 @@ class Solver {
     for (StateId s = 0; s < n_; ++s) {
       in_z_[s] = !bad[s];
       if (bad[s])
-        sol.loss[s] = LossKind::kSafety;
+        sol.loss[s] = LossKind::safety;
       else
         sol.safe.set(s);
     }
@@ -216,7 +215,8 @@ class Solver {
 }  // namespace
 
 Gr1Solution solve_gr1(const Game& game, const ProgressFn& progress) {
-  progress::Activity activity("solving the GR(1) game of " + progress::grouped(game.num_states()) + " states", "rounds");
+  progress::Activity activity("solving the GR(1) game of " + progress::grouped(game.num_states()) + " states",
+                              "rounds");
   return Solver(game).run(progress);
 }
 

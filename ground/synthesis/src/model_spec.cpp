@@ -1,10 +1,10 @@
 #include "ama/synthesis/model_spec.hpp"
 
-#include "ama/synthesis/determinise.hpp"
-#include "ama/verify/model_loop.hpp"
-
 #include <algorithm>
 #include <map>
+
+#include "ama/synthesis/determinise.hpp"
+#include "ama/verify/model_loop.hpp"
 
 namespace ama::synthesis {
 namespace {
@@ -53,7 +53,8 @@ class FormulaConverter {
 
 }  // namespace
 
-Result<FluentFormula> to_fluent_formula(const logic::Formula& f, const std::function<std::uint32_t(std::uint32_t)>& fluent,
+Result<FluentFormula> to_fluent_formula(const logic::Formula& f,
+                                        const std::function<std::uint32_t(std::uint32_t)>& fluent,
                                         const std::function<std::uint32_t(const std::vector<LabelId>&)>& action,
                                         const std::string& where) {
   using logic::Op;
@@ -115,7 +116,7 @@ Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::stri
     // An FSP `property` process (or any process with ERROR) also serves as a safety monitor.
     const bool constraint = prop && prop->is_constraint;
     spec.monitors.push_back(
-        Monitor{name, constraint ? Monitor::Kind::kConstraint : Monitor::Kind::kSafety, *monitor.value()});
+        Monitor{name, constraint ? Monitor::Kind::constraint : Monitor::Kind::safety, *monitor.value()});
   }
   FormulaConverter converter(model, spec);
   auto add = [&](const std::vector<std::string>& names, std::vector<NamedFormula>& into,
@@ -171,7 +172,8 @@ Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model, const st
   if (!out) return Failure{controller_name + ": " + out.reason()};
   if (out.value().controller) {
     // Checked from the model source by the independent verifier, as `ama-ground verify` does.
-    if (options.verify) out.value().verification = verify::verify_in_model(model, controller_name, *out.value().controller);
+    if (options.verify)
+      out.value().verification = verify::verify_in_model(model, controller_name, *out.value().controller);
     model.define(controller_name, controller_lts_in_model(*out.value().controller, model.alphabet()));
   }
   return out;

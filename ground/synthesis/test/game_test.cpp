@@ -52,8 +52,8 @@ TEST(BuildGame, SafetyMonitorErrorAndConstraintRemoval) {
   spec.plant = test::make_lts(spec, 1, {{0, "a", 0}, {0, "b", 0}, {0, "c", 0}});
   test::set_controllable(spec, {"a", "b", "c"});
   // Safety: b goes to ERROR. Constraint: c is removed.
-  spec.monitors.push_back(Monitor{"NoB", Monitor::Kind::kSafety, test::make_lts(spec, 2, {{0, "b", 1}}, 1)});
-  spec.monitors.push_back(Monitor{"NoC", Monitor::Kind::kConstraint, test::make_lts(spec, 2, {{0, "c", 1}}, 1)});
+  spec.monitors.push_back(Monitor{"NoB", Monitor::Kind::safety, test::make_lts(spec, 2, {{0, "b", 1}}, 1)});
+  spec.monitors.push_back(Monitor{"NoC", Monitor::Kind::constraint, test::make_lts(spec, 2, {{0, "c", 1}}, 1)});
   auto built = build_game(spec);
   ASSERT_TRUE(built.ok());
   const Game& g = built.value().game;
@@ -71,7 +71,7 @@ TEST(BuildGame, MonitorWithoutTheLabelBlocksIt) {
   spec.plant = test::make_lts(spec, 2, {{0, "a", 1}, {1, "b", 0}});
   test::set_controllable(spec, {"a"});
   // The monitor knows a and b but only allows a once.
-  spec.monitors.push_back(Monitor{"Once", Monitor::Kind::kSafety, test::make_lts(spec, 2, {{0, "a", 1}, {1, "b", 1}})});
+  spec.monitors.push_back(Monitor{"Once", Monitor::Kind::safety, test::make_lts(spec, 2, {{0, "a", 1}, {1, "b", 1}})});
   auto built = build_game(spec);
   ASSERT_TRUE(built.ok());
   const Game& g = built.value().game;

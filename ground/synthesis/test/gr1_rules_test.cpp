@@ -50,7 +50,7 @@ TEST(Gr1Rules, EnvironmentChoosesWhenItOwnsTheChoice) {
   const auto out = run(choice_spec({"b", "d"}));
   EXPECT_FALSE(out.realizable);
   ASSERT_TRUE(out.explanation);
-  EXPECT_EQ(out.explanation->kind, LossKind::kLiveness);
+  EXPECT_EQ(out.explanation->kind, LossKind::liveness);
   EXPECT_FALSE(out.explanation->cycle.empty());
 }
 
@@ -88,7 +88,7 @@ TEST(Gr1Rules, DeadEndsLose) {
   out = run(forced);
   EXPECT_FALSE(out.realizable);
   ASSERT_TRUE(out.explanation);
-  EXPECT_EQ(out.explanation->kind, LossKind::kSafety);
+  EXPECT_EQ(out.explanation->kind, LossKind::safety);
   EXPECT_NE(out.explanation->ending.find("dead end"), std::string::npos);
   EXPECT_EQ(out.explanation->trace, (std::vector<std::string>{"u", "s"}));
 }
@@ -106,14 +106,14 @@ TEST(Gr1Rules, ErrorThroughAnUncontrollableActionLoses) {
   test::add_guarantee(need_go, "Back", FluentFormula::fluent(f));
   out = run(need_go);
   EXPECT_FALSE(out.realizable);
-  EXPECT_EQ(out.explanation->kind, LossKind::kLiveness);
+  EXPECT_EQ(out.explanation->kind, LossKind::liveness);
   // When the environment moves first, ERROR is forced.
   GameSpec env_first;
   env_first.plant = test::make_lts(env_first, 3, {{0, "fail", 2}, {0, "ok", 1}, {1, "go", 0}}, 2);
   test::set_controllable(env_first, {"go"});
   out = run(env_first);
   EXPECT_FALSE(out.realizable);
-  EXPECT_EQ(out.explanation->kind, LossKind::kSafety);
+  EXPECT_EQ(out.explanation->kind, LossKind::safety);
   EXPECT_EQ(out.explanation->trace, (std::vector<std::string>{"fail"}));
   EXPECT_NE(out.explanation->ending.find("plant"), std::string::npos);
   EXPECT_NE(out.explanation->summary().find("safety"), std::string::npos);
@@ -124,7 +124,7 @@ TEST(Gr1Rules, SafetyPropertyThroughAControllableActionIsAvoided) {
   spec.plant = test::make_lts(spec, 1, {{0, "a", 0}, {0, "b", 0}});
   test::set_controllable(spec, {"a", "b"});
   spec.monitors.push_back(
-      Monitor{"NoB", Monitor::Kind::kSafety, test::make_lts(spec, 2, {{0, "b", 1}, {0, "a", 0}}, 1)});
+      Monitor{"NoB", Monitor::Kind::safety, test::make_lts(spec, 2, {{0, "b", 1}, {0, "a", 0}}, 1)});
   const auto out = run(spec);
   ASSERT_TRUE(out.realizable);
   const auto& c = *out.controller;
@@ -213,7 +213,7 @@ TEST(Gr1Rules, SafetyOnlyKeepsEveryUncontrollableOption) {
   GameSpec spec;
   spec.plant = test::make_lts(spec, 3, {{0, "x", 1}, {0, "y", 2}, {1, "a", 0}, {1, "bad", 2}, {2, "a", 0}});
   test::set_controllable(spec, {"a", "bad"});
-  spec.monitors.push_back(Monitor{"NoBad", Monitor::Kind::kSafety, test::make_lts(spec, 2, {{0, "bad", 1}}, 1)});
+  spec.monitors.push_back(Monitor{"NoBad", Monitor::Kind::safety, test::make_lts(spec, 2, {{0, "bad", 1}}, 1)});
   const auto out = run(spec);
   ASSERT_TRUE(out.realizable);
   const auto& lts = out.controller->lts();
@@ -242,7 +242,7 @@ TEST(Gr1Rules, ControllerIsDeterministicInControllableChoices) {
 // A long play is told briefly: repeated blocks counted, the middle of a very long one left out.
 TEST(Explanation, RepeatedBlocksAreCountedAndLongPlaysShortened) {
   Unrealizability u;
-  u.kind = LossKind::kLiveness;
+  u.kind = LossKind::liveness;
   u.failed_part = "Done";
   for (int i = 0; i < 1200; ++i)
     for (const char* a : {"has_next", "yes_next", "remove_next"}) u.trace.emplace_back(a);
@@ -252,14 +252,14 @@ TEST(Explanation, RepeatedBlocksAreCountedAndLongPlaysShortened) {
   EXPECT_NE(s.find("e.g. (has_next, yes_next, remove_next) x 1200, no_next, then (tick) forever"), std::string::npos)
       << s;
   Unrealizability v;
-  v.kind = LossKind::kSafety;
+  v.kind = LossKind::safety;
   v.ending = "ERROR";
   for (int i = 0; i < 200; ++i) v.trace.push_back("a" + std::to_string(i));
   const std::string t = v.summary();
   EXPECT_NE(t.find("a19, ... (160 more) ..., a180"), std::string::npos) << t;
   EXPECT_LT(t.size(), 600u);
   Unrealizability w;
-  w.kind = LossKind::kSafety;
+  w.kind = LossKind::safety;
   w.ending = "ERROR";
   w.trace = {"a", "b", "a", "b"};  // twice is not shortened
   EXPECT_NE(w.summary().find("a, b, a, b -> ERROR"), std::string::npos) << w.summary();

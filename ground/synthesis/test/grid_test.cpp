@@ -14,7 +14,8 @@ TEST(Grid, PatrolGridIsRealizableAndVerified) {
     ASSERT_TRUE(out.ok()) << out.reason();
     EXPECT_TRUE(out.value().realizable) << cells;
     ASSERT_TRUE(out.value().verification);
-    EXPECT_TRUE(ama::synthesis::verified(out.value().verification)) << ama::synthesis::describe(out.value().verification);
+    EXPECT_TRUE(ama::synthesis::verified(out.value().verification))
+        << ama::synthesis::describe(out.value().verification);
     // The game is the plant with patrol fluents: about two states per cell.
     EXPECT_GE(out.value().game_states, static_cast<std::size_t>(grid.free_cells()));
   }
@@ -37,7 +38,8 @@ TEST(Grid, ObstacleGridIsRealizableAndVerified) {
     ASSERT_TRUE(out.ok()) << out.reason();
     EXPECT_TRUE(out.value().realizable) << cells << ": " << out.value().reason();
     ASSERT_TRUE(out.value().verification);
-    EXPECT_TRUE(ama::synthesis::verified(out.value().verification)) << ama::synthesis::describe(out.value().verification);
+    EXPECT_TRUE(ama::synthesis::verified(out.value().verification))
+        << ama::synthesis::describe(out.value().verification);
   }
 }
 
@@ -54,7 +56,8 @@ TEST(Grid, ObstacleWithoutTheAssumptionCanBlockForever) {
   EXPECT_FALSE(without.value().realizable);
   if (with.value().realizable) {
     ASSERT_TRUE(with.value().verification);
-    EXPECT_TRUE(ama::synthesis::verified(with.value().verification)) << ama::synthesis::describe(with.value().verification);
+    EXPECT_TRUE(ama::synthesis::verified(with.value().verification))
+        << ama::synthesis::describe(with.value().verification);
   }
 }
 

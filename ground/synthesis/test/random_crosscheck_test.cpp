@@ -60,7 +60,7 @@ GameSpec random_spec(std::mt19937& rng) {
   spec.plant = std::move(plant).build();
   if (rng() % 4 == 0) {
     // A monitor over two labels: allows them in alternation, errors otherwise (or removes, as a constraint).
-    const auto kind = rng() % 2 == 0 ? Monitor::Kind::kSafety : Monitor::Kind::kConstraint;
+    const auto kind = rng() % 2 == 0 ? Monitor::Kind::safety : Monitor::Kind::constraint;
     LtsBuilder m(3);
     m.add_transition(0, 0, 1);
     m.add_transition(1, 1, 0);
@@ -109,7 +109,7 @@ TEST(RandomCrossCheck, SolverAgreesWithTextbookFixpointAndControllersVerify) {
     } else {
       ++unrealizable;
       const auto why = explain_unrealizable(built.value(), sol, &spec);
-      ASSERT_NE(why.kind, LossKind::kNone);
+      ASSERT_NE(why.kind, LossKind::none);
       EXPECT_FALSE(why.summary().empty());
     }
   }

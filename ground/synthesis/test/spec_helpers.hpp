@@ -134,7 +134,7 @@ inline GameSpec patrol_grid(const GridLayout& grid) {
       monitor.add_transition(0, go[static_cast<std::size_t>(c)], 0);
   }
   monitor.set_error_state(1);
-  spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::kSafety, std::move(monitor).build()});
+  spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::safety, std::move(monitor).build()});
   for (int k = 0; k < 2; ++k) {
     const int cell = k == 0 ? grid.patrol_a : grid.patrol_b;
     logic::Fluent f{cell_label("At", cell), {arrived[static_cast<std::size_t>(cell)]}, {}, false};
@@ -187,7 +187,7 @@ inline GameSpec obstacle_grid(const GridLayout& grid) {
     monitor.add_transition(0, go[static_cast<std::size_t>(c)], grid.no_fly[static_cast<std::size_t>(c)] ? 1 : 0);
   }
   monitor.set_error_state(1);
-  spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::kSafety, std::move(monitor).build()});
+  spec.monitors.push_back(Monitor{"NoFly", Monitor::Kind::safety, std::move(monitor).build()});
   logic::Fluent at_base{"ObstacleAtBase", {obs[static_cast<std::size_t>(grid.base)]}, {}, true};
   for (int c = 0; c < n; ++c)
     if (c != grid.base) at_base.terminating.push_back(obs[static_cast<std::size_t>(c)]);

@@ -44,25 +44,25 @@ TEST(Verify, AcceptsACorrectController) {
 
 TEST(Verify, FindsReachableError) {
   const auto report = verify(plant_spec(), controller(kActions, 2, {{0, "e", 1}, {0, "b", 1}, {1, "u", 0}}));
-  EXPECT_EQ(report.failed, VerifyCheck::kErrorReachable);
+  EXPECT_EQ(report.failed, VerifyCheck::error_reachable);
   EXPECT_EQ(report.trace, (std::vector<std::string>{"e"}));
 }
 
 TEST(Verify, FindsDeadlock) {
   const auto report = verify(plant_spec(), controller(kActions, 3, {{0, "b", 1}, {1, "u", 2}}));
-  EXPECT_EQ(report.failed, VerifyCheck::kDeadlock);
+  EXPECT_EQ(report.failed, VerifyCheck::deadlock);
   EXPECT_EQ(report.trace, (std::vector<std::string>{"b", "u"}));
 }
 
 TEST(Verify, FindsBlockedUncontrollableAction) {
   const auto report = verify(plant_spec(), controller(kActions, 2, {{0, "b", 1}, {1, "a", 0}}));
-  EXPECT_EQ(report.failed, VerifyCheck::kUncontrollableBlocked);
+  EXPECT_EQ(report.failed, VerifyCheck::uncontrollable_blocked);
   EXPECT_NE(report.message.find("u"), std::string::npos);
 }
 
 TEST(Verify, FindsFairCycleWithoutTheGuarantee) {
   const auto report = verify(plant_spec(), controller(kActions, 2, {{0, "a", 1}, {1, "u", 0}}));
-  EXPECT_EQ(report.failed, VerifyCheck::kFairCycle);
+  EXPECT_EQ(report.failed, VerifyCheck::fair_cycle);
   EXPECT_EQ(report.cycle, (std::vector<std::string>{"a", "u"}));
   EXPECT_NE(report.message.find("AfterB"), std::string::npos);
 }
@@ -70,7 +70,7 @@ TEST(Verify, FindsFairCycleWithoutTheGuarantee) {
 TEST(Verify, CycleAvoidingAGoalInsideAnScc) {
   // The SCC {0,1,2} of C || E contains the goal, but the controller may loop a/u forever.
   const auto report = verify(plant_spec(), controller(kActions, 2, {{0, "a", 1}, {0, "b", 1}, {1, "u", 0}}));
-  EXPECT_EQ(report.failed, VerifyCheck::kFairCycle);
+  EXPECT_EQ(report.failed, VerifyCheck::fair_cycle);
 }
 
 TEST(Verify, UnfairCyclesAreFine) {
@@ -82,14 +82,14 @@ TEST(Verify, UnfairCyclesAreFine) {
   GameSpec never_b = spec;
   EXPECT_TRUE(verify(never_b, controller(kActions, 2, {{0, "b", 1}, {1, "u", 0}})).ok());
   // A controller playing only a meets the assumption and misses the goal.
-  EXPECT_EQ(verify(spec, controller(kActions, 2, {{0, "a", 1}, {1, "u", 0}})).failed, VerifyCheck::kFairCycle);
+  EXPECT_EQ(verify(spec, controller(kActions, 2, {{0, "a", 1}, {1, "u", 0}})).failed, VerifyCheck::fair_cycle);
 }
 
 TEST(Verify, RejectsAlphabetMismatch) {
   auto wrong_flag = controller({{"a", true}, {"b", true}, {"e", true}, {"u", true}}, 2, {{0, "b", 1}, {1, "u", 0}});
-  EXPECT_EQ(verify(plant_spec(), wrong_flag).failed, VerifyCheck::kAlphabet);
+  EXPECT_EQ(verify(plant_spec(), wrong_flag).failed, VerifyCheck::alphabet);
   auto unknown = controller({{"zz", true}}, 1, {});
-  EXPECT_EQ(verify(plant_spec(), unknown).failed, VerifyCheck::kAlphabet);
+  EXPECT_EQ(verify(plant_spec(), unknown).failed, VerifyCheck::alphabet);
 }
 
 TEST(Verify, MutatedSynthesisedControllersAreCaught) {

@@ -1,28 +1,27 @@
 #include "ama/verify/closed_loop.hpp"
 
-#include "ama/common/progress.hpp"
-
 #include <algorithm>
 #include <map>
 #include <unordered_map>
 
+#include "ama/common/progress.hpp"
 #include "ama/logic/scc.hpp"
 
 namespace ama::verify {
 
 const char* to_string(Check c) {
   switch (c) {
-    case Check::kNone:
+    case Check::none:
       return "ok";
-    case Check::kAlphabet:
+    case Check::alphabet:
       return "alphabet";
-    case Check::kErrorReachable:
+    case Check::error_reachable:
       return "error-reachable";
-    case Check::kDeadlock:
+    case Check::deadlock:
       return "deadlock";
-    case Check::kUncontrollableBlocked:
+    case Check::uncontrollable_blocked:
       return "uncontrollable-blocked";
-    case Check::kFairCycle:
+    case Check::fair_cycle:
       return "fair-cycle";
   }
   return "?";
@@ -150,7 +149,7 @@ class Explorer {
     for (const auto* list : {&loop_.assumptions, &loop_.guarantees})
       for (const auto& c : *list)
         if (!ConditionEval::propositional(*c.formula)) {
-          report.failed = Check::kAlphabet;
+          report.failed = Check::alphabet;
           report.message = c.name + " is not a state predicate (it uses temporal operators)";
           return report;
         }
@@ -179,14 +178,15 @@ class Explorer {
       const auto& name = c.alphabet().name(l);
       const auto id = loop_.alphabet.find(name);
       if (!id) {
-        report.failed = Check::kAlphabet;
+        report.failed = Check::alphabet;
         report.message = "controller " + c.id().value + ": action " + name + " is not an action of the model";
         return false;
       }
       if (check_flags && c.controllable(l) != is_controllable(*id)) {
-        report.failed = Check::kAlphabet;
+        report.failed = Check::alphabet;
         report.message = "controller " + c.id().value + ": action " + name + " is " +
-                         (c.controllable(l) ? "controllable" : "uncontrollable") + " in the controller but not in the model";
+                         (c.controllable(l) ? "controllable" : "uncontrollable") +
+                         " in the controller but not in the model";
         return false;
       }
       m.to_loop[l] = *id;
@@ -202,7 +202,7 @@ class Explorer {
 
   bool map_controllers(Report& report) {
     if (!loop_.earlier.empty() && !loop_.update) {
-      report.failed = Check::kAlphabet;
+      report.failed = Check::alphabet;
       report.message = "earlier updates without an update to check";
       return false;
     }
@@ -227,14 +227,14 @@ class Explorer {
         const auto& u = phase_of(i);
         if (!map_controller(u.next, ctl_[i + 1], i + 1 == stages_, report)) return false;
         if (u.state_map.size() != before->lts().num_states()) {
-          report.failed = Check::kAlphabet;
+          report.failed = Check::alphabet;
           report.message = "the state map has " + std::to_string(u.state_map.size()) + " entries for " +
                            std::to_string(before->lts().num_states()) + " states of the old controller";
           return false;
         }
         for (StateId t : u.state_map)
           if (t >= u.next.lts().num_states()) {
-            report.failed = Check::kAlphabet;
+            report.failed = Check::alphabet;
             report.message = "the state map names state " + std::to_string(t) + " of an update controller with " +
                              std::to_string(u.next.lts().num_states()) + " states";
             return false;
@@ -314,7 +314,8 @@ class Explorer {
     for (const auto& e : m.lts->out(s))
       if (m.to_loop[e.label] == l) out.push_back(e.target);
   }
-  static void env_targets(const Lts& e, const std::vector<char>& alpha, StateId s, LabelId l, std::vector<StateId>& out) {
+  static void env_targets(const Lts& e, const std::vector<char>& alpha, StateId s, LabelId l,
+                          std::vector<StateId>& out) {
     out.clear();
     if (l >= alpha.size() || !alpha[l]) {
       out.push_back(s);
@@ -339,7 +340,7 @@ class Explorer {
     bool fresh = false;
     intern(key, kNone, 0, fresh);
     if (L.environment.is_error(L.environment.initial())) {
-      fail(report, Check::kErrorReachable, 0, "the initial state of the environment is ERROR");
+      fail(report, Check::error_reachable, 0, "the initial state of the environment is ERROR");
       return;
     }
     auto flag_of = [&](LabelId l) -> std::uint32_t {
@@ -405,12 +406,13 @@ class Explorer {
           }
           if (!gone) {
             if (error) {
-              fail(report, Check::kErrorReachable, s, "ERROR is reachable (property " + violated + " violated)", l);
+              fail(report, Check::error_reachable, s, "ERROR is reachable (property " + violated + " violated)", l);
               return false;
             }
             for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<char>(cur[base_ + np_ + i]);
             eval_.step(values, l);
-            for (std::size_t i = 0; i < values.size(); ++i) next[base_ + np_ + i] = static_cast<std::uint32_t>(values[i]);
+            for (std::size_t i = 0; i < values.size(); ++i)
+              next[base_ + np_ + i] = static_cast<std::uint32_t>(values[i]);
             const auto t = intern(next, s, l, fresh);
             moves_[s].push_back({l, t});
             ++edges_;
@@ -448,7 +450,7 @@ class Explorer {
         if (!allowed(seen)) continue;
         if (cs.empty()) {
           if (check_blocking && !is_controllable(l) && ctl.named[l]) {
-            fail(report, Check::kUncontrollableBlocked, s,
+            fail(report, Check::uncontrollable_blocked, s,
                  "the controller blocks the uncontrollable action " + L.alphabet.name(l) + " after the trace");
             return;
           }
@@ -463,7 +465,7 @@ class Explorer {
           }
           env_targets(*env_[j], env_alpha_[j], cur[3 + j], l, follow[j]);
           if (follow[j].empty()) {
-            fail(report, Check::kAlphabet, s,
+            fail(report, Check::alphabet, s,
                  "the mapping environment cannot follow the old system: it does not offer " + L.alphabet.name(l) +
                      " after the trace");
             return;
@@ -474,7 +476,7 @@ class Explorer {
         if (old_stage && stage > 0) flags |= flag_of(l);
         for (StateId e2 : es) {
           if (env.is_error(e2) || follower_error) {
-            fail(report, Check::kErrorReachable, s, "ERROR is reachable (the environment)", seen);
+            fail(report, Check::error_reachable, s, "ERROR is reachable (the environment)", seen);
             return;
           }
           for (StateId c2 : cs) {
@@ -501,12 +503,12 @@ class Explorer {
         if (!step(observed(stage + 1, u.begin), static_cast<std::uint32_t>(stage + 1), u.state_map[cur[1]], 0)) return;
       }
       if (moves_[s].empty()) {
-        fail(report, Check::kDeadlock, s, "the closed loop deadlocks after the trace");
+        fail(report, Check::deadlock, s, "the closed loop deadlocks after the trace");
         return;
       }
     }
     if (parent_.size() > L.max_states) {
-      report.failed = Check::kAlphabet;
+      report.failed = Check::alphabet;
       report.message = "the closed loop exceeds " + std::to_string(L.max_states) + " states";
     }
   }
@@ -517,7 +519,8 @@ class Explorer {
     for (const auto& p : loop_.properties)
       c.push_back((p.constraint ? "constraint " : "safety ") + p.name + (p.constraint ? " (assumed)" : ""));
     c.push_back("no deadlock");
-    c.push_back(loop_.update ? "no uncontrollable action blocked after the hot swap" : "no uncontrollable action blocked");
+    c.push_back(loop_.update ? "no uncontrollable action blocked after the hot swap"
+                             : "no uncontrollable action blocked");
     std::string a;
     for (const auto& x : loop_.assumptions) a += (a.empty() ? "" : ", ") + x.name;
     for (const auto& g : loop_.guarantees)
@@ -536,8 +539,8 @@ class Explorer {
   }
 
   /// Shortest path inside `member` from `from` to a state with `goal`; appends labels, returns the end.
-  std::uint32_t walk(std::uint32_t from, const std::vector<char>& member, const std::vector<char>& goal, bool allow_empty,
-                     std::vector<std::string>& labels) const {
+  std::uint32_t walk(std::uint32_t from, const std::vector<char>& member, const std::vector<char>& goal,
+                     bool allow_empty, std::vector<std::string>& labels) const {
     if (allow_empty && goal[from]) return from;
     std::unordered_map<std::uint32_t, std::pair<std::uint32_t, LabelId>> back;
     std::vector<std::uint32_t> queue{from};
@@ -568,7 +571,8 @@ class Explorer {
       const auto in_g = holding(g);
       std::vector<std::uint32_t> found;
       logic::strongly_connected_components(
-          n, [&](std::uint32_t v) { return moves_[v].size(); }, [&](std::uint32_t v, std::size_t k) { return moves_[v][k].target; },
+          n, [&](std::uint32_t v) { return moves_[v].size(); },
+          [&](std::uint32_t v, std::size_t k) { return moves_[v][k].target; },
           [&](std::uint32_t v) { return in_g[v] != 0; },
           [&](const std::vector<std::uint32_t>& comp) {
             bool cyclic = comp.size() > 1;
@@ -585,7 +589,7 @@ class Explorer {
       std::vector<char> member(n, 0);
       for (auto s : found) member[s] = 1;
       const auto start = *std::min_element(found.begin(), found.end());
-      report.failed = Check::kFairCycle;
+      report.failed = Check::fair_cycle;
       report.trace = path_to(start);
       auto here = start;
       for (const auto& a : in_a) here = walk(here, member, a, true, report.cycle);
@@ -601,12 +605,12 @@ class Explorer {
   ConditionEval eval_;
   std::size_t np_, stages_, nenv_, base_ = 0, width_ = 0;
   Mapped old_;
-  std::vector<Mapped> ctl_;                  ///< by stage: the first controller, then each update's C'
-  std::vector<const Lts*> env_;              ///< by stage: E, then each update's mapping environment
+  std::vector<Mapped> ctl_;      ///< by stage: the first controller, then each update's C'
+  std::vector<const Lts*> env_;  ///< by stage: E, then each update's mapping environment
   std::vector<std::vector<char>> env_alpha_;
-  std::vector<LabelId> dcu_;                 ///< beginUpdate, stopOldSpec, reconfigure, startNewSpec
+  std::vector<LabelId> dcu_;                         ///< beginUpdate, stopOldSpec, reconfigure, startNewSpec
   std::vector<std::map<LabelId, LabelId>> renamed_;  ///< by stage: an earlier update's own actions
-  std::vector<std::string> names_;           ///< label names, renamed ones included
+  std::vector<std::string> names_;                   ///< label names, renamed ones included
   std::vector<std::uint32_t> words_;
   std::vector<std::uint32_t> parent_;
   std::vector<LabelId> parent_label_;

@@ -45,7 +45,7 @@ Report verify_in_model(lts::CompiledModel& model, const std::string& name, const
   auto loop = controller_loop(model, name, controller);
   if (!loop) {
     Report bad;
-    bad.failed = Check::kAlphabet;
+    bad.failed = Check::alphabet;
     bad.message = loop.reason();
     return bad;
   }

@@ -22,19 +22,19 @@ Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& ol
   return update_loop(r, old, {}, update);
 }
 
-Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& first, const std::vector<FlownUpdate>& flown,
-                               const ControllerUpdate& update) {
+Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& first,
+                               const std::vector<FlownUpdate>& flown, const ControllerUpdate& update) {
   const Controller* running = &first;
   for (const auto& u : flown) {
     if (u.update.old_controller_hash != running->hash())
-      return Failure{"the earlier update " + u.update.update_id + " is for controller " + u.update.old_controller_id.value +
-                     ", not for " + running->id().value};
+      return Failure{"the earlier update " + u.update.update_id + " is for controller " +
+                     u.update.old_controller_id.value + ", not for " + running->id().value};
     running = &u.update.update_controller;
   }
   const Controller& old = *running;
   if (update.old_controller_hash != old.hash())
-    return Failure{"the update is for controller " + update.old_controller_id.value + " (" + update.old_controller_hash +
-                   "), not for " + old.id().value + " (" + old.hash() + ")"};
+    return Failure{"the update is for controller " + update.old_controller_id.value + " (" +
+                   update.old_controller_hash + "), not for " + old.id().value + " (" + old.hash() + ")"};
   ClosedLoop loop;
   loop.alphabet = r.alphabet;
   const LabelId begin = loop.alphabet.intern("beginUpdate");

@@ -18,7 +18,8 @@ struct T {
 
 Lts lts(Alphabet& a, int states, const std::vector<T>& ts, int error = -1) {
   LtsBuilder b(static_cast<std::size_t>(states));
-  for (const auto& t : ts) b.add_transition(static_cast<StateId>(t.from), a.intern(t.label), static_cast<StateId>(t.to));
+  for (const auto& t : ts)
+    b.add_transition(static_cast<StateId>(t.from), a.intern(t.label), static_cast<StateId>(t.to));
   if (error >= 0) b.set_error_state(static_cast<StateId>(error));
   b.set_initial(0);
   return std::move(b).build();
@@ -52,17 +53,18 @@ const std::vector<std::pair<std::string, bool>> kActions{{"a", true}, {"b", true
 TEST(ClosedLoop, EachCheck) {
   EXPECT_TRUE(verify(loop_with(controller(kActions, 2, {{0, "b", 1}, {1, "u", 0}}))).ok());
   auto error = verify(loop_with(controller(kActions, 2, {{0, "e", 1}, {0, "b", 1}, {1, "u", 0}})));
-  EXPECT_EQ(error.failed, Check::kErrorReachable);
+  EXPECT_EQ(error.failed, Check::error_reachable);
   EXPECT_EQ(error.trace, (std::vector<std::string>{"e"}));
   auto dead = verify(loop_with(controller(kActions, 3, {{0, "b", 1}, {1, "u", 2}})));
-  EXPECT_EQ(dead.failed, Check::kDeadlock);
+  EXPECT_EQ(dead.failed, Check::deadlock);
   EXPECT_EQ(dead.trace, (std::vector<std::string>{"b", "u"}));
-  EXPECT_EQ(verify(loop_with(controller(kActions, 2, {{0, "b", 1}, {1, "a", 0}}))).failed, Check::kUncontrollableBlocked);
+  EXPECT_EQ(verify(loop_with(controller(kActions, 2, {{0, "b", 1}, {1, "a", 0}}))).failed,
+            Check::uncontrollable_blocked);
   auto cycle = verify(loop_with(controller(kActions, 2, {{0, "a", 1}, {1, "u", 0}})));
-  EXPECT_EQ(cycle.failed, Check::kFairCycle);
+  EXPECT_EQ(cycle.failed, Check::fair_cycle);
   EXPECT_EQ(cycle.cycle, (std::vector<std::string>{"a", "u"}));
   auto unknown = verify(loop_with(controller({{"zz", true}}, 1, {})));
-  EXPECT_EQ(unknown.failed, Check::kAlphabet);
+  EXPECT_EQ(unknown.failed, Check::alphabet);
 }
 
 TEST(ClosedLoop, NondeterministicEnvironmentIsExploredWhole) {
@@ -73,7 +75,7 @@ TEST(ClosedLoop, NondeterministicEnvironmentIsExploredWhole) {
   loop.controllable[*loop.alphabet.find("a")] = true;
   loop.controllable[*loop.alphabet.find("b")] = true;
   loop.controller = controller({{"a", true}, {"b", true}, {"u", false}}, 2, {{0, "a", 1}, {1, "u", 0}});
-  EXPECT_EQ(verify(loop).failed, Check::kErrorReachable);
+  EXPECT_EQ(verify(loop).failed, Check::error_reachable);
   loop.controller = controller({{"a", true}, {"b", true}, {"u", false}}, 1, {{0, "b", 0}});
   EXPECT_TRUE(verify(loop).ok());
 }
@@ -89,17 +91,27 @@ struct UpdateCase {
     r.old_environment = lts(a, 2, {{0, "x", 1}, {0, "y", 1}, {1, "go", 0}, {1, "skip", 0}});
     // The mapping environment: E, and E again after reconfigure (from any state, once).
     r.mapping_environment = lts(a, 4,
-                                {{0, "x", 1}, {0, "y", 1}, {1, "go", 0}, {1, "skip", 0}, {2, "x", 3}, {2, "y", 3},
-                                 {3, "go", 2}, {3, "skip", 2}, {0, "reconfigure", 2}, {1, "reconfigure", 3}});
+                                {{0, "x", 1},
+                                 {0, "y", 1},
+                                 {1, "go", 0},
+                                 {1, "skip", 0},
+                                 {2, "x", 3},
+                                 {2, "y", 3},
+                                 {3, "go", 2},
+                                 {3, "skip", 2},
+                                 {0, "reconfigure", 2},
+                                 {1, "reconfigure", 3}});
     go = *a.find("go");
     skip = *a.find("skip");
     r.controllable = {go, skip, *a.find("reconfigure")};
     r.fluents.push_back({"F", {*a.find("x")}, {*a.find("y")}, false});
-    r.new_safety.push_back({"NewSafe", logic::make_unary(logic::Op::always,
-                                                        logic::make_binary(logic::Op::implies, logic::make_action({go}),
-                                                                           logic::make_fluent(0)))});
+    r.new_safety.push_back(
+        {"NewSafe",
+         logic::make_unary(logic::Op::always,
+                           logic::make_binary(logic::Op::implies, logic::make_action({go}), logic::make_fluent(0)))});
     // The old controller always goes; it does not know F.
-    old = controller({{"x", false}, {"y", false}, {"go", true}, {"skip", true}}, 2, {{0, "x", 1}, {0, "y", 1}, {1, "go", 0}});
+    old = controller({{"x", false}, {"y", false}, {"go", true}, {"skip", true}}, 2,
+                     {{0, "x", 1}, {0, "y", 1}, {1, "go", 0}});
   }
 
   /// C': states 0 (at E) and 1 (at P) before the update's actions; `go_at_p` says whether C' goes at
@@ -148,9 +160,10 @@ TEST(UpdateLoop, FluentsAreReadOverTheWholeRunOldPartIncluded) {
   auto bad = update_loop(c.r, c.old, c.update(true));
   ASSERT_TRUE(bad.ok());
   const auto report = verify(bad.value());
-  EXPECT_EQ(report.failed, Check::kErrorReachable) << report.message;
+  EXPECT_EQ(report.failed, Check::error_reachable) << report.message;
   EXPECT_NE(report.message.find("NewSafe"), std::string::npos) << report.message;
-  EXPECT_EQ(report.trace, (std::vector<std::string>{"y", "beginUpdate", "stopOldSpec", "startNewSpec", "reconfigure", "go"}));
+  EXPECT_EQ(report.trace,
+            (std::vector<std::string>{"y", "beginUpdate", "stopOldSpec", "startNewSpec", "reconfigure", "go"}));
 }
 
 TEST(UpdateLoop, RefusesAnUpdateForAnotherController) {
@@ -162,18 +175,19 @@ TEST(UpdateLoop, RefusesAnUpdateForAnotherController) {
   short_map.state_map = StateMap({0});
   auto loop = update_loop(c.r, c.old, short_map);
   ASSERT_TRUE(loop.ok());
-  EXPECT_EQ(verify(loop.value()).failed, Check::kAlphabet);
+  EXPECT_EQ(verify(loop.value()).failed, Check::alphabet);
 }
 
 TEST(UpdateLoop, AnUpdateThatNeverCompletesIsAFairCycle) {
   UpdateCase c;
   auto u = c.update(false);
   // C' that never reconfigures: skips forever.
-  u.update_controller = controller({{"x", false}, {"y", false}, {"skip", true}}, 2, {{0, "x", 1}, {0, "y", 1}, {1, "skip", 0}});
+  u.update_controller =
+      controller({{"x", false}, {"y", false}, {"skip", true}}, 2, {{0, "x", 1}, {0, "y", 1}, {1, "skip", 0}});
   auto loop = update_loop(c.r, c.old, u);
   ASSERT_TRUE(loop.ok());
   const auto report = verify(loop.value());
-  EXPECT_EQ(report.failed, Check::kFairCycle) << report.message;
+  EXPECT_EQ(report.failed, Check::fair_cycle) << report.message;
   EXPECT_NE(report.message.find("update completes"), std::string::npos) << report.message;
 }
 

@@ -1,10 +1,10 @@
 #include "ama/viewer/trajectory_plot.hpp"
 
-#include "ama/viewer/draw.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
+
+#include "ama/viewer/draw.hpp"
 
 namespace ama::viewer {
 namespace {
@@ -63,7 +63,7 @@ TEST(TrajectoryPlot, MarksDrawnWhereTheyHappenedAndListedInTheirCell) {
 TEST(TrajectoryPlot, OtherWorkspacesCellsWidenThePictureAndAreDrawn) {
   auto p = example();
   EXPECT_GT(pixel_of(p, 45.0, 10.0).first, render_trajectory(p).width);  // outside the plain picture
-  p.other_cells.push_back({9, 40.0, 10.0, 10.0});  // well right of the 2 x 3 grid
+  p.other_cells.push_back({9, 40.0, 10.0, 10.0});                        // well right of the 2 x 3 grid
   const Image img = render_trajectory(p);
   EXPECT_LT(pixel_of(p, 45.0, 10.0).first, img.width);  // the picture widened to hold it
   // Its left edge is drawn (dashed: some pixels of the edge are grey).

@@ -54,7 +54,8 @@ ModuleRegistry builtin_module_registry() {
           if (j.contains("angles_deg")) angles = j.at("angles_deg").get<std::vector<double>>();
           std::optional<double> on_bind;
           if (j.contains("on_bind_deg")) on_bind = j.at("on_bind_deg").get<double>();
-          if (on_bind && (*on_bind < -90.0 || *on_bind > 30.0)) return Failure{"gimbal: on_bind_deg must be in [-90, 30]"};
+          if (on_bind && (*on_bind < -90.0 || *on_bind > 30.0))
+            return Failure{"gimbal: on_bind_deg must be in [-90, 30]"};
           return std::unique_ptr<Module>(std::make_unique<GimbalModule>(std::move(angles), on_bind));
         }));
   r.add("gripper", guarded([](const nlohmann::json& j) -> Made {
@@ -79,7 +80,8 @@ ModuleRegistry builtin_module_registry() {
           }
           o.tolerance = number_or(j, "tolerance", o.tolerance);
           o.timeout_s = number_or(j, "timeout_s", o.timeout_s);
-          if (!(o.tolerance > 0.0) || !(o.timeout_s > 0.0)) return Failure{"gripper: tolerance and timeout_s must be positive"};
+          if (!(o.tolerance > 0.0) || !(o.timeout_s > 0.0))
+            return Failure{"gripper: tolerance and timeout_s must be positive"};
           return std::unique_ptr<Module>(std::make_unique<GripperModule>(std::move(o)));
         }));
   r.add("iterator", guarded([](const nlohmann::json& j) -> Made {

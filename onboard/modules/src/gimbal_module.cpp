@@ -31,7 +31,8 @@ StartResult GimbalModule::start(std::string_view action, ModuleContext& context)
 }
 
 void GimbalModule::on_bind(ModuleContext& context) {
-  if (on_bind_deg_) context.send(vehicle::VehicleCommand::set_gimbal_pitch(0, *on_bind_deg_ * std::numbers::pi / 180.0));
+  if (on_bind_deg_)
+    context.send(vehicle::VehicleCommand::set_gimbal_pitch(0, *on_bind_deg_ * std::numbers::pi / 180.0));
 }
 
 void GimbalModule::poll(ModuleContext& context, ModuleOutput& out) {

@@ -11,7 +11,8 @@ bool GripperModule::performs(std::string_view action) const {
 }
 
 StartResult GripperModule::start(std::string_view action, ModuleContext& context) {
-  if (phase_ != Phase::idle) return StartResult::failed(std::string(action) + ": the gripper is busy with " + pending_action_);
+  if (phase_ != Phase::idle)
+    return StartResult::failed(std::string(action) + ": the gripper is busy with " + pending_action_);
   const auto n = parse_indexed(action);
   grab_ = n.base == "grab";
   payload_type_.clear();

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <cstring>
+#include <numbers>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 

@@ -140,9 +140,9 @@ TEST(BindingTable, InheritsOnlyWhatTheControllerDoesNotBind) {
 }
 
 TEST(BindingTable, AnActionOfTwoModulesIsPerformedByTheBoundOne) {
-  auto c = test::make_controller("U", {{"go[5]", true}, {"arrived[5]", false}}, 1, 0, {},
-                                 {{"go[5]", "motion"}, {"go[5]", "motion_new"}, {"arrived[5]", "motion"},
-                                  {"arrived[5]", "motion_new"}});
+  auto c = test::make_controller(
+      "U", {{"go[5]", true}, {"arrived[5]", false}}, 1, 0, {},
+      {{"go[5]", "motion"}, {"go[5]", "motion_new"}, {"arrived[5]", "motion"}, {"arrived[5]", "motion_new"}});
   const BindingTable t(c);
   const LabelId go5 = *c.alphabet().find("go[5]");
   EXPECT_TRUE(t.binds(go5, "motion"));

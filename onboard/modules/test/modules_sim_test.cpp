@@ -150,7 +150,7 @@ TEST(ModulesOnSim, GripperDescendsToTheCellCentrePicksTheTypeAskedForAndClimbsBa
   }
   ASSERT_EQ(out.events, std::vector<std::string>{"grabbed[2]"}) << (out.faults.empty() ? "" : out.faults[0]);
   EXPECT_LT(lowest, f.link->state().home[2] + 1.0 + o.tolerance);  // it went down to the payload
-  EXPECT_NEAR(f.link->state().position[2], 6.0, 2.0);  // and came back up
+  EXPECT_NEAR(f.link->state().position[2], 6.0, 2.0);              // and came back up
   EXPECT_TRUE(f.link->state().payload_held);
   EXPECT_GT(object(f.simulation, "parcel_1").position.z(), 2.0);  // carried
   EXPECT_EQ(object(f.simulation, "letter_1").position.z(), 0.0);  // the other type stayed

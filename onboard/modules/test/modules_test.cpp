@@ -76,8 +76,10 @@ TEST(GridGeometry, ExplicitCellsOfAnUnevenWorkspace) {
   EXPECT_EQ(g.cell_at(21.0, -1.0), std::optional<std::uint32_t>(11));
   EXPECT_EQ(g.cell_at(29.0, 11.0), std::optional<std::uint32_t>(6));
   EXPECT_FALSE(g.cell_at(0.0, 0.0).has_value());  // far from every centre
-  EXPECT_FALSE(grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"x": [1, 2]}, "cell_size": 5, "altitude": 6})")));
-  EXPECT_FALSE(grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"3": [1]}, "cell_size": 5, "altitude": 6})")));
+  EXPECT_FALSE(
+      grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"x": [1, 2]}, "cell_size": 5, "altitude": 6})")));
+  EXPECT_FALSE(
+      grid_geometry_from_json(nlohmann::json::parse(R"({"cells": {"3": [1]}, "cell_size": 5, "altitude": 6})")));
   FakeVehicle v;
   Harness h(v);
   take_off(v, h);

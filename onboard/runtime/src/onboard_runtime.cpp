@@ -68,7 +68,7 @@ std::string join(const std::vector<std::string>& v) {
 }  // namespace
 
 OnboardRuntime::OnboardRuntime(vehicle::VehicleLink& link, ModuleRegistry registry, RuntimeOptions options,
-                                 Controller fallback, std::vector<ModulePackage> fallback_modules)
+                               Controller fallback, std::vector<ModulePackage> fallback_modules)
     : link_(link),
       options_(std::move(options)),
       loader_(std::move(registry)),
@@ -144,7 +144,7 @@ void OnboardRuntime::abort(std::string why) {
 }
 
 void OnboardRuntime::add_log(LogKind kind, StateId before, StateId after, std::string label, std::string module,
-                              std::string detail) {
+                             std::string detail) {
   LogEntry e;
   e.time = time_;
   e.kind = kind;
@@ -331,8 +331,10 @@ bool OnboardRuntime::count_step() {
   burst_.clear();
   const std::string last = log_.empty() ? std::string{} : log_.back().label;
   engage_fallback(FallbackReason::zero_time_loop,
-                  std::to_string(n) + " discrete steps within 1 s of simulated time with no vehicle command "
-                  "completed (a loop through actions that take no time; last: " + last + ")");
+                  std::to_string(n) +
+                      " discrete steps within 1 s of simulated time with no vehicle command "
+                      "completed (a loop through actions that take no time; last: " +
+                      last + ")");
   return true;
 }
 

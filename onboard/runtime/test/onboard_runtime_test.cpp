@@ -347,7 +347,6 @@ TEST(OnboardRuntime, DeliveryWithTheGripper) {
   EXPECT_TRUE(v.state().landed);
 }
 
-
 // As in the paper's Example 1, the model has no `grabbed` / `released` events: grab and release
 // are single controllable actions. The runtime still waits for the gripper to finish before the
 // controller's next action (a departure with the gripper still closing would lose the package).
@@ -357,10 +356,10 @@ TEST(OnboardRuntime, AnActionWhoseEndIsNotModelledHoldsTheNextAction) {
   OnboardRuntime rt(v);
   test::store_patrol_modules(rt, 1.0);
   ASSERT_TRUE(rt.store_module(ModulePackage{"gripper", "gripper", nlohmann::json::object(), {}}));
-  const std::vector<test::ActionSpec> actions{{"takeoff", true}, {"takeoff_done", false}, {"go[1]", true},
-                                              {"arrived[1]", false}, {"grab[1]", true},   {"go[2]", true},
-                                              {"arrived[2]", false}, {"release[1]", true}, {"go[0]", true},
-                                              {"arrived[0]", false}, {"land", true},      {"landed", false}};
+  const std::vector<test::ActionSpec> actions{{"takeoff", true},     {"takeoff_done", false}, {"go[1]", true},
+                                              {"arrived[1]", false}, {"grab[1]", true},       {"go[2]", true},
+                                              {"arrived[2]", false}, {"release[1]", true},    {"go[0]", true},
+                                              {"arrived[0]", false}, {"land", true},          {"landed", false}};
   ASSERT_TRUE(rt.deploy(run_once("BareDelivery", actions)));
   bool held_while_grabbing = false;
   ASSERT_TRUE(rt.run_until(
@@ -401,7 +400,7 @@ TEST(OnboardRuntime, CustomFallbackLandsWhereItIs) {
   auto land_now = test::make_controller("LandNow", {{"land", true}, {"landed", false}}, 3, 0,
                                         {{0, "land", 1}, {1, "landed", 2}}, {{"land", "lander"}, {"landed", "lander"}});
   OnboardRuntime rt(v, builtin_module_registry(), {}, land_now,
-                     {ModulePackage{"lander", "flight", nlohmann::json::object(), {}}});
+                    {ModulePackage{"lander", "flight", nlohmann::json::object(), {}}});
   test::store_patrol_modules(rt);
   ASSERT_TRUE(rt.deploy(test::flying_patrol(3)));
   rt.run_for(5.0);

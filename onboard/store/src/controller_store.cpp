@@ -1,10 +1,10 @@
 #include "ama/onboard/controller_store.hpp"
 
-#include <algorithm>
-#include <charconv>
-
 #include <fcntl.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
 
 #include "ama/common/controller_file.hpp"
 #include "ama/onboard/module_loader.hpp"

@@ -11,11 +11,10 @@ namespace ama::onboard {
 namespace {
 
 class ControllerStoreTest : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("ama_store_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("ama_store_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -137,8 +136,8 @@ TEST_F(ControllerStoreTest, UpdatesOfAnotherControllerAreRemovedAndReported) {
 
 TEST_F(ControllerStoreTest, InterruptedWritesAreRemovedAndNamed) {
   std::filesystem::create_directories(dir_ / "modules");
-  for (const auto& name : {"controller.json.tmp.123", "update.json.tmp.9", "flight.json.link-tmp",
-                           "modules/motion.json.tmp.77"})
+  for (const auto& name :
+       {"controller.json.tmp.123", "update.json.tmp.9", "flight.json.link-tmp", "modules/motion.json.tmp.77"})
     std::ofstream(dir_ / name) << "{";
   for (const auto& name : {"controller.json", "notes.tmp.txt", "x.tmp.", "modules/motion.json"})
     std::ofstream(dir_ / name) << "{}";

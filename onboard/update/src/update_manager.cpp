@@ -96,9 +96,9 @@ UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate up
                                      std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
                                      std::pair{q.new_started || !q.has_start_new, &vocabulary_.start_new}})
       if (!done) missing += (missing.empty() ? "" : ", ") + *name;
-    return reject(UpdateStatus::update_in_transition,
-                  "the running update " + progress_->update_id + " has not completed (" + missing +
-                      " not yet issued); an update of it is accepted once it has");
+    return reject(UpdateStatus::update_in_transition, "the running update " + progress_->update_id +
+                                                          " has not completed (" + missing +
+                                                          " not yet issued); an update of it is accepted once it has");
   }
   UpdateProgress p;
   p.update_id = std::move(update.update_id);

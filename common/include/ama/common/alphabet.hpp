@@ -14,7 +14,7 @@ using LabelId = std::uint32_t;
 
 /// A set of action names, each interned once and referred to by a dense LabelId.
 class Alphabet {
-public:
+ public:
   Alphabet() = default;
 
   /// Returns the id of `name`, adding it when new.
@@ -27,7 +27,7 @@ public:
 
   friend bool operator==(const Alphabet& a, const Alphabet& b) { return a.names_ == b.names_; }
 
-private:
+ private:
   struct Hash {
     using is_transparent = void;
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }

@@ -13,13 +13,13 @@ namespace ama::cli {
 
 /// Thrown for usage errors; main prints it with the command's usage and exits 2.
 class UsageError : public std::runtime_error {
-public:
+ public:
   using std::runtime_error::runtime_error;
 };
 
 /// Parsed arguments. Options are declared up front so that unknown ones are usage errors.
 class Args {
-public:
+ public:
   /// `value_options` take a value (`--out FILE` or `--out=FILE`); `flags` take none.
   Args(const std::vector<std::string>& argv, const std::vector<std::string>& value_options,
        const std::vector<std::string>& flags);
@@ -33,7 +33,7 @@ public:
   /// All values given for a repeatable option.
   [[nodiscard]] std::vector<std::string> values(const std::string& name) const;
 
-private:
+ private:
   std::vector<std::string> positionals_;
   std::multimap<std::string, std::string> values_;
   std::map<std::string, bool> flags_;

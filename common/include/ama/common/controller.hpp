@@ -39,7 +39,7 @@ Result<bool> check_controller_size(std::uint64_t states, std::uint64_t actions, 
 
 /// An immutable controller. The Lts labels index alphabet(); controllable(l) says who owns l.
 class Controller {
-public:
+ public:
   Controller() = default;
   /// Builds the controller and computes its hash; the id defaults to name@hash[0..12).
   /// Fails when sizes disagree (controllable flags vs alphabet, labels out of range).
@@ -58,7 +58,7 @@ public:
 
   friend bool operator==(const Controller&, const Controller&) = default;
 
-private:
+ private:
   std::string name_;
   ControllerId id_;
   std::string hash_;
@@ -74,7 +74,7 @@ private:
 
 /// Old controller state -> state of the update controller to continue from at beginUpdate.
 class StateMap {
-public:
+ public:
   StateMap() = default;
   explicit StateMap(std::vector<StateId> targets) : targets_(std::move(targets)) {}
   [[nodiscard]] std::size_t size() const { return targets_.size(); }
@@ -82,7 +82,7 @@ public:
   [[nodiscard]] const std::vector<StateId>& targets() const { return targets_; }
   friend bool operator==(const StateMap&, const StateMap&) = default;
 
-private:
+ private:
   std::vector<StateId> targets_;
 };
 

@@ -24,7 +24,7 @@ struct Edge {
 /// The alphabet() of the LTS is its set of labels (sorted), which may contain labels
 /// that label no transition. An optional error state stands for FSP's ERROR.
 class Lts {
-public:
+ public:
   Lts() = default;
 
   [[nodiscard]] std::size_t num_states() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -48,7 +48,7 @@ public:
 
   friend bool operator==(const Lts&, const Lts&) = default;
 
-private:
+ private:
   friend class LtsBuilder;
   StateId initial_ = 0;
   std::optional<StateId> error_;
@@ -59,11 +59,13 @@ private:
 
 /// Collects states and transitions in any order and builds an Lts.
 class LtsBuilder {
-public:
+ public:
   explicit LtsBuilder(std::size_t num_states = 0) : num_states_(num_states) {}
 
   StateId add_state() { return static_cast<StateId>(num_states_++); }
-  void ensure_states(std::size_t n) { if (n > num_states_) num_states_ = n; }
+  void ensure_states(std::size_t n) {
+    if (n > num_states_) num_states_ = n;
+  }
   void add_transition(StateId from, LabelId label, StateId to);
   void add_label(LabelId label) { alphabet_.push_back(label); }
   void set_initial(StateId s) { initial_ = s; }
@@ -74,7 +76,7 @@ public:
   /// Throws std::invalid_argument when a transition or the initial state is out of range.
   [[nodiscard]] Lts build() &&;
 
-private:
+ private:
   struct Triple {
     StateId from;
     LabelId label;

@@ -21,8 +21,8 @@ struct Settings {
   std::ostream* out = nullptr;  ///< progress lines; nullptr: none
   std::chrono::milliseconds first_report{1000};
   std::chrono::milliseconds every{2000};
-  std::size_t max_memory_bytes = 0;             ///< resident memory budget; 0: none
-  std::string memory_option = "--max-memory";   ///< named in the budget message
+  std::size_t max_memory_bytes = 0;            ///< resident memory budget; 0: none
+  std::string memory_option = "--max-memory";  ///< named in the budget message
 };
 
 /// Process-wide settings (read by every thread's activities).

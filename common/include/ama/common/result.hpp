@@ -14,8 +14,8 @@ struct Failure {
 
 template <class T>
 class [[nodiscard]] Result {
-public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+ public:
+  Result(T value) : value_(std::move(value)) {}        // NOLINT: implicit by design
   Result(Failure f) : reason_(std::move(f.reason)) {}  // NOLINT
 
   [[nodiscard]] bool ok() const { return value_.has_value(); }
@@ -34,7 +34,7 @@ public:
   }
   [[nodiscard]] const std::string& reason() const { return reason_; }
 
-private:
+ private:
   std::optional<T> value_;
   std::string reason_;
 };

@@ -9,14 +9,14 @@
 namespace ama {
 
 class Sha256 {
-public:
+ public:
   Sha256();
   void update(const void* data, std::size_t size);
   void update(std::string_view s) { update(s.data(), s.size()); }
   /// Finishes and returns the digest as 64 lowercase hex digits.
   [[nodiscard]] std::string hex_digest();
 
-private:
+ private:
   void block(const std::uint8_t* p);
   std::array<std::uint32_t, 8> h_;
   std::array<std::uint8_t, 64> buf_{};

@@ -65,13 +65,13 @@ struct VehicleEvent {
 /// Topic Telemetry.
 struct VehicleTelemetry {
   std::string vehicle_id;
-  double time = 0;                      ///< [s]
-  std::array<double, 3> position{};     ///< world frame [m]
-  std::array<double, 3> velocity{};     ///< world frame [m/s]
+  double time = 0;                             ///< [s]
+  std::array<double, 3> position{};            ///< world frame [m]
+  std::array<double, 3> velocity{};            ///< world frame [m/s]
   std::array<double, 4> attitude{1, 0, 0, 0};  ///< quaternion w, x, y, z (body to world)
-  double battery_pct = 0;               ///< [%]
-  double battery_voltage = 0;           ///< [V]
-  std::string flight_mode;              ///< e.g. "guided", "rtl", "land"
+  double battery_pct = 0;                      ///< [%]
+  double battery_voltage = 0;                  ///< [V]
+  std::string flight_mode;                     ///< e.g. "guided", "rtl", "land"
   bool armed = false;
   bool landed = true;
   friend bool operator==(const VehicleTelemetry&, const VehicleTelemetry&) = default;
@@ -84,10 +84,10 @@ struct PackageAnswer {
   std::string package_id;             ///< controller id, update id or module id
   std::string package_hash;
   AckResult result = AckResult::rejected;
-  std::string reason;                 ///< why it was rejected; empty when accepted
-  std::string detail;                 ///< what was done, e.g. the hot-swap's state mapping
-  std::uint32_t swap_old_state = 0;   ///< update accepted: the running controller's state at the swap
-  std::uint32_t swap_new_state = 0;   ///< update accepted: the update controller's state after beginUpdate
+  std::string reason;                ///< why it was rejected; empty when accepted
+  std::string detail;                ///< what was done, e.g. the hot-swap's state mapping
+  std::uint32_t swap_old_state = 0;  ///< update accepted: the running controller's state at the swap
+  std::uint32_t swap_new_state = 0;  ///< update accepted: the update controller's state after beginUpdate
   friend bool operator==(const PackageAnswer&, const PackageAnswer&) = default;
 };
 

@@ -15,12 +15,12 @@
 namespace ama::dds {
 
 class DdsError : public std::runtime_error {
-public:
+ public:
   DdsError(const std::string& what, dds_return_t code)
       : std::runtime_error(what + ": " + dds_strretcode(code)), code_(code) {}
   [[nodiscard]] dds_return_t code() const { return code_; }
 
-private:
+ private:
   dds_return_t code_;
 };
 
@@ -56,7 +56,7 @@ std::string guid_text(const dds_guid_t& g);
 
 /// Owns one entity handle; deleting it deletes its children too.
 class Entity {
-public:
+ public:
   Entity() = default;
   explicit Entity(dds_entity_t h) : handle_(h) {}
   Entity(Entity&& o) noexcept : handle_(std::exchange(o.handle_, 0)) {}
@@ -76,21 +76,24 @@ public:
   }
   [[nodiscard]] dds_entity_t handle() const { return handle_; }
 
-private:
+ private:
   dds_entity_t handle_ = 0;
 };
 }  // namespace detail
 
 /// A domain participant. `domain` selects the DDS domain (one per fleet).
 class Participant {
-public:
+ public:
   explicit Participant(std::uint32_t domain = 0);
   [[nodiscard]] std::uint32_t domain() const { return domain_; }
 
-private:
-  template <class T> friend class Topic;
-  template <class T> friend class Writer;
-  template <class T> friend class Reader;
+ private:
+  template <class T>
+  friend class Topic;
+  template <class T>
+  friend class Writer;
+  template <class T>
+  friend class Reader;
   detail::Entity entity_;
   std::uint32_t domain_;
 };
@@ -98,7 +101,7 @@ private:
 /// A typed topic; T is an idlc-generated struct, `desc` its descriptor (e.g. ama_wire_Command_desc).
 template <class T>
 class Topic {
-public:
+ public:
   Topic(Participant& p, const std::string& name, const dds_topic_descriptor_t& desc, Profile profile)
       : profile_(profile) {
     dds_qos_t* q = detail::make_qos(profile);
@@ -109,9 +112,11 @@ public:
   }
   [[nodiscard]] Profile profile() const { return profile_; }
 
-private:
-  template <class U> friend class Writer;
-  template <class U> friend class Reader;
+ private:
+  template <class U>
+  friend class Writer;
+  template <class U>
+  friend class Reader;
   detail::Entity entity_;
   dds_entity_t participant_ = 0;
   Profile profile_;
@@ -119,7 +124,7 @@ private:
 
 template <class T>
 class Writer {
-public:
+ public:
   explicit Writer(Topic<T>& topic, const EndpointOptions& options = {}) {
     dds_qos_t* q = detail::make_qos(topic.profile_, options);
     const dds_entity_t w = dds_create_writer(topic.participant_, topic.entity_.handle(), q, nullptr);
@@ -140,7 +145,7 @@ public:
   /// Waits until at least `n` readers match; false on timeout.
   bool wait_for_readers(std::uint32_t n, std::chrono::milliseconds timeout) const;
 
-private:
+ private:
   detail::Entity entity_;
 };
 
@@ -151,7 +156,7 @@ struct Publisher {
 
 template <class T>
 class Reader {
-public:
+ public:
   explicit Reader(Topic<T>& topic, const EndpointOptions& options = {}) {
     dds_qos_t* q = detail::make_qos(topic.profile_, options);
     const dds_entity_t r = dds_create_reader(topic.participant_, topic.entity_.handle(), q, nullptr);
@@ -219,7 +224,7 @@ public:
     return st.current_count;
   }
 
-private:
+ private:
   // The participant (GUID, as hex) of the writer behind `handle`; empty when it is gone.
   Publisher publisher_of(dds_instance_handle_t handle) const {
     dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(entity_.handle(), handle);

@@ -37,7 +37,7 @@ struct RawBody {
 
 /// Storage behind one ama_wire_ControllerBody.
 class BodyStorage {
-public:
+ public:
   BodyStorage() = default;
   explicit BodyStorage(const Controller& c);
   explicit BodyStorage(RawBody raw);
@@ -45,7 +45,7 @@ public:
   BodyStorage& operator=(const BodyStorage&) = delete;
   [[nodiscard]] const ama_wire_ControllerBody& body() const { return body_; }
 
-private:
+ private:
   std::string id_, name_, hash_;
   std::vector<std::string> action_names_;
   std::vector<ama_wire_Action> actions_;
@@ -57,26 +57,26 @@ private:
 
 /// Storage behind a sequence<string>.
 class StringSeq {
-public:
+ public:
   StringSeq() = default;
   explicit StringSeq(std::vector<std::string> v);
   StringSeq(const StringSeq&) = delete;
   StringSeq& operator=(const StringSeq&) = delete;
   [[nodiscard]] dds_sequence_string seq() const;
 
-private:
+ private:
   std::vector<std::string> values_;
   std::vector<char*> ptrs_;
 };
 
 class OutgoingControllerPackage {
-public:
+ public:
   OutgoingControllerPackage(const Controller& c, std::string vehicle_id, std::uint64_t sequence_number,
                             std::vector<std::string> modules = {}, bool replace = false);
   OutgoingControllerPackage(RawBody raw, std::string vehicle_id, std::uint64_t sequence_number);
   [[nodiscard]] const ama_wire_ControllerPackage& message() const { return msg_; }
 
-private:
+ private:
   void fill(std::uint64_t sequence_number);
   std::string vehicle_id_;
   BodyStorage body_;
@@ -99,11 +99,11 @@ struct ReceivedControllerPackage {
 [[nodiscard]] Result<ReceivedControllerPackage> from_wire(const ama_wire_ControllerPackage& m);
 
 class OutgoingUpdatePackage {
-public:
+ public:
   OutgoingUpdatePackage(const ControllerUpdate& u, std::string vehicle_id, std::uint64_t sequence_number);
   [[nodiscard]] const ama_wire_UpdatePackage& message() const { return msg_; }
 
-private:
+ private:
   std::string vehicle_id_, update_id_, old_id_, old_hash_;
   BodyStorage body_;
   std::vector<std::uint32_t> state_map_;
@@ -120,14 +120,14 @@ struct ReceivedUpdatePackage {
 [[nodiscard]] Result<ReceivedUpdatePackage> from_wire(const ama_wire_UpdatePackage& m);
 
 class OutgoingModulePackage {
-public:
+ public:
   OutgoingModulePackage(ModuleContent m, std::string vehicle_id, std::uint64_t sequence_number);
   OutgoingModulePackage(const OutgoingModulePackage&) = delete;
   OutgoingModulePackage& operator=(const OutgoingModulePackage&) = delete;
   [[nodiscard]] const ama_wire_ModulePackage& message() const { return msg_; }
   [[nodiscard]] const ModuleContent& content() const { return content_; }
 
-private:
+ private:
   std::string vehicle_id_;
   ModuleContent content_;
   ama_wire_ModulePackage msg_{};
@@ -150,13 +150,13 @@ struct ReceivedModulePackage {
 [[nodiscard]] std::string schema_problem(std::uint32_t version);
 
 class OutgoingStatus {
-public:
+ public:
   explicit OutgoingStatus(VehicleStatus s);
   OutgoingStatus(const OutgoingStatus&) = delete;
   OutgoingStatus& operator=(const OutgoingStatus&) = delete;
   [[nodiscard]] const ama_wire_OnboardStatus& message() const { return msg_; }
 
-private:
+ private:
   VehicleStatus value_;
   StringSeq bound_;
   ama_wire_OnboardStatus msg_{};
@@ -164,52 +164,52 @@ private:
 [[nodiscard]] Result<VehicleStatus> from_wire(const ama_wire_OnboardStatus& m);
 
 class OutgoingEvent {
-public:
+ public:
   explicit OutgoingEvent(VehicleEvent e);
   OutgoingEvent(const OutgoingEvent&) = delete;
   OutgoingEvent& operator=(const OutgoingEvent&) = delete;
   [[nodiscard]] const ama_wire_DiscreteEvent& message() const { return msg_; }
 
-private:
+ private:
   VehicleEvent value_;
   ama_wire_DiscreteEvent msg_{};
 };
 [[nodiscard]] Result<VehicleEvent> from_wire(const ama_wire_DiscreteEvent& m);
 
 class OutgoingTelemetry {
-public:
+ public:
   explicit OutgoingTelemetry(VehicleTelemetry t);
   OutgoingTelemetry(const OutgoingTelemetry&) = delete;
   OutgoingTelemetry& operator=(const OutgoingTelemetry&) = delete;
   [[nodiscard]] const ama_wire_Telemetry& message() const { return msg_; }
 
-private:
+ private:
   VehicleTelemetry value_;
   ama_wire_Telemetry msg_{};
 };
 [[nodiscard]] Result<VehicleTelemetry> from_wire(const ama_wire_Telemetry& m);
 
 class OutgoingPackageAck {
-public:
+ public:
   explicit OutgoingPackageAck(PackageAnswer a);
   OutgoingPackageAck(const OutgoingPackageAck&) = delete;
   OutgoingPackageAck& operator=(const OutgoingPackageAck&) = delete;
   [[nodiscard]] const ama_wire_PackageAck& message() const { return msg_; }
 
-private:
+ private:
   PackageAnswer value_;
   ama_wire_PackageAck msg_{};
 };
 [[nodiscard]] Result<PackageAnswer> from_wire(const ama_wire_PackageAck& m);
 
 class OutgoingCommandAck {
-public:
+ public:
   explicit OutgoingCommandAck(CommandAnswer a);
   OutgoingCommandAck(const OutgoingCommandAck&) = delete;
   OutgoingCommandAck& operator=(const OutgoingCommandAck&) = delete;
   [[nodiscard]] const ama_wire_CommandAck& message() const { return msg_; }
 
-private:
+ private:
   CommandAnswer value_;
   ama_wire_CommandAck msg_{};
 };
@@ -218,13 +218,13 @@ private:
 /// An outgoing command; the sample is mutable so that it can be numbered and signed
 /// (ama/wire/signing.hpp) before it is written.
 class OutgoingCommand {
-public:
+ public:
   explicit OutgoingCommand(CommandMessage c);
   OutgoingCommand(const OutgoingCommand&) = delete;
   OutgoingCommand& operator=(const OutgoingCommand&) = delete;
   [[nodiscard]] ama_wire_Command& message() { return msg_; }
 
-private:
+ private:
   CommandMessage value_;
   ama_wire_Command msg_{};
 };

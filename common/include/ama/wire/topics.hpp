@@ -2,10 +2,10 @@
 /// Topic names and their QoS profiles (ARCHITECTURE.md, "DDS topics"). One domain per fleet;
 /// every topic is keyed by vehicle id.
 
+#include <string>
+
 #include "ama.h"
 #include "ama/dds/dds.hpp"
-
-#include <string>
 
 namespace ama::wire {
 
@@ -50,7 +50,8 @@ dds::Topic<T> make_topic(dds::Participant& p, const TopicSpec& spec, const dds_t
 struct FleetTopics {
   explicit FleetTopics(std::uint32_t domain)
       : participant(domain),
-        controller(make_topic<ama_wire_ControllerPackage>(participant, kControllerTopic, ama_wire_ControllerPackage_desc)),
+        controller(
+            make_topic<ama_wire_ControllerPackage>(participant, kControllerTopic, ama_wire_ControllerPackage_desc)),
         update(make_topic<ama_wire_UpdatePackage>(participant, kUpdateTopic, ama_wire_UpdatePackage_desc)),
         module(make_topic<ama_wire_ModulePackage>(participant, kModuleTopic, ama_wire_ModulePackage_desc)),
         command(make_topic<ama_wire_Command>(participant, kCommandTopic, ama_wire_Command_desc)),

@@ -40,7 +40,7 @@ struct Airframe {
   double drag_area = 0.05;                    ///< Cd * A for quadratic drag [m^2]
   double angular_drag = 0.0;                  ///< [N m s/rad]
   bool ground_effect = true;
-  double grab_reach = 1.5;         ///< gripper reach below the body [m]
+  double grab_reach = 1.5;             ///< gripper reach below the body [m]
   std::uint32_t payload_capacity = 1;  ///< payloads the gripper can hold at once
   BatterySpec battery;
   CameraSpec camera;

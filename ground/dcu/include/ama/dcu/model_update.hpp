@@ -24,9 +24,9 @@ struct ModelUpdateOptions {
 
 struct ModelUpdateOutcome {
   UpdateOutcome outcome;
-  std::string old_controller_name;       ///< the model's controller for oldGoal
-  Controller old_controller;             ///< the controller f is expressed in (deployed or synthesised)
-  bool deployed_identical = false;       ///< the deployed controller equals the model's synthesis
+  std::string old_controller_name;  ///< the model's controller for oldGoal
+  Controller old_controller;        ///< the controller f is expressed in (deployed or synthesised)
+  bool deployed_identical = false;  ///< the deployed controller equals the model's synthesis
   std::string note;
 };
 

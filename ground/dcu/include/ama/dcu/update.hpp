@@ -40,16 +40,16 @@ struct EarlierController {
 
 /// An update problem over explicit LTSs (labels of `alphabet`, formulas over `fluents`).
 struct UpdateProblem {
-  std::string name;                         ///< e.g. "UpdCont"
+  std::string name;  ///< e.g. "UpdCont"
   Alphabet alphabet;
   std::vector<logic::Fluent> fluents;
-  Controller old_controller;                ///< the running controller C (actions matched by name)
-  Lts old_environment;                      ///< E
-  Lts mapping_environment;                  ///< E ->reconfigure E'
-  std::vector<LabelId> controllable;        ///< labels the update controller issues (old and new)
+  Controller old_controller;          ///< the running controller C (actions matched by name)
+  Lts old_environment;                ///< E
+  Lts mapping_environment;            ///< E ->reconfigure E'
+  std::vector<LabelId> controllable;  ///< labels the update controller issues (old and new)
   std::vector<NamedSafety> old_safety;
   std::vector<NamedSafety> new_safety;
-  std::vector<NamedSafety> transition;      ///< Theta; empty means true
+  std::vector<NamedSafety> transition;                   ///< Theta; empty means true
   std::vector<synthesis::NamedFormula> new_assumptions;  ///< over `fluents` (fluent-only)
   std::vector<synthesis::NamedFormula> new_guarantees;
   /// An update of a running update: the controllers run before `old_controller`, first one first.
@@ -68,7 +68,7 @@ struct UpdateOptions {
 
 struct UpdateOutcome {
   bool realizable = false;
-  std::optional<ControllerUpdate> update;          ///< C' and f when realizable
+  std::optional<ControllerUpdate> update;  ///< C' and f when realizable
   /// The whole update controller C_u over `full_alphabet`: what MTSA's `||U = UpdCont.` denotes.
   /// When realizable, as the vehicle runs it (the old controller, beginUpdate from each of its states
   /// c to f(c), then C'); when `history_dependent`, the controller that knows the whole old run.
@@ -76,15 +76,15 @@ struct UpdateOutcome {
   Alphabet full_alphabet;
   std::vector<bool> full_controllable;
   std::optional<synthesis::Unrealizability> explanation;
-  std::string failed_part;                         ///< for unrealizable: which requirement fails
+  std::string failed_part;  ///< for unrealizable: which requirement fails
   /// Unrealizable from the old controller's state, but realizable for a controller that knows the
   /// whole old run (`full_controller` is then that controller, MTSA's C_u).
   bool history_dependent = false;
   std::string history_note;
   std::optional<synthesis::VerifyReport> verification;
   std::size_t game_states = 0, game_transitions = 0;
-  std::size_t old_system_states = 0;               ///< states of C || E
-  std::size_t unreachable_old_states = 0;          ///< states of C never reached with E (mapped like the initial one)
+  std::size_t old_system_states = 0;       ///< states of C || E
+  std::size_t unreachable_old_states = 0;  ///< states of C never reached with E (mapped like the initial one)
   /// For an update of a running update: states of the running C' where it may not be hot-swapped
   /// (the previous update's transition, or never reached once it completed); f maps them like the
   /// first state where it may.

@@ -16,14 +16,14 @@ namespace ama::discretizer {
 /// Goals of one mission: a patrol (regions to visit again and again, regions never to enter) or a
 /// cover (every cell of one region visited once, with the iterator, then back to launch).
 struct MissionGoals {
-  std::string controller;                 ///< name of the controller definition
-  std::vector<std::string> patrol;        ///< regions, each visited infinitely often
-  std::vector<std::string> no_fly;        ///< regions never entered
-  std::string cover;                      ///< the region covered (a cover mission; patrol and no_fly empty)
+  std::string controller;           ///< name of the controller definition
+  std::vector<std::string> patrol;  ///< regions, each visited infinitely often
+  std::vector<std::string> no_fly;  ///< regions never entered
+  std::string cover;                ///< the region covered (a cover mission; patrol and no_fly empty)
 };
 
 struct MissionUpdate {
-  std::string name = "Update";            ///< name of the updatingController
+  std::string name = "Update";  ///< name of the updatingController
   MissionGoals goals;
   /// Regions not to enter between stopOldSpec and startNewSpec.
   std::vector<std::string> transition_no_fly;
@@ -43,14 +43,14 @@ struct MissionUpdate {
 
 struct Mission {
   std::string name;
-  double origin_x = 0, origin_y = 0;      ///< [m] ENU corner of the grid
-  double cell_size = 10;                  ///< [m]
+  double origin_x = 0, origin_y = 0;  ///< [m] ENU corner of the grid
+  double cell_size = 10;              ///< [m]
   std::uint32_t columns = 1, rows = 1;
-  double altitude = 10;                   ///< [m] flight altitude
-  double speed = 0;                       ///< [m/s] cruise speed for the motion module (0: airframe default)
-  std::uint32_t start = 0;                ///< cell the drone takes off from
-  bool takeoff = true;                    ///< model the takeoff (takeoff, takeoff_done)
-  std::vector<bool> free;                 ///< per cell: part of the workspace (default all)
+  double altitude = 10;     ///< [m] flight altitude
+  double speed = 0;         ///< [m/s] cruise speed for the motion module (0: airframe default)
+  std::uint32_t start = 0;  ///< cell the drone takes off from
+  bool takeoff = true;      ///< model the takeoff (takeoff, takeoff_done)
+  std::vector<bool> free;   ///< per cell: part of the workspace (default all)
   std::map<std::string, std::vector<std::uint32_t>> regions;
   MissionGoals mission;
   /// The mission changes, in the order they are flown: each an update of the one before (the

@@ -15,7 +15,7 @@ namespace ama::logic {
 /// Tracks fluent values along a run: positions are the states reached after each action.
 /// An action atom `a` (or a set) is the fluent `<{a}, A\{a}>` over the alphabet A in use.
 class FluentTracker {
-public:
+ public:
   /// `tracked` are indices into `fluents`; `action_sets` the label sets of the action atoms;
   /// `universe` the labels that terminate action atoms (all labels seen by the automaton).
   FluentTracker(const std::vector<Fluent>& fluents, std::vector<std::uint32_t> tracked,
@@ -27,7 +27,7 @@ public:
   /// Values at a stuttering position (no action): fluents keep their values, action atoms are false.
   void stutter(std::vector<bool>& values) const;
 
-private:
+ private:
   std::vector<bool> initially_;
   std::size_t fluent_slots_ = 0;
   std::vector<std::vector<std::pair<std::uint32_t, bool>>> effects_;  // by label: (slot, value)
@@ -67,16 +67,16 @@ Result<Lts> build_safety_monitor(const Formula& f, const std::vector<Fluent>& fl
 /// Result of model checking.
 struct LtlCheck {
   bool holds = false;
-  std::vector<LabelId> trace;   ///< counterexample: prefix then cycle from loop_start
-  std::size_t loop_start = 0;   ///< == trace.size() when the run ends in a deadlock (stuttering)
+  std::vector<LabelId> trace;  ///< counterexample: prefix then cycle from loop_start
+  std::size_t loop_start = 0;  ///< == trace.size() when the run ends in a deadlock (stuttering)
   std::size_t product_states = 0;
 };
 
 /// Checks that every infinite run of `system` (maximal finite runs stutter in their last state,
-/// where no action happens: fluents keep their values, action atoms are false) satisfies `f`. Action atoms are true just after one of their actions; `tau` changes no fluent.
-/// Fails when the product exceeds `max_states` or the formula has more than 64 until-subformulas.
-/// With `fair_choice` (LTSA's default for LTL checks, and MTSA's), only fair runs count: a run that
-/// visits a state infinitely often takes each of that state's transitions infinitely often.
+/// where no action happens: fluents keep their values, action atoms are false) satisfies `f`. Action atoms are true
+/// just after one of their actions; `tau` changes no fluent. Fails when the product exceeds `max_states` or the formula
+/// has more than 64 until-subformulas. With `fair_choice` (LTSA's default for LTL checks, and MTSA's), only fair runs
+/// count: a run that visits a state infinitely often takes each of that state's transitions infinitely often.
 Result<LtlCheck> check_ltl(const Lts& system, const Formula& f, const std::vector<Fluent>& fluents, LabelId tau,
                            std::size_t max_states = 20'000'000, bool fair_choice = true);
 

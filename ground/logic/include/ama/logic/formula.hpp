@@ -20,21 +20,21 @@ struct Fluent {
 };
 
 enum class Op : std::uint8_t {
-  true_,        ///< constant true
-  false_,       ///< constant false
-  fluent,       ///< the fluent `fluent_index` (an index into the model's fluent list)
-  action,       ///< true just after an action in `labels` (an action name or a set of them)
-  not_,         ///< !a
-  and_,         ///< a && b
-  or_,          ///< a || b
-  implies,      ///< a -> b
-  iff,          ///< a <-> b
-  next,         ///< X a
-  always,       ///< [] a
-  eventually,   ///< <> a
-  until,        ///< a U b
-  weak_until,   ///< a W b
-  release,      ///< a R b
+  true_,       ///< constant true
+  false_,      ///< constant false
+  fluent,      ///< the fluent `fluent_index` (an index into the model's fluent list)
+  action,      ///< true just after an action in `labels` (an action name or a set of them)
+  not_,        ///< !a
+  and_,        ///< a && b
+  or_,         ///< a || b
+  implies,     ///< a -> b
+  iff,         ///< a <-> b
+  next,        ///< X a
+  always,      ///< [] a
+  eventually,  ///< <> a
+  until,       ///< a U b
+  weak_until,  ///< a W b
+  release,     ///< a R b
 };
 
 /// The highest formula the compiler builds (docs/spec-language.md, "Limits"); the traversals of
@@ -47,11 +47,11 @@ using FormulaPtr = std::shared_ptr<const Formula>;
 /// An immutable FLTL formula node. Unary operators use `lhs`; binary ones `lhs` and `rhs`.
 struct Formula {
   Op op = Op::true_;
-  std::uint32_t fluent_index = 0;      ///< for Op::fluent
-  std::vector<LabelId> labels;         ///< for Op::action (sorted, unique)
+  std::uint32_t fluent_index = 0;  ///< for Op::fluent
+  std::vector<LabelId> labels;     ///< for Op::action (sorted, unique)
   FormulaPtr lhs;
   FormulaPtr rhs;
-  std::uint32_t height = 1;            ///< levels from this node down (set by the builders)
+  std::uint32_t height = 1;  ///< levels from this node down (set by the builders)
 };
 
 /// Builders.

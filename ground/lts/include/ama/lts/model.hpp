@@ -136,7 +136,7 @@ struct CompileOptions {
 
 /// The compiled model. Cheap to move; copies share state.
 class CompiledModel {
-public:
+ public:
   CompiledModel();
 
   /// The alphabet shared by every Lts of this model (grows as composites are built).
@@ -188,7 +188,7 @@ public:
 
   struct Impl;
 
-private:
+ private:
   explicit CompiledModel(std::shared_ptr<Impl> impl);
   friend CompiledModel compile_model_text(std::string_view, const std::string&, const CompileOptions&);
   friend CompiledModel compile_model_file(const std::filesystem::path&, const CompileOptions&);
@@ -209,8 +209,8 @@ struct AssertCheck {
   /// A trace ending in a deadlock has loop_start == trace.size() (the last state stutters).
   std::vector<std::string> trace;
   std::size_t loop_start = 0;
-  std::string message;               ///< for error: why the check could not run
-  std::size_t product_states = 0;    ///< states explored in system x fluents x automaton
+  std::string message;             ///< for error: why the check could not run
+  std::size_t product_states = 0;  ///< states explored in system x fluents x automaton
 };
 
 /// Model-checks `assert_name` on `composite_name`, e.g. ("Check", "Sys"). Positions of a run are the

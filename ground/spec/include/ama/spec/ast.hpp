@@ -30,10 +30,10 @@ struct Expr {
   enum class Kind { integer, name, unary, binary, ternary, call };
   Kind kind = Kind::integer;
   std::int64_t value = 0;
-  std::string text;             ///< name, function name or operator
-  std::vector<ExprPtr> args;    ///< operands / call arguments; binary: two or more, folded left to right
+  std::string text;           ///< name, function name or operator
+  std::vector<ExprPtr> args;  ///< operands / call arguments; binary: two or more, folded left to right
   SourceLocation location;
-  std::uint32_t height = 1;     ///< levels of the tree from this node down (set by the parser)
+  std::uint32_t height = 1;  ///< levels of the tree from this node down (set by the parser)
 };
 
 /// `[e]`, `[lo..hi]`, `[R]` or `[v:R]`, `[v:lo..hi]` (also used for local process indices).
@@ -64,7 +64,7 @@ struct Label {
 struct SetExpr {
   std::vector<Label> elements;  ///< a set literal; a single element for `NAME` or `label`
   bool literal = false;
-  SetExprPtr minus;             ///< `\` right operand, chained left to right
+  SetExprPtr minus;  ///< `\` right operand, chained left to right
   SourceLocation location;
 };
 
@@ -76,7 +76,7 @@ struct Branch {
   ExprPtr guard;
   std::vector<Label> actions;  ///< the prefix chain, at least one for a plain branch
   ProcExprPtr next;
-  IndexSpec foreach;           ///< when foreach_branches is non-empty
+  IndexSpec foreach;  ///< when foreach_branches is non-empty
   std::vector<Branch> foreach_branches;
 };
 
@@ -85,11 +85,11 @@ struct Branch {
 struct ProcExpr {
   enum class Kind { stop, error, end, ref, choice, conditional, sequence };
   Kind kind = Kind::stop;
-  std::string name;                 ///< ref
-  std::vector<ExprPtr> indices;     ///< ref `P[e1][e2]`
-  std::vector<ExprPtr> args;        ///< ref `P(e1, e2)`
-  std::vector<Branch> branches;     ///< choice
-  ExprPtr condition;                ///< conditional
+  std::string name;              ///< ref
+  std::vector<ExprPtr> indices;  ///< ref `P[e1][e2]`
+  std::vector<ExprPtr> args;     ///< ref `P(e1, e2)`
+  std::vector<Branch> branches;  ///< choice
+  ExprPtr condition;             ///< conditional
   ProcExprPtr then_branch, else_branch;
   std::vector<ProcExprPtr> sequence;
   SourceLocation location;
@@ -119,12 +119,12 @@ struct RelabelItem {
 
 /// Suffix operators common to process and composite definitions.
 struct Suffixes {
-  SetExprPtr alphabet_extension;        ///< `+{...}`
-  std::vector<RelabelItem> relabel;     ///< `/{...}`
-  SetExprPtr hide;                      ///< `\{...}`
-  bool interface_hide = false;          ///< hide was `@{...}` (keep only these)
-  SetExprPtr priority;                  ///< `<<{...}` or `>>{...}`
-  bool priority_high = true;            ///< `<<`
+  SetExprPtr alphabet_extension;     ///< `+{...}`
+  std::vector<RelabelItem> relabel;  ///< `/{...}`
+  SetExprPtr hide;                   ///< `\{...}`
+  bool interface_hide = false;       ///< hide was `@{...}` (keep only these)
+  SetExprPtr priority;               ///< `<<{...}` or `>>{...}`
+  bool priority_high = true;         ///< `<<`
 };
 
 struct Modifiers {
@@ -178,21 +178,38 @@ using FormulaAstPtr = std::shared_ptr<const FormulaAst>;
 struct FormulaAst {
   enum class Kind { constant, atom, set_atom, unary, binary, quantified };
   Kind kind = Kind::constant;
-  bool value = false;             ///< constant
-  Label atom;                     ///< atom (head uppercase: fluent / assert / set; else an action)
-  std::vector<ExprPtr> args;      ///< atom `NAME(args)`
-  SetExprPtr set;                 ///< set_atom `{...}`
-  std::string op;                 ///< "!", "X", "[]", "<>", "&&", "||", "->", "<->", "U", "W", "R", "forall", "exists"
+  bool value = false;         ///< constant
+  Label atom;                 ///< atom (head uppercase: fluent / assert / set; else an action)
+  std::vector<ExprPtr> args;  ///< atom `NAME(args)`
+  SetExprPtr set;             ///< set_atom `{...}`
+  std::string op;             ///< "!", "X", "[]", "<>", "&&", "||", "->", "<->", "U", "W", "R", "forall", "exists"
   FormulaAstPtr lhs, rhs;
   std::vector<IndexSpec> bindings;  ///< quantified
   SourceLocation location;
-  std::uint32_t height = 1;         ///< levels of the tree from this node down (set by the parser)
+  std::uint32_t height = 1;  ///< levels of the tree from this node down (set by the parser)
 };
 
-struct ConstDef { std::string name; ExprPtr value; SourceLocation location; };
-struct RangeDef { std::string name; ExprPtr low, high; SourceLocation location; };
-struct SetDef { std::string name; SetExprPtr value; SourceLocation location; };
-struct FunctionDef { std::string name; std::vector<std::string> parameters; ExprPtr body; SourceLocation location; };
+struct ConstDef {
+  std::string name;
+  ExprPtr value;
+  SourceLocation location;
+};
+struct RangeDef {
+  std::string name;
+  ExprPtr low, high;
+  SourceLocation location;
+};
+struct SetDef {
+  std::string name;
+  SetExprPtr value;
+  SourceLocation location;
+};
+struct FunctionDef {
+  std::string name;
+  std::vector<std::string> parameters;
+  ExprPtr body;
+  SourceLocation location;
+};
 
 struct FluentDef {
   std::string name;
@@ -215,7 +232,7 @@ struct FormulaDef {
 /// A `{ field = value ... flag }` block of controllerSpec / updatingController.
 struct BlockField {
   std::string name;
-  SetExprPtr value;     ///< null for a bare flag such as `nonblocking`
+  SetExprPtr value;  ///< null for a bare flag such as `nonblocking`
   SourceLocation location;
 };
 

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "ama/common/controller.hpp"
-#include "ama/common/result.hpp"
 #include "ama/common/module_parameters.hpp"
+#include "ama/common/result.hpp"
 #include "ama/common/vehicle_messages.hpp"
 
 namespace ama::station {

@@ -46,8 +46,7 @@ class Station {
   /// Publishes a controller document as it stands, unvalidated (the vehicle's checks decide).
   UploadOutcome upload_unchecked(wire::RawBody body, const std::string& vehicle_id, std::chrono::milliseconds timeout);
   /// Publishes a hybrid module package and waits for its acknowledgement.
-  UploadOutcome upload_module(const ModuleContent& m, const std::string& vehicle_id,
-                              std::chrono::milliseconds timeout);
+  UploadOutcome upload_module(const ModuleContent& m, const std::string& vehicle_id, std::chrono::milliseconds timeout);
   /// Publishes an update package and waits for its acknowledgement (accepted: hot-swapped).
   UploadOutcome upload_update(const ControllerUpdate& u, const std::string& vehicle_id,
                               std::chrono::milliseconds timeout);

@@ -10,8 +10,8 @@
 namespace ama::synthesis {
 
 struct DeterminisedPlant {
-  Lts lts;                                   ///< deterministic; its error state is ERROR
-  std::vector<std::vector<StateId>> members; ///< plant states each state stands for (empty for ERROR)
+  Lts lts;                                    ///< deterministic; its error state is ERROR
+  std::vector<std::vector<StateId>> members;  ///< plant states each state stands for (empty for ERROR)
 };
 
 /// Whether some state has two moves with one label to different targets.

@@ -12,7 +12,7 @@ namespace ama::synthesis {
 
 /// Why no controller exists, and a play of the environment's counter-strategy that shows it.
 struct Unrealizability {
-  LossKind kind = LossKind::kNone;
+  LossKind kind = LossKind::none;
   std::string failed_part;         ///< "safety", or the name of the guarantee that fails
   std::vector<std::string> trace;  ///< action names from the initial state
   std::vector<std::string> cycle;  ///< for liveness: actions repeated forever after `trace`

@@ -16,22 +16,22 @@ namespace ama::synthesis {
 /// Lts::alphabet(); a label it does not know cannot happen while it is in a state lacking it.
 struct Monitor {
   enum class Kind {
-    kSafety,      ///< ltl_property: reaching its error state is ERROR (the controller loses)
-    kConstraint,  ///< constraint: transitions into its error state are removed (the environment keeps it)
+    safety,      ///< ltl_property: reaching its error state is ERROR (the controller loses)
+    constraint,  ///< constraint: transitions into its error state are removed (the environment keeps it)
   };
   /// What the monitor stands for where requirements of several origins are played together: in an
   /// update game, the old mission's safety (until stopOldSpec), the transition requirement, or the
   /// new mission's safety (from startNewSpec). The game does not depend on it.
   enum class Role {
-    kRequirement,  ///< a requirement of the model
-    kOldSafety,
-    kTransition,
-    kNewSafety,
+    requirement,  ///< a requirement of the model
+    old_safety,
+    transition,
+    new_safety,
   };
   std::string name;
-  Kind kind = Kind::kSafety;
+  Kind kind = Kind::safety;
   Lts lts;
-  Role role = Role::kRequirement;
+  Role role = Role::requirement;
 };
 
 /// A named assumption or guarantee, read as []<> formula.
@@ -47,7 +47,7 @@ struct GameSpec {
   Alphabet alphabet;  ///< names of all label ids used below
   Lts plant;          ///< its error state (if any) is ERROR
   std::vector<Monitor> monitors;
-  std::vector<logic::Fluent> fluents;  ///< labels are ids of `alphabet`
+  std::vector<logic::Fluent> fluents;     ///< labels are ids of `alphabet`
   std::vector<bool> controllable;         ///< indexed by LabelId; missing entries are uncontrollable
   std::vector<NamedFormula> assumptions;  ///< each read as []<> A_i
   std::vector<NamedFormula> guarantees;   ///< each read as []<> G_j; none means safety only

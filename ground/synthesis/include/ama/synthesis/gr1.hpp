@@ -11,9 +11,9 @@ namespace ama::synthesis {
 
 /// Why a state is not winning for the controller.
 enum class LossKind : std::uint8_t {
-  kNone,      ///< winning
-  kSafety,    ///< the environment can force ERROR or a dead end
-  kLiveness,  ///< the environment can avoid some guarantee forever while meeting the assumptions
+  none,      ///< winning
+  safety,    ///< the environment can force ERROR or a dead end
+  liveness,  ///< the environment can avoid some guarantee forever while meeting the assumptions
 };
 
 /// The solution of a GR(1) game: the controller's winning region and, for each guarantee j, a

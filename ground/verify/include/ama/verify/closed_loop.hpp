@@ -18,25 +18,25 @@ namespace ama::verify {
 
 /// The checks, in the order they are made.
 enum class Check {
-  kNone,                   ///< all checks hold
-  kAlphabet,               ///< controller actions unknown to the model or with other controllable flags
-  kErrorReachable,         ///< the closed loop reaches ERROR (the environment's, or a property's)
-  kDeadlock,               ///< the closed loop reaches a state without moves
-  kUncontrollableBlocked,  ///< the controller refuses an uncontrollable action the environment offers
-  kFairCycle,              ///< a cycle visits every assumption but misses a guarantee
+  none,                    ///< all checks hold
+  alphabet,                ///< controller actions unknown to the model or with other controllable flags
+  error_reachable,         ///< the closed loop reaches ERROR (the environment's, or a property's)
+  deadlock,                ///< the closed loop reaches a state without moves
+  uncontrollable_blocked,  ///< the controller refuses an uncontrollable action the environment offers
+  fair_cycle,              ///< a cycle visits every assumption but misses a guarantee
 };
 
 [[nodiscard]] const char* to_string(Check c);
 
 struct Report {
-  Check failed = Check::kNone;
+  Check failed = Check::none;
   std::string message;             ///< what failed, in model vocabulary
   std::vector<std::string> trace;  ///< counterexample: actions from the initial state
-  std::vector<std::string> cycle;  ///< for kFairCycle: actions repeated forever after `trace`
+  std::vector<std::string> cycle;  ///< for fair_cycle: actions repeated forever after `trace`
   std::size_t product_states = 0;
   std::size_t product_transitions = 0;
   std::vector<std::string> checked;  ///< what was checked, one line each (for reports)
-  [[nodiscard]] bool ok() const { return failed == Check::kNone; }
+  [[nodiscard]] bool ok() const { return failed == Check::none; }
 };
 
 /// A safety requirement as a deterministic monitor over labels of the loop's alphabet: reaching its
@@ -82,9 +82,9 @@ struct ClosedLoop {
   /// and fluents do not read those either; traces name them `<action>#<n>` for the n-th update.
   std::vector<UpdatePhase> earlier;
   std::vector<Property> properties;
-  std::vector<logic::Fluent> fluents;      ///< the fluents conditions name
-  std::vector<Condition> assumptions;      ///< each read as []<> A
-  std::vector<Condition> guarantees;       ///< each read as []<> G; none means safety only
+  std::vector<logic::Fluent> fluents;  ///< the fluents conditions name
+  std::vector<Condition> assumptions;  ///< each read as []<> A
+  std::vector<Condition> guarantees;   ///< each read as []<> G; none means safety only
   std::size_t max_states = 20'000'000;
 };
 

@@ -26,8 +26,8 @@ struct NamedRequirement {
 struct UpdateRequirements {
   Alphabet alphabet;
   std::vector<logic::Fluent> fluents;
-  Lts old_environment;      ///< E
-  Lts mapping_environment;  ///< E ->reconfigure E'
+  Lts old_environment;                ///< E
+  Lts mapping_environment;            ///< E ->reconfigure E'
   std::vector<LabelId> controllable;  ///< old and new controllable actions
   std::vector<NamedRequirement> old_safety, new_safety, transition;
   std::vector<Condition> new_assumptions, new_guarantees;  ///< state predicates

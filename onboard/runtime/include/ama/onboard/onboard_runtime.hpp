@@ -96,8 +96,8 @@ struct RuntimeStatus {
 class OnboardRuntime {
  public:
   OnboardRuntime(vehicle::VehicleLink& link, ModuleRegistry registry = builtin_module_registry(),
-                  RuntimeOptions options = {}, Controller fallback = default_fallback_controller(),
-                  std::vector<ModulePackage> fallback_modules = default_fallback_modules());
+                 RuntimeOptions options = {}, Controller fallback = default_fallback_controller(),
+                 std::vector<ModulePackage> fallback_modules = default_fallback_modules());
 
   /// Stores a module package for later binding (deploy or reconfigure).
   Result<bool> store_module(ModulePackage package);

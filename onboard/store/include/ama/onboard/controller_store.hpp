@@ -40,7 +40,7 @@ struct StoredModules {
 /// atomically): the first replaces the stored controller, each next one the previous update's
 /// controller. Module packages are kept as DIR/modules/<id>.json.
 class ControllerStore {
-public:
+ public:
   explicit ControllerStore(std::filesystem::path dir);
 
   /// Loads DIR/controller.json if present and valid; a corrupt file is reported, never used.
@@ -73,7 +73,7 @@ public:
     return dir_ / "modules" / (id + ".json");
   }
 
-private:
+ private:
   /// Removes the stored updates of index `first` and after.
   [[nodiscard]] Result<bool> remove_updates_from(std::size_t first) const;
   /// The indices of the update files present in DIR, ascending.

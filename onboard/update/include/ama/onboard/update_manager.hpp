@@ -63,7 +63,6 @@ struct UpdateDecision {
 [[nodiscard]] UpdateDecision validate_update(const Controller& running, const ControllerUpdate& update,
                                              const UpdateVocabulary& vocabulary = {});
 
-
 /// An update being carried out: which phases happened, and what to bind at reconfigure.
 struct UpdateProgress {
   std::string update_id;
