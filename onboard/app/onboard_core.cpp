@@ -279,6 +279,7 @@ Reply OnboardCore::start_controller(Controller controller, bool resume) {
   auto r = runtime_->deploy(std::move(controller));
   if (!r) return Reply::refused(r.reason());
   running_updates_ = 0;
+  flew_ = false;
   last_error_.clear();
   std::string detail = "started";
   if (resume) detail += "; " + resume_updates();
@@ -313,6 +314,10 @@ std::string OnboardCore::resume_updates() {
 Reply OnboardCore::update(ControllerUpdate update) {
   if (!attached_) return Reply::refused(kNoVehicle);
   if (pending_launch_) return Reply::refused("the vehicle is still launching; no controller runs yet");
+  if (flew_ && link_->state().landed && runtime_->status().deployed)
+    return Reply::refused(link_->vehicle_id() + " is back on the ground after flying " +
+                          runtime_->enactor()->controller().id().value +
+                          ": its mission is over and updates are taken in flight (deploy a new mission)");
   const std::string id = update.update_id;
   const ControllerUpdate package = update;
   const UpdateDecision d = runtime_->submit_update(std::move(update));
@@ -455,12 +460,14 @@ void OnboardCore::step() {
         last_error_ = "deploy after launch: " + r.reason();
       } else {
         running_updates_ = 0;
+        flew_ = false;
         if (resume_after_launch_) (void)resume_updates();
       }
       resume_after_launch_ = false;
     }
   }
   runtime_->step();
+  if (const auto st = runtime_->status(); st.deployed && !st.finished && !link_->state().landed) flew_ = true;
   if (resume_waiting_) {
     if (const auto st = runtime_->status(); !st.deployed || st.fallback || st.finished) {
       resume_waiting_ = false;

@@ -74,7 +74,8 @@ class OnboardCore {
   /// module); a grid_motion module with a `start_cell` refuses a launch point outside that cell.
   /// The stored updates, which belong to the controller it replaces, are removed.
   Reply deploy(Controller controller, bool replace = false);
-  /// An update package: accepted only against the running controller (id, hash, f total); then
+  /// An update package: accepted only against the running controller (id, hash, f total) while
+  /// its mission goes on (refused once the vehicle is back on the ground after flying it); then
   /// hot-swapped between two events and stored durably after the updates the running controller
   /// already has (a failure to store is reported; the swap stands). A rejected update keeps the
   /// running controller.
@@ -144,6 +145,8 @@ class OnboardCore {
   /// controller is not stored (nothing runs, or an update could not be stored).
   std::optional<std::size_t> running_updates_;
   bool resume_after_launch_ = false;
+  /// The running controller has had the vehicle airborne: back on the ground, its mission is over.
+  bool flew_ = false;
   /// The next stored update of the chain waits until the update before it completed.
   bool resume_waiting_ = false;
   std::map<std::string, ModulePackage> modules_;

@@ -183,5 +183,24 @@ INSTANTIATE_TEST_SUITE_P(Moments, S2HotSwap,
                          ::testing::Values(Moment{0, 0.0}, Moment{0, 20.0}, Moment{1, 0.0}, Moment{10, 4.0},
                                            Moment{17, 0.0}, Moment{23, 4.0}, Moment{30, 4.0}, Moment{47, 4.0}));
 
+// Once the vehicle is back on the ground after the mission, an update is refused with the reason
+// (the mission is over; the parked controller would never complete it), and nothing changes.
+TEST(S2Cover, AnUpdateAfterTheMissionLandedIsRefused) {
+  Cover f("parked");
+  ASSERT_TRUE(f.start());
+  ASSERT_TRUE(f.run_until([&] { return f.landed_home(); }, 3000.0)) << f.describe();
+  f.run_for(5.0);
+  const auto before = f.core().status();
+  const auto r = f.core().update(s2().flight.updates.at("Degrade"));
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("back on the ground after flying " + s2().flight.old_controller.id().value),
+            std::string::npos)
+      << r.reason;
+  f.run_for(5.0);
+  EXPECT_EQ(f.core().status().controller_id, before.controller_id);
+  EXPECT_EQ(f.count(LogKind::hot_swap), 0u);
+  EXPECT_TRUE(f.state().landed);
+}
+
 }  // namespace
 }  // namespace ama::test
