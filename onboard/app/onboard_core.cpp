@@ -467,7 +467,10 @@ void OnboardCore::step() {
     }
   }
   runtime_->step();
-  if (const auto st = runtime_->status(); st.deployed && !st.finished && !link_->state().landed) flew_ = true;
+  if (!flew_ && !link_->state().landed) {  // the runtime's status only until the first airborne tick
+    const auto st = runtime_->status();
+    flew_ = st.deployed && !st.finished;
+  }
   if (resume_waiting_) {
     if (const auto st = runtime_->status(); !st.deployed || st.fallback || st.finished) {
       resume_waiting_ = false;
