@@ -31,10 +31,28 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
       .value();
 }
 
+/// --follow: the update's phases as the vehicle reports them, until its new mission started (0) or
+/// `seconds` passed (4).
+int follow(ama::station::Station& station, const std::string& vehicle, const std::string& update_id, double seconds) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
+  auto phase = ama::UpdatePhase::hot_swapped;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto s = station.status(vehicle, std::chrono::milliseconds(500));
+    if (!s || s->update_id != update_id || s->update_phase == phase) continue;
+    phase = s->update_phase;
+    std::cout << "phase " << ama::to_string(phase) << " at vehicle time " << s->time << " s\n" << std::flush;
+    if (phase == ama::UpdatePhase::new_started) return 0;
+  }
+  std::cout << "timeout: " << update_id << " on " << vehicle << " did not start its new mission within " << seconds
+            << " s (last phase " << ama::to_string(phase) << ")\n";
+  return 4;
+}
+
 int run_update(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
                       ama::cli::with_model_options(ama::with_station_options(
-                          {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
+                          {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain", "--follow"})),
                       ama::cli::with_model_flags({"--strict"}));
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one MODEL file");
   const std::string model_file = args.positionals()[0];
@@ -43,6 +61,8 @@ int run_update(const std::vector<std::string>& argv) {
   const double timeout_s = args.number_or("--timeout", 20.0);
   if (timeout_s <= 0) throw ama::cli::UsageError("--timeout must be positive");
   const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  const double follow_s = args.number_or("--follow", 0.0);
+  if (follow_s < 0) throw ama::cli::UsageError("--follow must not be negative");
   const ama::station::ControllerCache cache(args.value_or("--cache", ama::station::ControllerCache::default_dir()));
   std::optional<ama::station::ModulesFile> modules;
   if (auto m = args.value("--modules")) {
@@ -166,6 +186,7 @@ int run_update(const std::vector<std::string>& argv) {
             << status->controller_id << " -> f = " << u.state_map.at(out.swap_old_state) << " -> state "
             << out.swap_new_state << " of " << u.update_controller.id().value << "\n";
   if (!out.detail.empty()) std::cerr << "vehicle: " << out.detail << "\n";
+  if (follow_s > 0) return follow(station, vehicle, u.update_id, follow_s);
   return 0;
 }
 

@@ -151,7 +151,9 @@ grep -q "answer tampered seq [0-9]*: rejected: bad signature" <<<"$out" || fail 
 grep -q "refused controller 'Tampered@[^']*': bad signature" "$log" || fail "vehicle log lacks the refusal"
 ok "tampered signature refused with its reason"
 
-# --- The update in flight, wiretapped and replayed.
+# --- The update in flight, wiretapped and replayed. The station follows the update until its new
+# mission started (--follow), so that it lives through the transition: a wiretap whose DDS Security
+# handshake with it is slow (a loaded machine) still matches it and gets the update (transient-local).
 as "$ground_cfg" "$tools/ama_test_publish_raw" replay-update --vehicle uav1 --domain "$domain" --timeout 300 > "$tmp/tap.log" 2>&1 &
 tap_pid=$!
 deadline=$((SECONDS + 120))
@@ -160,10 +162,11 @@ until grep -q "listening for an update" "$tmp/tap.log"; do
 done
 set +e
 out="$(as "$ground_cfg" "$bin/ama-ground" update "$model" --controller UpdBottom --vehicle uav1 --modules "$modules" \
-  --domain "$domain" --timeout 60 2>&1)"; rc=$?
+  --domain "$domain" --timeout 60 --follow 120 2>&1)"; rc=$?
 set -e
 [ "$rc" -eq 0 ] || fail "authorised update failed (exit $rc): $out"
 grep -q "hot-swapped .* on uav1" <<<"$out" || fail "no hot-swap reported: $out"
+grep -q "phase new_started at vehicle time" <<<"$out" || fail "--follow did not see the new mission start: $out"
 wait "$tap_pid" || fail "wiretap failed: $(cat "$tmp/tap.log")"; tap_pid=""
 cat "$tmp/tap.log"
 grep -q "answer original seq [0-9]*: accepted" "$tmp/tap.log" || fail "wiretap did not see the update accepted"
