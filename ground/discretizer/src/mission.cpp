@@ -63,6 +63,21 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
       (std::string(key) == "patrol" ? g.patrol : g.no_fly).push_back(name);
     }
   }
+  if (auto l = j.find("lookout")) {
+    if (!g.patrol.empty() || !g.no_fly.empty() || j.has("cover"))
+      l->fail("a mission looks out, covers a region or patrols regions: one of them");
+    if (!l->json().is_array() || l->json().empty()) l->fail("a non-empty list of regions whose posts are looked out from");
+    for (const auto& r : l->elements()) {
+      const auto name = r.string();
+      if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
+      if (std::find(g.lookout.begin(), g.lookout.end(), name) != g.lookout.end())
+        r.fail("region '" + name + "' is listed twice");
+      g.lookout.push_back(name);
+    }
+    g.spin = j.boolean_or("spin", true);
+    return g;
+  }
+  if (auto s = j.find("spin")) s->fail("only a lookout mission spins (give \"lookout\")");
   if (auto c = j.find("cover")) {
     g.cover = c->string();
     if (!m.regions.count(g.cover)) c->fail("unknown region '" + g.cover + "'");
@@ -72,7 +87,7 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
   }
   if (g.patrol.empty())
     throw InputError("at least one region to patrol at " + j.path() + ".patrol (or a region to cover at " + j.path() +
-                     ".cover)");
+                     ".cover, or regions to look out from at " + j.path() + ".lookout)");
   return g;
 }
 
@@ -121,7 +136,9 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
                                               "MapEnvironment", "StopOldSpec",   "StartNewSpec", "Reconfigure",
                                               "ITERATOR",       "HOME",          "AT",           "MV",
                                               "DOWN",           "HasNext",       "Exhausted",    "Reached",
-                                              "Landed",         "IteratorReset", "Updating",     "PARKED"};
+                                              "Landed",         "IteratorReset", "Updating",     "PARKED",
+                                              "SP",             "Spun",          "OffPost",      "RECONFIG",
+                                              "RECONFIGURED",   "Posts"};
   auto numbered = [&](const std::string& prefix) {
     return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
            name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
@@ -130,13 +147,35 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
   if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") || (numbered("AT") && name.size() > 2) ||
       (numbered("MV") && name.size() > 2) || prefixed("N_") || prefixed("In_") || prefixed("OldSpec_") ||
       prefixed("NewSpec") || prefixed("Transition") || prefixed("SENSOR_") || prefixed("SWITCH") ||
-      prefixed("NewDrone") || prefixed("NextIn_") || prefixed("NextOut_") || prefixed("Sensing_"))
+      prefixed("NewDrone") || prefixed("NextIn_") || prefixed("NextOut_") || prefixed("Sensing_") ||
+      (numbered("MVP") && name.size() > 3) || prefixed("AtPost_"))
     at.fail(std::string(what) + " '" + name + "' is a name the model of the mission uses itself; choose another");
 }
 
 }  // namespace
 
 std::size_t Mission::free_cells() const { return static_cast<std::size_t>(std::count(free.begin(), free.end(), true)); }
+
+std::uint32_t Mission::post_of(const std::string& region) const {
+  const auto& cells = regions.at(region);
+  double cx = 0, cy = 0;
+  for (auto c : cells) {
+    cx += static_cast<double>(c % columns);
+    cy += static_cast<double>(c / columns);
+  }
+  cx /= static_cast<double>(cells.size());
+  cy /= static_cast<double>(cells.size());
+  std::uint32_t best = cells.front();
+  double best_d = -1;
+  for (auto c : cells) {
+    const double dx = static_cast<double>(c % columns) - cx, dy = static_cast<double>(c / columns) - cy, d = dx * dx + dy * dy;
+    if (best_d < 0 || d < best_d - 1e-9) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
 
 std::vector<std::uint32_t> Mission::iterator_locations() const {
   std::vector<bool> covered(cells(), false);
@@ -195,7 +234,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     }
     RegionPaths no_fly_at, patrol_at;
     const auto mission = j.at("mission");
-    mission.keys({"controller", "patrol", "no_fly", "cover"});
+    mission.keys({"controller", "patrol", "no_fly", "cover", "lookout", "spin"});
     m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
     check_model_name(mission.find("controller") ? mission.at("controller") : mission, m.mission.controller,
                      "controller name");
@@ -220,7 +259,8 @@ Result<Mission> mission_from_json(std::string_view text) {
       const JsonAt& u = updates[i];
       if (!u.json().is_object()) u.fail("an update is an object");
       u.keys({"name", "controller", "patrol", "no_fly", "cover", "transition_no_fly", "always_under_a_mission",
-              "reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt"});
+              "reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt",
+              "reconfigure_after_start", "camera_down"});
       const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
       up.name = u.string_or("name", "Update" + suffix);
@@ -244,22 +284,32 @@ Result<Mission> mission_from_json(std::string_view text) {
           up.transition_no_fly.push_back(name);
         }
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
-      if (up.goals.cover.empty() != m.mission.cover.empty())
-        u.fail(m.covers() ? "the update of a cover mission is a cover mission (give \"cover\")"
-                          : "the update of a patrol mission is a patrol mission (give \"patrol\")");
-      for (const char* key : {"reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt"})
-        if (!m.covers() && u.has(key)) u.at(key).fail("only a cover mission's update has this transition option");
-      if (m.covers() && !up.transition_no_fly.empty())
+      const bool iterator_based = m.covers() || m.looks_out();
+      if (up.goals.cover.empty() != !iterator_based)
+        u.fail(m.covers()      ? "the update of a cover mission is a cover mission (give \"cover\")"
+               : m.looks_out() ? "the update of a lookout mission is a cover mission (give \"cover\")"
+                               : "the update of a patrol mission is a patrol mission (give \"patrol\")");
+      for (const char* key : {"reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt",
+                              "reconfigure_after_start", "camera_down"})
+        if (!iterator_based && u.has(key)) u.at(key).fail("only a cover mission's update has this transition option");
+      if (m.looks_out() && u.has("reconfigure_when_sensors_idle"))
+        u.at("reconfigure_when_sensors_idle")
+            .fail("the update of a lookout mission keeps its region sensor: no sensor changes at the reconfigure");
+      if (iterator_based && !up.transition_no_fly.empty())
         u.at("transition_no_fly")
             .fail("a cover mission flies straight to the iterator's locations: no transition_no_fly");
-      up.reconfigure_when_sensors_idle = u.boolean_or("reconfigure_when_sensors_idle", true);
+      up.reconfigure_when_sensors_idle = m.covers() && u.boolean_or("reconfigure_when_sensors_idle", true);
       up.reset_iterator = u.boolean_or("reset_iterator", false);
       up.hold_in_transition = u.boolean_or("hold_in_transition", false);
       up.prompt = u.boolean_or("prompt", true);
+      up.reconfigure_after_start = u.boolean_or("reconfigure_after_start", false);
+      up.camera_down = u.boolean_or("camera_down", false);
       m.updates.push_back(std::move(up));
     }
-    if (m.covers() && m.updates.size() > 1)
-      throw InputError("a cover mission has one update at $.update (its modules file binds one region sensor)");
+    if ((m.covers() || m.looks_out()) && m.updates.size() > 1)
+      throw InputError(std::string("a ") + (m.covers() ? "cover" : "lookout") +
+                       " mission has one update at $.update (its modules file binds one set of modules at the "
+                       "reconfigure)");
     return m;
   } catch (const InputError& e) {
     return Failure{e.what()};
@@ -336,7 +386,8 @@ std::string sensor_answer(const std::string& r, const std::string& then) {
 }
 
 /// The safety and liveness of covering region r under spec `spec_name`.
-void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name) {
+void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name,
+                const std::vector<std::string>& more_safety = {}) {
   const std::string& r = g.cover;
   o << "ltl_property " << spec_name << "_AskWhenNext = [](is_next_in_" << r << " -> HasNext)\n";
   o << "ltl_property " << spec_name << "_GoOnlyInto_" << r << " = [](go.next -> (HasNext && NextIn_" << r << "))\n";
@@ -348,9 +399,64 @@ void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string&
   o << "assert " << spec_name << "_Covered = Landed\n";
   o << "controllerSpec " << spec_name << " = {\n";
   o << "    safety = {" << spec_name << "_AskWhenNext, " << spec_name << "_GoOnlyInto_" << r << ", " << spec_name
-    << "_RemoveWhenDone, " << spec_name << "_HomeWhenCovered, " << spec_name << "_ParkedWhenDown}\n";
+    << "_RemoveWhenDone, " << spec_name << "_HomeWhenCovered, " << spec_name << "_ParkedWhenDown";
+  for (const auto& p : more_safety) o << ", " << p;
+  o << "}\n";
   o << "    liveness = {" << spec_name << "_Covered}\n";
   o << "    controllable = {Controllable}\n}\n";
+}
+
+/// The transition requirements of the update of an iterator-based mission (docs/discretizer.md) and
+/// its updatingController. `more_moves` and `senses`: more actions that move the drone or sense,
+/// besides go.next, return_to_launch and the iterator's; `sensor_from`: the region whose sensor gives
+/// way at the reconfigure (empty: none does).
+void cover_transition(std::ostringstream& o, const Mission& m, const MissionUpdate& u,
+                      const std::vector<std::string>& more_moves, const std::vector<std::string>& sensing,
+                      const std::string& sensor_from) {
+  std::string moves, senses;
+  for (const auto& a : more_moves) moves += " || " + a;
+  for (const auto& a : sensing) senses += " || " + a;
+  o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
+  o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
+  std::vector<std::string> theta;
+  if (u.always_under_a_mission) {
+    o << "ltl_property Transition_Empty = [](!StopOldSpec || StartNewSpec)\n";
+    theta.push_back("Transition_Empty");
+  }
+  if (u.prompt) {
+    o << "fluent Updating = <beginUpdate, startNewSpec>\n";
+    o << "ltl_property Transition_Prompt = []((go.next || return_to_launch" << moves << ") -> !Updating)\n";
+    theta.push_back("Transition_Prompt");
+  }
+  if (u.reconfigure_when_sensors_idle && !sensor_from.empty()) {
+    o << "ltl_property Transition_SensorIdle = [](reconfigure -> !Sensing_" << sensor_from << ")\n";
+    theta.push_back("Transition_SensorIdle");
+  }
+  if (u.reconfigure_after_start) {
+    o << "ltl_property Transition_ReconfigureAfterStart = [](reconfigure -> StartNewSpec)\n";
+    theta.push_back("Transition_ReconfigureAfterStart");
+  }
+  if (u.reset_iterator) {
+    o << "fluent IteratorReset = <reset_iterator, {has_next, beginUpdate}>\n";
+    // Landed: the old mission is over and nothing is asked on the ground any more.
+    o << "ltl_property Transition_ResetFirst = [](startNewSpec -> (IteratorReset || Landed))\n";
+    theta.push_back("Transition_ResetFirst");
+  }
+  if (u.hold_in_transition) {
+    o << "ltl_property Transition_Hold = []((StopOldSpec && !StartNewSpec) -> !(go.next || has_next || remove_next"
+      << moves << senses << "))\n";
+    theta.push_back("Transition_Hold");
+  }
+  o << "updatingController " << u.name << " = {\n";
+  o << "    oldController = " << m.mission.controller << "System,\n";
+  o << "    mapping = MapEnvironment,\n";
+  o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
+  if (!theta.empty()) {
+    std::string t;
+    for (const auto& x : theta) t += (t.empty() ? "" : ", ") + x;
+    o << "    transition = {" << t << "},\n";
+  }
+  o << "    nonblocking\n}\n";
 }
 
 /// Iterator-based cover (docs/discretizer.md, "Cover missions"): the drone flies to the iterator's
@@ -418,51 +524,154 @@ std::string cover_model(const Mission& m) {
   o << "SWITCH = (is_next_in_" << from << " -> " << sensor_answer(from, "SWITCH") << " | reconfigure -> SWITCHED),\n";
   o << "SWITCHED = (is_next_in_" << to << " -> " << sensor_answer(to, "SWITCHED") << ").\n";
   o << "||MapEnvironment = (DRONE || ITERATOR || SWITCH).\n\n";
-  o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
-  o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
-  std::vector<std::string> theta;
-  if (u.always_under_a_mission) {
-    o << "ltl_property Transition_Empty = [](!StopOldSpec || StartNewSpec)\n";
-    theta.push_back("Transition_Empty");
-  }
-  if (u.prompt) {
-    o << "fluent Updating = <beginUpdate, startNewSpec>\n";
-    o << "ltl_property Transition_Prompt = []((go.next || return_to_launch) -> !Updating)\n";
-    theta.push_back("Transition_Prompt");
-  }
-  if (u.reconfigure_when_sensors_idle) {
-    o << "ltl_property Transition_SensorIdle = [](reconfigure -> !Sensing_" << from << ")\n";
-    theta.push_back("Transition_SensorIdle");
-  }
-  if (u.reset_iterator) {
-    o << "fluent IteratorReset = <reset_iterator, {has_next, beginUpdate}>\n";
-    // Landed: the old mission is over and nothing is asked on the ground any more.
-    o << "ltl_property Transition_ResetFirst = [](startNewSpec -> (IteratorReset || Landed))\n";
-    theta.push_back("Transition_ResetFirst");
-  }
-  if (u.hold_in_transition) {
-    o << "ltl_property Transition_Hold = []((StopOldSpec && !StartNewSpec) -> !(go.next || has_next || remove_next"
-      << sensing << "))\n";
-    theta.push_back("Transition_Hold");
-  }
-  o << "updatingController " << u.name << " = {\n";
-  o << "    oldController = " << m.mission.controller << "System,\n";
-  o << "    mapping = MapEnvironment,\n";
-  o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
-  if (!theta.empty()) {
-    std::string t;
-    for (const auto& x : theta) t += (t.empty() ? "" : ", ") + x;
-    o << "    transition = {" << t << "},\n";
-  }
-  o << "    nonblocking\n}\n";
+  std::vector<std::string> sensors;
+  for (const auto& r : covered) sensors.push_back("is_next_in_" + r);
+  cover_transition(o, m, u, {}, sensors, from);
   o << "||UPDATE = " << u.name << ".\n";
   return o.str();
 }
 
+
+/// Lookout (docs/discretizer.md, "Lookout missions"): the drone flies straight from post to post
+/// (go[c], arrived[c] with c the post's cell) and spins at each before leaving it. With an update
+/// (a cover mission) the iterator and the sensor of the region covered are part of the drone from
+/// the start; the update's reconfigure may bind the camera's gimbal.
+std::string lookout_model(const Mission& m) {
+  std::ostringstream o;
+  const MissionGoals& g = m.mission;
+  std::vector<std::uint32_t> posts;
+  for (const auto& r : g.lookout) posts.push_back(m.post_of(r));
+  const bool update = !m.updates.empty();
+  const std::string to = update ? m.updates.front().goals.cover : std::string();
+  auto go = [](std::uint32_t c) { return "go[" + std::to_string(c) + "]"; };
+  auto arrived = [](std::uint32_t c) { return "arrived[" + std::to_string(c) + "]"; };
+  std::string post_moves, post_arrivals;
+  for (auto c : posts) {
+    post_moves += (post_moves.empty() ? "" : ", ") + go(c);
+    post_arrivals += (post_arrivals.empty() ? "" : ", ") + arrived(c);
+  }
+  o << "// Mission '" << m.name << "': look out from " << posts.size() << " post" << (posts.size() == 1 ? "" : "s")
+    << " on a " << m.columns << " x " << m.rows << " grid of " << m.cell_size << " m cells at " << m.altitude << " m"
+    << (g.spin ? ", a 360-degree spin at each" : "") << ".\n";
+  o << "// Posts (the cell nearest to each region's centre):";
+  for (std::size_t i = 0; i < posts.size(); ++i) o << " " << g.lookout[i] << " cell " << posts[i];
+  o << ".\n";
+  if (update)
+    o << "// The update covers " << to << " with the iterator (its " << m.iterator_locations().size()
+      << " cells, row by row in alternating directions).\n";
+  o << "\n";
+  if (update) o << "const Locations = " << m.iterator_locations().size() << "\n";
+  o << "set Posts = {" << post_moves << "}\n";
+  o << "set Controllable = {" << (m.takeoff ? "takeoff, " : "") << "Posts" << (g.spin ? ", spin" : "");
+  if (update)
+    o << ", go.next, has_next, remove_next, reset_iterator, is_next_in_" << to << ", return_to_launch, park";
+  o << "}\n\n";
+  std::vector<std::string> drone{std::string("DRONE = ") + (m.takeoff ? "GROUND" : "AT")};
+  if (m.takeoff) {
+    drone.emplace_back("GROUND = (takeoff -> TAKEOFF)");
+    drone.emplace_back("TAKEOFF = (takeoff_done -> AT)");
+  }
+  std::string at = "AT = (";
+  for (std::size_t i = 0; i < posts.size(); ++i) at += (i ? " | " : "") + go(posts[i]) + " -> MVP" + std::to_string(i);
+  if (g.spin) at += " | spin -> SP";
+  if (update) at += " | go.next -> MV | return_to_launch -> HOME";
+  drone.push_back(at + ")");
+  if (g.spin) drone.emplace_back("SP = (spin_done -> AT)");
+  for (std::size_t i = 0; i < posts.size(); ++i)
+    drone.push_back("MVP" + std::to_string(i) + " = (" + arrived(posts[i]) + " -> AT)");
+  if (update) {
+    drone.emplace_back("MV = (arrived.next -> AT)");
+    drone.emplace_back(
+        "// On the ground after the mission: parked (the vehicle waits there; on_ground never comes).\n"
+        "HOME = (landed -> DOWN)");
+    drone.emplace_back("DOWN = (park -> PARKED)");
+    drone.emplace_back("PARKED = (on_ground -> DOWN)");
+  }
+  for (std::size_t i = 0; i < drone.size(); ++i) o << drone[i] << (i + 1 < drone.size() ? ",\n" : ".\n\n");
+  if (update) {
+    o << "// The locations left: has_next answers truthfully; remove_next takes the next location off, once\n"
+         "// has_next said there is one.\n";
+    o << "ITERATOR = IT[Locations],\n";
+    o << "IT[k:0..Locations] = (has_next -> ANS[k] | reset_iterator -> IT[Locations]),\n";
+    o << "ANS[k:0..Locations] = (when (k > 0) yes_next -> NXT[k] | when (k == 0) no_next -> IT[k]),\n";
+    o << "NXT[k:0..Locations] = (when (k > 0) remove_next -> IT[k - 1] | has_next -> ANS[k] | reset_iterator -> "
+         "IT[Locations]).\n\n";
+    o << "SENSOR_" << to << " = (is_next_in_" << to << " -> " << sensor_answer(to, "SENSOR_" + to) << ").\n\n";
+    o << "||Drone = (DRONE || ITERATOR || SENSOR_" << to << ").\n\n";
+  } else {
+    o << "||Drone = (DRONE).\n\n";
+  }
+  o << "// What the controller knows. A property's condition on an action uses fluents the action itself\n"
+       "// leaves alone (an action's own fluent changes hold where it happens).\n";
+  std::string leave = post_moves + (update ? ", go.next, return_to_launch" : "");
+  for (std::size_t i = 0; i < posts.size(); ++i)
+    o << "fluent AtPost_" << g.lookout[i] << " = <" << arrived(posts[i]) << ", {" << leave << "}>\n";
+  const std::string arrivals_all = post_arrivals + (update ? ", arrived.next" : "");
+  if (g.spin) {
+    o << "fluent Spun = <spin_done, {" << arrivals_all << ", beginUpdate}>\n";
+    o << "// Not yet at a post since the takeoff (no spin owed).\n";
+    o << "fluent OffPost = <" << (m.takeoff ? "takeoff_done" : "beginUpdate") << ", {" << arrivals_all << "}>"
+      << (m.takeoff ? "" : " initially 1") << "\n";
+  }
+  if (update) {
+    o << "fluent HasNext = <yes_next, {remove_next, reset_iterator, beginUpdate}>\n";
+    o << "fluent Exhausted = <no_next, reset_iterator>\n";
+    o << "fluent Reached = <arrived.next, {go.next, has_next, reset_iterator, beginUpdate}>\n";
+    o << "fluent Landed = <landed, {" << post_moves << ", go.next}>\n";
+    o << "fluent NextIn_" << to << " = <yes_next_in_" << to << ", {has_next, reset_iterator, beginUpdate}>\n";
+    o << "fluent NextOut_" << to << " = <no_next_in_" << to << ", {has_next, reset_iterator, beginUpdate}>\n";
+  }
+  o << "\n// The mission: look out from ";
+  for (std::size_t i = 0; i < posts.size(); ++i) o << (i ? ", " : "") << g.lookout[i];
+  o << " again and again" << (g.spin ? ", a spin at each post before leaving it" : "") << ".\n";
+  std::vector<std::string> safety;
+  if (g.spin) {
+    o << "ltl_property OldSpec_SpinBeforeLeaving = []((Posts) -> (Spun || OffPost))\n";
+    safety.push_back("OldSpec_SpinBeforeLeaving");
+  }
+  if (update) {
+    o << "ltl_property OldSpec_OnlyPosts = [](!(go.next || return_to_launch || has_next || remove_next || "
+         "reset_iterator || is_next_in_"
+      << to << "))\n";
+    safety.push_back("OldSpec_OnlyPosts");
+  }
+  std::string liveness;
+  for (const auto& r : g.lookout) {
+    o << "assert OldSpec_Look_" << r << " = " << (g.spin ? "(AtPost_" + r + " && Spun)" : "AtPost_" + r) << "\n";
+    liveness += (liveness.empty() ? "" : ", ") + ("OldSpec_Look_" + r);
+  }
+  o << "controllerSpec OldSpec = {\n";
+  if (!safety.empty()) {
+    std::string t;
+    for (const auto& x : safety) t += (t.empty() ? "" : ", ") + x;
+    o << "    safety = {" << t << "}\n";
+  }
+  o << "    liveness = {" << liveness << "}\n";
+  o << "    controllable = {Controllable}\n}\n";
+  o << "controller ||" << g.controller << " = Drone~{OldSpec}.\n";
+  o << "||" << g.controller << "System = (" << g.controller << " || Drone).\n";
+  if (!update) return o.str();
+  const MissionUpdate& u = m.updates.front();
+  o << "\n// The update (" << u.name << "): cover " << to << ", then return to launch; no more lookout.\n";
+  o << "ltl_property NewSpec_NoLookout = [](!(Posts" << (g.spin ? " || spin" : "") << "))\n";
+  cover_spec(o, u.goals, "NewSpec", {"NewSpec_NoLookout"});
+  o << "controller ||" << u.goals.controller << " = Drone~{NewSpec}.\n";
+  o << "// The reconfigure happens once" << (u.camera_down ? " (it binds the camera's gimbal, pointed down)" : "")
+    << "; the drone, the iterator and the sensor keep their state.\n";
+  o << "RECONFIG = (reconfigure -> RECONFIGURED),\nRECONFIGURED = STOP + {reconfigure}.\n";
+  o << "||MapEnvironment = (DRONE || ITERATOR || SENSOR_" << to << " || RECONFIG).\n\n";
+  std::vector<std::string> moves;
+  for (auto c : posts) moves.push_back(go(c));
+  if (g.spin) moves.emplace_back("spin");
+  cover_transition(o, m, u, moves, {"is_next_in_" + to}, "");
+  o << "||UPDATE = " << u.name << ".\n";
+  return o.str();
+}
 }  // namespace
 
 std::string mission_model(const Mission& m) {
   if (m.covers()) return cover_model(m);
+  if (m.looks_out()) return lookout_model(m);
   std::ostringstream o;
   o << "// Mission '" << m.name << "': a " << m.columns << " x " << m.rows << " grid of " << m.cell_size
     << " m cells at " << m.altitude << " m, " << m.free_cells() << " cells in the workspace.\n";
@@ -545,31 +754,46 @@ json sensor_module(const Mission& m, const std::string& r) {
           {"actions", {"is_next_in_" + r, "yes_next_in_" + r, "no_next_in_" + r}}};
 }
 
+/// The modules of an iterator-based mission: a cover, or a lookout (with its update, a cover).
 std::string cover_modules(const Mission& m) {
+  const bool lookout = m.looks_out(), update = !m.updates.empty();
   json modules = json::array();
-  modules.push_back({{"id", "motion"},
-                     {"kind", "grid_motion"},
-                     {"parameters", grid_parameters(m)},
-                     {"actions", {"go.*", "arrived.*"}}});
+  json motion_actions = lookout ? json{"go[*]", "arrived[*]", "go.*", "arrived.*"} : json{"go.*", "arrived.*"};
+  modules.push_back(
+      {{"id", "motion"}, {"kind", "grid_motion"}, {"parameters", grid_parameters(m)}, {"actions", motion_actions}});
   modules.push_back({{"id", "flight"},
                      {"kind", "flight"},
                      {"parameters", {{"takeoff_altitude", m.altitude}, {"heights", json::array()}}},
                      {"actions", {"takeoff", "takeoff_done"}}});
+  if (lookout && m.mission.spin)
+    modules.push_back(
+        {{"id", "spin"}, {"kind", "spin"}, {"parameters", {{"rate_deg_s", 45.0}}}, {"actions", {"spin", "spin_done"}}});
+  json bind = json::array(), unbind = json::array();
+  if (lookout && !update) {
+    json out = {{"modules", modules}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
+    return out.dump(2) + "\n";
+  }
   modules.push_back({{"id", "iterator"},
                      {"kind", "iterator"},
                      {"parameters", {{"locations", m.iterator_locations()}}},
                      {"actions", {"has_next", "yes_next", "no_next", "remove_next", "reset_iterator"}}});
-  modules.push_back(sensor_module(m, m.mission.cover));
+  const std::string first_sensor = lookout ? m.updates.front().goals.cover : m.mission.cover;
+  modules.push_back(sensor_module(m, first_sensor));
   modules.push_back({{"id", "safety"},
                      {"kind", "safety"},
                      {"parameters", json::object()},
                      {"actions", {"return_to_launch", "landed", "on_ground"}}});
-  json bind = json::array(), unbind = json::array();
-  if (!m.updates.empty() && m.updates.front().goals.cover != m.mission.cover) {
+  if (update && m.updates.front().goals.cover != first_sensor) {
     const std::string& to = m.updates.front().goals.cover;
     modules.push_back(sensor_module(m, to));
     bind.push_back("sensor_" + to);
-    unbind.push_back("sensor_" + m.mission.cover);
+    unbind.push_back("sensor_" + first_sensor);
+  }
+  if (update && m.updates.front().camera_down) {
+    // Bound at the reconfigure: the camera points straight down as the module initialises.
+    modules.push_back(
+        {{"id", "camera"}, {"kind", "gimbal"}, {"parameters", {{"on_bind_deg", -90.0}}}, {"actions", json::array()}});
+    bind.push_back("camera");
   }
   // park (on the ground after the mission) is bookkeeping: no module performs it.
   json out = {{"modules", modules}, {"logical", {"park"}}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
@@ -579,7 +803,7 @@ std::string cover_modules(const Mission& m) {
 }  // namespace
 
 std::string mission_modules(const Mission& m) {
-  if (m.covers()) return cover_modules(m);
+  if (m.covers() || m.looks_out()) return cover_modules(m);
   json motion = {{"id", "motion"},
                  {"kind", "grid_motion"},
                  {"parameters", grid_parameters(m)},

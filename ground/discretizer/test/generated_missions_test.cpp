@@ -93,7 +93,16 @@ const std::vector<std::string> kNames{"A",
                                       "PatrolSystem",
                                       "heuristic",
                                       "nonblocking",
-                                      "Env"};
+                                      "Env",
+                                      "OffPost",
+                                      "Spun",
+                                      "AtPost_A",
+                                      "SP",
+                                      "MVP0",
+                                      "RECONFIG",
+                                      "Posts",
+                                      "SENSOR_A",
+                                      "ITERATOR"};
 
 json random_mission(std::mt19937& r) {
   auto n = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(r); };
@@ -126,6 +135,28 @@ json random_mission(std::mt19937& r) {
       a.push_back(region_names[std::uniform_int_distribution<std::size_t>(0, region_names.size() - 1)(r)]);
     return a;
   };
+  auto region = [&] { return region_names[std::uniform_int_distribution<std::size_t>(0, region_names.size() - 1)(r)]; };
+  // One mission in three covers a region or looks out (its update, if any, a cover with options).
+  if (const int kind = n(0, 5); kind >= 4) {
+    m["mission"] = {{"controller", pick(kNames)}};
+    if (kind == 4) {
+      m["mission"]["cover"] = region();
+    } else {
+      m["mission"]["lookout"] = some_regions(2);
+      if (m["mission"]["lookout"].empty()) m["mission"]["lookout"].push_back(region());
+      if (n(0, 2) == 0) m["mission"]["spin"] = false;
+    }
+    if (n(0, 2) > 0) {
+      json u{{"controller", pick(kNames)}, {"cover", region()}};
+      if (n(0, 1)) u["name"] = pick(kNames);
+      for (const char* option : {"always_under_a_mission", "reset_iterator", "hold_in_transition", "prompt",
+                                 "reconfigure_after_start", "camera_down"})
+        if (n(0, 2) == 0) u[option] = n(0, 1) == 1;
+      if (kind == 4 && n(0, 2) == 0) u["reconfigure_when_sensors_idle"] = n(0, 1) == 1;
+      m["update"] = u;
+    }
+    return m;
+  }
   m["mission"] = {{"controller", pick(kNames)}, {"patrol", some_regions(2)}, {"no_fly", some_regions(1)}};
   if (n(0, 5) > 0 && m["mission"]["patrol"].empty()) m["mission"]["patrol"].push_back(region_names[0]);
   const int updates = n(0, 2);

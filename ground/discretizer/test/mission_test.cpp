@@ -325,5 +325,133 @@ TEST(CoverMission, RefusesMixedKindsWithThePath) {
   }
 }
 
+const char* kLookout = R"({
+  "name": "lookout",
+  "grid": {"columns": 7, "rows": 5, "cell_size": 30, "altitude": 70},
+  "blocked": [17],
+  "start": 0,
+  "regions": {"A": {"rows": [0, 2], "columns": [0, 2]}, "B": [6, 13], "C": {"rows": [3, 4], "columns": [4, 6]}},
+  "mission": {"controller": "Lookout", "lookout": ["A", "B"]},
+  "update": {"name": "Fire", "controller": "CoverC", "cover": "C", "hold_in_transition": true,
+             "reconfigure_after_start": true, "reset_iterator": true, "camera_down": true}
+})";
+
+TEST(LookoutMission, PostsAtTheRegionsCentresAndTheCameraBoundAtTheReconfigure) {
+  auto m = mission_from_json(kLookout);
+  ASSERT_TRUE(m.ok()) << m.reason();
+  EXPECT_TRUE(m.value().looks_out());
+  EXPECT_FALSE(m.value().covers());
+  EXPECT_EQ(m.value().post_of("A"), 8u);   // the middle of the 3 x 3 block
+  EXPECT_EQ(m.value().post_of("B"), 6u);   // two cells: the first of the nearest
+  EXPECT_EQ(m.value().iterator_locations(), (std::vector<std::uint32_t>{27, 26, 25, 32, 33, 34}));
+  const auto modules = nlohmann::json::parse(mission_modules(m.value()));
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& mod : modules.at("modules")) by_id[mod.at("id")] = mod;
+  EXPECT_EQ(by_id.at("spin").at("kind"), "spin");
+  EXPECT_EQ(by_id.at("camera").at("kind"), "gimbal");
+  EXPECT_EQ(by_id.at("camera").at("parameters").at("on_bind_deg"), -90.0);
+  EXPECT_EQ(by_id.at("sensor_C").at("parameters").at("cells"), nlohmann::json({25, 26, 27, 32, 33, 34}));
+  EXPECT_EQ(modules.at("update_modules").at("bind"), nlohmann::json({"camera"}));
+  EXPECT_TRUE(modules.at("update_modules").at("unbind").empty());
+  // Without an update: the posts and the spin only.
+  auto plain = mission_from_json(R"({"grid": {"columns": 4, "rows": 1}, "regions": {"A": [0], "B": [3]},
+      "mission": {"lookout": ["A", "B"], "spin": false}})");
+  ASSERT_TRUE(plain.ok()) << plain.reason();
+  const auto text = mission_model(plain.value());
+  EXPECT_EQ(text.find("ITERATOR"), std::string::npos);
+  EXPECT_EQ(text.find("spin"), std::string::npos);
+  auto model = lts::compile_model_text(text, "plain.lts");
+  for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
+  auto c = synthesis::synthesise_in_model(model, "Mission");
+  ASSERT_TRUE(c.ok()) << c.reason();
+  EXPECT_TRUE(c.value().realizable) << c.value().reason();
+}
+
+TEST(LookoutMission, LooksOutWithSpinsAndTheUpdateKeepsThetaOneTwoThree) {
+  auto m = mission_from_json(kLookout);
+  ASSERT_TRUE(m.ok()) << m.reason();
+  auto model = lts::compile_model_text(mission_model(m.value()), "lookout.lts");
+  for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
+  ASSERT_TRUE(model.ok());
+  auto look = synthesis::synthesise_in_model(model, "Lookout");
+  ASSERT_TRUE(look.ok()) << look.reason();
+  ASSERT_TRUE(look.value().realizable) << look.value().reason();
+  ASSERT_TRUE(ama::synthesis::verified(look.value().verification))
+      << ama::synthesis::describe(look.value().verification);
+  // The old mission goes to both posts and spins at each before leaving it.
+  const auto& old = *look.value().controller;
+  const auto t = walk(old, old.lts().initial(), 60);
+  bool spun = true;
+  std::set<std::string> posts;
+  for (const auto& a : t) {
+    if (a == "go[8]" || a == "go[6]") {
+      EXPECT_TRUE(spun) << "left a post without a spin";
+      spun = false;
+    }
+    if (a == "spin_done") spun = true;
+    if (a == "arrived[8]" || a == "arrived[6]") posts.insert(a);
+    EXPECT_NE(a, "go.next");
+  }
+  EXPECT_EQ(posts.size(), 2u);
+  auto upd = dcu::synthesise_update_in_model(model, "Fire");
+  ASSERT_TRUE(upd.ok()) << upd.reason();
+  const auto& o = upd.value().outcome;
+  ASSERT_TRUE(o.realizable) << o.reason();
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
+  const auto& u = *o.update;
+  const std::set<std::string> moves_or_senses{"go.next", "go[8]", "go[6]",       "spin",
+                                              "has_next", "remove_next", "is_next_in_C"};
+  for (StateId s = 0; s < upd.value().old_controller.lts().num_states(); ++s) {
+    const auto w = walk(u.update_controller, u.state_map.at(s), 400);
+    const auto stop = std::find(w.begin(), w.end(), "stopOldSpec");
+    const auto start = std::find(w.begin(), w.end(), "startNewSpec");
+    const auto reconf = std::find(w.begin(), w.end(), "reconfigure");
+    ASSERT_NE(start, w.end()) << "from " << s;
+    ASSERT_NE(stop, w.end()) << "from " << s;
+    ASSERT_NE(reconf, w.end()) << "from " << s;
+    // Theta_1: nothing moves nor senses between stopOldSpec and startNewSpec.
+    if (stop < start) {
+      for (auto i = stop; i != start; ++i) EXPECT_FALSE(moves_or_senses.count(*i)) << *i << " from " << s;
+    }
+    // Theta_2: the reconfigure after startNewSpec; Theta_3: the iterator reset right before it.
+    EXPECT_LT(start, reconf) << "from " << s;
+    const auto reset = std::find(w.begin(), start, "reset_iterator");
+    EXPECT_NE(reset, start) << "from " << s;
+    for (auto i = reset; i != start; ++i) EXPECT_NE(*i, "has_next") << "from " << s;
+    // After it: C covered (every location removed), no post, no spin, then home.
+    const auto after = std::vector<std::string>(start, w.end());
+    EXPECT_EQ(std::count(after.begin(), after.end(), "remove_next"), 6) << "from " << s;
+    for (const auto& a : after) EXPECT_TRUE(a != "go[8]" && a != "go[6]" && a != "spin") << a << " from " << s;
+    EXPECT_NE(std::find(after.begin(), after.end(), "landed"), after.end()) << "from " << s;
+  }
+}
+
+TEST(LookoutMission, RefusesWrongKindsAndOptionsWithThePath) {
+  const std::string head = R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0, 1], "B": [4], "Z": [8]}, )";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + R"("mission": {"lookout": ["A"], "patrol": ["B"]}})", "looks out, covers a region or patrols regions"},
+      {head + R"("mission": {"lookout": []}})", "a non-empty list of regions"},
+      {head + R"("mission": {"lookout": ["A", "A"]}})", "region 'A' is listed twice at $.mission.lookout[1]"},
+      {head + R"("mission": {"lookout": ["Q"]}})", "unknown region 'Q' at $.mission.lookout[0]"},
+      {head + R"("mission": {"patrol": ["A"], "spin": true}})", R"(only a lookout mission spins (give "lookout") at $.mission.spin)"},
+      {head + R"("mission": {"lookout": ["A"]}, "update": {"patrol": ["B"]}})",
+       "the update of a lookout mission is a cover mission"},
+      {head + R"("mission": {"lookout": ["A"]}, "update": {"cover": "B", "reconfigure_when_sensors_idle": true}})",
+       "no sensor changes at the reconfigure at $.update.reconfigure_when_sensors_idle"},
+      {head + R"("mission": {"lookout": ["A"]}, "update": {"cover": "B", "camera_down": 1}})",
+       "$.update.camera_down"},
+      {head + R"("mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "camera_down": true}})",
+       "only a cover mission's update has this transition option at $.update.camera_down"},
+      {head + R"("mission": {"lookout": ["A"]}, "updates": [{"cover": "B"}, {"cover": "Z"}]})",
+       "a lookout mission has one update"},
+      {head + R"("mission": {"controller": "OffPost", "lookout": ["A"]}})", "is a name the model of the mission uses"},
+  };
+  for (const auto& [text, want] : cases) {
+    auto m = mission_from_json(text);
+    ASSERT_FALSE(m.ok()) << text;
+    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
+  }
+}
+
 }  // namespace
 }  // namespace ama::discretizer

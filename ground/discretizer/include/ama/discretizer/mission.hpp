@@ -13,13 +13,17 @@
 
 namespace ama::discretizer {
 
-/// Goals of one mission: a patrol (regions to visit again and again, regions never to enter) or a
-/// cover (every cell of one region visited once, with the iterator, then back to launch).
+/// Goals of one mission: a patrol (regions to visit again and again, regions never to enter), a
+/// cover (every cell of one region visited once, with the iterator, then back to launch) or a
+/// lookout (the posts of some regions flown to in turn, again and again, with a 360-degree spin at
+/// each).
 struct MissionGoals {
-  std::string controller;           ///< name of the controller definition
-  std::vector<std::string> patrol;  ///< regions, each visited infinitely often
-  std::vector<std::string> no_fly;  ///< regions never entered
-  std::string cover;                ///< the region covered (a cover mission; patrol and no_fly empty)
+  std::string controller;            ///< name of the controller definition
+  std::vector<std::string> patrol;   ///< regions, each visited infinitely often
+  std::vector<std::string> no_fly;   ///< regions never entered
+  std::string cover;                 ///< the region covered (a cover mission; patrol and no_fly empty)
+  std::vector<std::string> lookout;  ///< regions whose posts are looked out from (a lookout mission)
+  bool spin = true;                  ///< lookout: a 360-degree spin at each post before leaving it
 };
 
 struct MissionUpdate {
@@ -39,6 +43,10 @@ struct MissionUpdate {
   /// Cover missions: the new mission starts before the next move (go.next, return_to_launch) after
   /// the hot swap, rather than whenever the update controller likes (e.g. after the old mission).
   bool prompt = true;
+  /// Cover missions: reconfigure only after startNewSpec (Theta_2 of S3).
+  bool reconfigure_after_start = false;
+  /// Cover missions: a gimbal module bound at the reconfigure points the camera straight down.
+  bool camera_down = false;
 };
 
 struct Mission {
@@ -61,6 +69,10 @@ struct Mission {
   [[nodiscard]] std::size_t free_cells() const;
   /// A cover mission (and its updates): iterator-based, go.next to the iterator's next location.
   [[nodiscard]] bool covers() const { return !mission.cover.empty(); }
+  /// A lookout mission (its update, if any, a cover mission).
+  [[nodiscard]] bool looks_out() const { return !mission.lookout.empty(); }
+  /// The post of a region: its free cell nearest to the region's centre (the first such cell).
+  [[nodiscard]] std::uint32_t post_of(const std::string& region) const;
   /// The iterator's locations: the cells of the regions covered (the mission's and its update's),
   /// row by row in alternating directions (serpentine).
   [[nodiscard]] std::vector<std::uint32_t> iterator_locations() const;
