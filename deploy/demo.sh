@@ -24,6 +24,10 @@
 # With AMA_DEMO_MISSION=s2: scenario S2 from deploy/missions/s2_cover.json (1,251 cells of 60 m at
 # 100 m): cover A with the iterator and its region sensor; in flight, the degraded cover of B (half
 # of A), sensor B bound and sensor A unbound at the reconfigure; every cell of B, then home.
+# With AMA_DEMO_MISSION=s3: scenario S3 from deploy/missions/s3_lookout.json (1,834 cells of 30 m at
+# 70 m): look out from the posts of A and B with a spin at each; in flight, cover C with the
+# iterator: nothing moves between stopOldSpec and startNewSpec, the iterator reset first, the camera
+# pointed down at the reconfigure after startNewSpec; every cell of C, then home.
 # With AMA_DEMO_MISSION=s4: scenario S4 (tests/system/models/s4_search_and_rescue_48.lts, 48 cells,
 # world sim/worlds/s4_search.json): patrol at 20 m, then down to 4 m, the camera pointed down and
 # the OpenCV red detector bound at the reconfigure, every cell looked at until the red object is
@@ -36,7 +40,7 @@
 #
 # usage: deploy/demo.sh [--insecure]   (installs what is missing and builds incrementally first)
 # env:   AMA_DEMO_OUT (default build/demo), AMA_DEMO_RATE (simulated time per real second, default 4),
-#        AMA_DEMO_MISSION (s1, s2, example3, example1, example2 or s4; default s1 when the discretizer exists),
+#        AMA_DEMO_MISSION (s1, s2, s3, example3, example1, example2 or s4; default s1 when the discretizer exists),
 #        AMA_DDS_DOMAIN (default 17), AMA_BUILD_PRESET (default "default"), AMA_BIN (use these
 #        binaries, do not build)
 set -euo pipefail
@@ -168,7 +172,17 @@ case "$mission" in
     no_fly_old=""; no_fly_new=""; goal_event=cover; old_goals=(6); new_goals=(); done_event="landed"
     rate="${AMA_DEMO_RATE:-20}"
     ;;
-  *) echo "demo: unknown mission '$mission' (s1, s2, example3, example1, example2 or s4)"; exit 2 ;;
+  s3)
+    echo "== ground: discretize deploy/missions/s3_lookout.json"
+    "$bin/ama-ground" discretize "$root/deploy/missions/s3_lookout.json" -o "$work/s3" | tee "$work/discretize.txt"
+    model="$work/s3/model.lts"; modules="$work/s3/modules.json"
+    old_name=Lookout; upd_name=Fire; home="15,15"
+    # The lookout posts (the cells of the model's set Posts), then C covered until the landing.
+    read -r -a old_goals <<<"$(grep '^set Posts' "$model" | grep -o '[0-9]\+' | paste -sd' ' -)"
+    no_fly_old=""; no_fly_new=""; new_goals=(); done_event="landed"
+    rate="${AMA_DEMO_RATE:-20}"
+    ;;
+  *) echo "demo: unknown mission '$mission' (s1, s2, s3, example3, example1, example2 or s4)"; exit 2 ;;
 esac
 # Whether the watch log, from the line matching $1 on, has an arrival in each comma-separated cell set of $2...
 # (a cover mission: at least $2 arrivals at the iterator's locations).
