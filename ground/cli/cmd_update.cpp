@@ -34,8 +34,7 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
 /// --follow: the update's phases as the vehicle reports them, until its new mission started (0) or
 /// `seconds` passed (4).
 int follow(ama::station::Station& station, const std::string& vehicle, const std::string& update_id, double seconds) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
   auto phase = ama::UpdatePhase::hot_swapped;
   while (std::chrono::steady_clock::now() < deadline) {
     const auto s = station.status(vehicle, std::chrono::milliseconds(500));

@@ -77,7 +77,8 @@ class Lookout : public LockstepFlight {
 
  protected:
   void on_step() override {
-    const std::string go_a = "go[" + std::to_string(s3().post_a) + "]", go_b = "go[" + std::to_string(s3().post_b) + "]";
+    const std::string go_a = "go[" + std::to_string(s3().post_a) + "]",
+                      go_b = "go[" + std::to_string(s3().post_b) + "]";
     for (; scanned < log().size(); ++scanned) {
       const auto& e = log()[scanned];
       if (e.kind == LogKind::hot_swap) phases_.push_back("hot_swap");
@@ -184,7 +185,7 @@ TEST_P(S3MissionHotSwap, ThetasHoldThenCCoveredAndHome) {
   for (const char* phase : {"old_stopped", "reconfigured", "new_started"})
     EXPECT_EQ(std::count(p.begin(), p.end(), phase), 1) << phase << " in " << ::testing::PrintToString(p);
   EXPECT_EQ(p.back(), "reconfigured");  // Theta_2
-  EXPECT_TRUE(f.reset_before_new());     // Theta_3
+  EXPECT_TRUE(f.reset_before_new());    // Theta_3
   EXPECT_EQ(f.covered(), s3().c);
   EXPECT_NEAR(f.state().gimbal_pitch, -std::numbers::pi / 2, 0.02);  // the camera pointed down
   EXPECT_EQ(f.count(LogKind::fallback), 0u);

@@ -66,7 +66,8 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
   if (auto l = j.find("lookout")) {
     if (!g.patrol.empty() || !g.no_fly.empty() || j.has("cover"))
       l->fail("a mission looks out, covers a region or patrols regions: one of them");
-    if (!l->json().is_array() || l->json().empty()) l->fail("a non-empty list of regions whose posts are looked out from");
+    if (!l->json().is_array() || l->json().empty())
+      l->fail("a non-empty list of regions whose posts are looked out from");
     for (const auto& r : l->elements()) {
       const auto name = r.string();
       if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
@@ -130,15 +131,14 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
   if (!is_identifier(name) || !std::isupper(static_cast<unsigned char>(name[0])))
     at.fail(std::string(what) + " '" + name +
             "' must be a process name: an upper-case letter, then letters, digits, _");
-  static const std::set<std::string> reserved{"STOP",           "END",           "ERROR",        "Drone",
-                                              "DRONE",          "MAP",           "GROUND",       "TAKEOFF",
-                                              "Cells",          "Cell",          "Controllable", "OldSpec",
-                                              "MapEnvironment", "StopOldSpec",   "StartNewSpec", "Reconfigure",
-                                              "ITERATOR",       "HOME",          "AT",           "MV",
-                                              "DOWN",           "HasNext",       "Exhausted",    "Reached",
-                                              "Landed",         "IteratorReset", "Updating",     "PARKED",
-                                              "SP",             "Spun",          "OffPost",      "RECONFIG",
-                                              "RECONFIGURED",   "Posts"};
+  static const std::set<std::string> reserved{
+      "STOP",          "END",      "ERROR",          "Drone",       "DRONE",
+      "MAP",           "GROUND",   "TAKEOFF",        "Cells",       "Cell",
+      "Controllable",  "OldSpec",  "MapEnvironment", "StopOldSpec", "StartNewSpec",
+      "Reconfigure",   "ITERATOR", "HOME",           "AT",          "MV",
+      "DOWN",          "HasNext",  "Exhausted",      "Reached",     "Landed",
+      "IteratorReset", "Updating", "PARKED",         "SP",          "Spun",
+      "OffPost",       "RECONFIG", "RECONFIGURED",   "Posts"};
   auto numbered = [&](const std::string& prefix) {
     return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
            name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
@@ -168,7 +168,8 @@ std::uint32_t Mission::post_of(const std::string& region) const {
   std::uint32_t best = cells.front();
   double best_d = -1;
   for (auto c : cells) {
-    const double dx = static_cast<double>(c % columns) - cx, dy = static_cast<double>(c / columns) - cy, d = dx * dx + dy * dy;
+    const double dx = static_cast<double>(c % columns) - cx, dy = static_cast<double>(c / columns) - cy,
+                 d = dx * dx + dy * dy;
     if (best_d < 0 || d < best_d - 1e-9) {
       best = c;
       best_d = d;
@@ -531,7 +532,6 @@ std::string cover_model(const Mission& m) {
   return o.str();
 }
 
-
 /// Lookout (docs/discretizer.md, "Lookout missions"): the drone flies straight from post to post
 /// (go[c], arrived[c] with c the post's cell) and spins at each before leaving it. With an update
 /// (a cover mission) the iterator and the sensor of the region covered are part of the drone from
@@ -563,8 +563,7 @@ std::string lookout_model(const Mission& m) {
   if (update) o << "const Locations = " << m.iterator_locations().size() << "\n";
   o << "set Posts = {" << post_moves << "}\n";
   o << "set Controllable = {" << (m.takeoff ? "takeoff, " : "") << "Posts" << (g.spin ? ", spin" : "");
-  if (update)
-    o << ", go.next, has_next, remove_next, reset_iterator, is_next_in_" << to << ", return_to_launch, park";
+  if (update) o << ", go.next, has_next, remove_next, reset_iterator, is_next_in_" << to << ", return_to_launch, park";
   o << "}\n\n";
   std::vector<std::string> drone{std::string("DRONE = ") + (m.takeoff ? "GROUND" : "AT")};
   if (m.takeoff) {

@@ -341,8 +341,8 @@ TEST(LookoutMission, PostsAtTheRegionsCentresAndTheCameraBoundAtTheReconfigure) 
   ASSERT_TRUE(m.ok()) << m.reason();
   EXPECT_TRUE(m.value().looks_out());
   EXPECT_FALSE(m.value().covers());
-  EXPECT_EQ(m.value().post_of("A"), 8u);   // the middle of the 3 x 3 block
-  EXPECT_EQ(m.value().post_of("B"), 6u);   // two cells: the first of the nearest
+  EXPECT_EQ(m.value().post_of("A"), 8u);  // the middle of the 3 x 3 block
+  EXPECT_EQ(m.value().post_of("B"), 6u);  // two cells: the first of the nearest
   EXPECT_EQ(m.value().iterator_locations(), (std::vector<std::uint32_t>{27, 26, 25, 32, 33, 34}));
   const auto modules = nlohmann::json::parse(mission_modules(m.value()));
   std::map<std::string, nlohmann::json> by_id;
@@ -399,7 +399,7 @@ TEST(LookoutMission, LooksOutWithSpinsAndTheUpdateKeepsThetaOneTwoThree) {
   ASSERT_TRUE(o.realizable) << o.reason();
   ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
   const auto& u = *o.update;
-  const std::set<std::string> moves_or_senses{"go.next", "go[8]", "go[6]",       "spin",
+  const std::set<std::string> moves_or_senses{"go.next",  "go[8]",       "go[6]",       "spin",
                                               "has_next", "remove_next", "is_next_in_C"};
   for (StateId s = 0; s < upd.value().old_controller.lts().num_states(); ++s) {
     const auto w = walk(u.update_controller, u.state_map.at(s), 400);
@@ -433,13 +433,13 @@ TEST(LookoutMission, RefusesWrongKindsAndOptionsWithThePath) {
       {head + R"("mission": {"lookout": []}})", "a non-empty list of regions"},
       {head + R"("mission": {"lookout": ["A", "A"]}})", "region 'A' is listed twice at $.mission.lookout[1]"},
       {head + R"("mission": {"lookout": ["Q"]}})", "unknown region 'Q' at $.mission.lookout[0]"},
-      {head + R"("mission": {"patrol": ["A"], "spin": true}})", R"(only a lookout mission spins (give "lookout") at $.mission.spin)"},
+      {head + R"("mission": {"patrol": ["A"], "spin": true}})",
+       R"(only a lookout mission spins (give "lookout") at $.mission.spin)"},
       {head + R"("mission": {"lookout": ["A"]}, "update": {"patrol": ["B"]}})",
        "the update of a lookout mission is a cover mission"},
       {head + R"("mission": {"lookout": ["A"]}, "update": {"cover": "B", "reconfigure_when_sensors_idle": true}})",
        "no sensor changes at the reconfigure at $.update.reconfigure_when_sensors_idle"},
-      {head + R"("mission": {"lookout": ["A"]}, "update": {"cover": "B", "camera_down": 1}})",
-       "$.update.camera_down"},
+      {head + R"("mission": {"lookout": ["A"]}, "update": {"cover": "B", "camera_down": 1}})", "$.update.camera_down"},
       {head + R"("mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "camera_down": true}})",
        "only a cover mission's update has this transition option at $.update.camera_down"},
       {head + R"("mission": {"lookout": ["A"]}, "updates": [{"cover": "B"}, {"cover": "Z"}]})",
