@@ -6,10 +6,10 @@ set(AMA_GROUND_STATION_COMMANDS cmd_command.cpp cmd_deploy.cpp cmd_keygen.cpp cm
 file(GLOB AMA_GROUND_COMMANDS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} cmd_*.cpp)
 list(REMOVE_ITEM AMA_GROUND_COMMANDS ${AMA_GROUND_STATION_COMMANDS})
 
-# The picture's frame from a modules file: render (in the executable) and watch --png (in the plugin).
+# The picture's frame from a mission or modules file: render (in the executable) and watch --png (in the plugin).
 add_library(ama_ground_plot_setup STATIC plot_setup.cpp)
 target_include_directories(ama_ground_plot_setup PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ama_ground_plot_setup PUBLIC ama_viewer ama_station_files ama_common PRIVATE ama_warnings)
+target_link_libraries(ama_ground_plot_setup PUBLIC ama_viewer ama_station_files ama_discretizer ama_common PRIVATE ama_warnings)
 
 add_executable(ama-ground main.cpp update_cli.cpp station_commands.cpp ${AMA_GROUND_COMMANDS})
 target_include_directories(ama-ground PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,9 +24,9 @@ PathSegment segment_of(const JsonAt& j) {
   j.fail("unknown segment '" + s + "' (old, update, new or fallback)");
 }
 
-std::array<double, 2> xy_of(const JsonAt& j) {
+std::array<double, 3> xyz_of(const JsonAt& j) {
   j.array_size(3);
-  return {j[0].number(), j[1].number()};
+  return {j[0].number(), j[1].number(), j[2].number()};
 }
 
 /// The log entries the picture marks besides the --marks actions: the hot-swap, the update's
@@ -89,10 +89,9 @@ int run_render(const std::vector<std::string>& argv) {
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one FLIGHT.json");
   const std::string record_file = args.positionals()[0];
   const std::string out = args.required("-o");
-  const std::string modules = args.required("--modules");
 
   ama::viewer::TrajectoryPlot plot;
-  auto marks = ama::cli::setup_plot(args, modules, plot);
+  auto marks = ama::cli::setup_plot(args, plot);
   if (!marks) {
     std::cerr << "ama-ground render: " << marks.reason() << "\n";
     return 1;
@@ -112,9 +111,10 @@ int run_render(const std::vector<std::string>& argv) {
     root.keys({"vehicle", "log", "trajectory"});
     const std::string vehicle = root.at("vehicle").string();
     for (const auto& s : root.at("trajectory").elements()) {
-      s.keys({"time", "position", "segment"});
-      const auto p = xy_of(s.at("position"));
-      plot.path.push_back({p[0], p[1], segment_of(s.at("segment"))});
+      s.keys({"time", "position", "segment", "battery"});
+      const auto p = xyz_of(s.at("position"));
+      const double battery = s.has("battery") ? s.at("battery").number() : ama::viewer::kUnknown;
+      plot.path.push_back({p[0], p[1], segment_of(s.at("segment")), s.at("time").number(), p[2], battery});
     }
     PathSegment segment = PathSegment::old_mission;
     for (const auto& e : root.at("log").elements()) {
@@ -131,8 +131,8 @@ int run_render(const std::vector<std::string>& argv) {
         mark = label;
       if (kind == "action" || kind == "event") ++events;
       if (mark.empty()) continue;
-      const auto p = xy_of(e.at("position"));
-      plot.marks.push_back({p[0], p[1], mark, segment});
+      const auto p = xyz_of(e.at("position"));
+      plot.marks.push_back({p[0], p[1], mark, segment, e.at("time").number()});
     }
     plot.title = "vehicle " + vehicle + " (" + record_file + ")";
   } catch (const InputError& e) {
@@ -143,7 +143,7 @@ int run_render(const std::vector<std::string>& argv) {
     std::cerr << record_file << ": error: the record has no trajectory sample (was the vehicle ever stepped?)\n";
     return 1;
   }
-  auto w = ama::viewer::write_trajectory_png(plot, out);
+  auto w = ama::viewer::write_trajectory_picture(plot, out);
   if (!w) {
     std::cerr << "ama-ground render: " << w.reason() << "\n";
     return 1;
@@ -155,16 +155,21 @@ int run_render(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration reg{ama::cli::Command{
     "render", "draw the trajectory picture of a vehicle's flight record",
-    "render FLIGHT.json --modules modules.json -o OUT.png [--no-fly-old CELLS] [--no-fly-new CELLS]\n"
-    "                         [--marks NAMES]\n"
+    "render FLIGHT.json (--mission MISSION.json | --modules modules.json) -o OUT.png|OUT.svg\n"
+    "                         [--no-fly-old CELLS] [--no-fly-new CELLS] [--marks NAMES]\n"
     "  Reads a flight record (DIR/flight-N.json, or DIR/flight.json for the latest, written by\n"
     "  ama-onboard at exit; or DIR/flight-N.jsonl, written as the flight goes, all a killed run leaves)\n"
-    "  and draws what `watch --png` draws live: the path seen from above in its\n"
-    "  segments (old mission / update / new mission / fallback in four colours) over the grid of the\n"
-    "  grid_motion module of modules.json, the no-fly cells (comma-separated lists) hatched, and a\n"
-    "  square where the hot-swap, stopOldSpec, reconfigure, startNewSpec, the fallback and each\n"
-    "  action named in --marks (default grab,release,red_found) happened.\n"
-    "  Exit 0 written, 1 bad record / modules file / cannot write, 2 usage.",
+    "  and draws what `watch --png` draws live: the path seen from above in its segments (old mission\n"
+    "  / update / new mission / fallback in four colours, each kind a little apart so that a later\n"
+    "  one leaves an earlier one visible, arrows for the direction, dots with the time) over the grid;\n"
+    "  with --mission, the mission file's blocked cells, each mission's goals and no-fly zones, the\n"
+    "  transition zone, lookout posts and other regions (named); with --modules, the grid of its\n"
+    "  grid_motion module (and other workspaces dashed); the no-fly cells of --no-fly-old/new\n"
+    "  (comma-separated lists) hatched; a marker with its time where the hot-swap, stopOldSpec,\n"
+    "  reconfigure, startNewSpec and the fallback happened, a square where each action named in\n"
+    "  --marks (default grab,release,red_found) did; below, height, battery and segment over time.\n"
+    "  OUT.svg is a vector picture, any other name PNG.\n"
+    "  Exit 0 written, 1 bad record / mission / modules file / cannot write, 2 usage.",
     run_render}};
 
 }  // namespace

@@ -32,8 +32,8 @@ std::string join(const std::vector<std::string>& v) {
 
 int run_watch(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      {"--vehicle", "--duration", "--domain", "--png", "--modules", "--no-fly-old", "--no-fly-new",
-                       "--position-period", "--marks"},
+                      {"--vehicle", "--duration", "--domain", "--png", "--mission", "--modules", "--no-fly-old",
+                       "--no-fly-new", "--position-period", "--marks"},
                       {"--quiet-position", "--until-done"});
   if (!args.positionals().empty()) throw ama::cli::UsageError("unexpected argument " + args.positionals()[0]);
   const std::string vehicle = args.required("--vehicle");
@@ -44,9 +44,7 @@ int run_watch(const std::vector<std::string>& argv) {
   ama::viewer::TrajectoryPlot plot;
   std::set<std::string> marks;
   if (png) {
-    const auto m = args.value("--modules");
-    if (!m) throw ama::cli::UsageError("--png needs --modules (for the grid)");
-    auto set = ama::cli::setup_plot(args, *m, plot);
+    auto set = ama::cli::setup_plot(args, plot);
     if (!set) {
       std::cerr << "ama-ground watch: " << set.reason() << "\n";
       return 1;
@@ -85,7 +83,12 @@ int run_watch(const std::vector<std::string>& argv) {
     if (e.action == "beginUpdate") segment = ama::viewer::PathSegment::update;
     if (e.action == "startNewSpec") segment = ama::viewer::PathSegment::new_mission;
     if (png && marks.count(ama::cli::mark_base(e.action)))
-      plot.marks.push_back({e.position[0], e.position[1], e.action, segment});
+      plot.marks.push_back({e.position[0], e.position[1], e.action, segment, e.time});
+    // The update's markers: the hot swap (beginUpdate is the update controller's first action) and its phases.
+    if (png && (e.action == "beginUpdate" || e.action == "stopOldSpec" || e.action == "reconfigure" ||
+                e.action == "startNewSpec"))
+      plot.marks.push_back(
+          {e.position[0], e.position[1], e.action == "beginUpdate" ? "hot-swap" : e.action, segment, e.time});
     std::printf("%9.2f event    #%llu %-14s %s %u->%u (%s) at (%.1f, %.1f, %.1f)\n", e.time,
                 static_cast<unsigned long long>(e.number), e.action.c_str(), e.controllable ? "action" : "event ",
                 e.state_before, e.state_after, e.controller_id.c_str(), e.position[0], e.position[1], e.position[2]);
@@ -110,7 +113,7 @@ int run_watch(const std::vector<std::string>& argv) {
   };
   h.on_telemetry = [&](const ama::VehicleTelemetry& t) {
     heard = true;
-    if (png) plot.path.push_back({t.position[0], t.position[1], segment});
+    if (png) plot.path.push_back({t.position[0], t.position[1], segment, t.time, t.position[2], t.battery_pct});
     if (args.flag("--quiet-position") || t.time < next_position) return;
     next_position = t.time + position_period;
     std::printf("%9.2f position (%.1f, %.1f, %.1f) speed %.1f m/s battery %.0f%% %s%s\n", t.time, t.position[0],
@@ -131,7 +134,7 @@ int run_watch(const std::vector<std::string>& argv) {
     if (done && args.flag("--until-done")) break;
   }
   if (png) {
-    auto w = ama::viewer::write_trajectory_png(plot, *png);
+    auto w = ama::viewer::write_trajectory_picture(plot, *png);
     if (!w) {
       std::cerr << "ama-ground watch: " << w.reason() << "\n";
       return 1;

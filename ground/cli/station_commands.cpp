@@ -122,19 +122,18 @@ std::vector<Command> station_commands() {
           in_plugin("upload")},
       Command{"watch", "show a vehicle's status, discrete events and position live",
               "watch --vehicle ID [--duration S] [--domain N] [--position-period S] [--quiet-position]\n"
-              "                        [--until-done] [--png FILE --modules modules.json [--no-fly-old CELLS] "
-              "[--no-fly-new "
-              "CELLS]\n"
+              "                        [--until-done] [--png FILE.png|FILE.svg (--mission MISSION.json |\n"
+              "                        --modules modules.json) [--no-fly-old CELLS] [--no-fly-new CELLS]\n"
               "                        [--marks NAMES]]\n"
               "  Prints every status change, every discrete action and event the vehicle executes (each once,\n"
               "  in order, including those of a link cut, fetched when it heals; a \"gap\" line names any that\n"
               "  were older than the vehicle's last 4096), and its\n"
               "  position every S seconds of vehicle time (default 1), for --duration seconds (default: until\n"
-              "  interrupted; --until-done stops when the mission is over). With --png, writes the trajectory\n"
-              "  seen (old mission / update / new mission / fallback in four colours) over the grid of the\n"
-              "  grid_motion module of modules.json, with the no-fly cells (comma-separated lists) hatched,\n"
-              "  and a square where each action named in --marks happened (comma-separated base names,\n"
-              "  default grab,release,red_found; \"\" for none), listed per cell with their counts.\n"
+              "  interrupted; --until-done stops when the mission is over). With --png, writes the picture\n"
+              "  `ama-ground render` draws (see its help) of what was seen: the path in its segments over the\n"
+              "  mission file's grid and zones (--mission) or the grid of modules.json's grid_motion module,\n"
+              "  the update's markers, a square where each action named in --marks happened (comma-separated\n"
+              "  base names, default grab,release,red_found; \"\" for none), height and battery over time.\n"
               "  Exit 0 when the vehicle was heard, 4 when not (\"no vehicle ID heard\" is printed).",
               in_plugin("watch")}};
 }

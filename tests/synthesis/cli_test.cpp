@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -252,12 +253,58 @@ TEST(GroundCli, RenderDrawsWithThePluginBesideTheExecutableAndNamesItWhenMissing
   fs::remove_all(dir);
 }
 
-// The commands that do not draw start without OpenCV: the executable does not need it.
+// `render --mission` draws the mission file's grid, blocked cells and zones; an .svg output is a
+// vector picture; neither --mission nor --modules is a usage error; a bad mission file is named.
+TEST(GroundCli, RenderWithAMissionFileAndAsSvg) {
+  const fs::path dir = fs::temp_directory_path() / ("ama_render_mission_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::FILE* f = std::fopen((dir / "flight.json").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(R"({"vehicle": "uav1", "log": [)"
+               R"({"time": 5, "kind": "hot_swap", "controller": "U", "from": 0, "to": 1, "label": "",)"
+               R"( "position": [400, 300, 70]}], "trajectory": [)"
+               R"({"time": 0, "position": [15, 15, 0], "segment": "old", "battery": 100},)"
+               R"({"time": 5, "position": [400, 300, 70], "segment": "update", "battery": 97},)"
+               R"({"time": 9, "position": [700, 300, 70], "segment": "new", "battery": 95}]})",
+               f);
+    std::fclose(f);
+  }
+  const std::string base = "render " + (dir / "flight.json").string();
+  const std::string mission = " --mission " AMA_SOURCE_DIR "/deploy/missions/s3_lookout.json";
+  const auto svg = ama::test::run_ground(base + mission + " -o " + (dir / "s3.svg").string(), "2>&1");
+  ASSERT_EQ(svg.status, 0) << svg.out;
+  std::ifstream in(dir / "s3.svg");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind("<?xml", 0), 0u);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  const auto png = ama::test::run_ground(base + mission + " -o " + (dir / "s3.png").string(), "2>&1");
+  ASSERT_EQ(png.status, 0) << png.out;
+  EXPECT_GT(fs::file_size(dir / "s3.png"), 10000u);
+  const auto neither = ama::test::run_ground(base + " -o " + (dir / "x.png").string(), "2>&1");
+  EXPECT_EQ(neither.status, 2) << neither.out;
+  EXPECT_NE(neither.out.find("--mission MISSION.json or --modules modules.json"), std::string::npos) << neither.out;
+  {
+    std::FILE* f = std::fopen((dir / "bad.json").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(R"({"grid": {"columns": 2, "rows": 2}, "mission": {"patrol": ["Nowhere"]}})", f);
+    std::fclose(f);
+  }
+  const auto bad = ama::test::run_ground(
+      base + " --mission " + (dir / "bad.json").string() + " -o " + (dir / "y.png").string(), "2>&1");
+  EXPECT_EQ(bad.status, 1) << bad.out;
+  EXPECT_NE(bad.out.find("unknown region 'Nowhere' at $.mission.patrol[0]"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir / "y.png"));
+  fs::remove_all(dir);
+}
+
+// The commands that do not draw start without OpenCV nor cairo: the executable needs neither.
 TEST(GroundCli, StartsWithoutOpenCv) {
   const auto libraries = ama::test::run_ground("--help", "2>&1", "LD_TRACE_LOADED_OBJECTS=1 ");
   ASSERT_EQ(libraries.status, 0) << libraries.out;
   EXPECT_NE(libraries.out.find("libc.so"), std::string::npos) << libraries.out;  // the list was printed
   EXPECT_EQ(libraries.out.find("opencv"), std::string::npos) << libraries.out;
+  EXPECT_EQ(libraries.out.find("libcairo"), std::string::npos) << libraries.out;
 }
 
 }  // namespace

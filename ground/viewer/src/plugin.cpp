@@ -1,4 +1,4 @@
-// libama_viewer_plugin.so: the entry points of ama/viewer/plugin.hpp over the OpenCV drawing.
+// libama_viewer_plugin.so: the entry points of ama/viewer/plugin.hpp over the cairo drawing.
 // Nothing thrown leaves the plugin: failures come back as text.
 #include "ama/viewer/plugin.hpp"
 
@@ -20,12 +20,12 @@ extern "C" __attribute__((visibility("default"))) int ama_viewer_plugin_interfac
   return ama::viewer::kPluginInterface;
 }
 
-extern "C" __attribute__((visibility("default"))) int ama_viewer_write_png(const ama::viewer::TrajectoryPlot* plot,
-                                                                           const char* out, char* error,
-                                                                           std::size_t error_size) {
+extern "C" __attribute__((visibility("default"))) int ama_viewer_write_picture(const ama::viewer::TrajectoryPlot* plot,
+                                                                               const char* out, char* error,
+                                                                               std::size_t error_size) {
   if (plot == nullptr || out == nullptr) return fail("no plot or no output file", error, error_size);
   try {
-    auto written = ama::viewer::write_png(ama::viewer::render_trajectory(*plot), out);
+    auto written = ama::viewer::write_picture(*plot, out);
     return written ? 0 : fail(written.reason(), error, error_size);
   } catch (const std::exception& e) {
     return fail(std::string("drawing failed: ") + e.what(), error, error_size);

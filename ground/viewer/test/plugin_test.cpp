@@ -58,7 +58,7 @@ TEST_F(PicturePlugin, DrawsAPngOfThePicturesSize) {
   ASSERT_TRUE(fs::exists(kBuiltPlugin)) << kBuiltPlugin;
   const auto out = dir_ / "plot.png";
   const auto p = plot();
-  const auto written = write_trajectory_png(p, out, kBuiltPlugin);
+  const auto written = write_trajectory_picture(p, out, kBuiltPlugin);
   ASSERT_TRUE(written.ok()) << written.reason();
   const auto png = bytes_of(out);
   const std::array<unsigned char, 8> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -70,19 +70,19 @@ TEST_F(PicturePlugin, DrawsAPngOfThePicturesSize) {
   EXPECT_EQ(big_endian(png, 16), static_cast<std::uint32_t>(frame.width));
   EXPECT_EQ(big_endian(png, 20), static_cast<std::uint32_t>(frame.height));
   // Loaded once, it draws again.
-  EXPECT_TRUE(write_trajectory_png(p, dir_ / "again.png", kBuiltPlugin).ok());
+  EXPECT_TRUE(write_trajectory_picture(p, dir_ / "again.png", kBuiltPlugin).ok());
   EXPECT_TRUE(fs::exists(dir_ / "again.png"));
 }
 
 TEST_F(PicturePlugin, AFailureToWriteIsReported) {
-  const auto written = write_trajectory_png(plot(), dir_ / "no-such-dir" / "plot.png", kBuiltPlugin);
+  const auto written = write_trajectory_picture(plot(), dir_ / "no-such-dir" / "plot.png", kBuiltPlugin);
   ASSERT_FALSE(written.ok());
   EXPECT_NE(written.reason().find("no-such-dir"), std::string::npos) << written.reason();
 }
 
 TEST_F(PicturePlugin, AMissingPluginIsNamed) {
   const auto missing = dir_ / kPluginFile;
-  const auto written = write_trajectory_png(plot(), dir_ / "plot.png", missing);
+  const auto written = write_trajectory_picture(plot(), dir_ / "plot.png", missing);
   ASSERT_FALSE(written.ok());
   EXPECT_NE(written.reason().find(missing.string()), std::string::npos) << written.reason();
   EXPECT_NE(written.reason().find("missing"), std::string::npos) << written.reason();
@@ -92,7 +92,7 @@ TEST_F(PicturePlugin, AMissingPluginIsNamed) {
 TEST_F(PicturePlugin, AFileThatIsNotThePluginIsNamed) {
   const auto fake = dir_ / kPluginFile;
   std::ofstream(fake) << "not a shared object\n";
-  const auto written = write_trajectory_png(plot(), dir_ / "plot.png", fake);
+  const auto written = write_trajectory_picture(plot(), dir_ / "plot.png", fake);
   ASSERT_FALSE(written.ok());
   EXPECT_NE(written.reason().find("cannot load the picture plugin " + fake.string()), std::string::npos)
       << written.reason();
@@ -101,7 +101,7 @@ TEST_F(PicturePlugin, AFileThatIsNotThePluginIsNamed) {
 TEST_F(PicturePlugin, ASharedObjectWithoutTheEntryPointsIsNamed) {
   const fs::path other = "/lib/x86_64-linux-gnu/libm.so.6";  // libc6's, always there
   ASSERT_TRUE(fs::exists(other));
-  const auto written = write_trajectory_png(plot(), dir_ / "plot.png", other);
+  const auto written = write_trajectory_picture(plot(), dir_ / "plot.png", other);
   ASSERT_FALSE(written.ok());
   EXPECT_NE(written.reason().find(other.string() + " lacks its entry points"), std::string::npos) << written.reason();
 }

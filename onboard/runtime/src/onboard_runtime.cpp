@@ -169,7 +169,7 @@ void OnboardRuntime::observe() {
     }
   }
   if (time_ + 1e-9 >= next_sample_) {
-    trajectory_.push_back({time_, context_.state().position, segment_});
+    trajectory_.push_back({time_, context_.state().position, segment_, context_.state().battery_pct});
     next_sample_ = time_ + options_.trajectory_period_s;
   }
 }
@@ -366,7 +366,8 @@ nlohmann::json to_json(const LogEntry& e) {
 }
 
 nlohmann::json to_json(const TrajectorySample& s) {
-  return nlohmann::json{{"time", s.time}, {"position", s.position}, {"segment", to_string(s.segment)}};
+  return nlohmann::json{
+      {"time", s.time}, {"position", s.position}, {"segment", to_string(s.segment)}, {"battery", s.battery_pct}};
 }
 
 std::string format_log_entry(const LogEntry& e) {

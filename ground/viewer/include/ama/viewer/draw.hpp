@@ -1,7 +1,8 @@
 #pragma once
-/// Drawing the trajectory picture with OpenCV: what the picture plugin (libama_viewer_plugin.so)
-/// does. Programs do not link this; they load the plugin through ama/viewer/plugin.hpp, so that
-/// OpenCV is loaded only by the commands that draw.
+/// Drawing the trajectory picture with cairo (antialiased lines and text; PNG, or SVG for a vector
+/// picture): what the picture plugin (libama_viewer_plugin.so) does. Programs do not link this;
+/// they load the plugin through ama/viewer/plugin.hpp, so that cairo and its fonts are loaded only
+/// by the commands that draw.
 
 #include <cstdint>
 #include <filesystem>
@@ -25,5 +26,7 @@ struct Image {
 [[nodiscard]] Image render_trajectory(const TrajectoryPlot& plot);
 /// Writes `image` as PNG.
 [[nodiscard]] Result<bool> write_png(const Image& image, const std::filesystem::path& path);
+/// Draws the plot and writes it: SVG when `path` ends in .svg (is_svg), else PNG.
+[[nodiscard]] Result<bool> write_picture(const TrajectoryPlot& plot, const std::filesystem::path& path);
 
 }  // namespace ama::viewer

@@ -60,6 +60,7 @@ struct TrajectorySample {
   double time = 0.0;                 ///< [s]
   std::array<double, 3> position{};  ///< ENU [m]
   Segment segment = Segment::old_mission;
+  double battery_pct = 100.0;  ///< remaining charge [%]
 };
 
 struct RuntimeOptions {
