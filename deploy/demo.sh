@@ -28,10 +28,11 @@
 # 70 m): look out from the posts of A and B with a spin at each; in flight, cover C with the
 # iterator: nothing moves between stopOldSpec and startNewSpec, the iterator reset first, the camera
 # pointed down at the reconfigure after startNewSpec; every cell of C, then home.
-# With AMA_DEMO_MISSION=s4: scenario S4 (tests/system/models/s4_search_and_rescue_48.lts, 48 cells,
-# world sim/worlds/s4_search.json): patrol at 20 m, then down to 4 m, the camera pointed down and
-# the OpenCV red detector bound at the reconfigure, every cell looked at until the red object is
-# found, landing on it.
+# With AMA_DEMO_MISSION=s4: scenario S4 from deploy/missions/s4_search.json (48 cells, world
+# sim/worlds/s4_search.json, the red object in cell 27): survey every cell at 20 m, then down to
+# 4 m, the camera pointed down and the OpenCV red detector bound at the reconfigure, every cell
+# looked at until the red object is found, landing on it.
+# The missions from mission files (s1 to s4) are drawn with their zones (watch --mission).
 #
 # Security is on: a fleet PKI is made for the run (deploy/security/make-pki.sh): the onboard, the
 # ground station and the watching observer each have their DDS Security identity (authenticated,
@@ -107,7 +108,7 @@ wait_for() {
 # The mission: model, modules, controller names, launch point, no-fly and goal cells (goals are
 # the indices of $goal_event actions: arrivals at cells for the patrols, releases for the delivery).
 mission="${AMA_DEMO_MISSION:-}"
-goal_event=arrived; world=""; done_event=""
+goal_event=arrived; world=""; done_event=""; mission_file=""
 if [ -z "$mission" ]; then
   if "$bin/ama-ground" discretize --help >/dev/null 2>&1 && [ -f "$root/deploy/missions/s1_patrol.json" ]; then
     mission=s1
@@ -127,7 +128,7 @@ case "$mission" in
   s1)
     echo "== ground: discretize deploy/missions/s1_patrol.json"
     "$bin/ama-ground" discretize "$root/deploy/missions/s1_patrol.json" -o "$work/s1" | tee "$work/discretize.txt"
-    model="$work/s1/model.lts"; modules="$work/s1/modules.json"
+    model="$work/s1/model.lts"; modules="$work/s1/modules.json"; mission_file="$root/deploy/missions/s1_patrol.json"
     old_name="$(sed -n 's/.*(controller \([^,)]*\), update \([^)]*\)).*/\1/p' "$work/discretize.txt")"
     upd_name="$(sed -n 's/.*(controller \([^,)]*\), update \([^)]*\)).*/\2/p' "$work/discretize.txt")"
     start="$(grep -o 'takeoff_done -> AT[0-9]*' "$model" | head -n 1 | grep -o '[0-9]*$')"
@@ -159,15 +160,17 @@ case "$mission" in
     rate="${AMA_DEMO_RATE:-10}"
     ;;
   s4)
-    model="$root/tests/system/models/s4_search_and_rescue_48.lts"; modules="$root/tests/system/data/s4_48_modules.json"
-    old_name=OldController; upd_name=Upd; home="-2,-2"; world="$root/sim/worlds/s4_search.json"
+    echo "== ground: discretize deploy/missions/s4_search.json"
+    "$bin/ama-ground" discretize "$root/deploy/missions/s4_search.json" -o "$work/s4" | tee "$work/discretize.txt"
+    model="$work/s4/model.lts"; modules="$work/s4/modules.json"; mission_file="$root/deploy/missions/s4_search.json"
+    old_name=Patrol; upd_name=Rescue; home="0,0"; world="$root/sim/worlds/s4_search.json"
     no_fly_old=""; no_fly_new=""; old_goals=(0 47); new_goals=(27); done_event="landed"
     rate="${AMA_DEMO_RATE:-20}"
     ;;
   s2)
     echo "== ground: discretize deploy/missions/s2_cover.json"
     "$bin/ama-ground" discretize "$root/deploy/missions/s2_cover.json" -o "$work/s2" | tee "$work/discretize.txt"
-    model="$work/s2/model.lts"; modules="$work/s2/modules.json"
+    model="$work/s2/model.lts"; modules="$work/s2/modules.json"; mission_file="$root/deploy/missions/s2_cover.json"
     old_name=CoverA; upd_name=Degrade; home="30,30"
     no_fly_old=""; no_fly_new=""; goal_event=cover; old_goals=(6); new_goals=(); done_event="landed"
     rate="${AMA_DEMO_RATE:-20}"
@@ -175,7 +178,7 @@ case "$mission" in
   s3)
     echo "== ground: discretize deploy/missions/s3_lookout.json"
     "$bin/ama-ground" discretize "$root/deploy/missions/s3_lookout.json" -o "$work/s3" | tee "$work/discretize.txt"
-    model="$work/s3/model.lts"; modules="$work/s3/modules.json"
+    model="$work/s3/model.lts"; modules="$work/s3/modules.json"; mission_file="$root/deploy/missions/s3_lookout.json"
     old_name=Lookout; upd_name=Fire; home="15,15"
     # The lookout posts (the cells of the model's set Posts), then C covered until the landing.
     read -r -a old_goals <<<"$(grep '^set Posts' "$model" | grep -o '[0-9]\+' | paste -sd' ' -)"
@@ -216,8 +219,11 @@ onboard_pid=$!
 wait_for "$out/onboard.log" 60 "on DDS domain"
 
 echo "== ground: watching uav1$([ "$secure" -eq 1 ] && echo " as observer1") (event log in $out/watch.log)"
+# The picture's frame: the mission file's grid and zones, else the modules' grid and the no-fly cells.
+picture=(--modules "$modules" --no-fly-old "$no_fly_old" --no-fly-new "$no_fly_new")
+[ -z "$mission_file" ] || picture=(--mission "$mission_file")
 CYCLONEDDS_URI="$observer_uri" "$bin/ama-ground" watch --vehicle uav1 --duration 110 --position-period 5 --png "$out/trajectory.png" \
-  --modules "$modules" --no-fly-old "$no_fly_old" --no-fly-new "$no_fly_new" > "$out/watch.log" 2>&1 &
+  "${picture[@]}" > "$out/watch.log" 2>&1 &
 watch_pid=$!
 
 echo "== ground: deploy $old_name (mission: $mission)"

@@ -48,6 +48,7 @@ Result<bool> mission_zones(const std::string& file, viewer::TrajectoryPlot& plot
   const auto& g = mission.mission;
   for (const auto& r : g.patrol) add(r, viewer::ZoneKind::goal_old);
   if (!g.cover.empty()) add(g.cover, viewer::ZoneKind::goal_old);
+  if (!g.survey.empty()) add(g.survey, viewer::ZoneKind::goal_old);
   for (const auto& r : g.no_fly) add(r, viewer::ZoneKind::no_fly_old);
   for (const auto& r : g.lookout) {
     plot.zones.push_back({r, viewer::ZoneKind::region, mission.regions.at(r)});
@@ -57,6 +58,7 @@ Result<bool> mission_zones(const std::string& file, viewer::TrajectoryPlot& plot
   for (const auto& u : mission.updates) {
     for (const auto& r : u.goals.patrol) add(r, viewer::ZoneKind::goal_new);
     if (!u.goals.cover.empty()) add(u.goals.cover, viewer::ZoneKind::goal_new);
+    if (!u.goals.search.empty()) add(u.goals.search, viewer::ZoneKind::goal_new);
     for (const auto& r : u.goals.no_fly) add(r, viewer::ZoneKind::no_fly_new);
     for (const auto& r : u.transition_no_fly) add(r, viewer::ZoneKind::transition);
   }

@@ -79,6 +79,15 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
     return g;
   }
   if (auto s = j.find("spin")) s->fail("only a lookout mission spins (give \"lookout\")");
+  for (const char* key : {"survey", "search"}) {
+    auto r = j.find(key);
+    if (!r) continue;
+    if (!g.patrol.empty() || !g.no_fly.empty() || j.has("cover"))
+      r->fail("a mission surveys, searches, covers a region or patrols regions: one of them");
+    (std::string(key) == "survey" ? g.survey : g.search) = r->string();
+    if (!m.regions.count(r->string())) r->fail("unknown region '" + r->string() + "'");
+    return g;
+  }
   if (auto c = j.find("cover")) {
     g.cover = c->string();
     if (!m.regions.count(g.cover)) c->fail("unknown region '" + g.cover + "'");
@@ -138,17 +147,23 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
       "Reconfigure",   "ITERATOR", "HOME",           "AT",          "MV",
       "DOWN",          "HasNext",  "Exhausted",      "Reached",     "Landed",
       "IteratorReset", "Updating", "PARKED",         "SP",          "Spun",
-      "OffPost",       "RECONFIG", "RECONFIGURED",   "Posts"};
+      "OffPost",       "RECONFIG", "RECONFIGURED",   "Posts",       "CAMERA",
+      "LANDING",       "High",     "Processed",      "Found",       "Moves"};
   auto numbered = [&](const std::string& prefix) {
     return name.size() >= prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
            name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
   };
   auto prefixed = [&](const std::string& prefix) { return name.rfind(prefix, 0) == 0; };
-  if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") || (numbered("AT") && name.size() > 2) ||
-      (numbered("MV") && name.size() > 2) || prefixed("N_") || prefixed("In_") || prefixed("OldSpec_") ||
-      prefixed("NewSpec") || prefixed("Transition") || prefixed("SENSOR_") || prefixed("SWITCH") ||
-      prefixed("NewDrone") || prefixed("NextIn_") || prefixed("NextOut_") || prefixed("Sensing_") ||
-      (numbered("MVP") && name.size() > 3) || prefixed("AtPost_"))
+  // A drone state: the prefix, then a cell number (AT12, MV3_1, HC7_0).
+  auto state = [&](const std::string& prefix) {
+    return name.size() > prefix.size() && prefixed(prefix) &&
+           std::isdigit(static_cast<unsigned char>(name[prefix.size()]));
+  };
+  if (reserved.count(name) || numbered("NewSpec") || numbered("UPDATE") || state("AT") || state("MV") ||
+      prefixed("N_") || prefixed("In_") || prefixed("OldSpec_") || prefixed("NewSpec") || prefixed("Transition") ||
+      prefixed("SENSOR_") || prefixed("SWITCH") || prefixed("NewDrone") || prefixed("NextIn_") ||
+      prefixed("NextOut_") || prefixed("Sensing_") || (numbered("MVP") && name.size() > 3) || prefixed("AtPost_") ||
+      prefixed("At_") || state("HC"))
     at.fail(std::string(what) + " '" + name + "' is a name the model of the mission uses itself; choose another");
 }
 
@@ -235,7 +250,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     }
     RegionPaths no_fly_at, patrol_at;
     const auto mission = j.at("mission");
-    mission.keys({"controller", "patrol", "no_fly", "cover", "lookout", "spin"});
+    mission.keys({"controller", "patrol", "no_fly", "cover", "lookout", "spin", "survey"});
     m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
     check_model_name(mission.find("controller") ? mission.at("controller") : mission, m.mission.controller,
                      "controller name");
@@ -261,7 +276,7 @@ Result<Mission> mission_from_json(std::string_view text) {
       if (!u.json().is_object()) u.fail("an update is an object");
       u.keys({"name", "controller", "patrol", "no_fly", "cover", "transition_no_fly", "always_under_a_mission",
               "reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt",
-              "reconfigure_after_start", "camera_down"});
+              "reconfigure_after_start", "camera_down", "search", "altitude", "speed"});
       const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
       up.name = u.string_or("name", "Update" + suffix);
@@ -285,6 +300,24 @@ Result<Mission> mission_from_json(std::string_view text) {
           up.transition_no_fly.push_back(name);
         }
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
+      if (m.surveys() != !up.goals.search.empty())
+        u.fail(m.surveys() ? "the update of a survey mission is a search (give \"search\")"
+                           : "only the update of a survey mission searches");
+      for (const char* key : {"altitude", "speed"})
+        if (!m.surveys() && u.has(key)) u.at(key).fail("only a search has its own height and speed");
+      if (m.surveys()) {
+        for (const char* key :
+             {"transition_no_fly", "always_under_a_mission", "reconfigure_when_sensors_idle", "reset_iterator",
+              "hold_in_transition", "prompt", "reconfigure_after_start", "camera_down"})
+          if (u.has(key))
+            u.at(key).fail(
+                "a search's transition is fixed: only height changes between stopOldSpec and startNewSpec, no move "
+                "before the reconfigure");
+        up.search_altitude = u.number_or("altitude", 4, 0.5, m.altitude);
+        up.search_speed = u.number_or("speed", 0, 0, 1'000);
+        m.updates.push_back(std::move(up));
+        continue;
+      }
       const bool iterator_based = m.covers() || m.looks_out();
       if (up.goals.cover.empty() != !iterator_based)
         u.fail(m.covers()      ? "the update of a cover mission is a cover mission (give \"cover\")"
@@ -307,8 +340,11 @@ Result<Mission> mission_from_json(std::string_view text) {
       up.camera_down = u.boolean_or("camera_down", false);
       m.updates.push_back(std::move(up));
     }
-    if ((m.covers() || m.looks_out()) && m.updates.size() > 1)
-      throw InputError(std::string("a ") + (m.covers() ? "cover" : "lookout") +
+    if ((m.covers() || m.looks_out() || m.surveys()) && m.updates.size() > 1)
+      throw InputError(std::string("a ") +
+                       (m.covers()      ? "cover"
+                        : m.looks_out() ? "lookout"
+                                        : "survey") +
                        " mission has one update at $.update (its modules file binds one set of modules at the "
                        "reconfigure)");
     return m;
@@ -666,11 +702,142 @@ std::string lookout_model(const Mission& m) {
   o << "||UPDATE = " << u.name << ".\n";
   return o.str();
 }
+
+/// Survey (docs/discretizer.md, "Survey and search"): every cell of a region visited again and
+/// again at the grid's height; its update, a search, flies every cell of a region low with the
+/// camera down and the red detector, the image of each cell processed before leaving it, and lands
+/// on finding the red object. The drone is the patrol's drone with a height (1 high, 0 low).
+std::string survey_model(const Mission& m) {
+  std::ostringstream o;
+  const bool update = !m.updates.empty();
+  const auto& survey = m.regions.at(m.mission.survey);
+  o << "// Mission '" << m.name << "': survey " << m.mission.survey << " (" << survey.size() << " cells) on a "
+    << m.columns << " x " << m.rows << " grid of " << m.cell_size << " m cells at " << m.altitude << " m, "
+    << m.free_cells() << " cells in the workspace.\n";
+  if (update)
+    o << "// The update searches " << m.updates.front().goals.search << " at " << m.updates.front().search_altitude
+      << " m with the camera down and the red detector.\n";
+  o << "// Cell c is row c / " << m.columns << ", column c % " << m.columns
+    << "; AT<c>_<h>: over cell c at height h (1 high, 0 low).\n\n";
+  o << "const Cells = " << m.cells() << "\nrange Cell = 0..Cells-1\n";
+  o << "set Moves = {go[Cell]}\n";
+  o << "set Controllable = {go[Cell]" << (m.takeoff ? ", takeoff" : "")
+    << (update ? ", height[0..1], process_image, land" : "") << "}\n\n";
+  const std::vector<int> heights = update ? std::vector<int>{1, 0} : std::vector<int>{1};
+  auto at = [](std::uint32_t c, int h) { return "AT" + std::to_string(c) + "_" + std::to_string(h); };
+  std::vector<std::string> drone{"DRONE = " + (m.takeoff ? std::string("GROUND") : at(m.start, 1))};
+  if (m.takeoff) {
+    drone.emplace_back("GROUND = (takeoff -> TAKEOFF)");
+    drone.push_back("TAKEOFF = (takeoff_done -> " + at(m.start, 1) + ")");
+  }
+  for (std::uint32_t c = 0; c < m.cells(); ++c) {
+    if (!m.free[c]) continue;
+    for (int h : heights) {
+      std::string choices;
+      for (auto n : neighbours(m, c))
+        choices += (choices.empty() ? "" : " | ") +
+                   ("go[" + std::to_string(n) + "] -> MV" + std::to_string(n) + "_" + std::to_string(h));
+      if (update)
+        choices += (choices.empty() ? "" : " | ") + ("height[" + std::to_string(1 - h) + "] -> HC" + std::to_string(c) +
+                                                     "_" + std::to_string(1 - h) + " | land -> LANDING");
+      if (choices.empty()) choices = "hover -> " + at(c, h);
+      drone.push_back(at(c, h) + " = (" + choices + ")");
+      drone.push_back("MV" + std::to_string(c) + "_" + std::to_string(h) + " = (arrived[" + std::to_string(c) +
+                      "] -> " + at(c, h) + ")");
+      if (update)
+        drone.push_back("HC" + std::to_string(c) + "_" + std::to_string(h) + " = (height_reached[" + std::to_string(h) +
+                        "] -> " + at(c, h) + ")");
+    }
+  }
+  if (update) {
+    drone.emplace_back("LANDING = (landed -> DOWN)");
+    drone.emplace_back("DOWN = (on_ground -> DOWN)");
+  }
+  for (std::size_t i = 0; i < drone.size(); ++i) o << drone[i] << (i + 1 < drone.size() ? ",\n" : ".\n\n");
+  if (update) {
+    o << "// The red detector: asked, it answers found or not found.\n";
+    o << "CAMERA = (process_image -> (red_found -> CAMERA | red_not_found -> CAMERA)).\n";
+    o << "||Drone = (DRONE || CAMERA).\n\n";
+  } else {
+    o << "||Drone = (DRONE).\n\n";
+  }
+  for (auto c : survey)
+    o << "fluent At_" << c << " = <arrived[" << c << "], Moves>" << (!m.takeoff && c == m.start ? " initially 1" : "")
+      << "\n";
+  const auto* search = update ? &m.regions.at(m.updates.front().goals.search) : nullptr;
+  if (update) {
+    for (auto c : *search)
+      if (!std::binary_search(survey.begin(), survey.end(), c))
+        o << "fluent At_" << c << " = <arrived[" << c << "], Moves>"
+          << (!m.takeoff && c == m.start ? " initially 1" : "") << "\n";
+    o << "fluent High = <height_reached[1], height_reached[0]> initially 1\n";
+    o << "fluent Landed = <landed, beginUpdate>\n";
+    o << "// Terminated on arrival, not by the move itself (an action's own fluent changes hold where it happens).\n";
+    o << "fluent Processed = <{red_found, red_not_found}, {arrived[Cell], beginUpdate}>\n";
+    o << "fluent Found = <red_found, beginUpdate>\n";
+  }
+  o << "\n// The mission: every cell of " << m.mission.survey << " again and again, at the high height.\n";
+  std::string liveness;
+  for (auto c : survey) {
+    o << "assert OldSpec_Visit_" << c << " = At_" << c << "\n";
+    liveness += (liveness.empty() ? "" : ", ") + ("OldSpec_Visit_" + std::to_string(c));
+  }
+  if (update) {
+    o << "ltl_property OldSpec_StayHigh = [](!height[0])\n";
+    o << "ltl_property OldSpec_NoSearch = [](!(process_image || land))\n";
+  }
+  o << "controllerSpec OldSpec = {\n";
+  if (update) o << "    safety = {OldSpec_StayHigh, OldSpec_NoSearch}\n";
+  o << "    liveness = {" << liveness << "}\n";
+  o << "    controllable = {Controllable}\n}\n";
+  o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
+  o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
+  if (!update) return o.str();
+  const MissionUpdate& u = m.updates.front();
+  o << "\n// The update (" << u.name << "): every cell of " << u.goals.search
+    << " looked at from the low height, its image processed before leaving it; land on finding the red\n"
+       "// object, and only then (no move once found: landing is the only way left to the liveness).\n";
+  o << "ltl_property NewSpec_MoveLow = []((Moves) -> !High)\n";
+  o << "ltl_property NewSpec_ProcessBeforeLeaving = []((Moves) -> Processed)\n";
+  o << "ltl_property NewSpec_ProcessLow = [](process_image -> !High)\n";
+  o << "ltl_property NewSpec_LandOnlyOnFound = [](land -> Found)\n";
+  o << "ltl_property NewSpec_StopOnFound = []((Moves) -> !Found)\n";
+  o << "ltl_property NewSpec_StayLow = [](!height[1])\n";
+  std::string look;
+  for (auto c : *search) {
+    o << "assert NewSpec_Look_" << c << " = (Landed || (At_" << c << " && Processed))\n";
+    look += (look.empty() ? "" : ", ") + ("NewSpec_Look_" + std::to_string(c));
+  }
+  o << "controllerSpec NewSpec = {\n";
+  o << "    safety = {NewSpec_MoveLow, NewSpec_ProcessBeforeLeaving, NewSpec_ProcessLow, NewSpec_LandOnlyOnFound, "
+       "NewSpec_StopOnFound, NewSpec_StayLow}\n";
+  o << "    liveness = {" << look << "}\n";
+  o << "    controllable = {Controllable}\n}\n";
+  o << "controller ||" << u.goals.controller << " = Drone~{NewSpec}.\n";
+  o << "// The reconfigure happens once: the low-height motion, the camera pointed down and the detector bound.\n";
+  o << "RECONFIG = (reconfigure -> RECONFIGURED),\nRECONFIGURED = STOP + {reconfigure}.\n";
+  o << "||MapEnvironment = (DRONE || CAMERA || RECONFIG).\n\n";
+  o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
+  o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
+  o << "fluent Reconfigure = <reconfigure, beginUpdate>\n";
+  o << "// Only height changes between stopOldSpec and startNewSpec; no move before the reconfigure.\n";
+  o << "ltl_property Transition_OnlyHeight = []((StopOldSpec && !StartNewSpec) -> !(Moves || process_image || land))\n";
+  o << "ltl_property Transition_MoveAfterReconfigure = []((StopOldSpec && !Reconfigure) -> !(Moves))\n";
+  o << "updatingController " << u.name << " = {\n";
+  o << "    oldController = " << m.mission.controller << "System,\n";
+  o << "    mapping = MapEnvironment,\n";
+  o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
+  o << "    transition = {Transition_OnlyHeight, Transition_MoveAfterReconfigure},\n";
+  o << "    nonblocking\n}\n";
+  o << "||UPDATE = " << u.name << ".\n";
+  return o.str();
+}
 }  // namespace
 
 std::string mission_model(const Mission& m) {
   if (m.covers()) return cover_model(m);
   if (m.looks_out()) return lookout_model(m);
+  if (m.surveys()) return survey_model(m);
   std::ostringstream o;
   o << "// Mission '" << m.name << "': a " << m.columns << " x " << m.rows << " grid of " << m.cell_size
     << " m cells at " << m.altitude << " m, " << m.free_cells() << " cells in the workspace.\n";
@@ -799,10 +966,49 @@ std::string cover_modules(const Mission& m) {
   return out.dump(2) + "\n";
 }
 
+/// The modules of a survey and its search: the motion at each height (the low one bound at the
+/// reconfigure, the high one unbound), the heights, the camera's gimbal and the red detector.
+std::string survey_modules(const Mission& m) {
+  json modules = json::array();
+  modules.push_back({{"id", "motion"},
+                     {"kind", "grid_motion"},
+                     {"parameters", grid_parameters(m)},
+                     {"actions", {"go[*]", "arrived[*]"}}});
+  json bind = json::array(), unbind = json::array();
+  if (m.updates.empty()) {
+    modules.push_back({{"id", "flight"},
+                       {"kind", "flight"},
+                       {"parameters", {{"takeoff_altitude", m.altitude}, {"heights", json::array()}}},
+                       {"actions", {"takeoff", "takeoff_done"}}});
+  } else {
+    const auto& u = m.updates.front();
+    json low = grid_parameters(m);
+    low["altitude"] = u.search_altitude;
+    low["speed"] = u.search_speed;
+    modules.push_back(
+        {{"id", "motion_low"}, {"kind", "grid_motion"}, {"parameters", low}, {"actions", {"go[*]", "arrived[*]"}}});
+    modules.push_back({{"id", "flight"},
+                       {"kind", "flight"},
+                       {"parameters", {{"takeoff_altitude", m.altitude}, {"heights", {u.search_altitude, m.altitude}}}},
+                       {"actions", {"takeoff", "takeoff_done", "height[*]", "height_reached[*]", "land", "landed"}}});
+    modules.push_back(
+        {{"id", "camera"}, {"kind", "gimbal"}, {"parameters", {{"on_bind_deg", -90.0}}}, {"actions", json::array()}});
+    modules.push_back({{"id", "red"},
+                       {"kind", "red_detector"},
+                       {"parameters", {{"pitch_deg", -90.0}}},
+                       {"actions", {"process_image", "red_found", "red_not_found"}}});
+    bind = {"motion_low", "camera", "red"};
+    unbind = {"motion"};
+  }
+  json out = {{"modules", modules}, {"update_modules", {{"bind", bind}, {"unbind", unbind}}}};
+  return out.dump(2) + "\n";
+}
+
 }  // namespace
 
 std::string mission_modules(const Mission& m) {
   if (m.covers() || m.looks_out()) return cover_modules(m);
+  if (m.surveys()) return survey_modules(m);
   json motion = {{"id", "motion"},
                  {"kind", "grid_motion"},
                  {"parameters", grid_parameters(m)},

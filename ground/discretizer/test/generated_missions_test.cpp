@@ -102,7 +102,11 @@ const std::vector<std::string> kNames{"A",
                                       "RECONFIG",
                                       "Posts",
                                       "SENSOR_A",
-                                      "ITERATOR"};
+                                      "ITERATOR",
+                                      "AT0_1",
+                                      "HC0_0",
+                                      "CAMERA",
+                                      "Found"};
 
 json random_mission(std::mt19937& r) {
   auto n = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(r); };
@@ -137,6 +141,11 @@ json random_mission(std::mt19937& r) {
   };
   auto region = [&] { return region_names[std::uniform_int_distribution<std::size_t>(0, region_names.size() - 1)(r)]; };
   // One mission in three covers a region or looks out (its update, if any, a cover with options).
+  if (n(0, 7) == 0) {  // a survey, with a search one time in two
+    m["mission"] = {{"controller", pick(kNames)}, {"survey", region()}};
+    if (n(0, 1)) m["update"] = {{"controller", pick(kNames)}, {"search", region()}, {"altitude", n(1, 20)}};
+    return m;
+  }
   if (const int kind = n(0, 5); kind >= 4) {
     m["mission"] = {{"controller", pick(kNames)}};
     if (kind == 4) {

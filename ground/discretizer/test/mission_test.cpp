@@ -453,5 +453,74 @@ TEST(LookoutMission, RefusesWrongKindsAndOptionsWithThePath) {
   }
 }
 
+TEST(SurveyMission, TheSearchIsLowWithTheCameraDownAndLandsOnlyOnTheFind) {
+  auto m = mission_from_json(R"({"grid": {"columns": 3, "rows": 2, "cell_size": 10, "altitude": 20},
+      "regions": {"All": {"rows": [0, 1], "columns": [0, 2]}},
+      "mission": {"controller": "Patrol", "survey": "All"},
+      "update": {"name": "Rescue", "controller": "Search", "search": "All", "altitude": 4, "speed": 3}})");
+  ASSERT_TRUE(m.ok()) << m.reason();
+  EXPECT_TRUE(m.value().surveys());
+  const auto modules = nlohmann::json::parse(mission_modules(m.value()));
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& mod : modules.at("modules")) by_id[mod.at("id")] = mod;
+  EXPECT_EQ(by_id.at("motion").at("parameters").at("altitude"), 20.0);
+  EXPECT_EQ(by_id.at("motion_low").at("parameters").at("altitude"), 4.0);
+  EXPECT_EQ(by_id.at("motion_low").at("parameters").at("speed"), 3.0);
+  EXPECT_EQ(by_id.at("flight").at("parameters").at("heights"), nlohmann::json({4.0, 20.0}));
+  EXPECT_EQ(by_id.at("red").at("kind"), "red_detector");
+  EXPECT_EQ(modules.at("update_modules").at("bind"), nlohmann::json({"motion_low", "camera", "red"}));
+  EXPECT_EQ(modules.at("update_modules").at("unbind"), nlohmann::json({"motion"}));
+  auto model = lts::compile_model_text(mission_model(m.value()), "survey.lts");
+  for (const auto& d : model.diagnostics()) ADD_FAILURE() << spec::format(d);
+  ASSERT_TRUE(model.ok());
+  auto patrol = synthesis::synthesise_in_model(model, "Patrol");
+  ASSERT_TRUE(patrol.ok()) << patrol.reason();
+  ASSERT_TRUE(patrol.value().realizable) << patrol.value().reason();
+  auto upd = dcu::synthesise_update_in_model(model, "Rescue");
+  ASSERT_TRUE(upd.ok()) << upd.reason();
+  const auto& o = upd.value().outcome;
+  ASSERT_TRUE(o.realizable) << o.reason();
+  ASSERT_TRUE(ama::synthesis::verified(o.verification)) << ama::synthesis::describe(o.verification);
+  // From every old state: between stopOldSpec and startNewSpec only height changes, no move before
+  // the reconfigure; land only right after red_found.
+  const auto& u = *o.update;
+  for (StateId s = 0; s < upd.value().old_controller.lts().num_states(); ++s) {
+    const auto w = walk(u.update_controller, u.state_map.at(s), 300);
+    const auto stop = std::find(w.begin(), w.end(), "stopOldSpec");
+    const auto start = std::find(w.begin(), w.end(), "startNewSpec");
+    const auto reconf = std::find(w.begin(), w.end(), "reconfigure");
+    ASSERT_TRUE(stop != w.end() && start != w.end() && reconf != w.end()) << "from " << s;
+    for (auto i = std::min(stop, start); i != std::max(stop, start); ++i)
+      EXPECT_TRUE(i->rfind("go[", 0) != 0 && *i != "process_image" && *i != "land") << *i << " from " << s;
+    for (auto i = stop; i < reconf; ++i) EXPECT_NE(i->rfind("go[", 0), 0u) << *i << " from " << s;
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (w[i] == "land") {
+        const auto last = std::find(w.rbegin() + static_cast<std::ptrdiff_t>(w.size() - i), w.rend(), "red_found");
+        EXPECT_NE(last, w.rend()) << "land without a find, from " << s;
+      }
+  }
+  const std::string head =
+      R"({"grid": {"columns": 3, "rows": 3, "altitude": 20}, "regions": {"A": [0, 1], "B": [4]}, )";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + R"("mission": {"survey": "A", "patrol": ["B"]}})", "surveys, searches, covers a region or patrols"},
+      {head + R"("mission": {"survey": "Q"}})", "unknown region 'Q' at $.mission.survey"},
+      {head + R"("mission": {"survey": "A"}, "update": {"patrol": ["B"]}})",
+       "the update of a survey mission is a search"},
+      {head + R"("mission": {"patrol": ["A"]}, "update": {"search": "B"}})",
+       "only the update of a survey mission searches"},
+      {head + R"("mission": {"survey": "A"}, "update": {"search": "B", "altitude": 30}})", "$.update.altitude"},
+      {head + R"("mission": {"survey": "A"}, "update": {"search": "B", "prompt": true}})",
+       "a search's transition is fixed"},
+      {head + R"("mission": {"patrol": ["A"]}, "update": {"patrol": ["B"], "altitude": 3}})",
+       "only a search has its own height and speed at $.update.altitude"},
+      {head + R"("mission": {"controller": "AT3_1", "survey": "A"}})", "is a name the model of the mission uses"},
+  };
+  for (const auto& [text, want] : cases) {
+    auto bad = mission_from_json(text);
+    ASSERT_FALSE(bad.ok()) << text;
+    EXPECT_NE(bad.reason().find(want), std::string::npos) << bad.reason();
+  }
+}
+
 }  // namespace
 }  // namespace ama::discretizer

@@ -344,6 +344,7 @@ struct Drawing {
       for (const auto& s : p) {
         if (std::isnan(s.time) || s.time < next) continue;
         const auto [x, y] = at(s);
+        cairo_new_path(cr);
         cairo_arc(cr, x, y, 2.6, 0, 2 * M_PI);
         pen.set(kBlack);
         cairo_fill(cr);
@@ -353,6 +354,7 @@ struct Drawing {
     }
     if (!p.empty()) {
       const auto [sx, sy] = f.point(p.front().x, p.front().y);
+      cairo_new_path(cr);
       cairo_arc(cr, sx, sy, 6, 0, 2 * M_PI);
       pen.set(kBlack);
       cairo_set_line_width(cr, 2);
@@ -385,18 +387,37 @@ struct Drawing {
       const std::string text = key.second.first + (n > 1 ? " x" + std::to_string(n) : std::string{});
       pen.label(text, l + 4, t + h - 6 - 14 * line, 11, colour(static_cast<PathSegment>(key.second.second)));
     }
-    // The update's markers, with their time, stacked where several fall together.
-    std::map<std::pair<int, int>, int> near;
+    // The update's markers, with their time: those falling together (within 24 pixels) side by
+    // side, their labels in a column to the right.
+    std::vector<std::vector<const PlotMark*>> clusters;
+    std::vector<std::pair<double, double>> anchors;
     for (const auto& m : plot.marks) {
-      const auto kind = marker_shape(m.label);
-      if (kind.empty()) continue;
+      if (marker_shape(m.label).empty()) continue;
       const auto [x, y] = f.point(m.x, m.y);
-      const int stack = near[{static_cast<int>(x / 24), static_cast<int>(y / 24)}]++;
-      const double sx = x + 12.0 * stack, sy = y - 12.0 - 2.0 * stack;
-      pen.line(x, y, sx, sy, kBlack, 0.8);
-      shape(pen, kind, sx, sy, 7, m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
-      pen.label(m.label + (std::isnan(m.time) ? "" : " " + seconds(m.time)), sx + 10, sy - 4 - 12.0 * stack, 11, kBlack,
-                true);
+      std::size_t k = 0;
+      while (k < anchors.size() && std::hypot(anchors[k].first - x, anchors[k].second - y) > 24.0) ++k;
+      if (k == anchors.size()) {
+        anchors.emplace_back(x, y);
+        clusters.emplace_back();
+      }
+      clusters[k].push_back(&m);
+    }
+    for (std::size_t k = 0; k < clusters.size(); ++k) {
+      const auto [x, y] = anchors[k];
+      const auto n = clusters[k].size();
+      const double top = y - 14.0 - 14.0 * static_cast<double>(n - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const PlotMark& m = *clusters[k][i];
+        const double sx = x + 15.0 * static_cast<double>(i), sy = y - 14.0;
+        const auto [mx, my] = f.point(m.x, m.y);
+        pen.line(mx, my, sx, sy, kBlack, 0.8);
+        shape(pen, marker_shape(m.label), sx, sy, 6.5,
+              m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
+        const double lx = x + 15.0 * static_cast<double>(n) + 4, ly = top + 14.0 * static_cast<double>(i) + 4;
+        shape(pen, marker_shape(m.label), lx + 4, ly - 4, 4.5,
+              m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
+        pen.label(m.label + (std::isnan(m.time) ? "" : " " + seconds(m.time)), lx + 12, ly, 11, kBlack, true);
+      }
     }
   }
 

@@ -62,7 +62,7 @@ PictureFrame picture_frame(const TrajectoryPlot& p) {
   max_y += margin;
   double scale = p.pixels_per_metre;
   const double longest = std::max(max_x - min_x, max_y - min_y);
-  if ((max_x - min_x) * scale < 760.0) scale = 760.0 / (max_x - min_x);  // room for the legend
+  if ((max_x - min_x) * scale < 900.0) scale = 900.0 / (max_x - min_x);  // room for the legend
   if (longest * scale > 1600.0) scale = 1600.0 / longest;
   PictureFrame f{min_x, min_y, max_x, max_y, scale};
   f.map_top = 96;

@@ -24,6 +24,9 @@ struct MissionGoals {
   std::string cover;                 ///< the region covered (a cover mission; patrol and no_fly empty)
   std::vector<std::string> lookout;  ///< regions whose posts are looked out from (a lookout mission)
   bool spin = true;                  ///< lookout: a 360-degree spin at each post before leaving it
+  std::string survey;                ///< every cell of this region visited again and again, high (a survey)
+  std::string search;                ///< an update of a survey: every cell of this region looked at, low,
+                                     ///< the camera down and the red detector on; land on finding it
 };
 
 struct MissionUpdate {
@@ -47,6 +50,9 @@ struct MissionUpdate {
   bool reconfigure_after_start = false;
   /// Cover missions: a gimbal module bound at the reconfigure points the camera straight down.
   bool camera_down = false;
+  /// Search: the height [m] and speed [m/s, 0: the airframe's default] the search flies at.
+  double search_altitude = 4;
+  double search_speed = 0;
 };
 
 struct Mission {
@@ -71,6 +77,8 @@ struct Mission {
   [[nodiscard]] bool covers() const { return !mission.cover.empty(); }
   /// A lookout mission (its update, if any, a cover mission).
   [[nodiscard]] bool looks_out() const { return !mission.lookout.empty(); }
+  /// A survey mission (its update, if any, a search).
+  [[nodiscard]] bool surveys() const { return !mission.survey.empty(); }
   /// The post of a region: its free cell nearest to the region's centre (the first such cell).
   [[nodiscard]] std::uint32_t post_of(const std::string& region) const;
   /// The iterator's locations: the cells of the regions covered (the mission's and its update's),
