@@ -1,6 +1,7 @@
 #include "ama/discretizer/mission.hpp"
 
 #include <algorithm>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -27,6 +28,51 @@ std::vector<std::uint32_t> cells_of(const JsonAt& v, const Mission& m) {
         c.fail("cell " + std::to_string(c.json().get<std::int64_t>()) + " is outside the " + grid_text(m));
       out.push_back(static_cast<std::uint32_t>(c.json().get<std::int64_t>()));
     }
+  } else if (v.json().is_object() && v.has("polygon")) {
+    // The cells whose centre lies inside the polygon (metres, the grid's frame; even-odd rule).
+    v.keys({"polygon"});
+    const auto poly = v.at("polygon");
+    if (!poly.json().is_array() || poly.json().size() < 3) poly.fail("a polygon is a list of at least 3 [x, y] points");
+    std::vector<std::array<double, 2>> pts;
+    for (const auto& p : poly.elements()) {
+      p.array_size(2);
+      pts.push_back({p[0].number(), p[1].number()});
+    }
+    for (std::uint32_t c = 0; c < m.cells(); ++c) {
+      const double x = m.origin_x + (c % m.columns + 0.5) * m.cell_size;
+      const double y = m.origin_y + (static_cast<double>(c / m.columns) + 0.5) * m.cell_size;
+      bool inside = false;
+      for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) {
+        const auto& a = pts[i];
+        const auto& b = pts[j];
+        if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) inside = !inside;
+      }
+      if (inside) out.push_back(c);
+    }
+    if (out.empty()) poly.fail("the polygon holds the centre of no cell of the " + grid_text(m));
+  } else if (v.json().is_object() && v.has("bitmap")) {
+    // Rows as on a map: the first string is the northernmost row; '#' (or 'x', '1') marks a cell.
+    v.keys({"bitmap"});
+    const auto bm = v.at("bitmap");
+    if (!bm.json().is_array() || bm.json().size() != m.rows)
+      bm.fail("a bitmap is a list of " + std::to_string(m.rows) + " strings (one per row of the " + grid_text(m) +
+              ", the northernmost first)");
+    for (std::uint32_t i = 0; i < m.rows; ++i) {
+      const auto line = bm[i];
+      const std::string row = line.string();
+      if (row.size() != m.columns)
+        line.fail("a row of " + std::to_string(row.size()) + " characters; the grid has " + std::to_string(m.columns) +
+                  " columns");
+      for (std::uint32_t k = 0; k < m.columns; ++k) {
+        const char ch = row[k];
+        if (ch == '#' || ch == 'x' || ch == 'X' || ch == '1') {
+          out.push_back((m.rows - 1 - i) * m.columns + k);
+        } else if (ch != '.' && ch != '0' && ch != ' ' && ch != '-') {
+          line.fail(std::string("character '") + ch + "' at column " + std::to_string(k) +
+                    ": '#', 'x' or '1' mark a cell, '.', '-', '0' or ' ' do not");
+        }
+      }
+    }
   } else if (v.json().is_object()) {
     v.keys({"rows", "columns"});
     const auto r = v.at("rows"), c = v.at("columns");
@@ -37,7 +83,9 @@ std::vector<std::uint32_t> cells_of(const JsonAt& v, const Mission& m) {
     for (auto row = r0; row <= r1; ++row)
       for (auto col = c0; col <= c1; ++col) out.push_back(static_cast<std::uint32_t>(row * m.columns + col));
   } else {
-    v.fail("a region is a list of cells or {\"rows\": [first, last], \"columns\": [first, last]}");
+    v.fail(
+        "a region is a list of cells, {\"rows\": [first, last], \"columns\": [first, last]}, {\"polygon\": [[x, y], "
+        "...]} or {\"bitmap\": [\"#..#\", ...]}");
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

@@ -522,5 +522,38 @@ TEST(SurveyMission, TheSearchIsLowWithTheCameraDownAndLandsOnlyOnTheFind) {
   }
 }
 
+TEST(Mission, RegionsAndBlockedCellsAsPolygonsAndBitmaps) {
+  // A 4 x 3 grid of 10 m cells from (0, 0): cell centres at x = 5, 15, 25, 35 and y = 5, 15, 25.
+  auto m = mission_from_json(R"({"grid": {"columns": 4, "rows": 3, "cell_size": 10},
+      "blocked": {"bitmap": ["....", ".#..", "...."]},
+      "regions": {"Tri": {"polygon": [[0, 0], [22, 0], [0, 22]]},
+                  "Map": {"bitmap": ["#..x", "....", "1..."]}},
+      "mission": {"patrol": ["Tri", "Map"]}})");
+  ASSERT_TRUE(m.ok()) << m.reason();
+  EXPECT_FALSE(m.value().free[5]);  // row 1 (the middle string), column 1
+  EXPECT_EQ(m.value().free_cells(), 11u);
+  // Centres (5,5), (15,5), (5,15) are inside the triangle; (15,15) is on the far side of its hypotenuse.
+  EXPECT_EQ(m.value().regions.at("Tri"), (std::vector<std::uint32_t>{0, 1, 4}));
+  // The first string is the northernmost row (row 2): cells 8 and 11; the last is row 0: cell 0.
+  EXPECT_EQ(m.value().regions.at("Map"), (std::vector<std::uint32_t>{0, 8, 11}));
+  const std::string head = R"({"grid": {"columns": 4, "rows": 3, "cell_size": 10}, "mission": {"patrol": ["R"]}, )";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + R"("regions": {"R": {"polygon": [[0, 0], [1, 1]]}}})", "at least 3 [x, y] points at $.regions.R.polygon"},
+      {head + R"("regions": {"R": {"polygon": [[100, 100], [110, 100], [100, 110]]}}})",
+       "the polygon holds the centre of no cell"},
+      {head + R"("regions": {"R": {"bitmap": ["....", "...."]}}})", "a list of 3 strings"},
+      {head + R"("regions": {"R": {"bitmap": ["....", "...", "...."]}}})",
+       "a row of 3 characters; the grid has 4 columns at $.regions.R.bitmap[1]"},
+      {head + R"("regions": {"R": {"bitmap": ["....", "..?.", "...."]}}})", "character '?' at column 2"},
+      {head + R"("regions": {"R": {"polygon": [[0, 0], [9, 0], [0, 9]], "rows": [0, 1]}}})", "$.regions.R"},
+      {head + R"("regions": {"R": "cells"}})", "{\"polygon\": [[x, y], ...]} or {\"bitmap\""},
+  };
+  for (const auto& [text, want] : cases) {
+    auto bad = mission_from_json(text);
+    ASSERT_FALSE(bad.ok()) << text;
+    EXPECT_NE(bad.reason().find(want), std::string::npos) << bad.reason();
+  }
+}
+
 }  // namespace
 }  // namespace ama::discretizer
