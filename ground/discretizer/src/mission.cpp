@@ -263,7 +263,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     const json parsed = ama::json_input::parse(text);
     const JsonAt j(parsed);
     if (!parsed.is_object()) j.fail("a mission file is a JSON object");
-    j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update", "updates"});
+    j.keys({"name", "grid", "blocked", "start", "takeoff", "regions", "mission", "update", "updates", "battery"});
     Mission m;
     m.name = j.string_or("name", "mission");
     const auto g = j.at("grid");
@@ -388,6 +388,11 @@ Result<Mission> mission_from_json(std::string_view text) {
       up.camera_down = u.boolean_or("camera_down", false);
       m.updates.push_back(std::move(up));
     }
+    if (auto b = j.find("battery")) {
+      b->keys({"return_below_pct"});
+      m.return_below_pct = b->at("return_below_pct").number(1, 99);
+      if (!m.covers()) b->fail("a battery threshold is for a cover mission (it returns to launch before covering all)");
+    }
     if ((m.covers() || m.looks_out() || m.surveys()) && m.updates.size() > 1)
       throw InputError(std::string("a ") +
                        (m.covers()      ? "cover"
@@ -472,13 +477,19 @@ std::string sensor_answer(const std::string& r, const std::string& then) {
 
 /// The safety and liveness of covering region r under spec `spec_name`.
 void cover_spec(std::ostringstream& o, const MissionGoals& g, const std::string& spec_name,
-                const std::vector<std::string>& more_safety = {}) {
+                std::vector<std::string> more_safety = {}, bool battery = false) {
+  if (battery) more_safety.push_back(spec_name + "_NoCoverOnLowBattery");
   const std::string& r = g.cover;
   o << "ltl_property " << spec_name << "_AskWhenNext = [](is_next_in_" << r << " -> HasNext)\n";
   o << "ltl_property " << spec_name << "_GoOnlyInto_" << r << " = [](go.next -> (HasNext && NextIn_" << r << "))\n";
   o << "ltl_property " << spec_name << "_RemoveWhenDone = [](remove_next -> (NextOut_" << r << " || (NextIn_" << r
     << " && Reached)))\n";
-  o << "ltl_property " << spec_name << "_HomeWhenCovered = [](return_to_launch -> Exhausted)\n";
+  if (battery) {
+    o << "ltl_property " << spec_name << "_HomeWhenCovered = [](return_to_launch -> (Exhausted || BatteryLow))\n";
+    o << "ltl_property " << spec_name << "_NoCoverOnLowBattery = [](go.next -> !BatteryLow)\n";
+  } else {
+    o << "ltl_property " << spec_name << "_HomeWhenCovered = [](return_to_launch -> Exhausted)\n";
+  }
   o << "ltl_property " << spec_name << "_ParkedWhenDown = []((has_next || remove_next || reset_iterator || is_next_in_"
     << r << ") -> !Landed)\n";
   o << "assert " << spec_name << "_Covered = Landed\n";
@@ -580,20 +591,39 @@ std::string cover_model(const Mission& m) {
        "IT[Locations]).\n\n";
   for (const auto& r : covered)
     o << "SENSOR_" << r << " = (is_next_in_" << r << " -> " << sensor_answer(r, "SENSOR_" + r) << ").\n";
-  o << "\n||Drone = (DRONE || ITERATOR || SENSOR_" << m.mission.cover << ").\n\n";
+  const bool battery = m.return_below_pct > 0;
+  const std::string battery_part = battery ? " || BATTERY" : "";
+  if (battery) {
+    // battery_low comes while the drone flies (a takeoff, a leg, the way home): the game gives a
+    // state where an uncontrollable action is enabled to the environment, so an event enabled
+    // everywhere would be one the controller could wait for. Once it came, nothing changes.
+    o << "// The battery monitor: battery_low, once, when the charge falls below " << m.return_below_pct
+      << " % in flight\n// (while hovering it would be unexpected: the fallback returns to launch).\n";
+    o << "BATTERY = (" << (m.takeoff ? "takeoff -> B_TAKEOFF | " : "")
+      << "go.next -> B_LEG | return_to_launch -> B_HOME),\n";
+    if (m.takeoff) o << "B_TAKEOFF = (takeoff_done -> BATTERY | battery_low -> BATTERY_LOW),\n";
+    o << "B_LEG = (arrived.next -> BATTERY | battery_low -> BATTERY_LOW),\n";
+    o << "B_HOME = (landed -> BATTERY | battery_low -> BATTERY_LOW),\n";
+    o << "BATTERY_LOW = (" << (m.takeoff ? "takeoff -> BATTERY_LOW | takeoff_done -> BATTERY_LOW | " : "")
+      << "go.next -> BATTERY_LOW | arrived.next -> BATTERY_LOW | return_to_launch -> BATTERY_LOW | landed -> "
+         "BATTERY_LOW).\n";
+  }
+  o << "\n||Drone = (DRONE || ITERATOR || SENSOR_" << m.mission.cover << battery_part << ").\n\n";
   o << "// What the controller knows of the next location. A property's condition on an action uses fluents the\n"
        "// action itself leaves alone (an action's own fluent changes hold where it happens).\n";
   o << "fluent HasNext = <yes_next, {remove_next, reset_iterator, beginUpdate}>\n";
   o << "fluent Exhausted = <no_next, reset_iterator>\n";
   o << "fluent Reached = <arrived.next, {go.next, has_next, reset_iterator, beginUpdate}>\n";
   o << "fluent Landed = <landed, go.next>\n";
+  if (battery) o << "fluent BatteryLow = <battery_low, {}>\n";
   for (const auto& r : covered) {
     o << "fluent NextIn_" << r << " = <yes_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
     o << "fluent NextOut_" << r << " = <no_next_in_" << r << ", {has_next, reset_iterator, beginUpdate}>\n";
     o << "fluent Sensing_" << r << " = <is_next_in_" << r << ", {yes_next_in_" << r << ", no_next_in_" << r << "}>\n";
   }
-  o << "\n// The mission: cover " << m.mission.cover << ", then return to launch.\n";
-  cover_spec(o, m.mission, "OldSpec");
+  o << "\n// The mission: cover " << m.mission.cover << ", then return to launch"
+    << (battery ? " (at once when the battery is low)" : "") << ".\n";
+  cover_spec(o, m.mission, "OldSpec", {}, battery);
   o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
   o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
   if (m.updates.empty()) return o.str();
@@ -603,12 +633,12 @@ std::string cover_model(const Mission& m) {
   o << "\n// The update (" << u.name << "): cover " << to << ", then return to launch. At reconfigure the sensor of "
     << from << "\n// gives way to the sensor of " << to
     << " in its initial state; the drone and the iterator keep their state.\n";
-  cover_spec(o, u.goals, "NewSpec");
-  o << "||NewDrone = (DRONE || ITERATOR || SENSOR_" << to << ").\n";
+  cover_spec(o, u.goals, "NewSpec", {}, battery);
+  o << "||NewDrone = (DRONE || ITERATOR || SENSOR_" << to << battery_part << ").\n";
   o << "controller ||" << u.goals.controller << " = NewDrone~{NewSpec}.\n";
   o << "SWITCH = (is_next_in_" << from << " -> " << sensor_answer(from, "SWITCH") << " | reconfigure -> SWITCHED),\n";
   o << "SWITCHED = (is_next_in_" << to << " -> " << sensor_answer(to, "SWITCHED") << ").\n";
-  o << "||MapEnvironment = (DRONE || ITERATOR || SWITCH).\n\n";
+  o << "||MapEnvironment = (DRONE || ITERATOR || SWITCH" << battery_part << ").\n\n";
   std::vector<std::string> sensors;
   for (const auto& r : covered) sensors.push_back("is_next_in_" + r);
   cover_transition(o, m, u, {}, sensors, from);
@@ -997,6 +1027,11 @@ std::string cover_modules(const Mission& m) {
                      {"kind", "safety"},
                      {"parameters", json::object()},
                      {"actions", {"return_to_launch", "landed", "on_ground"}}});
+  if (m.return_below_pct > 0)
+    modules.push_back({{"id", "battery"},
+                       {"kind", "battery_monitor"},
+                       {"parameters", {{"threshold_pct", m.return_below_pct}}},
+                       {"actions", {"battery_low"}}});
   if (update && m.updates.front().goals.cover != first_sensor) {
     const std::string& to = m.updates.front().goals.cover;
     modules.push_back(sensor_module(m, to));

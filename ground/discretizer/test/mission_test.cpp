@@ -317,6 +317,10 @@ TEST(CoverMission, RefusesMixedKindsWithThePath) {
       {head + R"("mission": {"cover": "A"}, "updates": [{"cover": "B"}, {"cover": "A"}]})",
        "a cover mission has one update"},
       {head + R"("mission": {"controller": "ITERATOR", "cover": "A"}})", "is a name the model of the mission uses"},
+      {head + R"("battery": {"return_below_pct": 30}, "mission": {"patrol": ["A"]}})",
+       "a battery threshold is for a cover mission"},
+      {head + R"("battery": {"return_below_pct": 130}, "mission": {"cover": "A"}})", "$.battery.return_below_pct"},
+      {head + R"("battery": {"below": 30}, "mission": {"cover": "A"}})", "$.battery"},
   };
   for (const auto& [text, want] : cases) {
     auto m = mission_from_json(text);

@@ -65,6 +65,9 @@ struct Mission {
   std::uint32_t start = 0;  ///< cell the drone takes off from
   bool takeoff = true;      ///< model the takeoff (takeoff, takeoff_done)
   std::vector<bool> free;   ///< per cell: part of the workspace (default all)
+  /// Cover missions: below this charge [%] (battery_low from a battery_monitor module) no more
+  /// location is flown to; the vehicle returns to launch (0: no threshold).
+  double return_below_pct = 0;
   std::map<std::string, std::vector<std::uint32_t>> regions;
   MissionGoals mission;
   /// The mission changes, in the order they are flown: each an update of the one before (the
