@@ -39,7 +39,8 @@ inline LockstepMission make_lockstep_mission(const std::string& model_path, cons
   auto model = lts::compile_model_file(model_path);
   if (!model.ok()) throw std::runtime_error(model_path + " does not compile");
   auto old = synthesis::synthesise_in_model(model, old_name);
-  if (!old || !old.value().controller) throw std::runtime_error(old_name + " not synthesised");
+  if (!old || !old.value().controller)
+    throw std::runtime_error(old_name + " not synthesised: " + (old ? old.value().reason() : old.reason()));
   // Checked by the independent verifier before anything flies.
   if (!old.value().verification || !old.value().verification->ok())
     throw std::runtime_error(old_name + ": the verifier does not confirm the controller");

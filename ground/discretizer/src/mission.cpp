@@ -92,6 +92,12 @@ std::vector<std::uint32_t> cells_of(const JsonAt& v, const Mission& m) {
   return out;
 }
 
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])))) return false;
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
 /// Where each region name of the goals was written, for errors that name two places.
 using RegionPaths = std::map<std::string, std::string>;
 
@@ -127,6 +133,28 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
     return g;
   }
   if (auto s = j.find("spin")) s->fail("only a lookout mission spins (give \"lookout\")");
+  if (auto d = j.find("deliver")) {
+    if (!g.patrol.empty() || !g.no_fly.empty() || j.has("cover"))
+      d->fail("a mission delivers, covers a region or patrols regions: one of them");
+    if (!d->json().is_array() || d->json().empty())
+      d->fail("a non-empty list of {\"payload\": P, \"from\": REGION, \"to\": REGION}");
+    std::set<std::string> seen;
+    for (const auto& e : d->elements()) {
+      e.keys({"payload", "from", "to"});
+      MissionGoals::Delivery x{e.at("payload").string(), e.at("from").string(), e.at("to").string()};
+      if (!is_identifier(x.payload)) e.at("payload").fail("a payload type is an identifier (letters, digits, _)");
+      if (!seen.insert(x.payload).second) e.at("payload").fail("payload '" + x.payload + "' is delivered twice");
+      for (const char* key : {"from", "to"}) {
+        const auto& r = std::string(key) == "from" ? x.from : x.to;
+        if (!m.regions.count(r)) e.at(key).fail("unknown region '" + r + "'");
+      }
+      if (m.post_of(x.from) == m.post_of(x.to)) e.at("to").fail("the destination's post is the source's");
+      g.deliver.push_back(std::move(x));
+    }
+    g.no_empty_trips = j.boolean_or("no_empty_trips", false);
+    return g;
+  }
+  if (auto e = j.find("no_empty_trips")) e->fail("only a delivery has no_empty_trips (give \"deliver\")");
   for (const char* key : {"survey", "search"}) {
     auto r = j.find(key);
     if (!r) continue;
@@ -175,12 +203,6 @@ void check_goals_outside_no_fly(const Mission& m, const MissionGoals& g, const R
   }
 }
 
-bool is_identifier(const std::string& s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])))) return false;
-  return std::all_of(s.begin(), s.end(),
-                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
 /// A name the model defines at the top level (a controller, the system composed with it, an
 /// updating controller): a process name (upper-case first letter, letters, digits, _) that is not one
 /// of the model's own names or FSP's reserved ones.
@@ -218,6 +240,17 @@ void check_model_name(const JsonAt& at, const std::string& name, const char* wha
 }  // namespace
 
 std::size_t Mission::free_cells() const { return static_cast<std::size_t>(std::count(free.begin(), free.end(), true)); }
+
+std::vector<std::string> Mission::payloads() const {
+  std::vector<std::string> out;
+  auto add = [&](const MissionGoals& g) {
+    for (const auto& d : g.deliver)
+      if (std::find(out.begin(), out.end(), d.payload) == out.end()) out.push_back(d.payload);
+  };
+  add(mission);
+  for (const auto& u : updates) add(u.goals);
+  return out;
+}
 
 std::uint32_t Mission::post_of(const std::string& region) const {
   const auto& cells = regions.at(region);
@@ -298,7 +331,7 @@ Result<Mission> mission_from_json(std::string_view text) {
     }
     RegionPaths no_fly_at, patrol_at;
     const auto mission = j.at("mission");
-    mission.keys({"controller", "patrol", "no_fly", "cover", "lookout", "spin", "survey"});
+    mission.keys({"controller", "patrol", "no_fly", "cover", "lookout", "spin", "survey", "deliver", "no_empty_trips"});
     m.mission = goals_of(mission, m, "Mission", no_fly_at, patrol_at);
     check_model_name(mission.find("controller") ? mission.at("controller") : mission, m.mission.controller,
                      "controller name");
@@ -324,7 +357,7 @@ Result<Mission> mission_from_json(std::string_view text) {
       if (!u.json().is_object()) u.fail("an update is an object");
       u.keys({"name", "controller", "patrol", "no_fly", "cover", "transition_no_fly", "always_under_a_mission",
               "reconfigure_when_sensors_idle", "reset_iterator", "hold_in_transition", "prompt",
-              "reconfigure_after_start", "camera_down", "search", "altitude", "speed"});
+              "reconfigure_after_start", "camera_down", "search", "altitude", "speed", "deliver", "no_empty_trips"});
       const std::string suffix = i == 0 ? "" : std::to_string(i + 1);
       MissionUpdate up;
       up.name = u.string_or("name", "Update" + suffix);
@@ -348,6 +381,17 @@ Result<Mission> mission_from_json(std::string_view text) {
           up.transition_no_fly.push_back(name);
         }
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
+      if (m.delivers() != !up.goals.deliver.empty())
+        u.fail(m.delivers() ? "the update of a delivery is a delivery (give \"deliver\")"
+                            : "only the update of a delivery delivers");
+      if (m.delivers()) {
+        for (const char* key : {"transition_no_fly", "reconfigure_when_sensors_idle", "reset_iterator",
+                                "hold_in_transition", "prompt", "reconfigure_after_start", "camera_down"})
+          if (u.has(key)) u.at(key).fail("a delivery's update takes always_under_a_mission only");
+        up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
+        m.updates.push_back(std::move(up));
+        continue;
+      }
       if (m.surveys() != !up.goals.search.empty())
         u.fail(m.surveys() ? "the update of a survey mission is a search (give \"search\")"
                            : "only the update of a survey mission searches");
@@ -910,12 +954,155 @@ std::string survey_model(const Mission& m) {
   o << "||UPDATE = " << u.name << ".\n";
   return o.str();
 }
+
+/// Delivery (docs/discretizer.md, "Deliveries"): the drone flies straight between the posts of
+/// the regions its deliveries name (go[c], arrived[c]); each payload type k is grabbed
+/// (grab[k]) at the post of its source and released (release[k]) at the post of its destination,
+/// again and again, with the gripper.
+std::string delivery_model(const Mission& m) {
+  std::ostringstream o;
+  const auto payloads = m.payloads();
+  // The locations: the posts of every region a delivery names, in order of first appearance.
+  std::vector<std::string> places;
+  auto place = [&](const std::string& r) {
+    if (std::find(places.begin(), places.end(), r) == places.end()) places.push_back(r);
+  };
+  auto places_of = [&](const MissionGoals& g) {
+    for (const auto& d : g.deliver) {
+      place(d.from);
+      place(d.to);
+    }
+  };
+  places_of(m.mission);
+  for (const auto& u : m.updates) places_of(u.goals);
+  std::vector<std::uint32_t> cells;
+  for (const auto& r : places) {
+    const auto c = m.post_of(r);
+    if (std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
+  }
+  auto k_of = [&](const std::string& p) {
+    return std::to_string(std::find(payloads.begin(), payloads.end(), p) - payloads.begin() + 1);
+  };
+  const bool update = !m.updates.empty();
+  o << "// Mission '" << m.name << "': deliveries between " << cells.size() << " posts on a " << m.columns << " x "
+    << m.rows << " grid of " << m.cell_size << " m cells at " << m.altitude << " m.\n// Posts:";
+  for (const auto& r : places) o << " " << r << " cell " << m.post_of(r);
+  o << ". Payload types:";
+  for (std::size_t k = 0; k < payloads.size(); ++k) o << " " << payloads[k] << " = " << k + 1;
+  o << ".\n\n";
+  std::string moves, arrivals_all;
+  for (auto c : cells) {
+    moves += (moves.empty() ? "" : ", ") + ("go[" + std::to_string(c) + "]");
+    arrivals_all += (arrivals_all.empty() ? "" : ", ") + ("arrived[" + std::to_string(c) + "]");
+  }
+  o << "set Moves = {" << moves << "}\n";
+  o << "set Controllable = {" << (m.takeoff ? "takeoff, " : "") << "Moves, grab[1.." << payloads.size()
+    << "], release[1.." << payloads.size() << "]}\n\n";
+  const bool start_is_post = std::find(cells.begin(), cells.end(), m.start) != cells.end();
+  const std::string first = start_is_post ? "AT_" + std::to_string(m.start) : std::string("AT_START");
+  std::vector<std::string> drone{"DRONE = " + (m.takeoff ? std::string("GROUND") : first)};
+  if (m.takeoff) {
+    drone.emplace_back("GROUND = (takeoff -> TAKEOFF)");
+    drone.push_back("TAKEOFF = (takeoff_done -> " + first + ")");
+  }
+  auto at_state = [&](const std::string& name, std::uint32_t here, bool at_post) {
+    std::string choices;
+    for (auto c : cells)
+      if (!at_post || c != here)
+        choices += (choices.empty() ? "" : " | ") + ("go[" + std::to_string(c) + "] -> MV_" + std::to_string(c));
+    drone.push_back(name + " = (" + choices + ")");
+  };
+  if (!start_is_post) at_state("AT_START", m.start, false);
+  for (auto c : cells) {
+    at_state("AT_" + std::to_string(c), c, true);
+    drone.push_back("MV_" + std::to_string(c) + " = (arrived[" + std::to_string(c) + "] -> AT_" + std::to_string(c) +
+                    ")");
+  }
+  for (std::size_t i = 0; i < drone.size(); ++i) o << drone[i] << (i + 1 < drone.size() ? ",\n" : ".\n");
+  o << "PACKAGE(I=1) = (grab[I] -> HOLDING), HOLDING = (release[I] -> PACKAGE).\n";
+  o << "||Drone = (DRONE || forall [i:1.." << payloads.size() << "] PACKAGE(i)).\n\n";
+  // Over the start cell after the takeoff (or from the start, without one).
+  for (auto c : cells) {
+    const bool start = c == m.start;
+    o << "fluent At_" << c << " = <"
+      << (start && m.takeoff ? "{arrived[" + std::to_string(c) + "], takeoff_done}"
+                             : "arrived[" + std::to_string(c) + "]")
+      << ", Moves>" << (start && !m.takeoff ? " initially 1" : "") << "\n";
+  }
+  for (std::size_t k = 1; k <= payloads.size(); ++k)
+    o << "fluent With_" << k << " = <grab[" << k << "], release[" << k << "]>\n";
+  o << "fluent Moving = <Moves, {" << arrivals_all << "}>\n";
+  for (std::size_t k = 1; k <= payloads.size(); ++k) o << "assert Delivered_" << k << " = release[" << k << "]\n";
+  auto spec = [&](const MissionGoals& g, const std::string& name) {
+    std::string safety, liveness;
+    auto add = [&](const std::string& property, const std::string& formula) {
+      o << "ltl_property " << name << "_" << property << " = " << formula << "\n";
+      safety += (safety.empty() ? "" : ", ") + (name + "_" + property);
+    };
+    std::set<std::string> used;
+    for (const auto& d : g.deliver) {
+      const auto k = k_of(d.payload);
+      const auto from = std::to_string(m.post_of(d.from)), to = std::to_string(m.post_of(d.to));
+      add("From" + k, "[](grab[" + k + "] -> At_" + from + ")");
+      add("To" + k, "[](release[" + k + "] -> At_" + to + ")");
+      add("Drop" + k, "[]((With_" + k + " && At_" + to + ") -> (!Moving W release[" + k + "]))");
+      liveness += (liveness.empty() ? "" : ", ") + ("Delivered_" + k);
+      used.insert(d.payload);
+    }
+    for (const auto& p : payloads)
+      if (!used.count(p)) add("No" + k_of(p), "[](!grab[" + k_of(p) + "])");
+    if (g.no_empty_trips) {
+      std::string with;
+      for (std::size_t k = 1; k <= payloads.size(); ++k)
+        with += (with.empty() ? "" : " || ") + ("With_" + std::to_string(k));
+      // The first leg, from a launch point that is no post, is not a trip between posts.
+      add("NoEmptyTrip",
+          start_is_post ? "[](Moving -> (" + with + "))" : "[]((Moving && !Launching) -> (" + with + "))");
+    }
+    o << "controllerSpec " << name << " = {\n    safety = {" << safety << "}\n    liveness = {" << liveness
+      << "}\n    controllable = {Controllable}\n}\n";
+  };
+  if (!start_is_post &&
+      (m.mission.no_empty_trips ||
+       std::any_of(m.updates.begin(), m.updates.end(), [](const MissionUpdate& u) { return u.goals.no_empty_trips; })))
+    o << "fluent Launching = <" << (m.takeoff ? "takeoff" : "beginUpdate") << ", {" << arrivals_all << "}>"
+      << (m.takeoff ? "" : " initially 1") << "\n";
+  o << "\n// The mission.\n";
+  spec(m.mission, "OldSpec");
+  o << "controller ||" << m.mission.controller << " = Drone~{OldSpec}.\n";
+  o << "||" << m.mission.controller << "System = (" << m.mission.controller << " || Drone).\n";
+  if (!update) return o.str();
+  const MissionUpdate& u = m.updates.front();
+  o << "\n// The update (" << u.name
+    << "): the new deliveries; the reconfigure happens once, the drone and the\n"
+       "// packages keep their state.\n";
+  spec(u.goals, "NewSpec");
+  o << "controller ||" << u.goals.controller << " = Drone~{NewSpec}.\n";
+  o << "RECONFIG = (reconfigure -> RECONFIGURED),\nRECONFIGURED = STOP + {reconfigure}.\n";
+  o << "||MapEnvironment = (DRONE || forall [i:1.." << payloads.size() << "] PACKAGE(i) || RECONFIG).\n\n";
+  o << "fluent StopOldSpec = <stopOldSpec, beginUpdate>\n";
+  o << "fluent StartNewSpec = <startNewSpec, beginUpdate>\n";
+  std::string theta;
+  if (u.always_under_a_mission) {
+    o << "ltl_property Transition_Empty = [](!StopOldSpec || StartNewSpec)\n";
+    theta = "Transition_Empty";
+  }
+  o << "updatingController " << u.name << " = {\n";
+  o << "    oldController = " << m.mission.controller << "System,\n";
+  o << "    mapping = MapEnvironment,\n";
+  o << "    oldGoal = OldSpec,\n    newGoal = NewSpec,\n";
+  if (!theta.empty()) o << "    transition = {" << theta << "},\n";
+  o << "    nonblocking\n}\n";
+  o << "||UPDATE = " << u.name << ".\n";
+  return o.str();
+}
 }  // namespace
 
 std::string mission_model(const Mission& m) {
   if (m.covers()) return cover_model(m);
   if (m.looks_out()) return lookout_model(m);
   if (m.surveys()) return survey_model(m);
+  if (m.delivers()) return delivery_model(m);
   std::ostringstream o;
   o << "// Mission '" << m.name << "': a " << m.columns << " x " << m.rows << " grid of " << m.cell_size
     << " m cells at " << m.altitude << " m, " << m.free_cells() << " cells in the workspace.\n";
@@ -1087,11 +1274,38 @@ std::string survey_modules(const Mission& m) {
   return out.dump(2) + "\n";
 }
 
+/// The modules of a delivery: the motion, the takeoff, the gripper (payload type k is grab[k],
+/// release[k]; it descends to pick and drop).
+std::string delivery_modules(const Mission& m) {
+  json types = json::object();
+  const auto payloads = m.payloads();
+  for (std::size_t k = 0; k < payloads.size(); ++k) types[std::to_string(k + 1)] = payloads[k];
+  json grid = grid_parameters(m);
+  grid.erase("speed");
+  grid.erase("start_cell");
+  json modules = json::array();
+  modules.push_back({{"id", "motion"},
+                     {"kind", "grid_motion"},
+                     {"parameters", grid_parameters(m)},
+                     {"actions", {"go[*]", "arrived[*]"}}});
+  modules.push_back({{"id", "flight"},
+                     {"kind", "flight"},
+                     {"parameters", {{"takeoff_altitude", m.altitude}, {"heights", json::array()}}},
+                     {"actions", {"takeoff", "takeoff_done"}}});
+  modules.push_back({{"id", "gripper"},
+                     {"kind", "gripper"},
+                     {"parameters", {{"types", types}, {"pick_height", 1.0}, {"grid", grid}}},
+                     {"actions", {"grab[*]", "release[*]"}}});
+  json out = {{"modules", modules}, {"update_modules", {{"bind", json::array()}, {"unbind", json::array()}}}};
+  return out.dump(2) + "\n";
+}
+
 }  // namespace
 
 std::string mission_modules(const Mission& m) {
   if (m.covers() || m.looks_out()) return cover_modules(m);
   if (m.surveys()) return survey_modules(m);
+  if (m.delivers()) return delivery_modules(m);
   json motion = {{"id", "motion"},
                  {"kind", "grid_motion"},
                  {"parameters", grid_parameters(m)},

@@ -141,6 +141,17 @@ json random_mission(std::mt19937& r) {
   };
   auto region = [&] { return region_names[std::uniform_int_distribution<std::size_t>(0, region_names.size() - 1)(r)]; };
   // One mission in three covers a region or looks out (its update, if any, a cover with options).
+  if (n(0, 7) == 0) {  // a delivery of one or two payloads, with an update one time in two
+    auto deliveries = [&] {
+      json d = json::array();
+      for (int k = n(1, 2); k > 0; --k)
+        d.push_back({{"payload", "p" + std::to_string(k)}, {"from", region()}, {"to", region()}});
+      return d;
+    };
+    m["mission"] = {{"controller", pick(kNames)}, {"deliver", deliveries()}, {"no_empty_trips", n(0, 1) == 1}};
+    if (n(0, 1)) m["update"] = {{"controller", pick(kNames)}, {"deliver", deliveries()}};
+    return m;
+  }
   if (n(0, 7) == 0) {  // a survey, with a search one time in two
     m["mission"] = {{"controller", pick(kNames)}, {"survey", region()}};
     if (n(0, 1)) m["update"] = {{"controller", pick(kNames)}, {"search", region()}, {"altitude", n(1, 20)}};

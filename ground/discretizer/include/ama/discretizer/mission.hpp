@@ -27,6 +27,13 @@ struct MissionGoals {
   std::string survey;                ///< every cell of this region visited again and again, high (a survey)
   std::string search;                ///< an update of a survey: every cell of this region looked at, low,
                                      ///< the camera down and the red detector on; land on finding it
+  /// A delivery: each payload type picked up at the post of its `from` region and dropped at the
+  /// post of its `to` region, again and again, with the gripper.
+  struct Delivery {
+    std::string payload, from, to;
+  };
+  std::vector<Delivery> deliver;
+  bool no_empty_trips = false;  ///< delivery: never fly without a package
 };
 
 struct MissionUpdate {
@@ -82,6 +89,11 @@ struct Mission {
   [[nodiscard]] bool looks_out() const { return !mission.lookout.empty(); }
   /// A survey mission (its update, if any, a search).
   [[nodiscard]] bool surveys() const { return !mission.survey.empty(); }
+  /// A delivery mission (its updates deliveries).
+  [[nodiscard]] bool delivers() const { return !mission.deliver.empty(); }
+  /// Delivery: the payload types of the mission and its updates, in order of first appearance
+  /// (grab[k], release[k] for the k-th, from 1).
+  [[nodiscard]] std::vector<std::string> payloads() const;
   /// The post of a region: its free cell nearest to the region's centre (the first such cell).
   [[nodiscard]] std::uint32_t post_of(const std::string& region) const;
   /// The iterator's locations: the cells of the regions covered (the mission's and its update's),
