@@ -86,8 +86,7 @@ int run_render(const std::vector<std::string>& argv) {
   std::vector<std::string> options = ama::cli::kPlotOptions;
   options.push_back("-o");
   ama::cli::Args args(argv, options, {});
-  if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one FLIGHT.json");
-  const std::string record_file = args.positionals()[0];
+  if (args.positionals().empty()) throw ama::cli::UsageError("expected a FLIGHT.json (one per vehicle)");
   const std::string out = args.required("-o");
 
   ama::viewer::TrajectoryPlot plot;
@@ -96,52 +95,67 @@ int run_render(const std::vector<std::string>& argv) {
     std::cerr << "ama-ground render: " << marks.reason() << "\n";
     return 1;
   }
-  auto text = ama::read_file(record_file);
-  if (!text) {
-    std::cerr << record_file << ": error: " << text.reason() << "\n";
-    return 1;
-  }
   std::size_t events = 0;
-  try {
-    const auto first = nlohmann::json::parse(text.value().substr(0, text.value().find('\n')), nullptr, false, false);
-    const bool lines = first.is_object() && first.contains("record") && text.value().find('\n') != std::string::npos;
-    const nlohmann::json doc =
-        lines ? lines_to_document(text.value(), record_file) : ama::json_input::parse(text.value());
-    const JsonAt root(doc);
-    root.keys({"vehicle", "log", "trajectory"});
-    const std::string vehicle = root.at("vehicle").string();
-    for (const auto& s : root.at("trajectory").elements()) {
-      s.keys({"time", "position", "segment", "battery"});
-      const auto p = xyz_of(s.at("position"));
-      const double battery = s.has("battery") ? s.at("battery").number() : ama::viewer::kUnknown;
-      plot.path.push_back({p[0], p[1], segment_of(s.at("segment")), s.at("time").number(), p[2], battery});
+  std::vector<std::string> vehicles;
+  for (const auto& record_file : args.positionals()) {
+    auto text = ama::read_file(record_file);
+    if (!text) {
+      std::cerr << record_file << ": error: " << text.reason() << "\n";
+      return 1;
     }
-    PathSegment segment = PathSegment::old_mission;
-    for (const auto& e : root.at("log").elements()) {
-      e.keys({"time", "kind", "controller", "from", "to", "label", "position", "module", "detail"});
-      const std::string kind = e.at("kind").string();
-      const std::string label = e.at("label").string();
-      if (kind == "hot_swap") segment = PathSegment::update;
-      if (kind == "phase" && ama::update_phase_from_string(label) == ama::UpdatePhase::new_started)
-        segment = PathSegment::new_mission;
-      if (kind == "fallback") segment = PathSegment::fallback;
-      if (kind == "deployed") segment = PathSegment::old_mission;
-      std::string mark = phase_mark(kind, label);
-      if (mark.empty() && (kind == "action" || kind == "event") && marks.value().count(ama::cli::mark_base(label)))
-        mark = label;
-      if (kind == "action" || kind == "event") ++events;
-      if (mark.empty()) continue;
-      const auto p = xyz_of(e.at("position"));
-      plot.marks.push_back({p[0], p[1], mark, segment, e.at("time").number()});
+    const std::size_t first_sample = plot.path.size();
+    try {
+      const auto first = nlohmann::json::parse(text.value().substr(0, text.value().find('\n')), nullptr, false, false);
+      const bool lines = first.is_object() && first.contains("record") && text.value().find('\n') != std::string::npos;
+      const nlohmann::json doc =
+          lines ? lines_to_document(text.value(), record_file) : ama::json_input::parse(text.value());
+      const JsonAt root(doc);
+      root.keys({"vehicle", "log", "trajectory"});
+      vehicles.push_back(root.at("vehicle").string());
+      for (const auto& s : root.at("trajectory").elements()) {
+        s.keys({"time", "position", "segment", "battery"});
+        const auto p = xyz_of(s.at("position"));
+        const double battery = s.has("battery") ? s.at("battery").number() : ama::viewer::kUnknown;
+        plot.path.push_back({p[0], p[1], segment_of(s.at("segment")), s.at("time").number(), p[2], battery});
+      }
+      PathSegment segment = PathSegment::old_mission;
+      for (const auto& e : root.at("log").elements()) {
+        e.keys({"time", "kind", "controller", "from", "to", "label", "position", "module", "detail"});
+        const std::string kind = e.at("kind").string();
+        const std::string label = e.at("label").string();
+        if (kind == "hot_swap") segment = PathSegment::update;
+        if (kind == "phase" && ama::update_phase_from_string(label) == ama::UpdatePhase::new_started)
+          segment = PathSegment::new_mission;
+        if (kind == "fallback") segment = PathSegment::fallback;
+        if (kind == "deployed") segment = PathSegment::old_mission;
+        std::string mark = phase_mark(kind, label);
+        if (mark.empty() && (kind == "action" || kind == "event") && marks.value().count(ama::cli::mark_base(label)))
+          mark = label;
+        if (kind == "action" || kind == "event") ++events;
+        if (mark.empty()) continue;
+        const auto p = xyz_of(e.at("position"));
+        // Several vehicles: each marker says whose it is.
+        plot.marks.push_back({p[0], p[1], args.positionals().size() > 1 ? vehicles.back() + " " + mark : mark, segment,
+                              e.at("time").number()});
+      }
+    } catch (const InputError& e) {
+      std::cerr << record_file << ": error: " << e.what() << "\n";
+      return 1;
     }
-    plot.title = "vehicle " + vehicle + " (" + record_file + ")";
-  } catch (const InputError& e) {
-    std::cerr << record_file << ": error: " << e.what() << "\n";
-    return 1;
+    if (plot.path.size() == first_sample) {
+      std::cerr << record_file << ": error: the record has no trajectory sample (was the vehicle ever stepped?)\n";
+      return 1;
+    }
+    plot.path[first_sample].break_before = first_sample > 0;
+    const auto& last = plot.path.back();
+    plot.names.push_back({last.x, last.y, vehicles.back(), last.segment, last.time});
   }
-  if (plot.path.empty()) {
-    std::cerr << record_file << ": error: the record has no trajectory sample (was the vehicle ever stepped?)\n";
-    return 1;
+  if (vehicles.size() == 1) {
+    plot.title = "vehicle " + vehicles.front() + " (" + args.positionals().front() + ")";
+    plot.names.clear();
+  } else {
+    plot.title = "fleet:";
+    for (const auto& v : vehicles) plot.title += " " + v;
   }
   auto w = ama::viewer::write_trajectory_picture(plot, out);
   if (!w) {
@@ -155,7 +169,7 @@ int run_render(const std::vector<std::string>& argv) {
 
 const ama::cli::Registration reg{ama::cli::Command{
     "render", "draw the trajectory picture of a vehicle's flight record",
-    "render FLIGHT.json (--mission MISSION.json | --modules modules.json) -o OUT.png|OUT.svg\n"
+    "render FLIGHT.json [FLIGHT.json ...] (--mission MISSION.json | --modules modules.json) -o OUT.png|OUT.svg\n"
     "                         [--no-fly-old CELLS] [--no-fly-new CELLS] [--marks NAMES]\n"
     "  Reads a flight record (DIR/flight-N.json, or DIR/flight.json for the latest, written by\n"
     "  ama-onboard at exit; or DIR/flight-N.jsonl, written as the flight goes, all a killed run leaves)\n"
@@ -168,6 +182,8 @@ const ama::cli::Registration reg{ama::cli::Command{
     "  (comma-separated lists) hatched; a marker with its time where the hot-swap, stopOldSpec,\n"
     "  reconfigure, startNewSpec and the fallback happened, a square where each action named in\n"
     "  --marks (default grab,release,red_found) did; below, height, battery and segment over time.\n"
+    "  Several records (a fleet, one per vehicle) are drawn in one picture, each path named by its\n"
+    "  vehicle at its end and each marker by its vehicle.\n"
     "  OUT.svg is a vector picture, any other name PNG.\n"
     "  Exit 0 written, 1 bad record / mission / modules file / cannot write, 2 usage.",
     run_render}};

@@ -21,7 +21,14 @@ int run_serve(const std::vector<std::string>& argv) {
                              "--duration", "--camera-rate", "--camera-pitch-deg", "--battery-pct", "--consumption"},
                             {"--camera", "--quiet"});
   if (!args.positionals().empty()) throw ama::cli::UsageError("unexpected argument " + args.positionals()[0]);
-  const std::string id = args.required("--vehicle");
+  // One vehicle, or several of the world file's (comma-separated ids), all in one world.
+  std::vector<std::string> ids;
+  {
+    std::stringstream ss(args.required("--vehicle"));
+    for (std::string id; std::getline(ss, id, ',');)
+      if (!id.empty()) ids.push_back(id);
+  }
+  if (ids.empty()) throw ama::cli::UsageError("--vehicle needs at least one id");
   ama::sim::WorldSpec world;
   if (auto w = args.value("--world")) {
     auto loaded = ama::sim::load_world(*w);
@@ -31,33 +38,50 @@ int run_serve(const std::vector<std::string>& argv) {
     }
     world = loaded.value();
   }
-  ama::sim::VehicleSpec spec;
-  spec.id = id;
-  for (const auto& v : world.vehicles)
-    if (v.id == id) spec = v;
-  if (auto a = args.value("--airframe")) spec.airframe = *a;
-  auto airframe = ama::sim::load_airframe(spec.airframe);
-  if (!airframe) {
-    std::cerr << "ama-sim serve: " << airframe.reason() << "\n";
-    return 1;
+  std::vector<std::pair<ama::sim::VehicleSpec, ama::sim::Airframe>> served;
+  for (const auto& id : ids) {
+    ama::sim::VehicleSpec spec;
+    spec.id = id;
+    bool found = false;
+    for (const auto& v : world.vehicles)
+      if (v.id == id) {
+        spec = v;
+        found = true;
+      }
+    if (!found && ids.size() > 1) {
+      std::cerr << "ama-sim serve: vehicle " << id
+                << " is not in the world file (several vehicles are taken from it)\n";
+      return 1;
+    }
+    for (const auto& [other, af] : served)
+      if (other.id == id) throw ama::cli::UsageError("vehicle " + id + " is listed twice");
+    if (auto a = args.value("--airframe")) spec.airframe = *a;
+    auto airframe = ama::sim::load_airframe(spec.airframe);
+    if (!airframe) {
+      std::cerr << "ama-sim serve: " << airframe.reason() << "\n";
+      return 1;
+    }
+    ama::sim::Airframe af = airframe.value();
+    if (args.flag("--camera")) af.camera.enabled = true;
+    af.camera.rate = args.number_or("--camera-rate", af.camera.rate);
+    if (auto p = args.value("--camera-pitch-deg"))
+      af.camera.initial_pitch = std::stod(*p) * 3.14159265358979323846 / 180.0;
+    served.emplace_back(spec, af);
   }
-  ama::sim::Airframe af = airframe.value();
-  if (args.flag("--camera")) af.camera.enabled = true;
-  af.camera.rate = args.number_or("--camera-rate", af.camera.rate);
-  if (auto p = args.value("--camera-pitch-deg"))
-    af.camera.initial_pitch = std::stod(*p) * 3.14159265358979323846 / 180.0;
   world.vehicles.clear();
   ama::sim::SimulationOptions so;
   so.seed = static_cast<std::uint64_t>(args.number_or("--seed", 1.0));
   ama::sim::Simulation sim(world, so);
-  const std::size_t v = sim.add_vehicle(spec, af);
+  std::vector<std::size_t> vs;
+  for (const auto& [spec, af] : served) vs.push_back(sim.add_vehicle(spec, af));
 
   ama::sim::ServeOptions options;
   options.domain = ama::cli::dds_domain(args);
   options.rate = args.number_or("--rate", 1.0);
   options.state_rate = args.number_or("--state-rate", 50.0);
   options.duration = args.number_or("--duration", 0.0);
-  if (auto b = args.value("--battery-pct")) sim.set_battery_pct(v, std::stod(*b));
+  if (auto b = args.value("--battery-pct"))
+    for (auto v : vs) sim.set_battery_pct(v, std::stod(*b));
   if (auto c = args.value("--consumption")) {
     // "T=F[,T=F...]": from simulated time T [s] on, consumption factor F.
     std::stringstream ss(*c);
@@ -68,12 +92,15 @@ int run_serve(const std::vector<std::string>& argv) {
     }
     std::sort(options.consumption_schedule.begin(), options.consumption_schedule.end());
   }
-  ama::sim::VehicleServer server(sim, v, options);
+  ama::sim::VehicleServer server(sim, vs, options);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const bool quiet = args.flag("--quiet");
   if (!quiet) {
-    std::printf("ama-sim: serving vehicle %s (%s) on domain %u at %s\n", id.c_str(), af.name.c_str(), options.domain,
+    std::string list;
+    for (const auto& [spec, af] : served) list += (list.empty() ? "" : ", ") + spec.id + " (" + af.name + ")";
+    std::printf("ama-sim: serving vehicle%s %s on domain %u at %s\n", served.size() > 1 ? "s" : "", list.c_str(),
+                options.domain,
                 options.rate > 0.0 ? (std::to_string(options.rate) + "x real time").c_str() : "full speed");
     std::fflush(stdout);
   }
@@ -90,10 +117,12 @@ int run_serve(const std::vector<std::string>& argv) {
 }
 
 const ama::cli::Registration kServe{ama::cli::Command{
-    "serve", "run one simulated vehicle behind the DDS vehicle link",
-    "serve --vehicle ID [--domain N] [--rate X] [--world W.json] [--airframe NAME|FILE] [--seed S] "
+    "serve", "run simulated vehicles of one world behind the DDS vehicle link",
+    "serve --vehicle ID[,ID...] [--domain N] [--rate X] [--world W.json] [--airframe NAME|FILE] [--seed S] "
     "[--state-rate HZ] [--duration S] [--camera] [--camera-rate HZ] [--camera-pitch-deg P] [--battery-pct P]\n"
     "[--consumption T=F[,T=F...]] [--quiet]\n\n"
+    "--vehicle uav1,uav2,uav3 serves several vehicles of the world file (their homes and airframes) in\n"
+    "one world; one id not in the world is a large_quad at the origin.\n"
     "--domain N: the DDS domain (default $AMA_DDS_DOMAIN, else 0).\n"
     "--rate X paces simulated time at X times real time (default 1; 0: as fast as possible).\n"
     "--consumption 120=3 raises the battery consumption factor to 3 at simulated time 120 s.\n"

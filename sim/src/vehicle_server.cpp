@@ -1,6 +1,7 @@
 #include "ama/sim/vehicle_server.hpp"
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "ama/dds/dds.hpp"
@@ -26,48 +27,67 @@ struct VehicleServer::Dds {
 };
 
 VehicleServer::VehicleServer(Simulation& sim, std::size_t v, ServeOptions options)
+    : VehicleServer(sim, std::vector<std::size_t>{v}, options) {}
+
+VehicleServer::VehicleServer(Simulation& sim, std::vector<std::size_t> vs, ServeOptions options)
     : sim_(sim),
-      vehicle_(v),
-      vehicle_id_(sim.vehicle_id(v)),
+      vehicles_(std::move(vs)),
       options_(options),
       dds_(std::make_unique<Dds>(options.domain)),
-      next_state_(sim.time()) {}
+      next_state_(sim.time()),
+      notifications_(vehicles_.size(), 0) {
+  for (auto v : vehicles_) vehicle_ids_.push_back(sim.vehicle_id(v));
+}
 
 VehicleServer::~VehicleServer() = default;
 
 void VehicleServer::step() {
-  const auto mine = [&](const char* id) { return id && vehicle_id_ == id; };
+  // The served vehicle a message is for (its index in vehicles_), or none.
+  const auto which = [&](const char* id) -> std::optional<std::size_t> {
+    if (!id) return std::nullopt;
+    for (std::size_t i = 0; i < vehicle_ids_.size(); ++i)
+      if (vehicle_ids_[i] == id) return i;
+    return std::nullopt;
+  };
   dds_->command_reader.take([&](const ama_vehicle_wire_VehicleCommand& m) {
-    if (!mine(m.vehicle_id)) return;
+    const auto i = which(m.vehicle_id);
+    if (!i) return;
     auto c = vehicle::wire::from_wire(m);
     if (!c) {
       ++stats_.rejected;
       return;
     }
     ++stats_.commands;
-    sim_.send(vehicle_, c.value());
+    sim_.send(vehicles_[*i], c.value());
   });
   dds_->heartbeat_reader.take([&](const ama_vehicle_wire_VehicleHeartbeat& m) {
-    if (!mine(m.vehicle_id) || m.schema_version != vehicle::wire::kSchemaVersion) return;
+    const auto i = which(m.vehicle_id);
+    if (!i || m.schema_version != vehicle::wire::kSchemaVersion) return;
     ++stats_.heartbeats;
-    sim_.heartbeat(vehicle_);
+    sim_.heartbeat(vehicles_[*i]);
   });
   const auto& schedule = options_.consumption_schedule;
-  while (next_consumption_ < schedule.size() && schedule[next_consumption_].first <= sim_.time() + 1e-9)
-    sim_.set_consumption_factor(vehicle_, schedule[next_consumption_++].second);
+  while (next_consumption_ < schedule.size() && schedule[next_consumption_].first <= sim_.time() + 1e-9) {
+    for (auto v : vehicles_) sim_.set_consumption_factor(v, schedule[next_consumption_].second);
+    ++next_consumption_;
+  }
   sim_.step();
-  for (const auto& n : sim_.take_notifications(vehicle_)) {
-    dds_->notification_writer.write(vehicle::wire::to_wire(n, vehicle_id_, stats_.notifications));
-    ++stats_.notifications;
-  }
-  if (sim_.time() + 1e-9 >= next_state_) {
-    next_state_ += options_.state_rate > 0.0 ? 1.0 / options_.state_rate : 0.0;
-    dds_->state_writer.write(vehicle::wire::to_wire(sim_.state(vehicle_), vehicle_id_));
-    ++stats_.states;
-  }
-  if (auto f = sim_.take_frame(vehicle_)) {
-    dds_->camera_writer.write(vehicle::wire::to_wire(*f, vehicle_id_));
-    ++stats_.frames;
+  const bool state_due = sim_.time() + 1e-9 >= next_state_;
+  if (state_due) next_state_ += options_.state_rate > 0.0 ? 1.0 / options_.state_rate : 0.0;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    const auto v = vehicles_[i];
+    for (const auto& n : sim_.take_notifications(v)) {
+      dds_->notification_writer.write(vehicle::wire::to_wire(n, vehicle_ids_[i], notifications_[i]++));
+      ++stats_.notifications;
+    }
+    if (state_due) {
+      dds_->state_writer.write(vehicle::wire::to_wire(sim_.state(v), vehicle_ids_[i]));
+      ++stats_.states;
+    }
+    if (auto f = sim_.take_frame(v)) {
+      dds_->camera_writer.write(vehicle::wire::to_wire(*f, vehicle_ids_[i]));
+      ++stats_.frames;
+    }
   }
 }
 

@@ -99,8 +99,11 @@ class Pen {
   cairo_t* cr_;
 };
 
-/// The shape of an update marker; "" for an action mark.
-std::string marker_shape(const std::string& label) {
+/// The shape of an update marker ("hot-swap", or "uav2 hot-swap" in a fleet's picture); "" for an
+/// action mark.
+std::string marker_shape(const std::string& full) {
+  const auto space = full.rfind(' ');
+  const std::string label = space == std::string::npos ? full : full.substr(space + 1);
   if (label == "hot-swap") return "diamond";
   if (label == "stopOldSpec") return "square";
   if (label == "reconfigure") return "triangle";
@@ -307,12 +310,17 @@ struct Drawing {
       const double d = segment_offset(s.segment);
       return std::pair{x + d, y + d};
     };
-    // One stroke per run of a segment, in time order (later runs over earlier ones).
+    // One stroke per run of a segment, in time order (later runs over earlier ones); a break
+    // (another vehicle's path) starts a new stroke.
     for (std::size_t i = 1; i < p.size();) {
+      if (p[i].break_before) {
+        ++i;
+        continue;
+      }
       const PathSegment seg = p[i].segment;
       const auto [x0, y0] = at(PathSample{p[i - 1].x, p[i - 1].y, seg});
       cairo_move_to(cr, x0, y0);
-      for (; i < p.size() && p[i].segment == seg; ++i) {
+      for (; i < p.size() && p[i].segment == seg && !p[i].break_before; ++i) {
         const auto [x, y] = at(p[i]);
         cairo_line_to(cr, x, y);
       }
@@ -323,6 +331,7 @@ struct Drawing {
     // Arrows along the path, every ~90 pixels flown, pointing the way it went.
     double run = 0;
     for (std::size_t i = 1; i < p.size(); ++i) {
+      if (p[i].break_before) continue;
       const auto [ax, ay] = at(p[i - 1]);
       const auto [bx, by] = at(p[i]);
       const double len = std::hypot(bx - ax, by - ay);
@@ -411,11 +420,10 @@ struct Drawing {
         const double sx = x + 15.0 * static_cast<double>(i), sy = y - 14.0;
         const auto [mx, my] = f.point(m.x, m.y);
         pen.line(mx, my, sx, sy, kBlack, 0.8);
-        shape(pen, marker_shape(m.label), sx, sy, 6.5,
-              m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
+        const Rgb fill = marker_shape(m.label) == "cross" ? colour(PathSegment::fallback) : Rgb{1, 1, 1};
+        shape(pen, marker_shape(m.label), sx, sy, 6.5, fill);
         const double lx = x + 15.0 * static_cast<double>(n) + 4, ly = top + 14.0 * static_cast<double>(i) + 4;
-        shape(pen, marker_shape(m.label), lx + 4, ly - 4, 4.5,
-              m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
+        shape(pen, marker_shape(m.label), lx + 4, ly - 4, 4.5, fill);
         pen.label(m.label + (std::isnan(m.time) ? "" : " " + seconds(m.time)), lx + 12, ly, 11, kBlack, true);
       }
     }
@@ -493,7 +501,7 @@ struct Drawing {
     pen.text("height, battery and segment over time", left, f.panel_top + 10, 12, kBlack, true);
     // The segment flown, as bands.
     for (std::size_t i = 1; i < p.size(); ++i)
-      if (!std::isnan(p[i].time) && !std::isnan(p[i - 1].time))
+      if (!p[i].break_before && !std::isnan(p[i].time) && !std::isnan(p[i - 1].time))
         pen.rect(tx(p[i - 1].time), top, tx(p[i].time) - tx(p[i - 1].time) + 0.5, bottom - top, colour(p[i].segment),
                  0.13);
     pen.frame(left, top, right - left, bottom - top, kGrid, 1);
@@ -510,6 +518,7 @@ struct Drawing {
       bool open = false;
       for (const auto& s : p) {
         const double v = value(s);
+        if (s.break_before) open = false;
         if (std::isnan(s.time) || std::isnan(v)) {
           open = false;
           continue;
@@ -544,8 +553,7 @@ struct Drawing {
       cairo_set_dash(pen.cr(), d, 2, 0);
       pen.line(x, top, x, bottom, kText, 1);
       cairo_set_dash(pen.cr(), nullptr, 0, 0);
-      shape(pen, kind, x, top + 10 + 14.0 * (k % 4), 5,
-            m.label == "fallback" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
+      shape(pen, kind, x, top + 10 + 14.0 * (k % 4), 5, kind == "cross" ? colour(PathSegment::fallback) : Rgb{1, 1, 1});
       pen.label(m.label, x + 8, top + 14 + 14.0 * (k % 4), 10, kBlack);
       ++k;
     }
@@ -568,6 +576,10 @@ struct Drawing {
     }
     path();
     marks();
+    for (const auto& n : plot.names) {
+      const auto [x, y] = f.point(n.x, n.y);
+      pen.label(n.label, x + 8, y + 16, 13, colour(n.segment), true);
+    }
     header();
     panel();
   }

@@ -1,6 +1,6 @@
 #pragma once
-/// The server side of the DDS vehicle link: one simulated vehicle behind the topics of
-/// idl/vehicle.idl, paced in real time, faster, or as fast as possible.
+/// The server side of the DDS vehicle link: simulated vehicles of one world behind the topics of
+/// idl/vehicle.idl (keyed by vehicle id), paced in real time, faster, or as fast as possible.
 
 #include <atomic>
 #include <cstdint>
@@ -33,6 +33,8 @@ class VehicleServer {
  public:
   /// Serves vehicle `v` of `sim` (which the server steps). Throws ama::dds::DdsError.
   VehicleServer(Simulation& sim, std::size_t v, ServeOptions options);
+  /// Serves vehicles `vs` of `sim`, all in the one world the server steps.
+  VehicleServer(Simulation& sim, std::vector<std::size_t> vs, ServeOptions options);
   ~VehicleServer();
   VehicleServer(const VehicleServer&) = delete;
   VehicleServer& operator=(const VehicleServer&) = delete;
@@ -46,12 +48,13 @@ class VehicleServer {
  private:
   struct Dds;
   Simulation& sim_;
-  std::size_t vehicle_;
-  std::string vehicle_id_;
+  std::vector<std::size_t> vehicles_;
+  std::vector<std::string> vehicle_ids_;
   ServeOptions options_;
   std::unique_ptr<Dds> dds_;
   ServeStats stats_;
   double next_state_ = 0.0;
+  std::vector<std::uint64_t> notifications_;  ///< per vehicle: its notifications so far (their numbers)
   std::size_t next_consumption_ = 0;
 };
 

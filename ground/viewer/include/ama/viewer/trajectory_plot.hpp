@@ -28,6 +28,7 @@ struct PathSample {
   double time = kUnknown;     ///< [s] (unknown: no time ticks, no panel)
   double z = kUnknown;        ///< height [m]
   double battery = kUnknown;  ///< remaining charge [%]
+  bool break_before = false;  ///< not joined to the sample before (another vehicle's path begins)
 };
 
 /// An action worth seeing where it happened (a pickup, a drop, a detection).
@@ -86,6 +87,8 @@ struct TrajectoryPlot {
   std::vector<PlotMark> marks;
   /// Cells of other workspaces (e.g. the new mission's), drawn dashed over the grid.
   std::vector<PlotCell> other_cells;
+  /// Names written where they are (the vehicles of a fleet, at the end of each one's path).
+  std::vector<PlotMark> names;
   std::string title;
   double pixels_per_metre = 8.0;
 };
