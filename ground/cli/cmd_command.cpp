@@ -6,12 +6,13 @@
 #include "ama/common/cli.hpp"
 #include "ama/station/station.hpp"
 #include "refused.hpp"
+#include "station_actions.hpp"
 #include "station_cli.hpp"
 #include "station_plugin.hpp"
 
-namespace {
+namespace ama::cli {
 
-int run_command(const std::vector<std::string>& argv) {
+int command(const std::vector<std::string>& argv, std::ostream& report, std::ostream& /*notes*/) {
   ama::cli::Args args(argv, ama::with_station_options({"--vehicle", "--timeout", "--domain", "--argument"}),
                       {"--unsigned"});
   if (args.positionals().size() != 1) throw ama::cli::UsageError("expected exactly one command KIND");
@@ -25,11 +26,17 @@ int run_command(const std::vector<std::string>& argv) {
   auto station = ama::cli_station(args, true);
   const auto out = station.command(*kind, vehicle, std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)),
                                    args.value_or("--argument", ""));
-  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
-  std::cout << "accepted " << args.positionals()[0] << " by " << vehicle
-            << (out.reason.empty() ? "" : ": " + out.reason) << "\n";
+  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle, report);
+  report << "accepted " << args.positionals()[0] << " by " << vehicle << (out.reason.empty() ? "" : ": " + out.reason)
+         << "\n";
   return 0;
 }
+
+}  // namespace ama::cli
+
+namespace {
+
+int run_command(const std::vector<std::string>& argv) { return ama::cli::command(argv, std::cout, std::cerr); }
 
 const ama::cli::station_plugin::Registration reg{"command", run_command};
 

@@ -13,12 +13,13 @@
 #include "domain.hpp"
 #include "model_cli.hpp"
 #include "refused.hpp"
+#include "station_actions.hpp"
 #include "station_cli.hpp"
 #include "station_plugin.hpp"
 
-namespace {
+namespace ama::cli {
 
-int run_deploy(const std::vector<std::string>& argv) {
+int deploy(const std::vector<std::string>& argv, std::ostream& report, std::ostream& notes) {
   ama::cli::Args args(argv,
                       ama::cli::with_model_options(ama::with_station_options(
                           {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
@@ -37,7 +38,7 @@ int run_deploy(const std::vector<std::string>& argv) {
   if (auto m = args.value("--modules")) {
     auto f = ama::station::read_modules_file(*m);
     if (!f) {
-      std::cerr << "ama-ground deploy: " << f.reason() << "\n";
+      notes << "ama-ground deploy: " << f.reason() << "\n";
       return 1;
     }
     modules = std::move(f).value();
@@ -45,43 +46,42 @@ int run_deploy(const std::vector<std::string>& argv) {
 
   auto model = ama::cli::compile_model(args, model_file);
   std::size_t printed = 0;
-  ama::cli::print_new_diagnostics(model, printed);
+  ama::cli::print_new_diagnostics(model, printed, notes);
   if (!model.ok()) return 1;
   auto r = ama::synthesis::synthesise_in_model(model, name, {});
-  const bool located = ama::cli::print_new_diagnostics(model, printed);
+  const bool located = ama::cli::print_new_diagnostics(model, printed, notes);
   if (!r) {
-    if (!located) std::cerr << model_file << ": error: " << r.reason() << "\n";
+    if (!located) notes << model_file << ": error: " << r.reason() << "\n";
     return 1;
   }
   const auto& o = r.value();
   if (!o.realizable || !o.controller) {
-    std::cerr << name << ": unrealizable: " << o.reason() << "\n";
+    notes << name << ": unrealizable: " << o.reason() << "\n";
     return 1;
   }
   if (o.verification && !o.verification->ok()) {
-    std::cerr << name << ": verification FAILED: " << ama::synthesis::to_string(o.verification->failed) << ": "
-              << o.verification->message << "\n";
+    notes << name << ": verification FAILED: " << ama::synthesis::to_string(o.verification->failed) << ": "
+          << o.verification->message << "\n";
     return 1;
   }
   const ama::Controller c = ama::station::with_bindings(*o.controller, modules);
   if (const auto missing = ama::station::unperformed_actions(c, modules); !missing.empty()) {
-    std::cerr << "ama-ground deploy: refused: "
-              << ama::station::unperformed_message("controller " + name, missing, args.value("--modules").has_value())
-              << "\n";
+    notes << "ama-ground deploy: refused: "
+          << ama::station::unperformed_message("controller " + name, missing, args.value("--modules").has_value())
+          << "\n";
     return 1;
   }
   if (const auto loop = ama::station::zero_time_loop(c, &modules)) {
     const bool strict = args.flag("--strict");
-    std::cerr << "ama-ground deploy: " << (strict ? "refused: " : "warning: ")
-              << ama::station::zero_time_message("controller " + name, *loop) << "\n";
+    notes << "ama-ground deploy: " << (strict ? "refused: " : "warning: ")
+          << ama::station::zero_time_message("controller " + name, *loop) << "\n";
     if (strict) return 1;
   }
   const auto bound = ama::station::bound_module_ids(c.bindings());
-  std::cerr << name << ": realizable, verified; controller " << c.id().value << " (" << c.lts().num_states()
-            << " states, " << c.lts().num_transitions() << " transitions), " << c.bindings().size()
-            << " bound actions\n";
+  notes << name << ": realizable, verified; controller " << c.id().value << " (" << c.lts().num_states() << " states, "
+        << c.lts().num_transitions() << " transitions), " << c.bindings().size() << " bound actions\n";
   if (auto w = cache.store(c); !w) {
-    std::cerr << "ama-ground deploy: cannot cache the controller: " << w.reason() << "\n";
+    notes << "ama-ground deploy: cannot cache the controller: " << w.reason() << "\n";
     return 1;
   }
 
@@ -89,20 +89,26 @@ int run_deploy(const std::vector<std::string>& argv) {
   for (const auto& m : modules.modules) {
     const auto out = station.upload_module(ama::station::module_content(m), vehicle, timeout);
     if (out.result != ama::station::UploadResult::accepted) {
-      std::cout << "module " << m.id << (out.result == ama::station::UploadResult::rejected ? " rejected by " : ": ")
-                << (out.result == ama::station::UploadResult::rejected ? vehicle + ": " : std::string()) << out.reason
-                << "\n";
+      report << "module " << m.id << (out.result == ama::station::UploadResult::rejected ? " rejected by " : ": ")
+             << (out.result == ama::station::UploadResult::rejected ? vehicle + ": " : std::string()) << out.reason
+             << "\n";
       return out.result == ama::station::UploadResult::rejected ? 3 : 4;
     }
-    std::cerr << "module " << m.id << " (" << m.kind << ") stored on " << vehicle << "\n";
+    notes << "module " << m.id << " (" << m.kind << ") stored on " << vehicle << "\n";
   }
   const bool replace = args.flag("--replace");
   const auto out = station.upload(c, vehicle, timeout, bound, replace);
-  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
-  std::cerr << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
-  std::cout << c.id().value << "\n";
+  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle, report);
+  notes << "accepted by " << vehicle << (out.detail.empty() ? "" : ": " + out.detail) << "\n";
+  report << c.id().value << "\n";
   return 0;
 }
+
+}  // namespace ama::cli
+
+namespace {
+
+int run_deploy(const std::vector<std::string>& argv) { return ama::cli::deploy(argv, std::cout, std::cerr); }
 
 const ama::cli::station_plugin::Registration reg{"deploy", run_deploy};
 

@@ -14,6 +14,7 @@
 #include "domain.hpp"
 #include "model_cli.hpp"
 #include "refused.hpp"
+#include "station_actions.hpp"
 #include "station_cli.hpp"
 #include "station_plugin.hpp"
 
@@ -31,7 +32,11 @@ ama::Controller bind_like(const ama::Controller& c, const ama::Controller& runni
       .value();
 }
 
-int run_update(const std::vector<std::string>& argv) {
+}  // namespace
+
+namespace ama::cli {
+
+int update(const std::vector<std::string>& argv, std::ostream& report, std::ostream& notes) {
   ama::cli::Args args(argv,
                       ama::cli::with_model_options(ama::with_station_options(
                           {"--controller", "--vehicle", "--modules", "--cache", "--timeout", "--domain"})),
@@ -48,7 +53,7 @@ int run_update(const std::vector<std::string>& argv) {
   if (auto m = args.value("--modules")) {
     auto f = ama::station::read_modules_file(*m);
     if (!f) {
-      std::cerr << "ama-ground update: " << f.reason() << "\n";
+      notes << "ama-ground update: " << f.reason() << "\n";
       return 1;
     }
     modules = std::move(f).value();
@@ -57,53 +62,53 @@ int run_update(const std::vector<std::string>& argv) {
   auto station = ama::cli_station(args);
   const auto status = station.status(vehicle, timeout);
   if (!status) {
-    std::cout << "timeout: no status from vehicle '" << vehicle << "' within " << timeout_s << " s\n";
+    report << "timeout: no status from vehicle '" << vehicle << "' within " << timeout_s << " s\n";
     return 4;
   }
   if (status->controller_id.empty()) {
-    std::cout << "vehicle " << vehicle << " runs no controller; deploy one first\n";
+    report << "vehicle " << vehicle << " runs no controller; deploy one first\n";
     return 3;
   }
-  std::cerr << vehicle << " runs " << status->controller_id << " (" << ama::to_string(status->mode) << ", state "
-            << status->controller_state << ")\n";
+  notes << vehicle << " runs " << status->controller_id << " (" << ama::to_string(status->mode) << ", state "
+        << status->controller_state << ")\n";
   auto running = cache.load(status->controller_id, status->controller_hash);
   if (!running) {
-    std::cerr << "ama-ground update: " << running.reason() << "\n";
+    notes << "ama-ground update: " << running.reason() << "\n";
     return 1;
   }
 
   auto model = ama::cli::compile_model(args, model_file);
   std::size_t printed = 0;
-  ama::cli::print_new_diagnostics(model, printed);
+  ama::cli::print_new_diagnostics(model, printed, notes);
   if (!model.ok()) return 1;
   ama::dcu::ModelUpdateOptions options;
   options.deployed = &running.value();
   // An update of a running update: the chain the vehicle flew, from the cache.
   auto chain = cache.chain_of(running.value());
   if (!chain) {
-    std::cerr << "ama-ground update: " << chain.reason() << "\n";
+    notes << "ama-ground update: " << chain.reason() << "\n";
     return 1;
   }
   if (!chain.value().second.empty()) {
     options.first = &chain.value().first;
     options.flown = chain.value().second;
-    std::cerr << vehicle << " runs update " << options.flown.back().update_id << " (" << options.flown.size()
-              << " update(s) since " << options.first->id().value << " was deployed)\n";
+    notes << vehicle << " runs update " << options.flown.back().update_id << " (" << options.flown.size()
+          << " update(s) since " << options.first->id().value << " was deployed)\n";
   }
   auto r = ama::dcu::synthesise_update_in_model(model, name, options);
-  const bool located = ama::cli::print_new_diagnostics(model, printed);
+  const bool located = ama::cli::print_new_diagnostics(model, printed, notes);
   if (!r) {
-    if (!located) std::cerr << model_file << ": error: " << r.reason() << "\n";
+    if (!located) notes << model_file << ": error: " << r.reason() << "\n";
     return 1;
   }
   const auto& o = r.value().outcome;
   if (!o.realizable || !o.update) {
-    std::cerr << name << ": unrealizable: " << o.reason() << "\n";
+    notes << name << ": unrealizable: " << o.reason() << "\n";
     return 1;
   }
   if (o.verification && !o.verification->ok()) {
-    std::cerr << name << ": verification FAILED: " << ama::synthesis::to_string(o.verification->failed) << ": "
-              << o.verification->message << "\n";
+    notes << name << ": verification FAILED: " << ama::synthesis::to_string(o.verification->failed) << ": "
+          << o.verification->message << "\n";
     return 1;
   }
   ama::ControllerUpdate u = *o.update;
@@ -120,54 +125,59 @@ int run_update(const std::vector<std::string>& argv) {
       logical.logical = ama::station::unperformed_actions(running.value(), ama::station::ModulesFile{});
     const auto missing = ama::station::unperformed_actions(u.update_controller, logical);
     if (!missing.empty()) {
-      std::cerr << "ama-ground update: refused: "
-                << ama::station::unperformed_message("update controller " + u.update_controller.name(), missing,
-                                                     modules.has_value())
-                << "\n";
+      notes << "ama-ground update: refused: "
+            << ama::station::unperformed_message("update controller " + u.update_controller.name(), missing,
+                                                 modules.has_value())
+            << "\n";
       return 1;
     }
   }
   if (const auto loop = ama::station::zero_time_loop(u.update_controller, modules ? &*modules : nullptr)) {
     const bool strict = args.flag("--strict");
-    std::cerr << "ama-ground update: " << (strict ? "refused: " : "warning: ")
-              << ama::station::zero_time_message("update controller " + u.update_controller.name(), *loop) << "\n";
+    notes << "ama-ground update: " << (strict ? "refused: " : "warning: ")
+          << ama::station::zero_time_message("update controller " + u.update_controller.name(), *loop) << "\n";
     if (strict) return 1;
   }
   if (modules) {
     u.modules_bind = modules->update_bind;
     u.modules_unbind = modules->update_unbind;
   }
-  std::cerr << name << ": realizable, verified; update " << u.update_id << ": C' "
-            << u.update_controller.lts().num_states() << " states, f over " << u.state_map.size()
-            << " old states; reconfigure binds [";
-  for (std::size_t i = 0; i < u.modules_bind.size(); ++i) std::cerr << (i ? ", " : "") << u.modules_bind[i];
-  std::cerr << "] unbinds [";
-  for (std::size_t i = 0; i < u.modules_unbind.size(); ++i) std::cerr << (i ? ", " : "") << u.modules_unbind[i];
-  std::cerr << "]\n";
+  notes << name << ": realizable, verified; update " << u.update_id << ": C' " << u.update_controller.lts().num_states()
+        << " states, f over " << u.state_map.size() << " old states; reconfigure binds [";
+  for (std::size_t i = 0; i < u.modules_bind.size(); ++i) notes << (i ? ", " : "") << u.modules_bind[i];
+  notes << "] unbinds [";
+  for (std::size_t i = 0; i < u.modules_unbind.size(); ++i) notes << (i ? ", " : "") << u.modules_unbind[i];
+  notes << "]\n";
   if (auto w = cache.store(u.update_controller); !w) {
-    std::cerr << "ama-ground update: cannot cache the update controller: " << w.reason() << "\n";
+    notes << "ama-ground update: cannot cache the update controller: " << w.reason() << "\n";
     return 1;
   }
   if (auto w = cache.store_update(u); !w) {
-    std::cerr << "ama-ground update: cannot cache the update: " << w.reason() << "\n";
+    notes << "ama-ground update: cannot cache the update: " << w.reason() << "\n";
     return 1;
   }
   if (modules)
     for (const auto& m : modules->modules) {
       const auto out = station.upload_module(ama::station::module_content(m), vehicle, timeout);
       if (out.result != ama::station::UploadResult::accepted) {
-        std::cout << "module " << m.id << ": " << out.reason << "\n";
+        report << "module " << m.id << ": " << out.reason << "\n";
         return out.result == ama::station::UploadResult::rejected ? 3 : 4;
       }
     }
   const auto out = station.upload_update(u, vehicle, timeout);
-  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle);
-  std::cout << "hot-swapped " << u.update_id << " on " << vehicle << ": old state " << out.swap_old_state << " of "
-            << status->controller_id << " -> f = " << u.state_map.at(out.swap_old_state) << " -> state "
-            << out.swap_new_state << " of " << u.update_controller.id().value << "\n";
-  if (!out.detail.empty()) std::cerr << "vehicle: " << out.detail << "\n";
+  if (out.result != ama::station::UploadResult::accepted) return ama::refused_exit(out, vehicle, report);
+  report << "hot-swapped " << u.update_id << " on " << vehicle << ": old state " << out.swap_old_state << " of "
+         << status->controller_id << " -> f = " << u.state_map.at(out.swap_old_state) << " -> state "
+         << out.swap_new_state << " of " << u.update_controller.id().value << "\n";
+  if (!out.detail.empty()) notes << "vehicle: " << out.detail << "\n";
   return 0;
 }
+
+}  // namespace ama::cli
+
+namespace {
+
+int run_update(const std::vector<std::string>& argv) { return ama::cli::update(argv, std::cout, std::cerr); }
 
 const ama::cli::station_plugin::Registration reg{"update", run_update};
 

@@ -69,14 +69,14 @@ inline lts::CompiledModel compile_model(const Args& args, const std::string& fil
   return model;
 }
 
-/// Prints to stderr the diagnostics of `model` from the `printed`-th on (those that building
-/// processes on demand added, e.g. during synthesis) and moves `printed` past them. Returns
-/// whether one of them is an error.
-inline bool print_new_diagnostics(const lts::CompiledModel& model, std::size_t& printed) {
+/// Prints to `to` (default stderr) the diagnostics of `model` from the `printed`-th on (those that
+/// building processes on demand added, e.g. during synthesis) and moves `printed` past them.
+/// Returns whether one of them is an error.
+inline bool print_new_diagnostics(const lts::CompiledModel& model, std::size_t& printed, std::ostream& to = std::cerr) {
   bool error = false;
   const auto& diags = model.diagnostics();
   for (; printed < diags.size(); ++printed) {
-    std::cerr << spec::format(diags[printed]) << "\n";
+    to << spec::format(diags[printed]) << "\n";
     error = error || diags[printed].severity == spec::Severity::error;
   }
   return error;

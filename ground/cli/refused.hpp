@@ -9,13 +9,14 @@
 namespace ama {
 
 /// For an upload that was not accepted: prints "rejected by VEHICLE: reason" (exit 3) or
-/// "timeout: reason" (exit 4) on standard output and returns the exit status.
-inline int refused_exit(const station::UploadOutcome& out, const std::string& vehicle) {
+/// "timeout: reason" (exit 4) on `report` (default standard output) and returns the exit status.
+inline int refused_exit(const station::UploadOutcome& out, const std::string& vehicle,
+                        std::ostream& report = std::cout) {
   if (out.result == station::UploadResult::rejected) {
-    std::cout << "rejected by " << vehicle << ": " << out.reason << "\n";
+    report << "rejected by " << vehicle << ": " << out.reason << "\n";
     return 3;
   }
-  std::cout << "timeout: " << out.reason << "\n";
+  report << "timeout: " << out.reason << "\n";
   return 4;
 }
 

@@ -1,4 +1,4 @@
-// The commands that talk to vehicles or sign (command, deploy, keygen, update, upload, watch): their
+// The commands that talk to vehicles or sign (command, deploy, keygen, serve, update, upload, watch): their
 // help is here, their work in the station plugin (station_plugin.hpp), which is loaded only when one
 // of them runs. `--help` of each needs no plugin.
 #include <array>
@@ -107,6 +107,30 @@ std::vector<Command> station_commands() {
                   "  Exit 0 hot-swapped, 1 model/synthesis/cache error or an action no module performs, 3 rejected\n"
                   "  (reason printed), 4 no answer, 2 usage.",
               in_plugin("update")},
+      Command{
+          "serve", "serve the live view of the fleet in a browser (map, status, update phases, events, actions)",
+          "serve [--port 8080] [--domain N] [--bind ADDR] [--key KEY.pem] [--mission M.json ...]\n"
+          "                        [--cache DIR] [--timeout S]\n"
+          "  Serves a page at http://ADDR:PORT/ (ADDR default 127.0.0.1; --port 0 takes any free port, printed)\n"
+          "  that shows every vehicle heard on the DDS domain, live: its position and trail on the map of its\n"
+          "  mission (the grid, blocked cells, the no-fly and goal cells of the mission and of each update),\n"
+          "  the running controller and its state, the mode, the update phase and the DCU steps flown,\n"
+          "  battery, and the event log (discrete events and actions, hot-swaps, phases, fallbacks, the\n"
+          "  operator's actions and the vehicle's answers). The page, its script and style are in the\n"
+          "  binary; nothing is fetched from elsewhere. Each --mission file (docs/discretizer.md) is\n"
+          "  discretised at start (errors name the field) and offered for deploy and update.\n"
+          "  From the page the operator deploys a mission (or MODEL --controller NAME [--modules]), publishes\n"
+          "  its update and sends commands (hold, resume, rtl, land, abort, start): the same code as\n"
+          "  `ama-ground deploy`, `update` and `command`, signed with --key (default $AMA_SIGNING_KEY), deploy\n"
+          "  and update waiting up to S seconds (default 20) for each answer, commands half of it.\n"
+          "  Endpoints: GET /api/state (JSON); POST /api/deploy {\"vehicle\", \"mission\" | \"model\",\n"
+          "  \"controller\"[, \"modules\"][, \"replace\"]}, POST /api/update {\"vehicle\", \"mission\"[, \"update\"] "
+          "|\n"
+          "  \"model\", \"controller\"[, \"modules\"]}, POST /api/command {\"vehicle\", \"command\"[, \"argument\"]}.\n"
+          "  A bad request is refused with HTTP 400 and {\"error\": reason}; a vehicle's refusal is 409, no\n"
+          "  answer 504, a model or synthesis error 422. Runs until SIGINT / SIGTERM.\n"
+          "  Exit 0 when stopped, 1 a port in use or a bad mission file, 2 usage.",
+          in_plugin("serve")},
       Command{
           "upload", "publish a controller file to a vehicle and wait for its ack",
           "upload FILE --vehicle ID [--timeout S] [--domain N] [--unchecked] [--signing-key KEY.pem | --unsigned]\n\n"

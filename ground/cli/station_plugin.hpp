@@ -1,6 +1,6 @@
 #pragma once
 // The station plugin, libama_station_plugin.so: the commands that talk to vehicles or sign
-// (command, deploy, keygen, update, upload, watch), with Cyclone DDS and OpenSSL. ama-ground keeps
+// (command, deploy, keygen, serve, update, upload, watch), with Cyclone DDS and OpenSSL. ama-ground keeps
 // their help (station_commands.cpp) and loads the plugin from beside its executable only when one
 // of them runs, so that the other commands start without those libraries.
 

@@ -296,4 +296,27 @@ void VehicleMonitor::poll(std::chrono::milliseconds timeout, const Handlers& h) 
       64);
 }
 
+struct VehicleDiscovery::Dds {
+  explicit Dds(std::uint32_t domain)
+      : topics(domain), options{wire::vehicle_partition("*"), 0}, status_reader(topics.status, options) {}
+  wire::FleetTopics topics;
+  dds::EndpointOptions options;
+  dds::Reader<ama_wire_OnboardStatus> status_reader;
+};
+
+VehicleDiscovery::VehicleDiscovery(std::uint32_t domain) : dds_(std::make_unique<Dds>(domain)) {}
+VehicleDiscovery::~VehicleDiscovery() = default;
+
+std::vector<std::string> VehicleDiscovery::poll(std::chrono::milliseconds timeout) {
+  (void)dds_->status_reader.wait(timeout);
+  std::set<std::string> heard;
+  dds_->status_reader.take(
+      [&](const ama_wire_OnboardStatus& m) {
+        const std::string id = wire::from_wire_str(m.vehicle_id);
+        if (wire::valid_vehicle_id(id)) heard.insert(id);
+      },
+      256);
+  return {heard.begin(), heard.end()};
+}
+
 }  // namespace ama::station

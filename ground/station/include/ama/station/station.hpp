@@ -103,4 +103,21 @@ class VehicleMonitor {
   std::unique_ptr<Dds> dds_;
 };
 
+/// The vehicles heard on a domain (for `ama-ground serve`): a status reader in every vehicle
+/// partition at once (the partition pattern `vehicle.*`).
+class VehicleDiscovery {
+ public:
+  explicit VehicleDiscovery(std::uint32_t domain);
+  ~VehicleDiscovery();
+  VehicleDiscovery(const VehicleDiscovery&) = delete;
+  VehicleDiscovery& operator=(const VehicleDiscovery&) = delete;
+
+  /// Waits up to `timeout` for statuses; the valid vehicle ids of those that arrived, each once.
+  std::vector<std::string> poll(std::chrono::milliseconds timeout);
+
+ private:
+  struct Dds;
+  std::unique_ptr<Dds> dds_;
+};
+
 }  // namespace ama::station
