@@ -19,9 +19,11 @@ target_link_libraries(ama-ground PRIVATE ama_ground_all ama_ground_plot_setup am
 add_dependencies(ama-ground ama_viewer_plugin ama_station_plugin)
 install(TARGETS ama-ground RUNTIME DESTINATION bin)
 
-# The live view of `serve` (in the plugin): the fleet's state as JSON and the HTTP server (cpp-httplib,
-# header-only) with the page, its script and style embedded as byte arrays (embed_assets.cmake).
-find_path(AMA_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+# The live view of `serve` (in the plugin): the fleet's state as JSON and the HTTP server (Debian's
+# cpp-httplib, libcpp-httplib-dev, with its pkg-config flags) with the page, its script and style
+# embedded as byte arrays (embed_assets.cmake).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(AMA_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 set(AMA_LIVE_ASSETS index.html app.js style.css)
 list(TRANSFORM AMA_LIVE_ASSETS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/live/ OUTPUT_VARIABLE AMA_LIVE_ASSET_FILES)
 add_custom_command(
@@ -32,10 +34,14 @@ add_custom_command(
   DEPENDS ${AMA_LIVE_ASSET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/live/embed_assets.cmake
   COMMENT "Embedding the live view's page")
 add_library(ama_ground_live STATIC live/live_view.cpp live/live_server.cpp ${CMAKE_CURRENT_BINARY_DIR}/live_assets.cpp)
-target_include_directories(ama_ground_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live PRIVATE ${AMA_HTTPLIB_INCLUDE_DIR})
+target_include_directories(ama_ground_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live)
 target_link_libraries(ama_ground_live PUBLIC ama_station_files ama_common nlohmann_json::nlohmann_json
-                                      PRIVATE ama_discretizer ama_dds Threads::Threads ama_warnings)
+                                      PRIVATE PkgConfig::AMA_HTTPLIB ama_discretizer ama_dds Threads::Threads ama_warnings)
 set_target_properties(ama_ground_live PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ama_check_headers(TARGET ama_ground_live DIR ${CMAKE_CURRENT_SOURCE_DIR}/live)
+# The HTTP API in-process on an ephemeral port (no DDS: the actions are recorded, not run).
+ama_add_gtest(live_server_test SOURCES test/live_server_test.cpp
+  LIBS ama_ground_live ama_station_files ama_common PkgConfig::AMA_HTTPLIB)
 
 # The station plugin: only its two entry points are visible; nothing of the static libraries inside.
 add_library(ama_station_plugin MODULE station_plugin.cpp ${AMA_GROUND_STATION_COMMANDS})

@@ -2,6 +2,8 @@
 // live view in a browser: every vehicle heard on the domain, its map, status, update phases and
 // event log, and the operator's deploy / update / command through the same code as the CLI.
 // It runs in the station plugin; its help is in station_commands.cpp.
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -12,7 +14,6 @@
 #include <memory>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include "ama/common/cli.hpp"
 #include "ama/station/station.hpp"

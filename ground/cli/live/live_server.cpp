@@ -6,6 +6,7 @@
 #include <cstring>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "ama/common/cli.hpp"
 #include "ama/wire/topics.hpp"
@@ -123,6 +124,12 @@ LiveServer::LiveServer(FleetView& view, Actions actions, ServerOptions options)
     res.set_content(nlohmann::json{{"error", why}}.dump(), "application/json");
   });
   s.set_payload_max_length(1 << 20);
+  // SO_REUSEADDR alone (httplib's default adds SO_REUSEPORT, with which a second server would share
+  // a port in use instead of being refused).
+  s.set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    (void)::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
 }
 
 LiveServer::~LiveServer() { stop(); }
@@ -143,10 +150,19 @@ Result<int> LiveServer::bind(const std::string& address, int port) {
   return port;
 }
 
-void LiveServer::run() { http_->server.listen_after_bind(); }
+void LiveServer::run() {
+  running_.store(true);
+  if (!stopping_.load()) http_->server.listen_after_bind();
+  running_.store(false);
+}
 
 void LiveServer::stop() {
-  if (http_) http_->server.stop();
+  // A stop may come before run() listens: it then does not listen, or is stopped once it does.
+  stopping_.store(true);
+  while (running_.load()) {
+    if (http_->server.is_running()) http_->server.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 std::pair<int, nlohmann::json> LiveServer::handle(const std::string& action, const std::string& body_text) {
@@ -212,8 +228,8 @@ std::pair<int, nlohmann::json> LiveServer::handle(const std::string& action, con
         controller = *text_field(body, "controller", true);
         if (auto f = text_field(body, "modules", false)) modules = *f;
       }
-      argv = {model, "--controller", controller, "--vehicle", vehicle, "--quiet", "--timeout",
-              seconds(options_.timeout_s)};
+      argv = {model,   "--controller", controller,  "--vehicle",
+              vehicle, "--quiet",      "--timeout", seconds(options_.timeout_s)};
       if (!modules.empty()) argv.insert(argv.end(), {"--modules", modules});
       if (!options_.cache.empty()) argv.insert(argv.end(), {"--cache", options_.cache});
       if (deploy && body.contains("replace")) {
@@ -251,8 +267,8 @@ std::pair<int, nlohmann::json> LiveServer::handle(const std::string& action, con
       throw Refusal(400, e.what());
     }
     const int status = http_status_of(r.status);
-    nlohmann::json answer = {{"ok", r.status == 0},     {"action", action},       {"vehicle", vehicle},
-                             {"exit_status", r.status}, {"report", r.report},     {"notes", r.notes}};
+    nlohmann::json answer = {{"ok", r.status == 0},     {"action", action},   {"vehicle", vehicle},
+                             {"exit_status", r.status}, {"report", r.report}, {"notes", r.notes}};
     if (r.status == 0) {
       view_.note(vehicle, "ack", what + ": " + trimmed(r.report));
       if (adhoc) {

@@ -4,9 +4,13 @@
 // /api/command, which run the same code as `ama-ground deploy`, `update` and `command`
 // (station_actions.hpp, handed in as Actions). A bad request gets HTTP 4xx with {"error": reason}.
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ama/common/result.hpp"
@@ -48,7 +52,7 @@ class LiveServer {
 
   /// Binds `address`:`port` (0: any free port): the port, or why not (e.g. the port in use).
   Result<int> bind(const std::string& address, int port);
-  /// Serves until stop() (call bind first).
+  /// Serves until stop() (call bind first); at once when stop() came first.
   void run();
   void stop();
 
@@ -63,6 +67,7 @@ class LiveServer {
   ServerOptions options_;
   std::unique_ptr<Http> http_;
   std::mutex busy_;  ///< one operator action at a time
+  std::atomic<bool> running_{false}, stopping_{false};
 };
 
 }  // namespace ama::live

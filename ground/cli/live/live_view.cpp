@@ -117,7 +117,8 @@ void FleetView::on_status(const VehicleStatus& s) {
         "controller " + (s.controller_id.empty() ? std::string("none") : s.controller_id));
   if ((!last && s.update_phase != UpdatePhase::none) || (last && last->update_phase != s.update_phase))
     add(v, s.time, "phase",
-        std::string("update phase ") + to_string(s.update_phase) + (s.update_id.empty() ? "" : " (" + s.update_id + ")"));
+        std::string("update phase ") + to_string(s.update_phase) +
+            (s.update_id.empty() ? "" : " (" + s.update_id + ")"));
   if (!s.last_error.empty() && (!last || last->last_error != s.last_error))
     add(v, s.time, "refused", "vehicle error: " + s.last_error);
   v.status = s;
@@ -201,9 +202,8 @@ std::string FleetView::mission_of(const std::string& /*vehicle*/, const Vehicle&
 
 nlohmann::json FleetView::state(std::size_t log_entries) const {
   const std::lock_guard lock(mutex_);
-  nlohmann::json out = {{"domain", domain_},
-                        {"missions", nlohmann::json::array()},
-                        {"vehicles", nlohmann::json::array()}};
+  nlohmann::json out = {
+      {"domain", domain_}, {"missions", nlohmann::json::array()}, {"vehicles", nlohmann::json::array()}};
   for (const auto& [name, m] : missions_)
     out["missions"].push_back(
         {{"name", name}, {"controller", m.controller}, {"updates", m.updates}, {"source", m.source}});
@@ -211,13 +211,10 @@ nlohmann::json FleetView::state(std::size_t log_entries) const {
     nlohmann::json j = {{"id", id}, {"time", v.time}, {"phases", v.phases}};
     if (v.status) {
       const auto& s = *v.status;
-      j["status"] = {{"mode", to_string(s.mode)},
-                     {"controller", s.controller_id},
-                     {"controller_state", s.controller_state},
-                     {"update", s.update_id},
-                     {"phase", to_string(s.update_phase)},
-                     {"modules", s.bound_modules},
-                     {"error", s.last_error}};
+      j["status"] = {
+          {"mode", to_string(s.mode)}, {"controller", s.controller_id},      {"controller_state", s.controller_state},
+          {"update", s.update_id},     {"phase", to_string(s.update_phase)}, {"modules", s.bound_modules},
+          {"error", s.last_error}};
     } else {
       j["status"] = nullptr;
     }
@@ -234,7 +231,8 @@ nlohmann::json FleetView::state(std::size_t log_entries) const {
       j["telemetry"] = nullptr;
     }
     j["trail"] = nlohmann::json::array();
-    for (const auto& p : v.trail) j["trail"].push_back({std::round(p[0] * 100) / 100, std::round(p[1] * 100) / 100, p[2]});
+    for (const auto& p : v.trail)
+      j["trail"].push_back({std::round(p[0] * 100) / 100, std::round(p[1] * 100) / 100, p[2]});
     j["log"] = nlohmann::json::array();
     const std::size_t from = log_entries == 0 || v.log.size() <= log_entries ? 0 : v.log.size() - log_entries;
     for (std::size_t i = from; i < v.log.size(); ++i) j["log"].push_back(v.log[i]);

@@ -5,6 +5,7 @@
 // No DDS and no HTTP here: the serve command feeds it from the station's readers and the HTTP
 // server (live_server.hpp) reads it; every member is safe to call from several threads.
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <filesystem>
