@@ -62,7 +62,7 @@ class LiveView : public ::testing::Test {
     if (browser_.empty()) GTEST_SKIP() << "no chromium in /usr/bin (deploy/install-deps.sh installs it)";
     domain_ = 1 + static_cast<std::uint32_t>((::getpid() * 11 + 5) % 200);
     dir_ = fs::temp_directory_path() / ("ama_live_view_" + std::to_string(::getpid()));
-    out_ = fs::path(AMA_BINARY_DIR) / "tests" / "live_view_test";
+    out_ = fs::path(AMA_BINARY_DIR) / "tests" / "live_view_output";
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fs::create_directories(out_);
@@ -82,7 +82,8 @@ class LiveView : public ::testing::Test {
     nlohmann::json last;
     while (std::chrono::steady_clock::now() < deadline) {
       if (auto r = c.Get("/api/state?log=0"); r && r->status == 200) {
-        for (const auto& v : nlohmann::json::parse(r->body).at("vehicles"))
+        const auto state = nlohmann::json::parse(r->body);
+        for (const auto& v : state.at("vehicles"))
           if (v.at("id") == "uav1") {
             last = v;
             if (pred(v)) return v;
@@ -100,11 +101,11 @@ class LiveView : public ::testing::Test {
   }
   // Runs headless Chromium on the page with `what` (--dump-dom, --screenshot=FILE).
   std::pair<int, std::string> browse(const std::string& what, const std::string& log) {
-    return run_command({browser_, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                        "--no-first-run", "--user-data-dir=" + (dir_ / ("chromium-" + log)).string(),
-                        "--window-size=1400,1050", "--hide-scrollbars", "--virtual-time-budget=4000", what,
-                        "http://127.0.0.1:" + std::to_string(port_) + "/"},
-                       dir_ / (log + ".log"), env_, 180s);
+    return run_command(
+        {browser_, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+         "--user-data-dir=" + (dir_ / ("chromium-" + log)).string(), "--window-size=1400,1050", "--hide-scrollbars",
+         "--virtual-time-budget=4000", what, "http://127.0.0.1:" + std::to_string(port_) + "/"},
+        dir_ / (log + ".log"), env_, 180s);
   }
 
   std::string browser_;
@@ -115,10 +116,10 @@ class LiveView : public ::testing::Test {
 };
 
 TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
-  ChildProcess onboard({kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(),
-                        "--domain", std::to_string(domain_), "--sim", "--rate", "8", "--trust-key",
-                        (dir_ / "ground.pem.pub").string()},
-                       dir_ / "onboard.log", env_);
+  ChildProcess onboard(
+      {kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(), "--domain",
+       std::to_string(domain_), "--sim", "--rate", "8", "--trust-key", (dir_ / "ground.pem.pub").string()},
+      dir_ / "onboard.log", env_);
   ASSERT_TRUE(onboard.wait_for_output("on DDS domain", 60s)) << onboard.output();
   ChildProcess serve({kBin + "ama-ground", "serve", "--port", "0", "--domain", std::to_string(domain_), "--key",
                       (dir_ / "ground.pem").string(), "--cache", (dir_ / "cache").string(), "--mission", kMission},
@@ -138,11 +139,11 @@ TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
   ASSERT_EQ(nlohmann::json::parse(first->body).at("missions").at(0).at("name"), "s1_patrol");
 
   // Deploy through the page's endpoint: synthesised, verified, published, accepted.
-  auto d = c.Post("/api/deploy",
-                  nlohmann::json{{"vehicle", "uav1"}, {"model", kModel}, {"controller", "OldController"},
-                                 {"modules", kModules}}
-                      .dump(),
-                  "application/json");
+  auto d = c.Post(
+      "/api/deploy",
+      nlohmann::json{{"vehicle", "uav1"}, {"model", kModel}, {"controller", "OldController"}, {"modules", kModules}}
+          .dump(),
+      "application/json");
   ASSERT_TRUE(d);
   ASSERT_EQ(d->status, 200) << d->body << serve.output();
   auto flying = wait_vehicle(
@@ -166,11 +167,10 @@ TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
       << bad->body;
 
   // The update in flight through the page's endpoint; the vehicle hot-swaps and completes it.
-  auto u = c.Post("/api/update",
-                  nlohmann::json{{"vehicle", "uav1"}, {"model", kModel}, {"controller", "UpdBottom"},
-                                 {"modules", kModules}}
-                      .dump(),
-                  "application/json");
+  auto u = c.Post(
+      "/api/update",
+      nlohmann::json{{"vehicle", "uav1"}, {"model", kModel}, {"controller", "UpdBottom"}, {"modules", kModules}}.dump(),
+      "application/json");
   ASSERT_TRUE(u);
   ASSERT_EQ(u->status, 200) << u->body << serve.output();
   EXPECT_NE(nlohmann::json::parse(u->body).at("report").get<std::string>().find("hot-swapped"), std::string::npos);
@@ -193,8 +193,9 @@ TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
   EXPECT_EQ(element_text(dom, "id=\"phase-uav1\""), "new_started") << dom;
   EXPECT_EQ(element_text(dom, "id=\"controller-uav1\"").rfind("UpdBottom", 0), 0u) << dom;
   for (const char* step : {"beginUpdate", "stopOldSpec", "reconfigure", "startNewSpec"}) {
-    EXPECT_NE(dom.find(std::string("done\">") + step + "</span>"), std::string::npos) << step << " ticked\n" << dom;
-    EXPECT_TRUE(has_row(dom, "action", std::string(" ") + step + " ")) << step << " in the log";
+    EXPECT_NE(dom.find(std::string("\">") + step + "<small>"), std::string::npos) << step << " ticked\n" << dom;
+    const std::string text = std::string(" ") + step + " ";  // beginUpdate is an event, the others actions
+    EXPECT_TRUE(has_row(dom, "action", text) || has_row(dom, "event", text)) << step << " in the log";
   }
   EXPECT_TRUE(has_row(dom, "phase", "update phase new_started")) << dom;
   EXPECT_TRUE(has_row(dom, "hot_swap", "controller UpdBottom")) << dom;
@@ -228,7 +229,8 @@ TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
   ASSERT_TRUE(rtl);
   EXPECT_EQ(rtl->status, 200) << rtl->body;
   auto back = wait_vehicle(
-      c, [](const nlohmann::json& v) { return logged(v, "ack", "command rtl") && v.at("status").at("mode") != "running"; },
+      c,
+      [](const nlohmann::json& v) { return logged(v, "ack", "command rtl") && v.at("status").at("mode") != "running"; },
       120s);
   EXPECT_FALSE(back.is_null());
 

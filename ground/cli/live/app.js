@@ -54,11 +54,14 @@ function renderVehicles() {
     if (s.error) row("last error", s.error, { class: "mono" });
     card.append(kv);
     const steps = el("div", { class: "steps", id: "steps-" + v.id });
-    const flown = new Set((v.phases || []).map((x) => x.step));
+    const flown = new Map((v.phases || []).map((x) => [x.step, x.time]));
+    steps.append(el("span", { class: "k note" }, "DCU steps"));
     STEPS.forEach((st, i) => {
       const done = flown.has(st);
       const last = done && i === STEPS.length - 1;
-      steps.append(el("span", { class: "step" + (done ? " done" : "") + (last ? " last" : "") }, st));
+      const badge = el("span", { class: "step" + (done ? " done" : "") + (last ? " last" : ""), title: done ? `at ${fmt(flown.get(st), 1)} s` : "not yet" }, st);
+      if (done) badge.append(el("small", {}, `${fmt(flown.get(st), 1)} s`));
+      steps.append(badge);
     });
     card.append(steps);
     return card;

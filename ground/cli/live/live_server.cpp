@@ -276,6 +276,7 @@ std::pair<int, nlohmann::json> LiveServer::handle(const std::string& action, con
         if (!view_.mission(adhoc->name)) view_.add_mission(std::move(*adhoc));
       }
       if (action == "deploy") view_.set_mission(vehicle, mission_name);
+      if (action == "update" && mission_name.empty()) view_.add_update(argv[0], argv[2]);
     } else {
       std::string why = trimmed(r.report.empty() ? r.notes : r.report);
       if (why.empty()) why = "exit status " + std::to_string(r.status);

@@ -175,6 +175,13 @@ void FleetView::add_mission(KnownMission m) {
   missions_[name] = std::move(m);
 }
 
+void FleetView::add_update(const std::string& model, const std::string& controller) {
+  const std::lock_guard lock(mutex_);
+  for (auto& [name, m] : missions_)
+    if (m.model == model && std::find(m.updates.begin(), m.updates.end(), controller) == m.updates.end())
+      m.updates.push_back(controller);
+}
+
 std::optional<KnownMission> FleetView::mission(const std::string& name) const {
   const std::lock_guard lock(mutex_);
   const auto it = missions_.find(name);

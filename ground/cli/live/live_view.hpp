@@ -61,6 +61,9 @@ class FleetView {
   /// The mission a vehicle flies (from a deploy through the page, or matched by controller name).
   void set_mission(const std::string& vehicle, const std::string& mission);
   void add_mission(KnownMission m);
+  /// An update published from the page for the known mission of model file `model`: offered for
+  /// that mission from now on (a mission file lists its own).
+  void add_update(const std::string& model, const std::string& controller);
   [[nodiscard]] std::optional<KnownMission> mission(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> mission_names() const;
 

@@ -2,6 +2,8 @@
 // GET /api/state from the fleet's view, the operator's POSTs turned into the CLI's arguments, and
 // the refusals of bad requests (HTTP 4xx with the reason). The station commands are recorded here,
 // not run: the flight with real ones is tests/system/live_view_test.cpp.
+#include "live_server.hpp"
+
 #include <gtest/gtest.h>
 #include <httplib.h>
 
@@ -10,7 +12,6 @@
 #include <thread>
 
 #include "ama/common/cli.hpp"
-#include "live_server.hpp"
 #include "live_view.hpp"
 
 namespace ama::live {
@@ -62,8 +63,8 @@ class LiveServerTest : public ::testing::Test {
     options.domain = 42;
     options.signing_key = "/keys/ground.pem";
     options.timeout_s = 8;
-    server_ = std::make_unique<LiveServer>(view_, Actions{record("deploy"), record("update"), record("command")},
-                                           options);
+    server_ =
+        std::make_unique<LiveServer>(view_, Actions{record("deploy"), record("update"), record("command")}, options);
     auto port = server_->bind("127.0.0.1", 0);
     ASSERT_TRUE(port.ok()) << port.reason();
     port_ = port.value();
@@ -212,8 +213,8 @@ TEST_F(LiveServerTest, ActionsRunTheStationCommandsWithTheirArguments) {
   EXPECT_EQ(r->status, 200) << r->body;
   ASSERT_EQ(calls_.size(), 1u);
   EXPECT_EQ(calls_[0].first, "command");
-  EXPECT_EQ(calls_[0].second, (std::vector<std::string>{"rtl", "--vehicle", "uav1", "--timeout", "4", "--domain",
-                                                        "42", "--signing-key", "/keys/ground.pem"}));
+  EXPECT_EQ(calls_[0].second, (std::vector<std::string>{"rtl", "--vehicle", "uav1", "--timeout", "4", "--domain", "42",
+                                                        "--signing-key", "/keys/ground.pem"}));
 
   // A vehicle's refusal (exit 3) is a 409 with its reason, and in the vehicle's log.
   next_status_ = 3;
@@ -239,6 +240,11 @@ TEST_F(LiveServerTest, ActionsRunTheStationCommandsWithTheirArguments) {
   EXPECT_EQ(ok->status, 200);
   EXPECT_EQ(view_.mission_names(), std::vector<std::string>{"ex"});
   EXPECT_EQ(view_.state().at("vehicles")[0].at("mission"), "ex");
+  // An update of that model published from the page is offered for it from now on.
+  auto upd = post("/api/update", R"({"vehicle": "uav1", "model": "/m/ex.lts", "controller": "New"})");
+  ASSERT_TRUE(upd);
+  EXPECT_EQ(upd->status, 200);
+  EXPECT_EQ(view_.mission("ex")->updates, std::vector<std::string>{"New"});
 }
 
 TEST_F(LiveServerTest, AMissionFileGivesTheMapAndTheDeployAndUpdateControllers) {
