@@ -4,7 +4,7 @@
 const SVG = "http://www.w3.org/2000/svg";
 const STEPS = ["beginUpdate", "stopOldSpec", "reconfigure", "startNewSpec"];
 let state = null;
-let selected = null;
+let selected = new URLSearchParams(location.search).get("vehicle");  // ?vehicle=ID selects one
 let busy = false;
 
 function el(tag, attrs, text) {
@@ -165,6 +165,24 @@ function renderLog() {
   document.querySelector("#log tbody").replaceChildren(...rows);
 }
 
+const MILESTONES = new Set(["phase", "hot_swap", "fallback", "ack", "refused", "operator", "gap"]);
+function renderMilestones() {
+  const v = vehicleOf(selected);
+  const rows = [];
+  const log = v ? v.log : [];
+  for (let i = log.length - 1; i >= 0 && rows.length < 10; --i) {
+    const e = log[i];
+    if (!MILESTONES.has(e.kind)) continue;
+    const tr = el("tr", { class: "kind-" + e.kind });
+    const kind = el("td", { class: "kind" });
+    kind.append(el("span", {}, e.kind.replace("_", "-")));
+    tr.append(el("td", { class: "t" }, fmt(e.time, 1)), kind, el("td", { class: "what mono" }, e.text));
+    rows.push(tr);
+  }
+  if (!rows.length) rows.push(el("tr", {}, ""));
+  document.querySelector("#milestones tbody").replaceChildren(...rows);
+}
+
 function renderActions() {
   document.getElementById("action-vehicle").textContent = selected ? `acting on ${selected}` : "no vehicle";
   const sel = document.getElementById("mission");
@@ -187,6 +205,7 @@ function render() {
   renderVehicles();
   renderMap();
   renderLog();
+  renderMilestones();
   renderActions();
 }
 

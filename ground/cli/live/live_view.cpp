@@ -119,6 +119,10 @@ void FleetView::on_status(const VehicleStatus& s) {
     add(v, s.time, "phase",
         std::string("update phase ") + to_string(s.update_phase) +
             (s.update_id.empty() ? "" : " (" + s.update_id + ")"));
+  // Not deployed from this page: the mission whose controller or update the vehicle runs, kept
+  // (through a fallback controller too) until another is deployed or recognised.
+  if (!s.controller_id.empty() && (!last || last->controller_id != s.controller_id))
+    if (auto m = mission_of(s.controller_id); !m.empty()) v.mission = m;
   if (!s.last_error.empty() && (!last || last->last_error != s.last_error))
     add(v, s.time, "refused", "vehicle error: " + s.last_error);
   v.status = s;
@@ -196,11 +200,8 @@ std::vector<std::string> FleetView::mission_names() const {
   return names;
 }
 
-std::string FleetView::mission_of(const std::string& /*vehicle*/, const Vehicle& v) const {
-  if (!v.mission.empty()) return v.mission;
-  if (!v.status || v.status->controller_id.empty()) return {};
-  // Not deployed from this page: the mission whose controller or update the vehicle runs.
-  const std::string running = name_of(v.status->controller_id);
+std::string FleetView::mission_of(const std::string& controller_id) const {
+  const std::string running = name_of(controller_id);
   for (const auto& [name, m] : missions_)
     if (m.controller == running || std::find(m.updates.begin(), m.updates.end(), running) != m.updates.end())
       return name;
@@ -243,9 +244,8 @@ nlohmann::json FleetView::state(std::size_t log_entries) const {
     j["log"] = nlohmann::json::array();
     const std::size_t from = log_entries == 0 || v.log.size() <= log_entries ? 0 : v.log.size() - log_entries;
     for (std::size_t i = from; i < v.log.size(); ++i) j["log"].push_back(v.log[i]);
-    const std::string mission = mission_of(id, v);
-    j["mission"] = mission;
-    const auto it = missions_.find(mission);
+    j["mission"] = v.mission;
+    const auto it = missions_.find(v.mission);
     j["map"] = it != missions_.end() ? it->second.map : nlohmann::json(nullptr);
     out["vehicles"].push_back(std::move(j));
   }

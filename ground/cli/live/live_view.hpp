@@ -86,7 +86,8 @@ class FleetView {
   };
   Vehicle& vehicle(const std::string& id);
   void add(Vehicle& v, double time, const std::string& kind, const std::string& text);
-  [[nodiscard]] std::string mission_of(const std::string& vehicle, const Vehicle& v) const;
+  /// The known mission whose controller or update is the controller `controller_id`, or "".
+  [[nodiscard]] std::string mission_of(const std::string& controller_id) const;
 
   std::uint32_t domain_;
   mutable std::mutex mutex_;

@@ -288,6 +288,20 @@ TEST_F(LiveServerTest, AMissionFileGivesTheMapAndTheDeployAndUpdateControllers) 
   EXPECT_EQ(state.at("vehicles")[0].at("mission"), "s1_patrol");
   EXPECT_EQ(state.at("vehicles")[0].at("map").at("columns"), 13);
 
+  // A vehicle not deployed from the page: its mission recognised by the controller it runs, and
+  // kept through its fallback.
+  VehicleStatus other = status(1, VehicleMode::running, "Patrol@0123", UpdatePhase::none);
+  other.vehicle_id = "uav7";
+  view_.on_status(other);
+  other.controller_id = "Fallback@4567";
+  other.mode = VehicleMode::fallback;
+  view_.on_status(other);
+  for (const auto& v : view_.state().at("vehicles"))
+    if (v.at("id") == "uav7") {
+      EXPECT_EQ(v.at("mission"), "s1_patrol");
+      EXPECT_EQ(v.at("map").at("rows"), 13);
+    }
+
   // A bad mission file: the file and the field.
   std::ofstream(dir_ / "bad.json") << R"({"name": "x", "grid": {"columns": "many"}})";
   auto bad = mission_from_file(dir_ / "bad.json", dir_);
