@@ -201,6 +201,13 @@ TEST_F(LiveView, ShowsTheFlightItsUpdatePhasesAndEventsInABrowser) {
   EXPECT_TRUE(has_row(dom, "hot_swap", "controller UpdBottom")) << dom;
   EXPECT_TRUE(has_row(dom, "event", " arrived[")) << dom;
   EXPECT_TRUE(has_row(dom, "ack", "deploy OldController")) << dom;
+  // The milestones beside the log: the hot-swap, the update's phases and its last DCU step.
+  const auto milestones = dom.find("<table id=\"milestones\">");
+  ASSERT_NE(milestones, std::string::npos) << dom;
+  const std::string table = dom.substr(milestones, dom.find("</table>", milestones) - milestones);
+  for (const char* text :
+       {"controller UpdBottom", "update phase new_started", " startNewSpec ", "update UpdBottom: hot-swapped"})
+    EXPECT_NE(table.find(text), std::string::npos) << text << " in the milestones\n" << table;
   EXPECT_NE(dom.find("class=\"trail seg2\""), std::string::npos) << "the new mission's trail is drawn";
   EXPECT_NE(dom.find("class=\"veh\""), std::string::npos) << "the vehicle is drawn";
 

@@ -170,9 +170,10 @@ function renderMilestones() {
   const v = vehicleOf(selected);
   const rows = [];
   const log = v ? v.log : [];
-  for (let i = log.length - 1; i >= 0 && rows.length < 10; --i) {
+  for (let i = log.length - 1; i >= 0 && rows.length < 12; --i) {
     const e = log[i];
-    if (!MILESTONES.has(e.kind)) continue;
+    const step = (e.kind === "action" || e.kind === "event") && STEPS.some((st) => e.text.includes(` ${st} `));
+    if (!MILESTONES.has(e.kind) && !step) continue;
     const tr = el("tr", { class: "kind-" + e.kind });
     const kind = el("td", { class: "kind" });
     kind.append(el("span", {}, e.kind.replace("_", "-")));
