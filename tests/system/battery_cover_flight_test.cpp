@@ -11,7 +11,7 @@
 #include "ama/common/controller_file.hpp"
 #include "ama/discretizer/mission.hpp"
 #include "ama/onboard/builtin_modules.hpp"
-#include "lockstep_flight.hpp"
+#include "mission_flight.hpp"
 
 namespace ama::test {
 namespace {
@@ -29,17 +29,7 @@ std::string mission_text(double threshold) {
 }
 
 LockstepMission make_mission(double threshold) {
-  const auto m = discretizer::mission_from_json(mission_text(threshold)).value();
-  const auto dir = fs::temp_directory_path() /
-                   ("ama_battery_" + std::to_string(::getpid()) + "_" + std::to_string(static_cast<int>(threshold)));
-  fs::create_directories(dir);
-  const auto model_path = (dir / "model.lts").string(), modules_path = (dir / "modules.json").string();
-  if (!write_file_atomic(model_path, discretizer::mission_model(m)) ||
-      !write_file_atomic(modules_path, discretizer::mission_modules(m)))
-    throw std::runtime_error("cannot write the model");
-  auto out = make_lockstep_mission(model_path, modules_path, {}, "CoverA");
-  fs::remove_all(dir);
-  return out;
+  return discretized_mission(discretizer::mission_from_json(mission_text(threshold)).value(), {}, "CoverA");
 }
 
 sim::VehicleSpec at_start() {

@@ -15,7 +15,7 @@
 #include "ama/common/controller_file.hpp"
 #include "ama/discretizer/mission.hpp"
 #include "ama/onboard/builtin_modules.hpp"
-#include "lockstep_flight.hpp"
+#include "mission_flight.hpp"
 
 namespace ama::test {
 namespace {
@@ -36,15 +36,8 @@ struct CoverMission {
 const CoverMission& s2() {
   static const CoverMission c = [] {
     CoverMission out;
-    out.mission = discretizer::mission_from_json(read_file(kMission).value()).value();
-    const auto dir = fs::temp_directory_path() / ("ama_s2_model_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const auto model_path = (dir / "model.lts").string(), modules_path = (dir / "modules.json").string();
-    if (!write_file_atomic(model_path, discretizer::mission_model(out.mission)) ||
-        !write_file_atomic(modules_path, discretizer::mission_modules(out.mission)))
-      throw std::runtime_error("cannot write the model");
-    out.flight = make_lockstep_mission(model_path, modules_path, {"Degrade"}, "CoverA");
-    fs::remove_all(dir);
+    out.mission = mission_file(kMission);
+    out.flight = discretized_mission(out.mission, {"Degrade"}, "CoverA");
     out.a = {out.mission.regions.at("A").begin(), out.mission.regions.at("A").end()};
     out.b = {out.mission.regions.at("B").begin(), out.mission.regions.at("B").end()};
     out.grid = onboard::grid_geometry_from_json(out.flight.modules.find("motion")->parameters).value();
