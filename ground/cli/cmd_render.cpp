@@ -1,5 +1,6 @@
 // ama-ground render FLIGHT.json --modules modules.json -o OUT.png: the trajectory picture of a
 // vehicle's flight record (written by ama-onboard at exit), after the fact.
+#include <filesystem>
 #include <iostream>
 
 #include "ama/common/cli.hpp"
@@ -151,7 +152,8 @@ int run_render(const std::vector<std::string>& argv) {
     plot.names.push_back({last.x, last.y, vehicles.back(), last.segment, last.time});
   }
   if (vehicles.size() == 1) {
-    plot.title = "vehicle " + vehicles.front() + " (" + args.positionals().front() + ")";
+    plot.title = "vehicle " + vehicles.front() + " (" +
+                 std::filesystem::path(args.positionals().front()).filename().string() + ")";
     plot.names.clear();
   } else {
     plot.title = "fleet:";
