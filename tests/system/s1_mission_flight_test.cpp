@@ -98,8 +98,7 @@ TEST_P(S1MissionHotSwap, TheTransitionAvoidsNoF1AndNoF2ThenC1AndD1ArePatrolled) 
   f.run_for(GetParam());
   const auto r = f.core().update(s1().flight.updates.at("Update"));
   ASSERT_TRUE(r.accepted) << r.reason;
-  ASSERT_TRUE(f.run_until([&] { return f.new_cells().count(24) && f.new_cells().count(144); }, 1500.0))
-      << f.describe();
+  ASSERT_TRUE(f.run_until([&] { return f.new_cells().count(24) && f.new_cells().count(144); }, 1500.0)) << f.describe();
   EXPECT_TRUE(f.failures().empty()) << f.describe();
   EXPECT_EQ(f.count(LogKind::phase, "new_started"), 1u);
   EXPECT_EQ(f.count(LogKind::fallback), 0u);
