@@ -98,6 +98,18 @@ bool is_identifier(const std::string& s) {
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
+/// A list of region names, each known and listed once.
+std::vector<std::string> region_list(const JsonAt& list, const Mission& m) {
+  std::vector<std::string> out;
+  for (const auto& r : list.elements()) {
+    const auto name = r.string();
+    if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
+    if (std::find(out.begin(), out.end(), name) != out.end()) r.fail("region '" + name + "' is listed twice");
+    out.push_back(name);
+  }
+  return out;
+}
+
 /// Where each region name of the goals was written, for errors that name two places.
 using RegionPaths = std::map<std::string, std::string>;
 
@@ -122,13 +134,7 @@ MissionGoals goals_of(const JsonAt& j, const Mission& m, const std::string& defa
       l->fail("a mission looks out, covers a region or patrols regions: one of them");
     if (!l->json().is_array() || l->json().empty())
       l->fail("a non-empty list of regions whose posts are looked out from");
-    for (const auto& r : l->elements()) {
-      const auto name = r.string();
-      if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
-      if (std::find(g.lookout.begin(), g.lookout.end(), name) != g.lookout.end())
-        r.fail("region '" + name + "' is listed twice");
-      g.lookout.push_back(name);
-    }
+    g.lookout = region_list(*l, m);
     g.spin = j.boolean_or("spin", true);
     return g;
   }
@@ -372,14 +378,7 @@ Result<Mission> mission_from_json(std::string_view text) {
           throw InputError("name '" + name + "' at " + u.path() + "." + key + " is already used at " + it->second);
       }
       check_goals_outside_no_fly(m, up.goals, new_patrol_at, new_no_fly_at);
-      if (auto t = u.find("transition_no_fly"))
-        for (const auto& r : t->elements()) {
-          const auto name = r.string();
-          if (!m.regions.count(name)) r.fail("unknown region '" + name + "'");
-          if (std::find(up.transition_no_fly.begin(), up.transition_no_fly.end(), name) != up.transition_no_fly.end())
-            r.fail("region '" + name + "' is listed twice");
-          up.transition_no_fly.push_back(name);
-        }
+      if (auto t = u.find("transition_no_fly")) up.transition_no_fly = region_list(*t, m);
       up.always_under_a_mission = u.boolean_or("always_under_a_mission", false);
       if (m.delivers() != !up.goals.deliver.empty())
         u.fail(m.delivers() ? "the update of a delivery is a delivery (give \"deliver\")"

@@ -17,6 +17,15 @@
 namespace ama::discretizer {
 namespace {
 
+/// Each (mission file, part of the reason): refused with that reason.
+void expect_refused(const std::vector<std::pair<std::string, std::string>>& cases) {
+  for (const auto& [text, want] : cases) {
+    auto m = mission_from_json(text);
+    ASSERT_FALSE(m.ok()) << text;
+    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
+  }
+}
+
 const char* kSmall = R"({
   "name": "small",
   "grid": {"columns": 5, "rows": 4, "cell_size": 20, "altitude": 30},
@@ -96,11 +105,7 @@ TEST(Mission, StrictKeysTypesValuesAndGoalsWithTheirPath) {
       {"{" + grid + R"(, "mission": {"patrol": ["A"]}, "takeoff": "yes"})",
        "expected a boolean, found a string at $.takeoff"},
   };
-  for (const auto& [text, want] : cases) {
-    auto m = mission_from_json(text);
-    ASSERT_FALSE(m.ok()) << text;
-    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
-  }
+  expect_refused(cases);
   // A goal region only partly inside a no-fly zone can still be visited.
   EXPECT_TRUE(mission_from_json(R"({"grid": {"columns": 3, "rows": 3}, "regions": {"A": [0], "B": [7, 8], "Z": [8]},
       "mission": {"patrol": ["A", "B"], "no_fly": ["Z"]}})")
@@ -335,11 +340,7 @@ TEST(CoverMission, RefusesMixedKindsWithThePath) {
       {head + R"("battery": {"return_below_pct": 130}, "mission": {"cover": "A"}})", "$.battery.return_below_pct"},
       {head + R"("battery": {"below": 30}, "mission": {"cover": "A"}})", "$.battery"},
   };
-  for (const auto& [text, want] : cases) {
-    auto m = mission_from_json(text);
-    ASSERT_FALSE(m.ok()) << text;
-    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
-  }
+  expect_refused(cases);
 }
 
 const char* kLookout = R"({
@@ -463,11 +464,7 @@ TEST(LookoutMission, RefusesWrongKindsAndOptionsWithThePath) {
        "a lookout mission has one update"},
       {head + R"("mission": {"controller": "OffPost", "lookout": ["A"]}})", "is a name the model of the mission uses"},
   };
-  for (const auto& [text, want] : cases) {
-    auto m = mission_from_json(text);
-    ASSERT_FALSE(m.ok()) << text;
-    EXPECT_NE(m.reason().find(want), std::string::npos) << m.reason();
-  }
+  expect_refused(cases);
 }
 
 TEST(SurveyMission, TheSearchIsLowWithTheCameraDownAndLandsOnlyOnTheFind) {
@@ -532,11 +529,7 @@ TEST(SurveyMission, TheSearchIsLowWithTheCameraDownAndLandsOnlyOnTheFind) {
        "only a search has its own height and speed at $.update.altitude"},
       {head + R"("mission": {"controller": "AT3_1", "survey": "A"}})", "is a name the model of the mission uses"},
   };
-  for (const auto& [text, want] : cases) {
-    auto bad = mission_from_json(text);
-    ASSERT_FALSE(bad.ok()) << text;
-    EXPECT_NE(bad.reason().find(want), std::string::npos) << bad.reason();
-  }
+  expect_refused(cases);
 }
 
 TEST(Mission, RegionsAndBlockedCellsAsPolygonsAndBitmaps) {
@@ -565,11 +558,7 @@ TEST(Mission, RegionsAndBlockedCellsAsPolygonsAndBitmaps) {
       {head + R"("regions": {"R": {"polygon": [[0, 0], [9, 0], [0, 9]], "rows": [0, 1]}}})", "$.regions.R"},
       {head + R"("regions": {"R": "cells"}})", "{\"polygon\": [[x, y], ...]} or {\"bitmap\""},
   };
-  for (const auto& [text, want] : cases) {
-    auto bad = mission_from_json(text);
-    ASSERT_FALSE(bad.ok()) << text;
-    EXPECT_NE(bad.reason().find(want), std::string::npos) << bad.reason();
-  }
+  expect_refused(cases);
 }
 
 }  // namespace
