@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "ama/synthesis/model_spec.hpp"
+#include "ama/synthesis/synthesise.hpp"
+#include "spec_helpers.hpp"
 
 namespace ama::synthesis {
 namespace {
@@ -116,6 +118,22 @@ controller ||C = Plant~{G}.
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.reason().find("fluent-only"), std::string::npos) << r.reason();
   EXPECT_FALSE(synthesise_in_model(m, "Missing").ok());
+}
+
+// The moving-obstacle grid written as a user writes it (indexed local processes, `when`
+// guards, `def`s) gives the game of the plant the benchmark builds directly, and the same answer;
+// the controller from the model passes the independent verifier (synth above).
+TEST(ModelBridge, ObstacleGridInFspIsTheDirectGame) {
+  for (int cells : {12, 48, 70}) {
+    const test::GridLayout grid(cells);
+    auto m = compile(test::obstacle_grid_fsp(grid));
+    const auto from_model = synth(m, "Controller");
+    auto direct = synthesise(test::obstacle_grid(grid));
+    ASSERT_TRUE(direct.ok()) << direct.reason();
+    EXPECT_EQ(from_model.realizable, direct.value().realizable) << cells;
+    EXPECT_EQ(from_model.game_states, direct.value().game_states) << cells;
+    EXPECT_EQ(from_model.game_transitions, direct.value().game_transitions) << cells;
+  }
 }
 
 }  // namespace

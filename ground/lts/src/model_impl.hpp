@@ -55,6 +55,8 @@ inline constexpr int kMaxEvalDepth = 5000;
 // Sets defined through sets, asserts through asserts, processes through processes.
 inline constexpr std::size_t kMaxDefinitionChain = 1000;
 
+class ExprCode;
+
 struct CompiledModel::Impl {
   std::string file;
   std::vector<std::string> lines;
@@ -104,6 +106,7 @@ struct CompiledModel::Impl {
   std::vector<std::unique_ptr<Lts>> retired;  // replaced entries, kept so earlier pointers stay valid
   std::set<std::string> building;
   Resolver resolver;
+  std::shared_ptr<ExprCode> code;  // compiled expressions and memoised functions (model_code.hpp)
   int call_depth = 0;
   int eval_depth = 0;
 

@@ -259,26 +259,32 @@ Lts extend_alphabet(const Lts& lts, const std::vector<LabelId>& labels) {
 
 Lts reachable_part(const Lts& lts) {
   if (lts.num_states() == 0) return lts;
-  std::vector<std::int64_t> id(lts.num_states(), -1);
-  std::deque<StateId> q;
-  LtsBuilder b;
+  // Breadth first from the initial state; states are numbered as they are met, and each row is
+  // written once its state is taken from the queue (in that same order).
+  constexpr StateId kUnseen = ~StateId{0};
+  std::vector<StateId> id(lts.num_states(), kUnseen);
+  std::vector<StateId> order;
+  order.reserve(lts.num_states());
   auto get = [&](StateId s) {
-    if (id[s] < 0) {
-      id[s] = b.add_state();
-      q.push_back(s);
+    if (id[s] == kUnseen) {
+      id[s] = static_cast<StateId>(order.size());
+      order.push_back(s);
     }
-    return static_cast<StateId>(id[s]);
+    return id[s];
   };
-  b.set_initial(get(lts.initial()));
-  while (!q.empty()) {
-    const StateId s = q.front();
-    q.pop_front();
-    const StateId from = static_cast<StateId>(id[s]);
-    if (lts.is_error(s)) b.set_error_state(from);
-    for (const auto& e : lts.out(s)) b.add_transition(from, e.label, get(e.target));
+  get(lts.initial());
+  std::vector<std::uint32_t> offsets{0};
+  std::vector<Edge> edges;
+  edges.reserve(lts.num_transitions());
+  std::optional<StateId> error;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const StateId s = order[k];
+    if (lts.is_error(s)) error = static_cast<StateId>(k);
+    for (const auto& e : lts.out(s)) edges.push_back(Edge{e.label, get(e.target)});
+    offsets.push_back(static_cast<std::uint32_t>(edges.size()));
   }
-  for (auto l : lts.alphabet()) b.add_label(l);
-  return std::move(b).build();
+  if (edges.size() < lts.num_transitions()) edges.shrink_to_fit();
+  return lts_from_rows(std::move(offsets), std::move(edges), 0, error, lts.alphabet());
 }
 
 bool error_reachable(const Lts& lts) {

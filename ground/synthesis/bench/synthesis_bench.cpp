@@ -3,7 +3,11 @@
 // own), with a CPU-time limit (default 60 s) and an 8 GB address-space limit.
 // Prints, per instance: game size, build/solve/extract times (median of runs), states per second,
 // controller size, peak RSS.
-// Usage: ama_synthesis_bench [--runs N] [--max-cells N] [--only a|b|c] [--verify] [--dcs DIR] [--timeout S]
+// (u) is the user's path: the grids of (b) written as FSP models (test::obstacle_grid_fsp) and
+// `ama-ground synth` timed as a whole process (start-up, reading, composing, synthesis,
+// verification), as an operator runs it; (c) also times each instance that way.
+// Usage: ama_synthesis_bench --help
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -138,6 +143,88 @@ bool isolated(int timeout_s, const std::string& label, F body) {
   return false;
 }
 
+/// A whole `ama-ground` process: wall and CPU time (user + system), peak RSS and what it printed.
+struct ProcessRun {
+  double wall = 0, cpu = 0, peak_mb = 0;
+  int status = -1;
+  std::string output;
+};
+
+double tv_seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
+
+/// Runs argv with the limits of isolated() (8 GB of address space, `timeout_s` of CPU time).
+ProcessRun run_process(const std::vector<std::string>& argv, int timeout_s) {
+  const std::string out_path =
+      (std::filesystem::temp_directory_path() / ("ama_synthesis_bench_" + std::to_string(::getpid()))).string();
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::fflush(stdout);
+  const auto start = Clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    rlimit as{8ULL << 30, 8ULL << 30};
+    setrlimit(RLIMIT_AS, &as);
+    rlimit cpu{static_cast<rlim_t>(timeout_s), static_cast<rlim_t>(timeout_s) + 5};
+    setrlimit(RLIMIT_CPU, &cpu);
+    const int null = ::open("/dev/null", O_RDWR);
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(null, 0);
+    ::dup2(out, 1);
+    ::dup2(null, 2);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  ProcessRun r;
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  r.wall = std::chrono::duration<double>(Clock::now() - start).count();
+  r.cpu = tv_seconds(usage.ru_utime) + tv_seconds(usage.ru_stime);
+  r.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(out_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  std::filesystem::remove(out_path);
+  return r;
+}
+
+/// `ama-ground synth FILE --quiet [--no-verify] [--controller NAME]`, median of `runs` runs;
+/// prints one line with the answer, the game size and the figures.
+void time_synth_process(const std::string& ground, const std::string& label, const std::string& file,
+                        const std::string& controller, bool verify, int runs, int timeout_s) {
+  std::vector<std::string> argv{ground, "synth", file, "--quiet"};
+  if (!controller.empty()) argv.insert(argv.end(), {"--controller", controller});
+  if (!verify) argv.push_back("--no-verify");
+  std::vector<double> wall, cpu;
+  double peak = 0;
+  ProcessRun last;
+  for (int r = 0; r < runs; ++r) {
+    last = run_process(argv, timeout_s);
+    if (last.status != 0) break;
+    wall.push_back(last.wall);
+    cpu.push_back(last.cpu);
+    peak = std::max(peak, last.peak_mb);
+  }
+  if (last.status != 0) {
+    std::printf("%s | ama-ground synth%s: %s (exit %d, %.1f s of CPU)\n", label.c_str(), verify ? "" : " --no-verify",
+                last.status < 0 ? "killed (CPU or memory limit)" : "failed", last.status, last.cpu);
+    return;
+  }
+  std::smatch game;
+  const std::string answer = last.output.find("unrealizable") != std::string::npos ? "unrealizable"
+                             : last.output.find("realizable") != std::string::npos ? "realizable"
+                                                                                   : "?";
+  std::string game_states = "?";
+  if (std::regex_search(last.output, game, std::regex("game: ([0-9]+) states"))) game_states = game[1];
+  std::printf("%s | ama-ground synth%-12s | %-12s game %9s states | wall %8.3f s  cpu %8.3f s | peak RSS %7.1f MB\n",
+              label.c_str(), verify ? " (verified)" : " --no-verify", answer.c_str(), game_states.c_str(), median(wall),
+              median(cpu), peak);
+  std::fflush(stdout);
+}
+
 #ifdef AMA_BENCH_WITH_MODELS
 /// The text of DCS family `family` at parameters n, k, from the corpus's 2-2 instance.
 std::string dcs_instance(const std::string& dir, const std::string& family, int n, int k) {
@@ -161,40 +248,69 @@ std::string dcs_instance(const std::string& dir, const std::string& family, int 
   return text;
 }
 
-void run_dcs(const std::string& dir, const std::string& family, int n, int k) {
-  const auto t0 = Clock::now();
-  auto model = ama::lts::compile_model_text(dcs_instance(dir, family, n, k), family);
-  if (!model.ok()) {
-    std::printf("c  %s-%d-%d: model error\n", family.c_str(), n, k);
-    std::exit(3);
+void run_dcs(const std::string& dir, const std::string& family, int n, int k, int runs) {
+  std::vector<double> compose, build, solve, extract, cpu;
+  std::size_t plant_states = 0;
+  SynthesisOutcome last;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    auto model = ama::lts::compile_model_text(dcs_instance(dir, family, n, k), family);
+    if (!model.ok()) {
+      std::printf("c  %s-%d-%d: model error\n", family.c_str(), n, k);
+      std::exit(3);
+    }
+    auto spec = game_spec_from_model(model, "DirectedController");
+    if (!spec.ok()) {
+      std::printf("c  %s-%d-%d: %s\n", family.c_str(), n, k, spec.reason().c_str());
+      std::exit(3);
+    }
+    compose.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    plant_states = spec.value().plant.num_states();
+    SynthesisOptions options;
+    options.verify = false;
+    const double c0 = cpu_seconds();
+    auto out = synthesise(spec.value(), options);
+    cpu.push_back(cpu_seconds() - c0);
+    if (!out.ok()) {
+      std::printf("c  %s-%d-%d: %s\n", family.c_str(), n, k, out.reason().c_str());
+      std::exit(3);
+    }
+    last = std::move(out.value());
+    build.push_back(last.build_seconds);
+    solve.push_back(last.solve_seconds);
+    extract.push_back(last.extract_seconds);
   }
-  auto spec = game_spec_from_model(model, "DirectedController");
-  if (!spec.ok()) {
-    std::printf("c  %s-%d-%d: %s\n", family.c_str(), n, k, spec.reason().c_str());
-    std::exit(3);
-  }
-  const auto t1 = Clock::now();
-  SynthesisOptions options;
-  options.verify = false;
-  const double c0 = cpu_seconds();
-  auto out = synthesise(spec.value(), options);
-  const double cpu = cpu_seconds() - c0;
-  if (!out.ok()) {
-    std::printf("c  %s-%d-%d: %s\n", family.c_str(), n, k, out.reason().c_str());
-    std::exit(3);
-  }
-  const auto& o = out.value();
-  const double synth = o.build_seconds + o.solve_seconds + o.extract_seconds;
+  const double c = median(cpu);
   std::printf(
       "c  %s-%d-%d | plant %9zu states (compose %8.4f s) | game %9zu states %10zu moves | %-12s ctrl %8zu states | "
-      "build %8.4f s  solve %8.4f s  extract %8.4f s  synth %8.4f s (cpu %8.4f s) | %6.2f Mstates/cpu-s | peak RSS "
+      "build %8.4f s  solve %8.4f s  extract %8.4f s (cpu %8.4f s) | %6.2f Mstates/cpu-s | peak RSS "
       "%7.1f MB\n",
-      family.c_str(), n, k, spec.value().plant.num_states(), std::chrono::duration<double>(t1 - t0).count(),
-      o.game_states, o.game_transitions, o.realizable ? "realizable" : "unrealizable", o.controller_states,
-      o.build_seconds, o.solve_seconds, o.extract_seconds, synth, cpu,
-      cpu > 0 ? static_cast<double>(o.game_states) / cpu / 1e6 : 0.0, rss_mb("VmHWM:"));
+      family.c_str(), n, k, plant_states, median(compose), last.game_states, last.game_transitions,
+      last.realizable ? "realizable" : "unrealizable", last.controller_states, median(build), median(solve),
+      median(extract), c, c > 0 ? static_cast<double>(last.game_states) / c / 1e6 : 0.0, rss_mb("VmHWM:"));
 }
 #endif
+
+void usage(std::FILE* out, const char* self) {
+  std::fprintf(out,
+               "usage: %s [--runs N] [--max-cells N] [--only a|b|u|c] [--verify] [--dcs DIR] [--timeout S]\n"
+               "          [--ground PATH] [--write-fsp CELLS]\n"
+               "  Synthesis benchmark (docs/performance.md). Sections: (a) patrol grids, (b) grids with a moving\n"
+               "  obstacle (plant built directly), (u) the same games as FSP models through `ama-ground synth` as\n"
+               "  whole processes, with and without verification, (c) the DCS families from DIR (the corpus's\n"
+               "  -2-2 files), in process and as whole processes. Every figure is the median of --runs runs\n"
+               "  (default 5; 3 for the large grids); each instance runs in its own process with --timeout\n"
+               "  seconds of CPU (default 60) and 8 GB of address space. --ground: the ama-ground to time\n"
+               "  (default the one beside this binary). --write-fsp CELLS prints the FSP model of (u) and exits.\n",
+               self);
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
 
 }  // namespace
 
@@ -202,10 +318,11 @@ int main(int argc, char** argv) {
   int runs = 5, max_cells = 10000, timeout_s = 60;
   bool check = false;
   std::string only, dcs_dir;
+  std::string ground = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "ama-ground").string();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc)
-      runs = std::atoi(argv[++i]);
+      runs = std::max(1, std::atoi(argv[++i]));
     else if (a == "--max-cells" && i + 1 < argc)
       max_cells = std::atoi(argv[++i]);
     else if (a == "--only" && i + 1 < argc)
@@ -214,16 +331,25 @@ int main(int argc, char** argv) {
       dcs_dir = argv[++i];
     else if (a == "--timeout" && i + 1 < argc)
       timeout_s = std::atoi(argv[++i]);
+    else if (a == "--ground" && i + 1 < argc)
+      ground = argv[++i];
     else if (a == "--verify")
       check = true;
-    else {
-      std::fprintf(stderr, "usage: %s [--runs N] [--max-cells N] [--only a|b|c] [--verify] [--dcs DIR] [--timeout S]\n",
-                   argv[0]);
+    else if (a == "--write-fsp" && i + 1 < argc) {
+      std::fputs(test::obstacle_grid_fsp(test::GridLayout(std::atoi(argv[++i]))).c_str(), stdout);
+      return 0;
+    } else if (a == "--help" || a == "-h") {
+      usage(stdout, argv[0]);
+      return 0;
+    } else {
+      usage(stderr, argv[0]);
       return 2;
     }
   }
-  std::printf("median of %d runs; each instance in its own process (peak RSS is its own)\n", runs);
+  std::printf("median of %d runs; each instance in its own process (peak RSS is its own); load average %s\n", runs,
+              load_average().c_str());
   const std::vector<int> sizes{48, 163, 1251, 1834, 10000};
+  auto runs_for = [&](int cells) { return cells >= 1251 ? std::max(1, std::min(runs, 3)) : runs; };
   if (only.empty() || only == "a")
     for (int n : sizes)
       if (n <= max_cells)
@@ -232,18 +358,42 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "b")
     for (int n : sizes)
       if (n <= std::min(max_cells, 1834)) {
-        const int r = n >= 1251 ? std::max(1, std::min(runs, 3)) : runs;
+        const int r = runs_for(n);
         isolated(timeout_s * r, "b " + std::to_string(n), [&] { run_instance("b", n, r, check); });
       }
+  if (only.empty() || only == "u") {
+    if (::access(ground.c_str(), X_OK) != 0) {
+      std::printf("u: %s is not an executable (build ama-ground, or give --ground PATH)\n", ground.c_str());
+      return 2;
+    }
+    const auto dir = std::filesystem::temp_directory_path();
+    for (int n : sizes)
+      if (n <= std::min(max_cells, 1834)) {
+        const std::string file = (dir / ("ama_obstacle_" + std::to_string(n) + ".lts")).string();
+        std::ofstream(file) << test::obstacle_grid_fsp(test::GridLayout(n));
+        char label[32];
+        std::snprintf(label, sizeof label, "u  %6d cells", n);
+        time_synth_process(ground, label, file, "", false, runs_for(n), timeout_s);
+        time_synth_process(ground, label, file, "", true, runs_for(n), timeout_s * 2);
+        std::filesystem::remove(file);
+      }
+  }
 #ifdef AMA_BENCH_WITH_MODELS
   if ((only.empty() || only == "c") && !dcs_dir.empty()) {
+    const auto dir = std::filesystem::temp_directory_path();
     for (const std::string family : {"AT", "BW", "CM", "DP", "TA", "TL"}) {
       int largest = 0;
       for (int n = 1; n <= 15; ++n) {
-        const bool ok = isolated(timeout_s, "c  " + family + "-" + std::to_string(n) + "-" + std::to_string(n),
-                                 [&] { run_dcs(dcs_dir, family, n, n); });
+        const std::string label = "c  " + family + "-" + std::to_string(n) + "-" + std::to_string(n);
+        const bool ok = isolated(timeout_s * runs, label, [&] { run_dcs(dcs_dir, family, n, n, runs); });
         if (!ok) break;
         largest = n;
+        if (::access(ground.c_str(), X_OK) == 0) {
+          const std::string file = (dir / ("ama_" + family + "_" + std::to_string(n) + ".lts")).string();
+          std::ofstream(file) << dcs_instance(dcs_dir, family, n, n);
+          time_synth_process(ground, label, file, "DirectedController", false, runs, timeout_s);
+          std::filesystem::remove(file);
+        }
       }
       std::printf("c  %s: largest N = K solved within %d s of CPU and 8 GB: %d\n", family.c_str(), timeout_s, largest);
     }

@@ -205,4 +205,65 @@ inline GameSpec obstacle_grid(const GridLayout& grid) {
   return spec;
 }
 
+/// (b) as a user writes it: the same game as obstacle_grid(grid), as an FSP model with indexed
+/// local processes, `when` guards and `def`s (the no-fly cells by their rule, not listed), the
+/// no-fly property as an `ltl_property`, and `controller ||Controller = Grid~{Goal}.`.
+inline std::string obstacle_grid_fsp(const GridLayout& grid) {
+  const int height = (grid.cells + grid.width - 1) / grid.width;
+  std::string no_fly_go;
+  for (int c = 0; c < grid.cells; ++c)
+    if (grid.no_fly[static_cast<std::size_t>(c)])
+      no_fly_go += (no_fly_go.empty() ? "go[" : ", go[") + std::to_string(c) + "]";
+  std::string t;
+  auto line = [&](const std::string& s) { t += s + "\n"; };
+  line("// Patrol with a moving obstacle on a grid of " + std::to_string(grid.cells) + " cells (" +
+       std::to_string(grid.width) + " columns).");
+  line("const N = " + std::to_string(grid.cells));
+  line("const W = " + std::to_string(grid.width));
+  line("const H = " + std::to_string(height));
+  line("const PatrolA = " + std::to_string(grid.patrol_a));
+  line("const PatrolB = " + std::to_string(grid.patrol_b));
+  line("const Base = " + std::to_string(grid.base));
+  line("range Cell = 0..N-1");
+  line("");
+  line("def Special(c) = c == 0 || c == PatrolA || c == PatrolB || c == Base");
+  line("def NoFly(c) = !Special(c) && (c % W) % 5 == 2 && (c / W) % 5 >= 1 && (c / W) % 5 <= 3 && c / W < H - 1");
+  line("def Free(c) = c >= 0 && c < N && !NoFly(c)");
+  line("def Up(c) = c >= W");
+  line("def Left(c) = c % W > 0");
+  line("def Right(c) = c % W + 1 < W && c + 1 < N");
+  line("def Down(c) = c + W < N");
+  line("");
+  line("// The obstacle moves to a free neighbour or stays, never onto the drone; then the drone moves.");
+  line("Grid = ObstacleTurn[0][Base],");
+  line("ObstacleTurn[d:Cell][o:Cell] =");
+  line("  ( obs[o] -> DroneTurn[d][o]");
+  line("  | when (Up(o) && o - W != d && Free(o - W)) obs[o - W] -> DroneTurn[d][o - W]");
+  line("  | when (Left(o) && o - 1 != d && Free(o - 1)) obs[o - 1] -> DroneTurn[d][o - 1]");
+  line("  | when (Right(o) && o + 1 != d && Free(o + 1)) obs[o + 1] -> DroneTurn[d][o + 1]");
+  line("  | when (Down(o) && o + W != d && Free(o + W)) obs[o + W] -> DroneTurn[d][o + W]),");
+  line("DroneTurn[d:Cell][o:Cell] =");
+  line("  ( when (Up(d)) go[d - W] -> Moved[d - W][o]");
+  line("  | when (Left(d)) go[d - 1] -> Moved[d - 1][o]");
+  line("  | when (Right(d)) go[d + 1] -> Moved[d + 1][o]");
+  line("  | when (Down(d)) go[d + W] -> Moved[d + W][o]),");
+  line("Moved[d:Cell][o:Cell] = if (d == o) then ERROR else ObstacleTurn[d][o].");
+  line("");
+  line("ltl_property NoFly = [](!{" + no_fly_go + "})");
+  line("fluent ObstacleAtBase = <obs[Base], {obs[Cell]} \\ {obs[Base]}> initially 1");
+  line("fluent AtA = <go[PatrolA], {go[Cell]} \\ {go[PatrolA]}>");
+  line("fluent AtB = <go[PatrolB], {go[Cell]} \\ {go[PatrolB]}>");
+  line("assert ObstacleReturns = ObstacleAtBase");
+  line("assert PatrolA = AtA");
+  line("assert PatrolB = AtB");
+  line("controllerSpec Goal = {");
+  line("  safety = {NoFly}");
+  line("  assumption = {ObstacleReturns}");
+  line("  liveness = {PatrolA, PatrolB}");
+  line("  controllable = {go[Cell]}");
+  line("}");
+  line("controller ||Controller = Grid~{Goal}.");
+  return t;
+}
+
 }  // namespace ama::synthesis::test

@@ -2,8 +2,10 @@
 /// Labelled transition systems in compressed sparse row form.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "ama/common/alphabet.hpp"
@@ -26,13 +28,28 @@ struct Edge {
 class Lts {
  public:
   Lts() = default;
-
-  [[nodiscard]] std::size_t num_states() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  [[nodiscard]] std::size_t num_transitions() const { return edges_.size(); }
-  [[nodiscard]] StateId initial() const { return initial_; }
-  [[nodiscard]] std::span<const Edge> out(StateId s) const {
-    return {edges_.data() + offsets_[s], edges_.data() + offsets_[s + 1]};
+  Lts(const Lts&) = default;
+  Lts& operator=(const Lts&) = default;
+  Lts(Lts&& o) noexcept { *this = std::move(o); }
+  Lts& operator=(Lts&& o) noexcept {
+    if (this != &o) {
+      initial_ = std::exchange(o.initial_, 0);
+      error_ = std::exchange(o.error_, std::nullopt);
+      rows_ = std::move(o.rows_);
+      offsets_ = std::exchange(o.offsets_, nullptr);
+      edges_ = std::exchange(o.edges_, nullptr);
+      states_ = std::exchange(o.states_, 0);
+      transitions_ = std::exchange(o.transitions_, 0);
+      alphabet_ = std::move(o.alphabet_);
+      o.alphabet_.clear();
+    }
+    return *this;
   }
+
+  [[nodiscard]] std::size_t num_states() const { return states_; }
+  [[nodiscard]] std::size_t num_transitions() const { return transitions_; }
+  [[nodiscard]] StateId initial() const { return initial_; }
+  [[nodiscard]] std::span<const Edge> out(StateId s) const { return {edges_ + offsets_[s], edges_ + offsets_[s + 1]}; }
   [[nodiscard]] const std::vector<LabelId>& alphabet() const { return alphabet_; }
   [[nodiscard]] bool has_label(LabelId l) const;
   [[nodiscard]] std::optional<StateId> error_state() const { return error_; }
@@ -41,19 +58,28 @@ class Lts {
   [[nodiscard]] std::optional<StateId> successor(StateId s, LabelId label) const;
 
   /// Raw CSR arrays: edges of state s are edges()[offsets()[s] .. offsets()[s+1]).
-  [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
-  [[nodiscard]] const std::vector<Edge>& edges() const { return edges_; }
-  /// Bytes held by the arrays.
+  [[nodiscard]] const std::vector<std::uint32_t>& offsets() const;
+  [[nodiscard]] const std::vector<Edge>& edges() const;
+  /// Bytes held by the arrays (shared by copies: a copy of an Lts shares its transitions).
   [[nodiscard]] std::size_t memory_bytes() const;
 
-  friend bool operator==(const Lts&, const Lts&) = default;
+  friend bool operator==(const Lts& a, const Lts& b);
 
  private:
   friend class LtsBuilder;
+  friend Lts lts_from_rows(std::vector<std::uint32_t>, std::vector<Edge>, StateId, std::optional<StateId>,
+                           std::vector<LabelId>);
+  struct Rows {
+    std::vector<std::uint32_t> offsets;
+    std::vector<Edge> edges;
+  };
+  void set_rows(std::vector<std::uint32_t> offsets, std::vector<Edge> edges);
   StateId initial_ = 0;
   std::optional<StateId> error_;
-  std::vector<std::uint32_t> offsets_;
-  std::vector<Edge> edges_;
+  std::shared_ptr<const Rows> rows_;  // immutable, so copies share it
+  const std::uint32_t* offsets_ = nullptr;
+  const Edge* edges_ = nullptr;
+  std::size_t states_ = 0, transitions_ = 0;
   std::vector<LabelId> alphabet_;
 };
 
@@ -88,5 +114,13 @@ class LtsBuilder {
   std::vector<Triple> triples_;
   std::vector<LabelId> alphabet_;
 };
+
+/// An Lts from its rows in compressed sparse row form: the edges of state s are
+/// edges[offsets[s] .. offsets[s+1]) in any order (each row is sorted and deduplicated here);
+/// `labels` join the alphabet beside those of the edges. Builds without a second copy of the
+/// edges. Throws std::invalid_argument when the offsets, a target, the initial or the error state
+/// are out of range.
+[[nodiscard]] Lts lts_from_rows(std::vector<std::uint32_t> offsets, std::vector<Edge> edges, StateId initial,
+                                std::optional<StateId> error, std::vector<LabelId> labels = {});
 
 }  // namespace ama
