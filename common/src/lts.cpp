@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace ama {
 
@@ -17,6 +18,53 @@ std::optional<StateId> Lts::successor(StateId s, LabelId label) const {
 std::size_t Lts::memory_bytes() const {
   return offsets_.capacity() * sizeof(std::uint32_t) + edges_.capacity() * sizeof(Edge) +
          alphabet_.capacity() * sizeof(LabelId);
+}
+
+std::optional<Lts> Lts::from_csr(StateId initial, std::size_t num_labels, std::vector<std::uint32_t> offsets,
+                                 std::vector<Edge> edges, std::string& why) {
+  if (offsets.size() < 2) {
+    why = "no states";
+    return std::nullopt;
+  }
+  const std::size_t n = offsets.size() - 1;
+  if (initial >= n) {
+    why = "initial state " + std::to_string(initial) + " is not a state (" + std::to_string(n) + " states)";
+    return std::nullopt;
+  }
+  if (offsets[0] != 0 || offsets[n] != edges.size()) {
+    why = "row offsets do not span the " + std::to_string(edges.size()) + " transitions";
+    return std::nullopt;
+  }
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint32_t begin = offsets[s], end = offsets[s + 1];
+    if (end < begin || end > edges.size()) {
+      why = "row offsets decrease at state " + std::to_string(s);
+      return std::nullopt;
+    }
+    for (std::uint32_t i = begin; i < end; ++i) {
+      if (edges[i].target >= n) {
+        why = "transition " + std::to_string(i) + " from state " + std::to_string(s) + " goes to " +
+              std::to_string(edges[i].target) + ", not a state (" + std::to_string(n) + " states)";
+        return std::nullopt;
+      }
+      if (edges[i].label >= num_labels) {
+        why = "transition " + std::to_string(i) + " has action " + std::to_string(edges[i].label) + ", not an action (" +
+              std::to_string(num_labels) + " actions)";
+        return std::nullopt;
+      }
+      if (i > begin && !(edges[i - 1] < edges[i])) {
+        why = "transitions of state " + std::to_string(s) + " are not sorted by (action, target) without duplicates";
+        return std::nullopt;
+      }
+    }
+  }
+  Lts lts;
+  lts.initial_ = initial;
+  lts.alphabet_.resize(num_labels);
+  for (std::size_t l = 0; l < num_labels; ++l) lts.alphabet_[l] = static_cast<LabelId>(l);
+  lts.offsets_ = std::move(offsets);
+  lts.edges_ = std::move(edges);
+  return lts;
 }
 
 void LtsBuilder::add_transition(StateId from, LabelId label, StateId to) { triples_.push_back({from, label, to}); }

@@ -5,14 +5,15 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 namespace ama {
 
 using LabelId = std::uint32_t;
 
-/// A set of action names, each interned once and referred to by a dense LabelId.
+/// A set of action names, each interned once and referred to by a dense LabelId. The names are
+/// indexed by an open-addressing table of ids (4 bytes a slot, at most half full): a controller
+/// of 10^6 actions keeps 32 MB of names and 8 MB of index, and is indexed in one pass.
 class Alphabet {
  public:
   Alphabet() = default;
@@ -24,16 +25,19 @@ class Alphabet {
   [[nodiscard]] const std::string& name(LabelId id) const { return names_.at(id); }
   [[nodiscard]] std::size_t size() const { return names_.size(); }
   [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
+  /// Makes room for `n` names without growing the index again.
+  void reserve(std::size_t n);
 
   friend bool operator==(const Alphabet& a, const Alphabet& b) { return a.names_ == b.names_; }
 
  private:
-  struct Hash {
-    using is_transparent = void;
-    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
-  };
+  [[nodiscard]] static std::size_t hash(std::string_view s);
+  /// The slot holding `name`, or the empty slot where it would go.
+  [[nodiscard]] std::size_t slot_of(std::string_view name, std::size_t h) const;
+  void rehash(std::size_t slots);
+
   std::vector<std::string> names_;
-  std::unordered_map<std::string, LabelId, Hash, std::equal_to<>> index_;
+  std::vector<std::uint32_t> slots_;  ///< 0: empty, else id + 1; size a power of two (or 0)
 };
 
 }  // namespace ama

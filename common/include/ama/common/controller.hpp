@@ -24,6 +24,59 @@ struct ActionBinding {
   friend bool operator==(const ActionBinding&, const ActionBinding&) = default;
 };
 
+/// One binding of a controller, as names held by the controller.
+struct ActionBindingRef {
+  const std::string& action;
+  const std::string& module;
+  operator ActionBinding() const { return {action, module}; }  // NOLINT(google-explicit-constructor)
+};
+
+/// A controller keeps its bindings as (action id, module index) pairs over one table of module
+/// ids (8 bytes a binding, not two strings); BindingList reads them as names.
+struct BindingIndex {
+  LabelId action = 0;
+  std::uint32_t module = 0;  ///< index into the controller's binding_modules()
+  friend bool operator==(const BindingIndex&, const BindingIndex&) = default;
+};
+
+/// The bindings of a controller, in their order, read as names (a view into the controller).
+class BindingList {
+ public:
+  BindingList(const std::vector<std::string>& actions, const std::vector<BindingIndex>& index,
+              const std::vector<std::string>& modules)
+      : actions_(&actions), index_(&index), modules_(&modules) {}
+  [[nodiscard]] std::size_t size() const { return index_->size(); }
+  [[nodiscard]] bool empty() const { return index_->empty(); }
+  [[nodiscard]] ActionBindingRef operator[](std::size_t i) const {
+    const BindingIndex& b = (*index_)[i];
+    return {(*actions_)[b.action], (*modules_)[b.module]};
+  }
+  class iterator {
+   public:
+    iterator(const BindingList* list, std::size_t i) : list_(list), i_(i) {}
+    ActionBindingRef operator*() const { return (*list_)[i_]; }
+    iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    friend bool operator==(const iterator& a, const iterator& b) { return a.i_ == b.i_; }
+
+   private:
+    const BindingList* list_;
+    std::size_t i_;
+  };
+  [[nodiscard]] iterator begin() const { return {this, 0}; }
+  [[nodiscard]] iterator end() const { return {this, size()}; }
+  /// The bindings as values.
+  [[nodiscard]] std::vector<ActionBinding> to_vector() const;
+  operator std::vector<ActionBinding>() const { return to_vector(); }  // NOLINT(google-explicit-constructor)
+
+ private:
+  const std::vector<std::string>* actions_;
+  const std::vector<BindingIndex>* index_;
+  const std::vector<std::string>* modules_;
+};
+
 /// Limits every received controller (file or wire) must respect, checked by
 /// check_controller_size() before anything proportional to a claimed size is allocated.
 inline constexpr std::uint64_t kMaxControllerStates = 1ull << 26;
@@ -45,6 +98,11 @@ class Controller {
   /// Fails when sizes disagree (controllable flags vs alphabet, labels out of range).
   static Result<Controller> make(std::string name, Alphabet actions, std::vector<bool> controllable, Lts lts,
                                  std::vector<ActionBinding> bindings = {}, std::string id = {});
+  /// As make(), with the bindings already as indices (the compact file form): every action id and
+  /// module index must be in range.
+  static Result<Controller> make_indexed(std::string name, Alphabet actions, std::vector<bool> controllable, Lts lts,
+                                         std::vector<BindingIndex> bindings, std::vector<std::string> binding_modules,
+                                         std::string id = {});
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const ControllerId& id() const { return id_; }
@@ -54,7 +112,10 @@ class Controller {
   [[nodiscard]] bool controllable(LabelId l) const { return controllable_.at(l); }
   [[nodiscard]] const std::vector<bool>& controllable_flags() const { return controllable_; }
   [[nodiscard]] const Lts& lts() const { return lts_; }
-  [[nodiscard]] const std::vector<ActionBinding>& bindings() const { return bindings_; }
+  [[nodiscard]] BindingList bindings() const { return {alphabet_.names(), binding_index_, binding_modules_}; }
+  /// The bindings as (action id, module index) pairs, and the module ids they index.
+  [[nodiscard]] const std::vector<BindingIndex>& binding_index() const { return binding_index_; }
+  [[nodiscard]] const std::vector<std::string>& binding_modules() const { return binding_modules_; }
 
   friend bool operator==(const Controller&, const Controller&) = default;
 
@@ -65,7 +126,8 @@ class Controller {
   Alphabet alphabet_;
   std::vector<bool> controllable_;
   Lts lts_;
-  std::vector<ActionBinding> bindings_;
+  std::vector<BindingIndex> binding_index_;
+  std::vector<std::string> binding_modules_;
 };
 
 /// The canonical hash of a controller's content (name, actions with flags, states, initial, transitions).

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "ama/common/alphabet.hpp"
@@ -43,6 +44,14 @@ class Lts {
   /// Raw CSR arrays: edges of state s are edges()[offsets()[s] .. offsets()[s+1]).
   [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   [[nodiscard]] const std::vector<Edge>& edges() const { return edges_; }
+  /// An Lts from CSR arrays already in the canonical form build() produces: offsets[0] == 0,
+  /// non-decreasing, offsets.back() == edges.size(), every row sorted by (label, target) without
+  /// duplicates, every target a state, every label below `num_labels`, `initial` a state. Checked
+  /// in one pass; nothing (and `why` set) when some part is not so. The alphabet is the labels
+  /// 0 .. num_labels-1 (as LtsBuilder with each of them added); no error state.
+  [[nodiscard]] static std::optional<Lts> from_csr(StateId initial, std::size_t num_labels,
+                                                   std::vector<std::uint32_t> offsets, std::vector<Edge> edges,
+                                                   std::string& why);
   /// Bytes held by the arrays.
   [[nodiscard]] std::size_t memory_bytes() const;
 
