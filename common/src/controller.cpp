@@ -98,8 +98,8 @@ Result<Controller> Controller::make(std::string name, Alphabet actions, std::vec
                       std::move(modules), std::move(id));
 }
 
-Result<Controller> Controller::make_indexed(std::string name, Alphabet actions, std::vector<bool> controllable,
-                                            Lts lts, std::vector<BindingIndex> bindings,
+Result<Controller> Controller::make_indexed(std::string name, Alphabet actions, std::vector<bool> controllable, Lts lts,
+                                            std::vector<BindingIndex> bindings,
                                             std::vector<std::string> binding_modules, std::string id) {
   if (controllable.size() != actions.size())
     return Failure{"controllable flags (" + std::to_string(controllable.size()) + ") do not match the " +
@@ -108,7 +108,8 @@ Result<Controller> Controller::make_indexed(std::string name, Alphabet actions, 
   for (const auto& e : lts.edges())
     if (e.label >= actions.size()) return Failure{"transition label " + std::to_string(e.label) + " is not an action"};
   for (const auto& b : bindings) {
-    if (b.action >= actions.size()) return Failure{"binding names action " + std::to_string(b.action) + ", not an action"};
+    if (b.action >= actions.size())
+      return Failure{"binding names action " + std::to_string(b.action) + ", not an action"};
     if (b.module >= binding_modules.size())
       return Failure{"binding names module " + std::to_string(b.module) + " of " +
                      std::to_string(binding_modules.size())};

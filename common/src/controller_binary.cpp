@@ -221,8 +221,8 @@ void read_header(Reader& r, std::string_view magic, const char* kind) {
   const std::string_view got(m, 8);
   if (got != magic) {
     if (got == kBinaryControllerMagic || got == kBinaryUpdateMagic)
-      throw Invalid{std::string("a binary ") + (got == kBinaryControllerMagic ? "controller" : "update") +
-                    ", not an " + kind};
+      throw Invalid{std::string("a binary ") + (got == kBinaryControllerMagic ? "controller" : "update") + ", not an " +
+                    kind};
     throw Invalid{std::string("not a binary ") + kind + " (unknown magic)"};
   }
   const std::uint32_t version = r.u32("version");
@@ -302,8 +302,8 @@ Controller read_controller(Reader& r) {
   for (std::uint32_t i = 0; i < n_modules; ++i) modules.push_back(r.str("module id"));
   std::vector<BindingIndex> bindings(n_bindings);
   r.words(reinterpret_cast<std::uint32_t*>(bindings.data()), 2 * bindings.size(), "bindings");
-  auto made = Controller::make_indexed(std::move(name), std::move(alphabet), std::move(controllable),
-                                       std::move(*lts), std::move(bindings), std::move(modules), std::move(id));
+  auto made = Controller::make_indexed(std::move(name), std::move(alphabet), std::move(controllable), std::move(*lts),
+                                       std::move(bindings), std::move(modules), std::move(id));
   if (!made) throw Invalid{made.reason()};
   if (made.value().hash() != hash)
     throw Invalid{"hash mismatch: file says " + hash + ", content is " + made.value().hash()};

@@ -48,8 +48,8 @@ std::optional<Lts> Lts::from_csr(StateId initial, std::size_t num_labels, std::v
         return std::nullopt;
       }
       if (edges[i].label >= num_labels) {
-        why = "transition " + std::to_string(i) + " has action " + std::to_string(edges[i].label) + ", not an action (" +
-              std::to_string(num_labels) + " actions)";
+        why = "transition " + std::to_string(i) + " has action " + std::to_string(edges[i].label) +
+              ", not an action (" + std::to_string(num_labels) + " actions)";
         return std::nullopt;
       }
       if (i > begin && !(edges[i - 1] < edges[i])) {
