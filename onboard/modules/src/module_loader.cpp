@@ -151,26 +151,31 @@ BindingTable::BindingTable(const Controller& c) : BindingTable(c, {}) {}
 BindingTable::BindingTable(const Controller& c, const std::vector<ActionBinding>& inherited)
     : module_(c.alphabet().size()) {
   std::vector<bool> own(c.alphabet().size(), false);
-  for (const auto& b : c.bindings()) {
-    const auto l = c.alphabet().find(b.action);
-    if (!l) continue;
-    own[*l] = true;
-    bindings_.push_back(b);
+  std::vector<LabelId> labels;  // of bindings_, in order
+  const auto list = c.bindings();
+  bindings_.reserve(list.size());
+  labels.reserve(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const LabelId l = c.binding_index()[i].action;
+    own[l] = true;
+    bindings_.push_back(list[i]);
+    labels.push_back(l);
   }
-  std::vector<bool> inherits(c.alphabet().size(), false);
   for (const auto& b : inherited) {
     const auto l = c.alphabet().find(b.action);
     if (!l || own[*l]) continue;
-    inherits[*l] = true;
     bindings_.push_back(b);
+    labels.push_back(*l);
   }
-  for (const auto& b : bindings_) modules_.push_back(b.module);
+  for (const auto& b : bindings_)
+    if (modules_.empty() || modules_.back() != b.module) modules_.push_back(b.module);
   std::sort(modules_.begin(), modules_.end());
   modules_.erase(std::unique(modules_.begin(), modules_.end()), modules_.end());
-  for (const auto& b : bindings_) {
-    const int pos = static_cast<int>(std::lower_bound(modules_.begin(), modules_.end(), b.module) - modules_.begin());
-    auto& list = module_[*c.alphabet().find(b.action)];
-    if (std::find(list.begin(), list.end(), pos) == list.end()) list.push_back(pos);
+  for (std::size_t i = 0; i < bindings_.size(); ++i) {
+    const auto& m = bindings_[i].module;
+    const int pos = static_cast<int>(std::lower_bound(modules_.begin(), modules_.end(), m) - modules_.begin());
+    auto& slot = module_[labels[i]];
+    if (std::find(slot.begin(), slot.end(), pos) == slot.end()) slot.push_back(pos);
   }
 }
 

@@ -109,32 +109,60 @@ Result<bool> OnboardRuntime::deploy(Controller controller) {
   return true;
 }
 
-UpdateDecision OnboardRuntime::submit_update(ControllerUpdate update) {
-  UpdateDecision d;
+OnboardRuntime::RuntimeAcceptance OnboardRuntime::accept_update(ControllerUpdate update) {
+  RuntimeAcceptance a;
   if (!enactor_) {
-    d.status = UpdateStatus::no_running_controller;
-    d.reason = "no controller deployed";
+    a.decision.status = UpdateStatus::no_running_controller;
+    a.decision.reason = "no controller deployed";
   } else if (fallback_.active()) {
-    d.status = UpdateStatus::fallback_active;
-    d.reason = "the fallback controller is flying";
+    a.decision.status = UpdateStatus::fallback_active;
+    a.decision.reason = "the fallback controller is flying";
   } else {
-    d = updates_.try_hot_swap(*enactor_, std::move(update));
+    Acceptance accepted = updates_.accept(*enactor_, std::move(update));
+    a.decision = std::move(accepted.decision);
+    if (accepted.update) {
+      BindingTable table(*accepted.update->update_controller(), table_.bindings());
+      a.update = AcceptedRuntimeUpdate{std::move(*accepted.update), std::move(table)};
+    }
   }
-  const StateId s = enactor_ ? enactor_->state() : 0;
-  const std::string old_id = enactor_ ? enactor_->controller().id().value : std::string{};
+  if (!a.decision.accepted()) {
+    const StateId s = enactor_ ? enactor_->state() : 0;
+    add_log(LogKind::update_rejected, s, s, to_string(a.decision.status), {}, a.decision.reason);
+  }
+  return a;
+}
+
+UpdateDecision OnboardRuntime::apply_update(AcceptedRuntimeUpdate update) {
+  UpdateDecision d;
+  if (!enactor_ || fallback_.active()) {
+    d.status = enactor_ ? UpdateStatus::fallback_active : UpdateStatus::no_running_controller;
+    d.reason = enactor_ ? "the fallback controller is flying" : "no controller deployed";
+  } else {
+    d = updates_.hot_swap(*enactor_, std::move(update.update));
+  }
   if (!d.accepted()) {
+    const StateId s = enactor_ ? enactor_->state() : 0;
     add_log(LogKind::update_rejected, s, s, to_string(d.status), {}, d.reason);
     return d;
   }
-  table_ = BindingTable(enactor_->controller(), table_.bindings());
+  table_ = std::move(update.table);
   segment_ = Segment::update;
   finished_ = false;
+  // The old controller's id for the log, then its memory freed: both after the swap.
+  const ControllerPtr old = updates_.take_retired();
+  const std::string old_id = old ? old->id().value : std::string{};
   char buf[160];
   std::snprintf(buf, sizeof buf, "old state %u, f = %u, continues at %u (%s)", d.old_state, d.mapped_state, d.new_state,
                 d.mode == StateMapMode::fire_begin_update ? "beginUpdate" : "direct");
   add_log(LogKind::hot_swap, d.old_state, d.new_state, options_.vocabulary.begin_update, {},
           "from " + old_id + ": " + buf);
   return d;
+}
+
+UpdateDecision OnboardRuntime::submit_update(ControllerUpdate update) {
+  RuntimeAcceptance a = accept_update(std::move(update));
+  if (!a.update) return a.decision;
+  return apply_update(std::move(*a.update));
 }
 
 void OnboardRuntime::abort(std::string why) {

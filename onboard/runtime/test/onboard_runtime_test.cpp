@@ -175,7 +175,7 @@ TEST(OnboardRuntime, UnexpectedEventFallsBackAndLandsSafely) {
   std::vector<test::TransitionSpec> ts;
   for (StateId s = 0; s < base.lts().num_states(); ++s)
     for (const auto& e : base.lts().out(s)) ts.push_back({s, base.alphabet().name(e.label), e.target});
-  auto bindings = base.bindings();
+  std::vector<ActionBinding> bindings = base.bindings();
   bindings.push_back({"battery_low", "battery"});
   ASSERT_TRUE(rt.deploy(test::make_controller("PatrolBattery", actions, base.lts().num_states(), 0, ts, bindings)));
   ASSERT_TRUE(rt.run_until([&] { return rt.status().finished; }, 200.0));

@@ -86,42 +86,74 @@ UpdateDecision validate_update(const Controller& running, const ControllerUpdate
   return d;
 }
 
-UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate update) {
-  UpdateDecision d = validate_update(enactor.controller(), update, vocabulary_);
-  if (!d.accepted()) return d;
-  if (progress_ && !progress_->complete() && progress_->update_controller_id == enactor.controller().id()) {
-    std::string missing;
-    const auto& q = *progress_;
-    for (const auto& [done, name] : {std::pair{q.old_stopped || !q.has_stop_old, &vocabulary_.stop_old},
-                                     std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
-                                     std::pair{q.new_started || !q.has_start_new, &vocabulary_.start_new}})
-      if (!done) missing += (missing.empty() ? "" : ", ") + *name;
-    return reject(UpdateStatus::update_in_transition, "the running update " + progress_->update_id +
-                                                          " has not completed (" + missing +
-                                                          " not yet issued); an update of it is accepted once it has");
+std::optional<UpdateDecision> UpdateManager::in_transition(const Enactor& enactor) const {
+  if (!progress_ || progress_->complete() || !(progress_->update_controller_id == enactor.controller().id()))
+    return std::nullopt;
+  std::string missing;
+  const auto& q = *progress_;
+  for (const auto& [done, name] : {std::pair{q.old_stopped || !q.has_stop_old, &vocabulary_.stop_old},
+                                   std::pair{q.reconfigured || !q.has_reconfigure, &vocabulary_.reconfigure},
+                                   std::pair{q.new_started || !q.has_start_new, &vocabulary_.start_new}})
+    if (!done) missing += (missing.empty() ? "" : ", ") + *name;
+  return reject(UpdateStatus::update_in_transition, "the running update " + progress_->update_id +
+                                                        " has not completed (" + missing +
+                                                        " not yet issued); an update of it is accepted once it has");
+}
+
+Acceptance UpdateManager::accept(const Enactor& enactor, ControllerUpdate update) const {
+  Acceptance a;
+  a.decision = validate_update(enactor.controller(), update, vocabulary_);
+  if (!a.decision.accepted()) return a;
+  if (auto busy = in_transition(enactor)) {
+    a.decision = std::move(*busy);
+    return a;
   }
-  UpdateProgress p;
+  AcceptedUpdate u;
+  u.running_ = enactor.controller_ptr();
+  UpdateProgress& p = u.progress_;
   p.update_id = std::move(update.update_id);
   p.old_controller_id = enactor.controller().id();
   p.update_controller_id = update.update_controller.id();
   p.modules_bind = std::move(update.modules_bind);
   p.modules_unbind = std::move(update.modules_unbind);
-  const auto& a = update.update_controller.alphabet();
-  p.has_stop_old = a.find(vocabulary_.stop_old).has_value();
-  p.has_reconfigure = a.find(vocabulary_.reconfigure).has_value();
-  p.has_start_new = a.find(vocabulary_.start_new).has_value();
+  const auto& names = update.update_controller.alphabet();
+  p.has_stop_old = names.find(vocabulary_.stop_old).has_value();
+  p.has_reconfigure = names.find(vocabulary_.reconfigure).has_value();
+  p.has_start_new = names.find(vocabulary_.start_new).has_value();
+  u.mode_ = a.decision.mode;
+  if (u.mode_ == StateMapMode::fire_begin_update) u.begin_ = names.find(vocabulary_.begin_update);
+  u.state_map_ = std::move(update.state_map);
+  u.update_controller_ = std::make_shared<const Controller>(std::move(update.update_controller));
+  a.update = std::move(u);
+  return a;
+}
+
+UpdateDecision UpdateManager::hot_swap(Enactor& enactor, AcceptedUpdate update) {
+  if (enactor.controller_ptr() != update.running_)
+    return reject(UpdateStatus::wrong_controller_id, "update " + update.progress_.update_id +
+                                                         " was accepted for controller '" +
+                                                         update.progress_.old_controller_id.value + "', running '" +
+                                                         enactor.controller().id().value + "'");
+  if (auto busy = in_transition(enactor)) return std::move(*busy);
+  UpdateDecision d;
+  d.mode = update.mode_;
   d.old_state = enactor.state();
-  d.mapped_state = update.state_map.at(d.old_state);
-  auto cu = std::make_shared<const Controller>(std::move(update.update_controller));
-  enactor.replace(std::move(cu), d.mapped_state);
-  if (d.mode == StateMapMode::fire_begin_update) {
-    const auto begin = enactor.controller().alphabet().find(vocabulary_.begin_update);
-    // Validation established beginUpdate is enabled at every f-image.
-    (void)enactor.take(*begin);
-  }
+  // accept() established f total over the running controller's states, into C_u's non-error
+  // states, and beginUpdate enabled at every f-image.
+  d.mapped_state = update.state_map_.targets()[d.old_state];
+  ControllerPtr previous = enactor.controller_ptr();
+  enactor.replace(std::move(update.update_controller_), d.mapped_state);
+  if (d.mode == StateMapMode::fire_begin_update && update.begin_) (void)enactor.take(*update.begin_);
   d.new_state = enactor.state();
-  progress_ = std::move(p);
+  progress_ = std::move(update.progress_);
+  retired_ = std::move(previous);
   return d;
+}
+
+UpdateDecision UpdateManager::try_hot_swap(Enactor& enactor, ControllerUpdate update) {
+  Acceptance a = accept(enactor, std::move(update));
+  if (!a.update) return a.decision;
+  return hot_swap(enactor, std::move(*a.update));
 }
 
 std::optional<UpdatePhase> UpdateManager::observe(const Enactor& enactor, const EnactorStep& step) {

@@ -107,8 +107,23 @@ class OnboardRuntime {
   /// Starts `controller` at its initial state with the modules its bindings name (all must be
   /// stored); replaces whatever ran, fallback included. Fails, changing nothing, otherwise.
   Result<bool> deploy(Controller controller);
-  /// Validates `update` against the running controller and, when accepted, hot-swaps it at once
-  /// (step() is never in the middle of an event when this is called).
+  /// An update accepted against the running controller: validated, C_u's binding table built.
+  struct AcceptedRuntimeUpdate {
+    AcceptedUpdate update;
+    BindingTable table;
+  };
+  struct RuntimeAcceptance {
+    UpdateDecision decision;
+    std::optional<AcceptedRuntimeUpdate> update;
+  };
+  /// Validates `update` against the running controller, once and completely (work proportional
+  /// to the sizes); a refusal is logged, nothing else changes.
+  RuntimeAcceptance accept_update(ControllerUpdate update);
+  /// Hot-swaps an accepted update in (O(1): pointers and one state; step() is never in the middle
+  /// of an event when this is called). Refused, logged, when the running controller changed since
+  /// the acceptance.
+  UpdateDecision apply_update(AcceptedRuntimeUpdate update);
+  /// accept_update() then apply_update().
   UpdateDecision submit_update(ControllerUpdate update);
   /// Operator abort: the fallback controller takes over.
   void abort(std::string why);

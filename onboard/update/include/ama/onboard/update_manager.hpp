@@ -80,14 +80,53 @@ struct UpdateProgress {
   }
 };
 
+/// An update validated against one running controller and ready to be swapped in: C_u shared,
+/// f, the mode and beginUpdate's label resolved, the phases C_u has. Made by
+/// UpdateManager::accept(); swapping it in costs O(1) whatever the sizes (a pointer exchange, one
+/// lookup in f, one transition).
+class AcceptedUpdate {
+ public:
+  [[nodiscard]] const ControllerPtr& running() const { return running_; }  ///< validated against this
+  [[nodiscard]] const ControllerPtr& update_controller() const { return update_controller_; }
+  [[nodiscard]] const StateMap& state_map() const { return state_map_; }
+  [[nodiscard]] StateMapMode mode() const { return mode_; }
+  [[nodiscard]] const UpdateProgress& progress() const { return progress_; }
+
+ private:
+  friend class UpdateManager;
+  ControllerPtr running_;
+  ControllerPtr update_controller_;
+  StateMap state_map_;
+  StateMapMode mode_ = StateMapMode::fire_begin_update;
+  std::optional<LabelId> begin_;
+  UpdateProgress progress_;  ///< update id, modules, phases present; nothing done yet
+};
+
+/// The outcome of UpdateManager::accept(): the decision, and the update when accepted.
+struct Acceptance {
+  UpdateDecision decision;
+  std::optional<AcceptedUpdate> update;
+};
+
 class UpdateManager {
  public:
   explicit UpdateManager(UpdateVocabulary vocabulary = {}) : vocabulary_(std::move(vocabulary)) {}
 
-  /// Validates `update` against the enactor's controller; when accepted, atomically maps the
-  /// current state through f, fires beginUpdate and continues with C_u. Rejected: nothing changes.
-  /// An update of a running update is accepted only once that update completed (stopOldSpec,
-  /// reconfigure and startNewSpec issued): its state map is defined for those states only.
+  /// Checks `update` against the enactor's running controller, once and completely (validate_update,
+  /// and no update of it in transition); changes nothing. The work is proportional to the sizes.
+  [[nodiscard]] Acceptance accept(const Enactor& enactor, ControllerUpdate update) const;
+  /// Swaps an accepted update in between two events: maps the current state through f, fires
+  /// beginUpdate and continues with C_u. Nothing is validated again but what may have changed
+  /// since accept() (the enactor still runs the controller it was accepted against, no update in
+  /// transition): O(1). Refused, nothing changed, otherwise. The replaced controller is kept
+  /// (take_retired()) so that freeing it is no part of the swap.
+  UpdateDecision hot_swap(Enactor& enactor, AcceptedUpdate update);
+  /// The controller the last swap replaced (if nothing else holds it, the caller frees it when it
+  /// drops the pointer, outside the swap).
+  [[nodiscard]] ControllerPtr take_retired() { return std::move(retired_); }
+  /// accept() then hot_swap(). An update of a running update is accepted only once that update
+  /// completed (stopOldSpec, reconfigure and startNewSpec issued): its state map is defined for
+  /// those states only.
   UpdateDecision try_hot_swap(Enactor& enactor, ControllerUpdate update);
 
   /// Reports the phase an enactor step completes (call it for every step after a hot-swap).
@@ -96,12 +135,19 @@ class UpdateManager {
   /// The update in progress or last carried out, if any.
   [[nodiscard]] const std::optional<UpdateProgress>& progress() const { return progress_; }
   [[nodiscard]] const UpdateVocabulary& vocabulary() const { return vocabulary_; }
-  /// Forgets the update (e.g. when the fallback controller takes over).
-  void clear() { progress_.reset(); }
+  /// Forgets the update (e.g. when the fallback controller takes over) and the replaced controller.
+  void clear() {
+    progress_.reset();
+    retired_.reset();
+  }
 
  private:
+  /// Refused when the running update has not completed; nothing when `enactor` may take an update.
+  [[nodiscard]] std::optional<UpdateDecision> in_transition(const Enactor& enactor) const;
+
   UpdateVocabulary vocabulary_;
   std::optional<UpdateProgress> progress_;
+  ControllerPtr retired_;  ///< the controller the last swap replaced
 };
 
 }  // namespace ama::onboard
