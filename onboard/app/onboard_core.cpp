@@ -123,8 +123,9 @@ void OnboardCore::load_stored() {
     }
   } else {
     std::error_code ec;
-    if (std::filesystem::exists(store_.update_path(1), ec))
-      load_errors_.push_back("stored update update.json ignored: no stored controller to apply it to");
+    if (const auto first = store_.update_file(1); std::filesystem::exists(first, ec))
+      load_errors_.push_back("stored update " + first.filename().string() +
+                             " ignored: no stored controller to apply it to");
   }
   auto modules = store_.load_modules();
   for (const auto& e : modules.errors) load_errors_.push_back("stored module " + e);

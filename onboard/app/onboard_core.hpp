@@ -56,8 +56,8 @@ struct CoreOptions {
 
 class OnboardCore {
  public:
-  /// `state_dir` holds controller.json, the updates hot-swapped on top of it (update.json,
-  /// update-2.json, ...) and modules/<id>.json (ControllerStore); all are loaded again.
+  /// `state_dir` holds controller.bin, the updates hot-swapped on top of it (update.bin,
+  /// update-2.bin, ...) and modules/<id>.json (ControllerStore); all are loaded again.
   OnboardCore(vehicle::VehicleLink& link, std::filesystem::path state_dir, CoreOptions options = {});
   /// No vehicle attached: packages are checked and stored as with one (a deployed controller is
   /// stored, not started), updates and commands are refused, nothing flies.
@@ -140,7 +140,7 @@ class OnboardCore {
   std::unique_ptr<OnboardRuntime> runtime_;
   ControllerStore store_;
   std::optional<Controller> stored_;
-  std::vector<ControllerUpdate> updates_;  ///< as stored: update.json, update-2.json, ...
+  std::vector<ControllerUpdate> updates_;  ///< as stored: update.bin, update-2.bin, ...
   /// How many of updates_ the running controller has on top of stored_; none when the running
   /// controller is not stored (nothing runs, or an update could not be stored).
   std::optional<std::size_t> running_updates_;

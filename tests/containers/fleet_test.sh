@@ -145,7 +145,7 @@ case "$step" in
     wait_onboard uav2 120 "$m2" "startNewSpec"
     vol="$(podman volume inspect -f '{{.Mountpoint}}' "$fleet-uav2")/uav2"
     (cd "$vol" && find . -type f ! -name 'flight*.json' ! -name 'flight*.jsonl' -print0 | sort -z | xargs -0 sha256sum) > "$out/kill-before.sha256"
-    grep -q "update.json" "$out/kill-before.sha256" || fail "no stored update before the kill"
+    grep -q "update.bin" "$out/kill-before.sha256" || fail "no stored update before the kill"
     t0=$(now)
     "$fleet_sh" kill uav2
     "$fleet_sh" start uav2

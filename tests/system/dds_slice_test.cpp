@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "process.hpp"
 #include "test_controllers.hpp"
@@ -65,9 +66,8 @@ class DdsSlice : public ::testing::Test {
     return run_command(argv, dir_ / ("upload_" + std::to_string(uploads_++) + ".log"), env_);
   }
   std::optional<Controller> stored(const std::string& vehicle) {
-    auto text = read_file(dir_ / vehicle / "controller.json");
-    if (!text) return std::nullopt;
-    auto c = controller_from_json(text.value());
+    if (!fs::exists(dir_ / vehicle / "controller.bin")) return std::nullopt;
+    auto c = load_controller_file(dir_ / vehicle / "controller.bin");
     EXPECT_TRUE(c.ok()) << c.reason();
     if (!c) return std::nullopt;
     return c.value();
@@ -89,7 +89,7 @@ TEST_F(DdsSlice, AcceptedStoredAndOnlyByItsVehicle) {
   auto s = stored("uav1");
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->hash(), c.hash());
-  EXPECT_FALSE(fs::exists(dir_ / "uav2" / "controller.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "uav2" / "controller.bin"));
   EXPECT_EQ(uav2->output().find("accepted"), std::string::npos) << uav2->output();
   EXPECT_EQ(uav1->terminate(), 0);
   EXPECT_EQ(uav2->terminate(), 0);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/dcu/model_update.hpp"
 #include "ama/lts/model.hpp"
@@ -331,7 +332,7 @@ void fly_update_then_restart(Flight& f, double swap_after) {
   const auto r = f.core().update(m.update);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_EQ(r.detail.find("not stored"), std::string::npos) << r.detail;
-  EXPECT_TRUE(fs::exists(f.dir() / "update.json"));
+  EXPECT_TRUE(fs::exists(f.dir() / "update.bin"));
   f.run_for(5.0);
   EXPECT_EQ(f.violations(), 0) << f.first_violation();
   f.restart();
@@ -405,7 +406,7 @@ TEST(Example3Flight, DeployAfterAnUpdateRemovesTheStoredUpdate) {
   EXPECT_NE(r.detail.find("handing over to the fallback"), std::string::npos) << r.detail;
   EXPECT_EQ(f.core().status().mode, VehicleMode::fallback);
   EXPECT_FALSE(f.core().stored_update().has_value());
-  EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
+  EXPECT_FALSE(fs::exists(f.dir() / "update.bin"));
   const auto again = f.core().deploy(m.old_controller);
   EXPECT_FALSE(again.accepted);
   EXPECT_NE(again.reason.find("handing over to"), std::string::npos) << again.reason;
@@ -468,11 +469,11 @@ TEST(Example3Flight, LaunchPointOutsideTheStartCellIsRefused) {
   EXPECT_TRUE(f.start(m.old_controller));
 }
 
-/// After a restart with a bad update.json: reported, ignored, and the old patrol still starts.
+/// After a restart with a bad update.bin: reported, ignored, and the old patrol still starts.
 void expect_update_ignored_and_old_patrol_starts(Flight& f, const std::string& why) {
   const Mission& m = mission();
   ASSERT_EQ(f.core().load_errors().size(), 1u);
-  EXPECT_NE(f.core().load_errors()[0].find("update.json ignored: " + why), std::string::npos)
+  EXPECT_NE(f.core().load_errors()[0].find("update.bin ignored: " + why), std::string::npos)
       << f.core().load_errors()[0];
   ASSERT_TRUE(f.core().stored_controller().has_value());
   EXPECT_EQ(f.core().stored_controller()->hash(), m.old_controller.hash());
@@ -498,7 +499,7 @@ TEST(Example3Flight, CorruptOrMismatchedStoredUpdateIsReportedAndIgnored) {
   if (HasFatalFailure()) return;
   ASSERT_TRUE(f.core().stored_update().has_value());
   // Corrupt: a truncated file.
-  std::ofstream(f.dir() / "update.json") << "{ truncated";
+  std::ofstream(f.dir() / "update.bin") << "{ truncated";
   f.restart();
   expect_update_ignored_and_old_patrol_starts(f, "malformed");
   if (HasFatalFailure()) return;
@@ -506,17 +507,17 @@ TEST(Example3Flight, CorruptOrMismatchedStoredUpdateIsReportedAndIgnored) {
   // storing its controller and removing the previous updates leaves): removed, said, not an error.
   ControllerUpdate other = m.update;
   other.old_controller_hash = "sha256:" + std::string(64, '0');
-  ASSERT_TRUE(write_file_atomic(f.dir() / "update.json", update_to_json(other)).ok());
+  ASSERT_TRUE(write_update_binary(f.dir() / "update.bin", other).ok());
   std::ofstream(f.dir() / "controller.json.tmp.4242") << "{ half written";
   f.restart();
   EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
   ASSERT_EQ(f.core().load_notes().size(), 2u);
   EXPECT_NE(f.core().load_notes()[0].find("removed controller.json.tmp.4242"), std::string::npos)
       << f.core().load_notes()[0];
-  EXPECT_NE(f.core().load_notes()[1].find("removed the stored update.json (update " + m.update.update_id),
+  EXPECT_NE(f.core().load_notes()[1].find("removed the stored update.bin (update " + m.update.update_id),
             std::string::npos)
       << f.core().load_notes()[1];
-  EXPECT_FALSE(fs::exists(f.dir() / "update.json"));
+  EXPECT_FALSE(fs::exists(f.dir() / "update.bin"));
   EXPECT_FALSE(fs::exists(f.dir() / "controller.json.tmp.4242"));
   EXPECT_FALSE(f.core().stored_update().has_value());
   EXPECT_TRUE(f.start(m.old_controller));
@@ -551,7 +552,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   const auto r2 = f.core().update(back_to_old_patrol());
   ASSERT_TRUE(r2.accepted) << r2.reason;
   EXPECT_EQ(r2.detail.find("not stored"), std::string::npos) << r2.detail;
-  EXPECT_TRUE(fs::exists(f.dir() / "update-2.json"));
+  EXPECT_TRUE(fs::exists(f.dir() / "update-2.bin"));
   f.restart();
   EXPECT_TRUE(f.core().load_errors().empty()) << f.core().load_errors().front();
   ASSERT_EQ(f.core().stored_updates().size(), 2u);

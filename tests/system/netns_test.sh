@@ -76,7 +76,7 @@ echo "$out_good"; echo "$out_bad"
 grep -q "rejected by uav1: hash mismatch" <<<"$out_bad" || fail "rejection reason missing"
 kill -0 "$onboard_pid" 2>/dev/null || fail "onboard died"
 good_hash="$(grep -o '"hash": "[^"]*"' "$tmp/good.json")"
-grep -q "$good_hash" "$tmp/state/controller.json" || fail "onboard no longer holds the first controller"
+grep -qa "$good_hash" "$tmp/state/controller.bin" || fail "onboard no longer holds the first controller"
 # Prove the two hosts are separate: the vehicle namespace cannot see the ground's address locally.
 ip -n "$veh" addr show | grep -q "$net.1" && fail "namespaces are not separate hosts"
 kill -TERM "$onboard_pid"; wait "$onboard_pid"; rc_onboard=$?; onboard_pid=""

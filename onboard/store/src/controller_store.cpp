@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/onboard/module_loader.hpp"
 
@@ -52,23 +53,41 @@ ControllerStore::ControllerStore(std::filesystem::path dir) : dir_(std::move(dir
 
 Result<std::optional<Controller>> ControllerStore::load() const {
   std::error_code ec;
-  if (!std::filesystem::exists(controller_path(), ec)) return std::optional<Controller>{};
-  auto text = read_file(controller_path());
-  if (!text) return Failure{text.reason()};
-  auto c = controller_from_json(text.value());
-  if (!c) return Failure{controller_path().string() + ": " + c.reason()};
-  return std::optional<Controller>(std::move(c).value());
+  for (const auto& path : {controller_path(), legacy_controller_path()}) {
+    if (!std::filesystem::exists(path, ec)) continue;
+    auto c = load_controller_file(path);
+    if (!c) return Failure{c.reason()};
+    return std::optional<Controller>(std::move(c).value());
+  }
+  return std::optional<Controller>{};
 }
 
 Result<bool> ControllerStore::store(const Controller& c) const {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) return Failure{"cannot create " + dir_.string() + ": " + ec.message()};
-  return write_file_atomic(controller_path(), controller_to_json(c));
+  auto w = write_controller_binary(controller_path(), c);
+  if (!w) return w;
+  if (std::filesystem::remove(legacy_controller_path(), ec)) sync_directory(dir_);
+  return true;
 }
 
 std::filesystem::path ControllerStore::update_path(std::size_t index) const {
-  return dir_ / (index <= 1 ? std::string("update.json") : "update-" + std::to_string(index) + ".json");
+  return dir_ / (index <= 1 ? std::string("update.bin") : "update-" + std::to_string(index) + ".bin");
+}
+
+std::filesystem::path ControllerStore::legacy_update_path(std::size_t index) const {
+  auto p = update_path(index);
+  p.replace_extension(".json");
+  return p;
+}
+
+std::filesystem::path ControllerStore::update_file(std::size_t index) const {
+  std::error_code ec;
+  const auto bin = update_path(index);
+  if (std::filesystem::exists(bin, ec)) return bin;
+  const auto json = legacy_update_path(index);
+  return std::filesystem::exists(json, ec) ? json : bin;
 }
 
 std::vector<std::size_t> ControllerStore::update_indices() const {
@@ -77,21 +96,26 @@ std::vector<std::size_t> ControllerStore::update_indices() const {
   if (!std::filesystem::is_directory(dir_, ec)) return out;
   for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
     const std::string name = e.path().filename().string();
-    if (name == "update.json") {
-      out.push_back(1);
-      continue;
+    for (const std::string suffix : {".bin", ".json"}) {
+      if (name == "update" + suffix) {
+        out.push_back(1);
+        continue;
+      }
+      const std::string prefix = "update-";
+      if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        continue;
+      const char* first = name.data() + prefix.size();
+      const char* last = name.data() + name.size() - suffix.size();
+      std::size_t index = 0;
+      const auto [end, err] = std::from_chars(first, last, index);
+      if (err == std::errc{} && end == last && index >= 2 &&
+          (suffix == ".bin" ? update_path(index) : legacy_update_path(index)).filename() == name)
+        out.push_back(index);
     }
-    const std::string prefix = "update-", suffix = ".json";
-    if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
-        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
-      continue;
-    const char* first = name.data() + prefix.size();
-    const char* last = name.data() + name.size() - suffix.size();
-    std::size_t index = 0;
-    const auto [end, err] = std::from_chars(first, last, index);
-    if (err == std::errc{} && end == last && index >= 2 && update_path(index).filename() == name) out.push_back(index);
   }
   std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -101,23 +125,26 @@ StoredUpdates ControllerStore::load_updates(const Controller& base) const {
   std::string previous_hash = base.hash();
   std::string broken;  // why the chain stopped, once it has
   for (const std::size_t index : update_indices()) {
-    const std::string name = update_path(index).filename().string();
+    const std::string name = update_file(index).filename().string();
     if (broken.empty() && index != out.chain.size() + 1)
       broken = update_path(out.chain.size() + 1).filename().string() + " is missing";
     if (!broken.empty()) {
       out.errors.push_back(name + " ignored: " + broken);
       continue;
     }
-    auto text = read_file(update_path(index));
-    auto u = text ? update_from_json(text.value()) : Result<ControllerUpdate>(Failure{text.reason()});
+    auto u = load_update_file(update_file(index));
     if (!u) {
-      out.errors.push_back(name + " ignored: " + u.reason());
+      // The reason without the folder: the file is named already.
+      std::string why = u.reason();
+      if (const std::string full = update_file(index).string() + ": "; why.rfind(full, 0) == 0)
+        why = why.substr(full.size());
+      out.errors.push_back(name + " ignored: " + why);
       broken = name + " was ignored";
       continue;
     }
     if (index == 1 && (u.value().old_controller_id != previous_id || u.value().old_controller_hash != previous_hash)) {
       // The previous controller's updates, left by a deploy interrupted after storing the new one.
-      for (const std::size_t i : update_indices()) out.removed.push_back(update_path(i).filename().string());
+      for (const std::size_t i : update_indices()) out.removed.push_back(update_file(i).filename().string());
       if (auto r = remove_updates_from(1); !r) out.errors.push_back(r.reason());
       out.removed.insert(out.removed.begin(), "update " + u.value().update_id + " of " +
                                                   u.value().old_controller_id.value + ", not of the stored " +
@@ -143,17 +170,20 @@ Result<bool> ControllerStore::store_update(const ControllerUpdate& u, std::size_
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) return Failure{"cannot create " + dir_.string() + ": " + ec.message()};
-  auto w = write_file_atomic(update_path(index), update_to_json(u));
+  auto w = write_update_binary(update_path(index), u);
   if (!w) return w;
+  if (std::filesystem::remove(legacy_update_path(index), ec)) sync_directory(dir_);
   return remove_updates_from(index + 1);
 }
 
 Result<bool> ControllerStore::remove_updates_from(std::size_t first) const {
   for (const std::size_t index : update_indices()) {
     if (index < first) continue;
-    std::error_code ec;
-    std::filesystem::remove(update_path(index), ec);
-    if (ec) return Failure{"cannot remove " + update_path(index).string() + ": " + ec.message()};
+    for (const auto& path : {update_path(index), legacy_update_path(index)}) {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+      if (ec) return Failure{"cannot remove " + path.string() + ": " + ec.message()};
+    }
   }
   sync_directory(dir_);
   return true;

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "../../../common/test/test_controllers.hpp"
+#include "ama/common/controller_binary.hpp"
+#include "ama/common/controller_file.hpp"
 
 namespace ama::onboard {
 namespace {
@@ -47,6 +49,68 @@ TEST_F(ControllerStoreTest, CorruptFileIsReportedNotUsed) {
   EXPECT_NE(r.reason().find("malformed"), std::string::npos) << r.reason();
 }
 
+Controller bound_patrol(int cells) {
+  const Controller c = test::patrol_controller(cells);
+  std::vector<ActionBinding> bindings;
+  for (const auto& n : c.alphabet().names()) bindings.push_back({n, "motion"});
+  return Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(), bindings).value();
+}
+
+TEST_F(ControllerStoreTest, TheBinaryControllerIsReloadedAfterARestart) {
+  const Controller c = bound_patrol(12);
+  ASSERT_TRUE(ControllerStore(dir_).store(c).ok());
+  auto bytes = read_file(dir_ / "controller.bin");
+  ASSERT_TRUE(bytes.ok()) << bytes.reason();
+  EXPECT_TRUE(is_binary_document(bytes.value()));
+  EXPECT_EQ(bytes.value().substr(0, 8), kBinaryControllerMagic);
+  // A new store over the same folder: what a restarted onboard does.
+  auto r = ControllerStore(dir_).load();
+  ASSERT_TRUE(r.ok()) << r.reason();
+  ASSERT_TRUE(r.value().has_value());
+  EXPECT_EQ(*r.value(), c);
+  EXPECT_EQ(r.value()->hash(), c.hash());
+  EXPECT_EQ(r.value()->bindings().to_vector(), c.bindings().to_vector());
+}
+
+TEST_F(ControllerStoreTest, ATruncatedBinaryControllerIsReportedWithItsReason) {
+  ControllerStore s(dir_);
+  ASSERT_TRUE(s.store(bound_patrol(6)).ok());
+  const std::string bytes = read_file(s.controller_path()).value();
+  std::ofstream(s.controller_path(), std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 40);
+  auto r = ControllerStore(dir_).load();
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.reason().find(s.controller_path().string() + ": truncated"), std::string::npos) << r.reason();
+}
+
+TEST_F(ControllerStoreTest, AStateFolderOfJsonFilesIsReadAndReplacedByBinaryOnes) {
+  ControllerStore s(dir_);
+  const Controller c = bound_patrol(3);
+  std::filesystem::create_directories(dir_);
+  ASSERT_TRUE(write_file_atomic(dir_ / "controller.json", controller_to_json(c)).ok());
+  ControllerUpdate u;
+  u.update_id = "U1";
+  u.old_controller_id = c.id();
+  u.old_controller_hash = c.hash();
+  u.update_controller = test::patrol_controller(4, "Next");
+  u.state_map = StateMap(std::vector<StateId>(c.lts().num_states(), 0));
+  ASSERT_TRUE(write_file_atomic(dir_ / "update.json", update_to_json(u)).ok());
+  auto loaded = s.load();
+  ASSERT_TRUE(loaded.ok()) << loaded.reason();
+  ASSERT_TRUE(loaded.value().has_value());
+  EXPECT_EQ(*loaded.value(), c);
+  auto chain = s.load_updates(c);
+  EXPECT_TRUE(chain.errors.empty());
+  ASSERT_EQ(chain.chain.size(), 1u);
+  EXPECT_EQ(chain.chain[0], u);
+  ASSERT_TRUE(s.store(c).ok());
+  ASSERT_TRUE(s.store_update(u, 1).ok());
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "controller.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "update.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "controller.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "update.bin"));
+  EXPECT_EQ(s.load_updates(c).chain.size(), 1u);
+}
+
 /// An update replacing `old` by a patrol of `cells` cells named `name`, f mapping every state to 0.
 ControllerUpdate update_of(const Controller& old, const std::string& id, int cells, const std::string& name) {
   ControllerUpdate u;
@@ -73,8 +137,8 @@ TEST_F(ControllerStoreTest, UpdateChainStoredInOrderThenLoaded) {
   ASSERT_TRUE(s.store(c).ok());
   ASSERT_TRUE(s.store_update(u1, 1).ok());
   ASSERT_TRUE(s.store_update(u2, 2).ok());
-  EXPECT_TRUE(std::filesystem::exists(dir_ / "update.json"));
-  EXPECT_TRUE(std::filesystem::exists(dir_ / "update-2.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "update.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "update-2.bin"));
   const auto r = ControllerStore(dir_).load_updates(c);
   EXPECT_TRUE(r.errors.empty()) << r.errors.front();
   ASSERT_EQ(r.chain.size(), 2u);
@@ -113,7 +177,7 @@ TEST_F(ControllerStoreTest, ClearUpdatesRemovesTheChainAndKeepsTheController) {
   EXPECT_TRUE(s.clear_updates().ok());  // nothing left to remove
 }
 
-// update.json of another controller is what a deploy interrupted after storing its controller
+// update.bin of another controller is what a deploy interrupted after storing its controller
 // leaves: the previous controller's chain, removed and reported, never used.
 TEST_F(ControllerStoreTest, UpdatesOfAnotherControllerAreRemovedAndReported) {
   ControllerStore s(dir_);
@@ -128,8 +192,8 @@ TEST_F(ControllerStoreTest, UpdatesOfAnotherControllerAreRemovedAndReported) {
   ASSERT_EQ(r.removed.size(), 3u);
   EXPECT_NE(r.removed[0].find(other.id().value), std::string::npos) << r.removed[0];
   EXPECT_NE(r.removed[0].find(c.id().value), std::string::npos) << r.removed[0];
-  EXPECT_EQ(r.removed[1], "update.json");
-  EXPECT_EQ(r.removed[2], "update-2.json");
+  EXPECT_EQ(r.removed[1], "update.bin");
+  EXPECT_EQ(r.removed[2], "update-2.bin");
   EXPECT_FALSE(std::filesystem::exists(s.update_path(1)));
   EXPECT_FALSE(std::filesystem::exists(s.update_path(2)));
 }
@@ -162,14 +226,14 @@ TEST_F(ControllerStoreTest, UpdateChainStopsAtACorruptOrMismatchedLink) {
   ASSERT_EQ(r.chain.size(), 1u);
   EXPECT_EQ(r.chain[0], u1);
   ASSERT_EQ(r.errors.size(), 2u);
-  EXPECT_NE(r.errors[0].find("update-2.json ignored: malformed"), std::string::npos) << r.errors[0];
-  EXPECT_NE(r.errors[1].find("update-3.json ignored"), std::string::npos) << r.errors[1];
+  EXPECT_NE(r.errors[0].find("update-2.bin ignored: malformed"), std::string::npos) << r.errors[0];
+  EXPECT_NE(r.errors[1].find("update-3.bin ignored"), std::string::npos) << r.errors[1];
   // A link naming the wrong controller stops the chain the same way.
   ASSERT_TRUE(s.store_update(update_of(c, "U2x", 4, "Second"), 2).ok());
   r = s.load_updates(c);
   ASSERT_EQ(r.chain.size(), 1u);
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_NE(r.errors[0].find("update-2.json ignored: update U2x replaces"), std::string::npos) << r.errors[0];
+  EXPECT_NE(r.errors[0].find("update-2.bin ignored: update U2x replaces"), std::string::npos) << r.errors[0];
 }
 
 TEST_F(ControllerStoreTest, UpdateAfterAGapIsReportedNotUsed) {
@@ -184,7 +248,7 @@ TEST_F(ControllerStoreTest, UpdateAfterAGapIsReportedNotUsed) {
   const auto r = s.load_updates(c);
   ASSERT_EQ(r.chain.size(), 1u);
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_NE(r.errors[0].find("update-3.json ignored: update-2.json is missing"), std::string::npos) << r.errors[0];
+  EXPECT_NE(r.errors[0].find("update-3.bin ignored: update-2.bin is missing"), std::string::npos) << r.errors[0];
 }
 
 TEST_F(ControllerStoreTest, ModulesAreStoredAndLoadedInFileNameOrder) {

@@ -19,7 +19,7 @@ namespace ama::onboard {
 struct StoredUpdates {
   std::vector<ControllerUpdate> chain;
   std::vector<std::string> errors;
-  /// update.json names another controller than the stored one: a deploy stored its controller and
+  /// update.bin names another controller than the stored one: a deploy stored its controller and
   /// was interrupted before it removed the previous controller's updates. They were removed.
   std::vector<std::string> removed;
 };
@@ -34,35 +34,46 @@ struct StoredModules {
 /// of write_file_atomic (NAME.tmp.PID) and of the flight record's link. Returns their names.
 [[nodiscard]] std::vector<std::string> remove_interrupted_writes(const std::filesystem::path& dir);
 
-/// Keeps the last accepted controller as DIR/controller.json (written atomically) so that a
-/// restarted onboard resumes with what it had. The updates accepted in flight on top of it are kept
-/// in order as DIR/update.json, DIR/update-2.json, ... (each an update document, written
-/// atomically): the first replaces the stored controller, each next one the previous update's
-/// controller. Module packages are kept as DIR/modules/<id>.json.
+/// Keeps the last accepted controller as DIR/controller.bin (the binary form of
+/// ama/common/controller_binary.hpp, written atomically) so that a restarted onboard resumes with
+/// what it had. The updates accepted in flight on top of it are kept in order as DIR/update.bin,
+/// DIR/update-2.bin, ... (each a binary update, written atomically): the first replaces the stored
+/// controller, each next one the previous update's controller. A state directory of an earlier
+/// version (controller.json, update.json, ...: JSON documents) is read as well, each file in
+/// whichever form its content has; the next store replaces the JSON file by the binary one.
+/// Module packages are kept as DIR/modules/<id>.json.
 class ControllerStore {
  public:
   explicit ControllerStore(std::filesystem::path dir);
 
-  /// Loads DIR/controller.json if present and valid; a corrupt file is reported, never used.
+  /// Loads DIR/controller.bin (else DIR/controller.json) if present and valid; a corrupt or
+  /// truncated file is reported, never used.
   [[nodiscard]] Result<std::optional<Controller>> load() const;
-  /// Stores `c` atomically (temp file, fsync, rename).
+  /// Stores `c` atomically (temp file, fsync, rename) in the binary form.
   [[nodiscard]] Result<bool> store(const Controller& c) const;
-  [[nodiscard]] std::filesystem::path controller_path() const { return dir_ / "controller.json"; }
+  [[nodiscard]] std::filesystem::path controller_path() const { return dir_ / "controller.bin"; }
+  /// Where an earlier version kept the controller (a JSON document).
+  [[nodiscard]] std::filesystem::path legacy_controller_path() const { return dir_ / "controller.json"; }
 
-  /// Loads the stored update chain on top of `base`: update.json, update-2.json, ... up to the
+  /// Loads the stored update chain on top of `base`: update.bin, update-2.bin, ... up to the
   /// first missing file. The chain stops at the first file that is corrupt or does not name the
   /// controller before it (id and hash); that file and every later one are reported in `errors`.
-  /// When update.json is a valid update of another controller (the previous one: its deploy was
+  /// When update.bin is a valid update of another controller (the previous one: its deploy was
   /// interrupted between storing the controller and removing the updates), every update file is
   /// removed and listed in `removed`.
   [[nodiscard]] StoredUpdates load_updates(const Controller& base) const;
-  /// Stores `u` atomically as the `index`-th update of the chain (1-based; 1 is update.json) and
-  /// removes every stored update after it.
+  /// Stores `u` atomically as the `index`-th update of the chain (1-based; 1 is update.bin) in
+  /// the binary form and removes every stored update after it.
   [[nodiscard]] Result<bool> store_update(const ControllerUpdate& u, std::size_t index) const;
   /// Removes every stored update (a new controller was deployed).
   [[nodiscard]] Result<bool> clear_updates() const { return remove_updates_from(1); }
-  /// DIR/update.json for index 1, DIR/update-<index>.json after it.
+  /// DIR/update.bin for index 1, DIR/update-<index>.bin after it.
   [[nodiscard]] std::filesystem::path update_path(std::size_t index) const;
+  /// The same with .json: where an earlier version kept the update.
+  [[nodiscard]] std::filesystem::path legacy_update_path(std::size_t index) const;
+  /// The stored file of update `index`: update_path() if present, else legacy_update_path() if
+  /// present, else update_path().
+  [[nodiscard]] std::filesystem::path update_file(std::size_t index) const;
 
   /// Loads every DIR/modules/*.json; a file that is not a module package is reported in `errors`.
   [[nodiscard]] StoredModules load_modules() const;
