@@ -2,30 +2,41 @@
 
 #include <functional>
 
+#include "ama/common/huge_pages.hpp"
+
 namespace ama {
+namespace {
+constexpr std::uint64_t kIdMask = 0xffffffffu;
+std::uint64_t tag_of(std::size_t h) { return static_cast<std::uint64_t>(h) & ~kIdMask; }
+}  // namespace
 
 std::size_t Alphabet::hash(std::string_view s) { return std::hash<std::string_view>{}(s); }
 
 std::size_t Alphabet::slot_of(std::string_view name, std::size_t h) const {
   const std::size_t mask = slots_.size() - 1;
+  const std::uint64_t tag = tag_of(h);
   for (std::size_t i = h & mask;; i = (i + 1) & mask) {
-    const std::uint32_t v = slots_[i];
-    if (v == 0 || names_[v - 1] == name) return i;
+    const std::uint64_t v = slots_[i];
+    if (v == 0 || ((v & ~kIdMask) == tag && names_[(v & kIdMask) - 1] == name)) return i;
   }
 }
 
 void Alphabet::rehash(std::size_t slots) {
-  slots_.assign(slots, 0);
+  std::vector<std::uint64_t> fresh;
+  reserve_huge(fresh, slots);
+  fresh.resize(slots, 0);
+  slots_ = std::move(fresh);
   const std::size_t mask = slots - 1;
   for (std::size_t id = 0; id < names_.size(); ++id) {
-    std::size_t i = hash(names_[id]) & mask;
+    const std::size_t h = hash(names_[id]);
+    std::size_t i = h & mask;
     while (slots_[i] != 0) i = (i + 1) & mask;
-    slots_[i] = static_cast<std::uint32_t>(id + 1);
+    slots_[i] = tag_of(h) | (id + 1);
   }
 }
 
 void Alphabet::reserve(std::size_t n) {
-  names_.reserve(n);
+  reserve_huge(names_, n);
   std::size_t slots = 16;
   while (slots < 2 * n) slots *= 2;
   if (slots > slots_.size()) rehash(slots);
@@ -33,19 +44,20 @@ void Alphabet::reserve(std::size_t n) {
 
 LabelId Alphabet::intern(std::string_view name) {
   if (2 * (names_.size() + 1) > slots_.size()) rehash(slots_.empty() ? 16 : 2 * slots_.size());
-  const std::size_t i = slot_of(name, hash(name));
-  if (slots_[i] != 0) return slots_[i] - 1;
+  const std::size_t h = hash(name);
+  const std::size_t i = slot_of(name, h);
+  if (slots_[i] != 0) return static_cast<LabelId>((slots_[i] & kIdMask) - 1);
   const auto id = static_cast<LabelId>(names_.size());
   names_.emplace_back(name);
-  slots_[i] = id + 1;
+  slots_[i] = tag_of(h) | (std::uint64_t{id} + 1);
   return id;
 }
 
 std::optional<LabelId> Alphabet::find(std::string_view name) const {
   if (slots_.empty()) return std::nullopt;
-  const std::uint32_t v = slots_[slot_of(name, hash(name))];
+  const std::uint64_t v = slots_[slot_of(name, hash(name))];
   if (v == 0) return std::nullopt;
-  return v - 1;
+  return static_cast<LabelId>((v & kIdMask) - 1);
 }
 
 }  // namespace ama

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ama/common/controller_file.hpp"
+#include "ama/common/huge_pages.hpp"
 #include "ama/common/sha256.hpp"
 
 namespace ama {
@@ -290,9 +291,13 @@ Controller read_controller(Reader& r) {
       if (alphabet.intern(an) != l) throw Invalid{"action '" + std::string(an) + "' listed twice"};
     }
   }
-  std::vector<std::uint32_t> offsets(std::size_t{n_states} + 1);
+  std::vector<std::uint32_t> offsets;
+  reserve_huge(offsets, std::size_t{n_states} + 1);
+  offsets.resize(std::size_t{n_states} + 1);
   r.words(offsets.data(), offsets.size(), "row offsets");
-  std::vector<Edge> edges(n_transitions);
+  std::vector<Edge> edges;
+  reserve_huge(edges, n_transitions);
+  edges.resize(n_transitions);
   r.words(reinterpret_cast<std::uint32_t*>(edges.data()), 2 * edges.size(), "transitions");
   std::string why;
   auto lts = Lts::from_csr(initial, n_actions, std::move(offsets), std::move(edges), why);

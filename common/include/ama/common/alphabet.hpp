@@ -12,8 +12,9 @@ namespace ama {
 using LabelId = std::uint32_t;
 
 /// A set of action names, each interned once and referred to by a dense LabelId. The names are
-/// indexed by an open-addressing table of ids (4 bytes a slot, at most half full): a controller
-/// of 10^6 actions keeps 32 MB of names and 8 MB of index, and is indexed in one pass.
+/// indexed by an open-addressing table (linear probing, at most half full) whose slots hold the id
+/// and 32 bits of the name's hash, so that a probe reads a name only when the hashes agree: a
+/// controller of 10^6 actions keeps 32 MB of names and 16 MB of index, built in one pass.
 class Alphabet {
  public:
   Alphabet() = default;
@@ -37,7 +38,8 @@ class Alphabet {
   void rehash(std::size_t slots);
 
   std::vector<std::string> names_;
-  std::vector<std::uint32_t> slots_;  ///< 0: empty, else id + 1; size a power of two (or 0)
+  /// 0: empty, else (hash >> 32) << 32 | (id + 1); size a power of two (or 0)
+  std::vector<std::uint64_t> slots_;
 };
 
 }  // namespace ama
