@@ -10,7 +10,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${AMA_FUZZ_SECONDS:-15}"
-all=(fsp mission modules world wire_controller wire_update wire_module wire_command)
+all=(fsp mission modules world controller_file wire_controller wire_update wire_module wire_command)
 if [ $# -gt 0 ]; then targets=("$@"); else targets=("${all[@]}"); fi
 cd "$root"
 "$root/deploy/build.sh" fuzz ama_fuzz_all

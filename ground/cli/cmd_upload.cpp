@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "ama/common/cli.hpp"
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/station/station.hpp"
 #include "domain.hpp"
@@ -40,7 +41,7 @@ int run_upload(const std::vector<std::string>& argv) {
     auto station = ama::cli_station(args, true);
     outcome = station.upload_unchecked(std::move(raw).value(), vehicle, timeout);
   } else {
-    auto controller = ama::controller_from_json(text.value());
+    auto controller = ama::controller_from_document(text.value());
     if (!controller) {
       std::cerr << file << ": error: " << controller.reason() << " (--unchecked sends it anyway)\n";
       return 1;

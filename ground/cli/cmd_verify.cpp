@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "ama/common/cli.hpp"
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/lts/model.hpp"
 #include "ama/synthesis/model_spec.hpp"
@@ -40,7 +41,7 @@ int run_verify(const std::vector<std::string>& argv) {
     std::cerr << args.positionals()[1] << ": error: " << text.reason() << "\n";
     return 2;
   }
-  auto controller = ama::controller_from_json(text.value());
+  auto controller = ama::controller_from_document(text.value());
   if (!controller) {
     std::cerr << args.positionals()[1] << ": error: " << controller.reason() << "\n";
     return 2;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 #include "ama/dcu/model_update.hpp"
 
@@ -21,7 +22,7 @@ Result<std::optional<Controller>> read_deployed(const std::optional<std::string>
   if (!file) return std::optional<Controller>{};
   auto text = read_file(*file);
   if (!text) return Failure{text.reason()};
-  auto c = controller_from_json(text.value());
+  auto c = controller_from_document(text.value());
   if (!c) return Failure{*file + ": " + c.reason()};
   return std::optional<Controller>(std::move(c).value());
 }
@@ -142,7 +143,7 @@ int verify_update_file(lts::CompiledModel& model, const std::string& name, const
     std::cerr << update_file << ": error: " << text.reason() << "\n";
     return 2;
   }
-  auto update = update_from_json(text.value());
+  auto update = update_from_document(text.value());
   if (!update) {
     std::cerr << update_file << ": error: " << update.reason() << "\n";
     return 2;

@@ -2,7 +2,7 @@
 # fuzz_replay_test replays the kept inputs (regressions/<target>/, seeds/<target>/) through them in
 # the normal test suite, and the `fuzz` preset (AMA_FUZZ, clang) links one libFuzzer program per
 # target, ama_fuzz_<target>, that deploy/fuzz.sh runs.
-set(AMA_FUZZ_TARGETS fsp mission modules world wire_controller wire_update wire_module wire_command)
+set(AMA_FUZZ_TARGETS fsp mission modules world controller_file wire_controller wire_update wire_module wire_command)
 
 add_library(ama_fuzz_targets STATIC text_targets.cpp wire_targets.cpp)
 target_link_libraries(ama_fuzz_targets PUBLIC ama_lts ama_discretizer ama_station ama_sim ama_common

@@ -24,6 +24,7 @@ const std::vector<Named> kTargets = {
     {"mission", ama::fuzz::mission},
     {"modules", ama::fuzz::modules},
     {"world", ama::fuzz::world},
+    {"controller_file", ama::fuzz::controller_file},
     {"wire_controller", ama::fuzz::wire_controller},
     {"wire_update", ama::fuzz::wire_update},
     {"wire_module", ama::fuzz::wire_module},

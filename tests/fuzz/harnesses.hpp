@@ -13,6 +13,7 @@ int fsp(const std::uint8_t* data, std::size_t size);              ///< parse + c
 int mission(const std::uint8_t* data, std::size_t size);          ///< mission file reader
 int modules(const std::uint8_t* data, std::size_t size);          ///< modules file reader
 int world(const std::uint8_t* data, std::size_t size);            ///< simulator world file reader
+int controller_file(const std::uint8_t* data, std::size_t size);  ///< controller / update file readers (both forms)
 int wire_controller(const std::uint8_t* data, std::size_t size);  ///< ControllerPackage decoder
 int wire_update(const std::uint8_t* data, std::size_t size);      ///< UpdatePackage decoder
 int wire_module(const std::uint8_t* data, std::size_t size);      ///< ModulePackage decoder

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "ama/common/controller_binary.hpp"
 #include "ama/common/controller_file.hpp"
 
 namespace ama::station {
@@ -41,7 +42,7 @@ Result<std::pair<Controller, std::vector<ControllerUpdate>>> ControllerCache::ch
     if (!std::filesystem::exists(p, ec)) break;
     auto text = read_file(p);
     if (!text) return Failure{text.reason()};
-    auto u = update_from_json(text.value());
+    auto u = update_from_document(text.value());
     if (!u) return Failure{p.string() + ": " + u.reason()};
     if (u.value().update_controller.hash() != at.hash()) break;  // another controller under that id
     auto before = load(u.value().old_controller_id.value, u.value().old_controller_hash);
@@ -63,7 +64,7 @@ Result<Controller> ControllerCache::load(const std::string& id, const std::strin
   const auto p = path_of(id);
   auto text = read_file(p);
   if (!text) return Failure{"controller " + id + " is not in the cache " + dir_.string() + " (" + text.reason() + ")"};
-  auto c = controller_from_json(text.value());
+  auto c = controller_from_document(text.value());
   if (!c) return Failure{p.string() + ": " + c.reason()};
   if (!hash.empty() && c.value().hash() != hash)
     return Failure{"cached controller " + id + " has hash " + c.value().hash() + ", the vehicle runs " + hash};

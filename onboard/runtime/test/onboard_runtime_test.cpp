@@ -26,6 +26,7 @@ struct Flight {
     auto d = rt.deploy(test::flying_patrol(kCells));
     if (!d) throw std::runtime_error(d.reason());
   }
+  [[nodiscard]] std::size_t count_hot_swaps() const { return entries(rt, LogKind::hot_swap).size(); }
 };
 
 TEST(OnboardRuntime, FliesThePatrolAndLogsIt) {
@@ -157,6 +158,55 @@ TEST(OnboardRuntime, StaleUpdateRejectedWhileFlyingOn) {
   f.rt.run_for(20.0);
   EXPECT_GT(go_targets(f.rt).size(), before + 2);
   EXPECT_FALSE(f.rt.status().fallback.has_value());
+}
+
+TEST(OnboardRuntime, AnUpdateWithAnInvalidStateMapIsRefusedAtAcceptanceAndThePatrolFliesOn) {
+  Flight f;
+  f.rt.run_for(10.0);
+  const Enactor* e = f.rt.enactor();
+  const ControllerPtr running = e->controller_ptr();
+  auto u = test::patrol_update(e->controller(), kCells);
+  auto map = u.state_map.targets();
+  map.pop_back();  // no image for the last state
+  u.state_map = StateMap(map);
+  const auto a = f.rt.accept_update(u);
+  EXPECT_EQ(a.decision.status, UpdateStatus::state_map_size);
+  EXPECT_FALSE(a.update.has_value());
+  ASSERT_EQ(entries(f.rt, LogKind::update_rejected).size(), 1u);
+  EXPECT_NE(entries(f.rt, LogKind::update_rejected)[0]->detail.find("state map has"), std::string::npos);
+  EXPECT_EQ(f.rt.enactor()->controller_ptr(), running);
+  const std::size_t before = go_targets(f.rt).size();
+  f.rt.run_for(20.0);
+  EXPECT_GT(go_targets(f.rt).size(), before + 2);
+  EXPECT_EQ(f.rt.status().segment, Segment::old_mission);
+}
+
+TEST(OnboardRuntime, AnAcceptedUpdateIsSwappedInLaterUnlessTheControllerChanged) {
+  Flight f;
+  f.rt.run_for(8.0);
+  auto a = f.rt.accept_update(test::patrol_update(f.rt.enactor()->controller(), kCells));
+  ASSERT_TRUE(a.update.has_value()) << a.decision.reason;
+  f.rt.run_for(2.0);  // the patrol flies on between acceptance and swap
+  EXPECT_EQ(f.count_hot_swaps(), 0u);
+  const StateId at = f.rt.enactor()->state();
+  const auto d = f.rt.apply_update(std::move(*a.update));
+  ASSERT_TRUE(d.accepted()) << d.reason;
+  EXPECT_EQ(d.old_state, at);
+  EXPECT_EQ(f.rt.status().segment, Segment::update);
+  EXPECT_EQ(f.count_hot_swaps(), 1u);
+  ASSERT_TRUE(f.rt.run_until([&] { return f.rt.status().segment == Segment::new_mission; }, 120.0));
+
+  // Accepted against the first patrol, applied after a redeploy: refused, the new one kept.
+  Flight g;
+  auto b = g.rt.accept_update(test::patrol_update(g.rt.enactor()->controller(), kCells));
+  ASSERT_TRUE(b.update.has_value()) << b.decision.reason;
+  ASSERT_TRUE(g.rt.deploy(test::flying_patrol(kCells)));
+  const ControllerPtr redeployed = g.rt.enactor()->controller_ptr();
+  const auto r = g.rt.apply_update(std::move(*b.update));
+  EXPECT_EQ(r.status, UpdateStatus::wrong_controller_id);
+  EXPECT_EQ(g.rt.enactor()->controller_ptr(), redeployed);
+  EXPECT_EQ(entries(g.rt, LogKind::update_rejected).size(), 1u);
+  EXPECT_EQ(g.count_hot_swaps(), 0u);
 }
 
 TEST(OnboardRuntime, UnexpectedEventFallsBackAndLandsSafely) {

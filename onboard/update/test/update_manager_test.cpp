@@ -126,6 +126,73 @@ TEST(UpdateManager, RejectsMapIntoErrorState) {
   EXPECT_EQ(d.status, UpdateStatus::state_map_into_error);
 }
 
+TEST(UpdateManager, AnInvalidStateMapIsRefusedAtAcceptanceAndTheRunningControllerIsKept) {
+  Enactor e(old_patrol());
+  (void)e.step();  // takeoff
+  const ControllerPtr running = e.controller_ptr();
+  const StateId state = e.state();
+  UpdateManager m;
+  auto u = test::patrol_update(e.controller(), kCells);
+  auto f = u.state_map.targets();
+  f[1] = static_cast<StateId>(u.update_controller.lts().num_states()) + 7;
+  u.state_map = StateMap(f);
+  const Acceptance a = m.accept(e, u);
+  EXPECT_EQ(a.decision.status, UpdateStatus::state_map_out_of_range);
+  EXPECT_NE(a.decision.reason.find("f(1)"), std::string::npos) << a.decision.reason;
+  EXPECT_FALSE(a.update.has_value());
+  EXPECT_EQ(e.controller_ptr(), running);
+  EXPECT_EQ(e.state(), state);
+  EXPECT_FALSE(m.progress().has_value());
+}
+
+TEST(UpdateManager, AcceptThenHotSwapIsTryHotSwap) {
+  for (int steps = 0; steps < 6; ++steps) {
+    Enactor a(old_patrol());
+    Enactor b(old_patrol());
+    Driver da;
+    Driver db;
+    da.run(a, nullptr, steps);
+    db.run(b, nullptr, steps);
+    ASSERT_EQ(a.state(), b.state());
+    UpdateManager ma;
+    UpdateManager mb;
+    const auto u = test::patrol_update(a.controller(), kCells);
+    const UpdateDecision one = ma.try_hot_swap(a, u);
+    Acceptance accepted = mb.accept(b, u);
+    ASSERT_TRUE(accepted.update.has_value()) << accepted.decision.reason;
+    EXPECT_EQ(b.controller().name(), "FlyingPatrol");  // accepting changes nothing
+    EXPECT_EQ(accepted.update->update_controller()->hash(), u.update_controller.hash());
+    const UpdateDecision two = mb.hot_swap(b, std::move(*accepted.update));
+    ASSERT_TRUE(one.accepted() && two.accepted()) << one.reason << two.reason;
+    EXPECT_EQ(one.old_state, two.old_state);
+    EXPECT_EQ(one.mapped_state, two.mapped_state);
+    EXPECT_EQ(one.new_state, two.new_state);
+    EXPECT_EQ(b.state(), a.state());
+    EXPECT_EQ(b.controller().hash(), a.controller().hash());
+    ASSERT_TRUE(mb.progress().has_value());
+    EXPECT_EQ(mb.progress()->update_id, u.update_id);
+    // The replaced controller is handed back, not freed in the swap.
+    const ControllerPtr retired = mb.take_retired();
+    ASSERT_NE(retired, nullptr);
+    EXPECT_EQ(retired->name(), "FlyingPatrol");
+  }
+}
+
+TEST(UpdateManager, AnAcceptedUpdateIsRefusedWhenTheRunningControllerChangedSince) {
+  Enactor e(old_patrol());
+  UpdateManager m;
+  Acceptance a = m.accept(e, test::patrol_update(e.controller(), kCells));
+  ASSERT_TRUE(a.update.has_value()) << a.decision.reason;
+  // Another controller (same content, another deployment) starts before the swap.
+  const ControllerPtr other = old_patrol();
+  e.replace(other, other->lts().initial());
+  const UpdateDecision d = m.hot_swap(e, std::move(*a.update));
+  EXPECT_EQ(d.status, UpdateStatus::wrong_controller_id);
+  EXPECT_NE(d.reason.find("was accepted for controller"), std::string::npos) << d.reason;
+  EXPECT_EQ(e.controller_ptr(), other);
+  EXPECT_FALSE(m.progress().has_value());
+}
+
 TEST(UpdateManager, AcceptsAndFiresBeginUpdate) {
   Enactor e(old_patrol());
   UpdateManager m;
