@@ -1,5 +1,7 @@
 #include "ama/common/alphabet.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <functional>
 
 #include "ama/common/huge_pages.hpp"
@@ -40,6 +42,59 @@ void Alphabet::reserve(std::size_t n) {
   std::size_t slots = 16;
   while (slots < 2 * n) slots *= 2;
   if (slots > slots_.size()) rehash(slots);
+}
+
+std::optional<Alphabet> Alphabet::from_names(std::vector<std::string> names, std::size_t& duplicate) {
+  Alphabet a;
+  const std::size_t n = names.size();
+  std::size_t slots = 16;
+  while (slots < 2 * n) slots *= 2;
+  const std::size_t mask = slots - 1;
+  // The table in regions of 1024 slots: the names' hashes are put in region order first, so that
+  // filling the table visits it in order instead of at random.
+  const int slot_bits = std::countr_zero(slots);
+  const int region_bits = std::max(0, slot_bits - 10);
+  const int shift = slot_bits - region_bits;
+  std::vector<std::uint32_t> start((std::size_t{1} << region_bits) + 1, 0);
+  std::vector<std::uint64_t> by_hash;
+  std::vector<std::uint32_t> by_id;
+  {
+    std::vector<std::uint64_t> hashes;
+    reserve_huge(hashes, n);
+    for (const auto& name : names) {
+      hashes.push_back(hash(name));
+      ++start[((hashes.back() & mask) >> shift) + 1];
+    }
+    for (std::size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
+    reserve_huge(by_hash, n);
+    by_hash.resize(n);
+    reserve_huge(by_id, n);
+    by_id.resize(n);
+    for (std::size_t id = 0; id < n; ++id) {
+      const std::uint32_t at = start[(hashes[id] & mask) >> shift]++;
+      by_hash[at] = hashes[id];
+      by_id[at] = static_cast<std::uint32_t>(id);
+    }
+  }
+  a.names_ = std::move(names);
+  reserve_huge(a.slots_, slots);
+  a.slots_.resize(slots, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint64_t h = by_hash[k];
+    const std::uint32_t id = by_id[k];
+    const std::uint64_t tag = tag_of(h);
+    std::size_t i = h & mask;
+    for (; a.slots_[i] != 0; i = (i + 1) & mask) {
+      const std::uint64_t v = a.slots_[i];
+      // Equal names hash alike and land in one region in listing order: `id` is the later one.
+      if ((v & ~kIdMask) == tag && a.names_[(v & kIdMask) - 1] == a.names_[id]) {
+        duplicate = id;
+        return std::nullopt;
+      }
+    }
+    a.slots_[i] = tag | (std::uint64_t{id} + 1);
+  }
+  return a;
 }
 
 LabelId Alphabet::intern(std::string_view name) {

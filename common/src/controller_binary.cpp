@@ -281,15 +281,21 @@ Controller read_controller(Reader& r) {
       previous = ends[l];
     }
     r.need(previous, 1, "action names");
-    std::string blob(previous, '\0');
-    r.read(blob.data(), blob.size(), "action names");
-    alphabet.reserve(n_actions);
-    std::uint32_t begin = 0;
-    for (std::uint32_t l = 0; l < n_actions; ++l) {
-      const std::string_view an(blob.data() + begin, ends[l] - begin);
-      begin = ends[l];
-      if (alphabet.intern(an) != l) throw Invalid{"action '" + std::string(an) + "' listed twice"};
+    std::vector<std::string> names;
+    {
+      std::string blob(previous, '\0');
+      r.read(blob.data(), blob.size(), "action names");
+      reserve_huge(names, n_actions);
+      std::uint32_t begin = 0;
+      for (std::uint32_t l = 0; l < n_actions; ++l) {
+        names.emplace_back(blob.data() + begin, ends[l] - begin);
+        begin = ends[l];
+      }
     }
+    std::size_t twice = 0;
+    auto made = Alphabet::from_names(std::move(names), twice);
+    if (!made) throw Invalid{"action " + std::to_string(twice) + " is listed twice"};
+    alphabet = std::move(*made);
   }
   std::vector<std::uint32_t> offsets;
   reserve_huge(offsets, std::size_t{n_states} + 1);

@@ -182,6 +182,15 @@ TEST(ControllerBinary, RefusalsNameTheirReason) {
     b[counts + 24] = 2;  // first controllable flag
     cases.push_back({b, "controllable flag of action 0 is 2"});
   }
+  {
+    // The third name ("go[1]") made the first ("go[0]"): the label table's ends stay as they are.
+    std::string b = good;
+    const std::size_t names = counts + 24 + c.alphabet().size() * 5;
+    const std::size_t third = names + c.alphabet().name(0).size() + c.alphabet().name(1).size();
+    ASSERT_EQ(b.substr(third, 5), "go[1]");
+    b[third + 3] = '0';
+    cases.push_back({b, "action 2 is listed twice"});
+  }
   for (const auto& k : cases) {
     auto r = controller_from_binary(k.bytes);
     ASSERT_FALSE(r.ok()) << k.expect;

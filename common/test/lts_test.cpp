@@ -15,6 +15,37 @@ TEST(Alphabet, InternsOnce) {
   EXPECT_FALSE(a.find("land").has_value());
 }
 
+TEST(Alphabet, FromNamesIndexesEveryNameAsInterningDoes) {
+  for (const std::size_t n : {0u, 1u, 7u, 3000u, 70000u}) {
+    std::vector<std::string> names;
+    Alphabet one_by_one;
+    for (std::size_t i = 0; i < n; ++i) {
+      names.push_back((i % 2 ? "arrived[" : "go[") + std::to_string(i) + "]");
+      one_by_one.intern(names.back());
+    }
+    std::size_t twice = 0;
+    auto a = Alphabet::from_names(names, twice);
+    ASSERT_TRUE(a.has_value()) << n;
+    EXPECT_EQ(*a, one_by_one);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(a->find(names[i]), static_cast<LabelId>(i)) << names[i];
+    EXPECT_FALSE(a->find("go[" + std::to_string(n + 1) + "]").has_value());
+    EXPECT_FALSE(a->find("").has_value());
+    // Interning goes on from there.
+    EXPECT_EQ(a->intern("land"), static_cast<LabelId>(n));
+    EXPECT_EQ(a->intern(n > 0 ? names[0] : "land"), 0u);
+  }
+}
+
+TEST(Alphabet, FromNamesRefusesANameListedTwice) {
+  std::vector<std::string> names;
+  for (int i = 0; i < 5000; ++i) names.push_back("a" + std::to_string(i));
+  names.push_back("a1234");
+  names.push_back("b");
+  std::size_t twice = 0;
+  EXPECT_FALSE(Alphabet::from_names(names, twice).has_value());
+  EXPECT_EQ(twice, 5000u);
+}
+
 TEST(LtsBuilder, SortsDeduplicatesAndBuildsCsr) {
   LtsBuilder b(3);
   b.add_transition(2, 1, 0);

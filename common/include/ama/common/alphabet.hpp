@@ -28,6 +28,11 @@ class Alphabet {
   [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
   /// Makes room for `n` names without growing the index again.
   void reserve(std::size_t n);
+  /// The alphabet of `names`, in their order, indexed in one pass that visits the index table in
+  /// order (the names' hashes partitioned by table region first): several times faster than
+  /// interning them one by one when there are millions. Nothing when a name is listed twice;
+  /// `duplicate` is then the index of its second listing.
+  [[nodiscard]] static std::optional<Alphabet> from_names(std::vector<std::string> names, std::size_t& duplicate);
 
   friend bool operator==(const Alphabet& a, const Alphabet& b) { return a.names_ == b.names_; }
 
