@@ -9,6 +9,7 @@
 #include <bit>
 #include <cerrno>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "ama/common/controller_file.hpp"
@@ -27,7 +28,8 @@ namespace {
 //   u8[actions] controllable (0/1), u32[actions] name ends, u8[ends.back()] names
 //   u32[states + 1] offsets, (u32 label, u32 target)[transitions]
 //   str[modules] module ids, (u32 action, u32 module)[bindings]
-//   u8[32] SHA-256 of every byte before it
+//   u8[32] SHA-256 of every byte before it but the flags, names and CSR arrays (which the
+//          controller hash covers: the two together cover every byte)
 // str = u32 length + bytes.
 constexpr std::size_t kHeaderBytes = 24;
 constexpr std::size_t kDigestBytes = 32;
@@ -71,9 +73,14 @@ class Writer {
     }
   }
   std::string& out() { return out_; }
+  /// The bytes written between skip_begin() and skip_end() are left out of the closing digest.
+  void skip_begin() { skipped_.emplace_back(out_.size(), out_.size()); }
+  void skip_end() { skipped_.back().second = out_.size(); }
+  [[nodiscard]] const std::vector<std::pair<std::size_t, std::size_t>>& skipped() const { return skipped_; }
 
  private:
   std::string out_;
+  std::vector<std::pair<std::size_t, std::size_t>> skipped_;
 };
 
 static_assert(sizeof(Edge) == 8 && sizeof(BindingIndex) == 8);
@@ -97,6 +104,8 @@ void write_controller(Writer& w, const Controller& c) {
   w.u32(static_cast<std::uint32_t>(lts.num_transitions()));
   w.u32(static_cast<std::uint32_t>(c.binding_modules().size()));
   w.u32(static_cast<std::uint32_t>(c.binding_index().size()));
+  // Flags, label table, names, offsets and transitions: what the controller hash covers.
+  w.skip_begin();
   std::string flags(names.size(), '\0');
   for (std::size_t l = 0; l < names.size(); ++l) flags[l] = c.controllable(static_cast<LabelId>(l)) ? 1 : 0;
   w.bytes(flags.data(), flags.size());
@@ -107,6 +116,7 @@ void write_controller(Writer& w, const Controller& c) {
   for (const auto& n : names) w.bytes(n.data(), n.size());
   w.words(lts.offsets().data(), lts.offsets().size());
   w.words(lts.edges().data(), 2 * lts.edges().size());
+  w.skip_end();
   for (const auto& m : c.binding_modules()) w.str(m);
   w.words(c.binding_index().data(), 2 * c.binding_index().size());
 }
@@ -116,7 +126,12 @@ std::string finish(Writer& w) {
   const std::uint64_t size = out.size() + kDigestBytes;
   for (int i = 0; i < 8; ++i) out[16 + static_cast<std::size_t>(i)] = static_cast<char>(size >> (8 * i));
   Sha256 h;
-  h.update(out);
+  std::size_t from = 0;
+  for (const auto& [begin, end] : w.skipped()) {
+    h.update(out.data() + from, begin - from);
+    from = end;
+  }
+  h.update(out.data() + from, out.size() - from);
   const auto d = h.digest();
   out.append(reinterpret_cast<const char*>(d.data()), d.size());
   return std::move(out);
@@ -198,9 +213,9 @@ class Reader {
     return out;
   }
   /// `count` little-endian uint32 words into `dst`.
-  void words(std::uint32_t* dst, std::size_t count, const char* what) {
+  void words(std::uint32_t* dst, std::size_t count, const char* what, bool digest = true) {
     need(count, 4, what);
-    read(dst, count * 4, what);
+    read(dst, count * 4, what, digest);
     to_little_endian(dst, count);
   }
   std::array<std::uint8_t, 32> digest() { return digest_.digest(); }
@@ -261,7 +276,7 @@ Controller read_controller(Reader& r) {
   std::vector<bool> controllable(n_actions);
   {
     std::vector<std::uint8_t> flags(n_actions);
-    r.read(flags.data(), flags.size(), "controllable flags");
+    r.read(flags.data(), flags.size(), "controllable flags", false);
     for (std::uint32_t l = 0; l < n_actions; ++l) {
       if (flags[l] > 1)
         throw Invalid{"controllable flag of action " + std::to_string(l) + " is " + std::to_string(flags[l]) +
@@ -272,7 +287,7 @@ Controller read_controller(Reader& r) {
   Alphabet alphabet;
   {
     std::vector<std::uint32_t> ends(n_actions);
-    r.words(ends.data(), ends.size(), "action name ends");
+    r.words(ends.data(), ends.size(), "action name ends", false);
     std::uint32_t previous = 0;
     for (std::uint32_t l = 0; l < n_actions; ++l) {
       if (ends[l] <= previous)
@@ -284,7 +299,7 @@ Controller read_controller(Reader& r) {
     std::vector<std::string> names;
     {
       std::string blob(previous, '\0');
-      r.read(blob.data(), blob.size(), "action names");
+      r.read(blob.data(), blob.size(), "action names", false);
       reserve_huge(names, n_actions);
       std::uint32_t begin = 0;
       for (std::uint32_t l = 0; l < n_actions; ++l) {
@@ -300,11 +315,11 @@ Controller read_controller(Reader& r) {
   std::vector<std::uint32_t> offsets;
   reserve_huge(offsets, std::size_t{n_states} + 1);
   offsets.resize(std::size_t{n_states} + 1);
-  r.words(offsets.data(), offsets.size(), "row offsets");
+  r.words(offsets.data(), offsets.size(), "row offsets", false);
   std::vector<Edge> edges;
   reserve_huge(edges, n_transitions);
   edges.resize(n_transitions);
-  r.words(reinterpret_cast<std::uint32_t*>(edges.data()), 2 * edges.size(), "transitions");
+  r.words(reinterpret_cast<std::uint32_t*>(edges.data()), 2 * edges.size(), "transitions", false);
   std::string why;
   auto lts = Lts::from_csr(initial, n_actions, std::move(offsets), std::move(edges), why);
   if (!lts) throw Invalid{why};

@@ -111,19 +111,22 @@ Result<Controller> body_from_wire(const ama_wire_ControllerBody& b) {
   if (b.initial_state >= b.num_states)
     return Failure{"initial state " + std::to_string(b.initial_state) + " is not a state (" +
                    std::to_string(b.num_states) + " states)"};
-  Alphabet alphabet;
+  std::vector<std::string> names;
   std::vector<bool> controllable;
+  names.reserve(b.actions._length);
   controllable.reserve(b.actions._length);
   for (std::uint32_t i = 0; i < b.actions._length; ++i) {
-    const std::string name = from_wire_str(b.actions._buffer[i].name);
-    if (name.empty()) return Failure{"action " + std::to_string(i) + " has an empty name"};
-    if (alphabet.find(name)) return Failure{"action '" + name + "' listed twice"};
-    alphabet.intern(name);
+    names.push_back(from_wire_str(b.actions._buffer[i].name));
+    if (names.back().empty()) return Failure{"action " + std::to_string(i) + " has an empty name"};
     controllable.push_back(b.actions._buffer[i].controllable);
   }
-  LtsBuilder builder(b.num_states);
-  builder.set_initial(b.initial_state);
-  for (LabelId l = 0; l < alphabet.size(); ++l) builder.add_label(l);
+  std::size_t twice = 0;
+  auto indexed = Alphabet::from_names(std::move(names), twice);
+  if (!indexed) return Failure{"action '" + from_wire_str(b.actions._buffer[twice].name) + "' listed twice"};
+  Alphabet alphabet = std::move(*indexed);
+  // Transitions in the order the sender writes them (by source, each row sorted by (action,
+  // target) without duplicates) become the CSR arrays at once; any other order is sorted.
+  bool canonical = true;
   for (std::uint32_t i = 0; i < b.transitions._length; ++i) {
     const auto& t = b.transitions._buffer[i];
     if (t.source >= b.num_states || t.target >= b.num_states)
@@ -131,14 +134,41 @@ Result<Controller> body_from_wire(const ama_wire_ControllerBody& b) {
                      std::to_string(t.target) + ", " + std::to_string(b.num_states) + " states)"};
     if (t.action >= alphabet.size())
       return Failure{"transition " + std::to_string(i) + " has unknown action " + std::to_string(t.action)};
-    builder.add_transition(t.source, t.action, t.target);
+    if (i > 0 && canonical) {
+      const auto& p = b.transitions._buffer[i - 1];
+      canonical = p.source < t.source ||
+                  (p.source == t.source && (p.action < t.action || (p.action == t.action && p.target < t.target)));
+    }
+  }
+  std::optional<Lts> lts;
+  if (canonical) {
+    std::vector<std::uint32_t> offsets(std::size_t{b.num_states} + 1, 0);
+    std::vector<Edge> edges(b.transitions._length);
+    for (std::uint32_t i = 0; i < b.transitions._length; ++i) {
+      const auto& t = b.transitions._buffer[i];
+      ++offsets[std::size_t{t.source} + 1];
+      edges[i] = Edge{t.action, t.target};
+    }
+    for (std::size_t s = 0; s < b.num_states; ++s) offsets[s + 1] += offsets[s];
+    std::string why;
+    lts = Lts::from_csr(b.initial_state, alphabet.size(), std::move(offsets), std::move(edges), why);
+    if (!lts) return Failure{why};
+  } else {
+    LtsBuilder builder(b.num_states);
+    builder.set_initial(b.initial_state);
+    for (LabelId l = 0; l < alphabet.size(); ++l) builder.add_label(l);
+    for (std::uint32_t i = 0; i < b.transitions._length; ++i) {
+      const auto& t = b.transitions._buffer[i];
+      builder.add_transition(t.source, t.action, t.target);
+    }
+    lts = std::move(builder).build();
   }
   std::vector<ActionBinding> bindings;
   for (std::uint32_t i = 0; i < b.bindings._length; ++i)
     bindings.push_back({from_wire_str(b.bindings._buffer[i].action), from_wire_str(b.bindings._buffer[i].module_id)});
   const std::string claimed_hash = from_wire_str(b.hash);
-  auto made = Controller::make(from_wire_str(b.name), std::move(alphabet), std::move(controllable),
-                               std::move(builder).build(), std::move(bindings), from_wire_str(b.controller_id));
+  auto made = Controller::make(from_wire_str(b.name), std::move(alphabet), std::move(controllable), std::move(*lts),
+                               std::move(bindings), from_wire_str(b.controller_id));
   if (!made) return Failure{made.reason()};
   if (made.value().id().value.empty()) return Failure{"controller has no id"};
   if (made.value().hash() != claimed_hash)

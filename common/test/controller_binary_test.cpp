@@ -7,7 +7,6 @@
 #include <fstream>
 
 #include "ama/common/controller_file.hpp"
-#include "ama/common/sha256.hpp"
 #include "test_controllers.hpp"
 
 namespace ama {
@@ -33,16 +32,6 @@ ControllerUpdate small_update(const Controller& old) {
   u.modules_bind = {"camera"};
   u.modules_unbind = {"spin", "gimbal"};
   return u;
-}
-
-/// Replaces the closing digest with the digest of the (altered) bytes before it.
-std::string resealed(std::string bytes) {
-  const std::size_t body = bytes.size() - 32;
-  Sha256 h;
-  h.update(std::string_view(bytes).substr(0, body));
-  const auto d = h.digest();
-  bytes.replace(body, 32, reinterpret_cast<const char*>(d.data()), 32);
-  return bytes;
 }
 
 void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) {
@@ -174,8 +163,24 @@ TEST(ControllerBinary, RefusalsNameTheirReason) {
   }
   {
     std::string b = good;
-    put_u32(b, counts + 8, 1);  // another initial state, resealed: only the hash tells
-    cases.push_back({resealed(b), "hash mismatch: file says " + c.hash()});
+    put_u32(b, counts + 8, 1);  // another initial state: the hash (checked before the digest) tells
+    cases.push_back({b, "hash mismatch: file says " + c.hash()});
+  }
+  {
+    std::string b = good;
+    // The transitions end before the module ids ("motion", "camera": 2 x (4 + 6) bytes), the
+    // bindings and the digest; the third one from the end gets another (valid) action.
+    const std::size_t transitions_end = b.size() - 32 - 8 * c.binding_index().size() - 2 * (4 + 6);
+    const std::size_t at = transitions_end - 8 * 3;
+    b[at] = static_cast<char>(b[at] ^ 1);
+    cases.push_back({b, "hash mismatch"});
+  }
+  {
+    std::string b = good;
+    const auto at = b.rfind("camera");  // a module id: covered by the digest only
+    ASSERT_NE(at, std::string::npos);
+    b[at] = 'k';
+    cases.push_back({b, "digest mismatch: the file is corrupted"});
   }
   {
     std::string b = good;

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "ama/common/controller_binary.hpp"
+#include "ama/common/controller_file.hpp"
 #include "ama/wire/adapter.hpp"
 #include "test_controllers.hpp"
 
@@ -81,6 +85,54 @@ TEST(WireAdapter, UpdatePackageRoundTrip) {
   std::vector<std::uint32_t> bad = {0, 99};
   m.state_map = {2, 2, bad.data(), false};
   EXPECT_FALSE(from_wire(m).ok());
+}
+
+TEST(WireAdapter, JsonBinaryAndWireFormsKeepTheHash) {
+  Controller c = test::patrol_controller(9);
+  c = Controller::make(c.name(), c.alphabet(), c.controllable_flags(), c.lts(),
+                       {{"go[0]", "motion"}, {"arrived[0]", "motion"}, {"go[0]", "camera"}})
+          .value();
+  auto from_json = controller_from_json(controller_to_json(c));
+  ASSERT_TRUE(from_json.ok()) << from_json.reason();
+  auto from_binary = controller_from_binary(controller_to_binary(from_json.value()));
+  ASSERT_TRUE(from_binary.ok()) << from_binary.reason();
+  OutgoingControllerPackage out(from_binary.value(), "uav1", 5);
+  auto in = from_wire(out.message());
+  ASSERT_TRUE(in.ok()) << in.reason();
+  EXPECT_EQ(in.value().controller.hash(), c.hash());
+  EXPECT_EQ(in.value().controller, c);
+  EXPECT_EQ(controller_to_binary(in.value().controller), controller_to_binary(c));
+
+  ControllerUpdate u;
+  u.update_id = "u9";
+  u.old_controller_id = c.id();
+  u.old_controller_hash = c.hash();
+  u.update_controller = c;
+  std::vector<StateId> f(c.lts().num_states());
+  for (std::size_t s = 0; s < f.size(); ++s) f[s] = static_cast<StateId>((s + 1) % f.size());
+  u.state_map = StateMap(f);
+  auto u_back = update_from_binary(update_to_binary(u));
+  ASSERT_TRUE(u_back.ok()) << u_back.reason();
+  OutgoingUpdatePackage out_u(u_back.value(), "uav1", 6);
+  auto in_u = from_wire(out_u.message());
+  ASSERT_TRUE(in_u.ok()) << in_u.reason();
+  EXPECT_EQ(in_u.value().update, u);
+  EXPECT_EQ(update_to_json(in_u.value().update), update_to_json(u));
+}
+
+TEST(WireAdapter, TransitionsInAnyOrderAreAccepted) {
+  const Controller c = test::patrol_controller(4);
+  OutgoingControllerPackage out(c, "uav1", 1);
+  auto m = out.message();
+  std::vector<ama_wire_Transition> ts(m.controller.transitions._buffer,
+                                      m.controller.transitions._buffer + m.controller.transitions._length);
+  std::reverse(ts.begin(), ts.end());
+  ts.push_back(ts.front());  // and one twice
+  m.controller.transitions = {static_cast<std::uint32_t>(ts.size()), static_cast<std::uint32_t>(ts.size()), ts.data(),
+                              false};
+  auto in = from_wire(m);
+  ASSERT_TRUE(in.ok()) << in.reason();
+  EXPECT_EQ(in.value().controller, c);
 }
 
 TEST(WireAdapter, ModulePackageRoundTripAndChecks) {
