@@ -175,7 +175,10 @@ void usage(FILE* to) {
                "  time beside wall time, this process's peak memory and the peak memory of a process that\n"
                "  only loads the binary controller (or update) file.\n"
                "  --no-json    skip the JSON loads (the slowest part, seconds at 10^6 states)\n"
-               "  --files DIR  write the binary files (controller-N.bin, update-N.bin) in DIR and keep them\n");
+               "  --files DIR  write the binary files (controller-N.bin, update-N.bin) in DIR and keep them\n"
+               "  --load-child FILE controller|update\n"
+               "               load one binary file and print wall [s], CPU [s] and peak memory [MB] (what\n"
+               "               the benchmark runs itself as for the peak of a process that only loads)\n");
 }
 
 }  // namespace
