@@ -574,7 +574,7 @@ TEST(Example3Flight, RestartResumesAChainOfUpdatesInOrder) {
   again.update_id = "UpdBottomAgain";
   ASSERT_TRUE(f.core().update(again).accepted);
   EXPECT_EQ(f.core().stored_updates().size(), 3u);
-  EXPECT_TRUE(fs::exists(f.dir() / "update-3.json"));
+  EXPECT_TRUE(fs::exists(f.dir() / "update-3.bin"));
 }
 
 }  // namespace
