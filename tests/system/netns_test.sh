@@ -75,7 +75,8 @@ echo "$out_good"; echo "$out_bad"
 [ "$rc_bad" -eq 3 ] || fail "corrupted controller not rejected (exit $rc_bad)"
 grep -q "rejected by uav1: hash mismatch" <<<"$out_bad" || fail "rejection reason missing"
 kill -0 "$onboard_pid" 2>/dev/null || fail "onboard died"
-good_hash="$(grep -o '"hash": "[^"]*"' "$tmp/good.json")"
+good_hash="$(grep -o '"hash": "[^"]*"' "$tmp/good.json" | sed 's/.*: "\(.*\)"/\1/')"
+# The stored controller (binary) holds its hash as text.
 grep -qa "$good_hash" "$tmp/state/controller.bin" || fail "onboard no longer holds the first controller"
 # Prove the two hosts are separate: the vehicle namespace cannot see the ground's address locally.
 ip -n "$veh" addr show | grep -q "$net.1" && fail "namespaces are not separate hosts"
