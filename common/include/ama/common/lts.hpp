@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,14 @@ class Lts {
   /// Raw CSR arrays: edges of state s are edges()[offsets()[s] .. offsets()[s+1]).
   [[nodiscard]] const std::vector<std::uint32_t>& offsets() const;
   [[nodiscard]] const std::vector<Edge>& edges() const;
+  /// An Lts from CSR arrays already in the canonical form build() produces: offsets[0] == 0,
+  /// non-decreasing, offsets.back() == edges.size(), every row sorted by (label, target) without
+  /// duplicates, every target a state, every label below `num_labels`, `initial` a state. Checked
+  /// in one pass; nothing (and `why` set) when some part is not so. The alphabet is the labels
+  /// 0 .. num_labels-1 (as LtsBuilder with each of them added); no error state.
+  [[nodiscard]] static std::optional<Lts> from_csr(StateId initial, std::size_t num_labels,
+                                                   std::vector<std::uint32_t> offsets, std::vector<Edge> edges,
+                                                   std::string& why);
   /// Bytes held by the arrays (shared by copies: a copy of an Lts shares its transitions).
   [[nodiscard]] std::size_t memory_bytes() const;
 
