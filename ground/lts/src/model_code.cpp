@@ -145,13 +145,8 @@ std::int64_t ExprCode::eval(NodeId id, const std::int64_t* frame) {
 
 std::int64_t ExprCode::call(const Node& n, const std::int64_t* frame) {
   Function& f = functions_[static_cast<std::size_t>(n.value)];
-  std::int64_t small[8];
-  std::vector<std::int64_t> large;
-  std::int64_t* args = small;
-  if (n.count > 8) {
-    large.resize(n.count);
-    args = large.data();
-  }
+  ValuesBuffer buffer(n.count);
+  std::int64_t* args = buffer.data();
   for (std::uint32_t i = 0; i < n.count; ++i) args[i] = eval(kids_[n.first + i], frame);
   if (const auto* v = f.memo.find(args, n.count)) return *v;
   if (++call_depth_ > 200) {

@@ -28,6 +28,21 @@ struct ValuesHash {
   }
 };
 
+/// Room for `n` integers (process indices, label indices, function arguments): on the stack
+/// for a few, on the heap for more.
+class ValuesBuffer {
+ public:
+  explicit ValuesBuffer(std::size_t n) {
+    if (n > kSmall) large_.resize(n);
+  }
+  std::int64_t* data() { return large_.empty() ? small_ : large_.data(); }
+
+ private:
+  static constexpr std::size_t kSmall = 8;
+  std::int64_t small_[kSmall];
+  std::vector<std::int64_t> large_;
+};
+
 /// Maps short integer sequences to values: a dense table for one small non-negative value,
 /// a hash table otherwise.
 template <class V>

@@ -44,7 +44,6 @@ struct CLabel {
   bool ranges = false;  // some index part has several values or binds a variable
   std::vector<Part> parts;
   std::size_t indices = 0;
-  std::size_t binds = 0;  // variables bound, in part order
   ValuesMap<LabelId> ids;
   Scope scope;  // the variables of its frame, for a label the model expands
 };
@@ -249,10 +248,7 @@ struct ProcessBuild {
         part.index = compile_index(p.index, scope);
         if (!part.index.single || part.index.binds) c->ranges = true;
         ++c->indices;
-        if (part.index.binds) {
-          scope.push_back(p.index.variable);
-          ++c->binds;
-        }
+        if (part.index.binds) scope.push_back(p.index.variable);
       }
       c->parts.push_back(std::move(part));
     }
@@ -261,12 +257,8 @@ struct ProcessBuild {
       scope.resize(before);
       c->scope = scope;
       c->parts.clear();
-      c->binds = 0;
       for (const auto& p : l.parts)
-        if (p.kind == K::index && !p.index.variable.empty()) {
-          scope.push_back(p.index.variable);
-          ++c->binds;
-        }
+        if (p.kind == K::index && !p.index.variable.empty()) scope.push_back(p.index.variable);
     }
     return c;
   }
@@ -514,13 +506,8 @@ struct ProcessBuild {
         return end_state();
       case K::ref: {
         if (p.error) throw *p.error;
-        std::int64_t small[8];
-        std::vector<std::int64_t> large;
-        std::int64_t* vals = small;
-        if (p.indices.size() > 8) {
-          large.resize(p.indices.size());
-          vals = large.data();
-        }
+        ValuesBuffer buffer(p.indices.size());
+        std::int64_t* vals = buffer.data();
         for (std::size_t i = 0; i < p.indices.size(); ++i) vals[i] = code.eval(p.indices[i], frame.data());
         return state_for_key(*p.target, vals, p.source->location);
       }
@@ -650,13 +637,8 @@ struct ProcessBuild {
     CLabel& first = *br.actions[0];
     if (n == 1 && first.compiled && !first.ranges) {
       // `a[e] -> P`: one label, the frame unchanged
-      std::int64_t small[8];
-      std::vector<std::int64_t> large;
-      std::int64_t* values = small;
-      if (first.indices > 8) {
-        large.resize(first.indices);
-        values = large.data();
-      }
+      ValuesBuffer buffer(first.indices);
+      std::int64_t* values = buffer.data();
       std::size_t k = 0;
       for (const auto& p : first.parts)
         if (p.is_index) {

@@ -3,17 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "ama/lts/operators.hpp"
+#include "diagnostics_text.hpp"
 
 namespace {
 
 using ama::lts::compile_model_text;
 using ama::lts::CompiledModel;
 
-std::string diags(const CompiledModel& m) {
-  std::string s;
-  for (const auto& d : m.diagnostics()) s += ama::spec::format(d) + "\n";
-  return s;
-}
+using ama::lts::test::diags;
 
 struct Size {
   std::size_t states, transitions, alphabet;

@@ -6,17 +6,14 @@
 
 #include "ama/lts/model.hpp"
 #include "ama/lts/operators.hpp"
+#include "diagnostics_text.hpp"
 
 namespace {
 
 using ama::lts::compile_model_text;
 using ama::lts::CompiledModel;
 
-std::string diags(const CompiledModel& m) {
-  std::string s;
-  for (const auto& d : m.diagnostics()) s += ama::spec::format(d) + "\n";
-  return s;
-}
+using ama::lts::test::diags;
 
 const ama::Lts& built(CompiledModel& m, const std::string& name) {
   auto r = m.lts(name);
