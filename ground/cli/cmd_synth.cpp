@@ -32,8 +32,9 @@ std::string join(const std::vector<std::string>& v) {
 
 int run_synth(const std::vector<std::string>& argv) {
   ama::cli::Args args(argv,
-                      ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules"}),
-                      ama::cli::with_model_flags({"--json", "--no-verify", "--strict"}));
+                      ama::cli::with_model_options(
+                          {"--controller", "-o", "--out", "--old-controller", "--modules", "--strategy"}),
+                      ama::cli::with_model_flags({"--json", "--no-verify", "--strict", "--breadth-first"}));
   const bool strict = args.flag("--strict");
   std::optional<ama::station::ModulesFile> modules;
   if (auto m = args.value("--modules")) {
@@ -65,6 +66,15 @@ int run_synth(const std::vector<std::string>& argv) {
   }
   ama::synthesis::SynthesisOptions options;
   options.verify = !args.flag("--no-verify");
+  options.guided = !args.flag("--breadth-first");
+  if (auto st = args.value("--strategy")) {
+    if (*st == "monolithic")
+      options.strategy = ama::synthesis::Strategy::monolithic;
+    else if (*st == "on-the-fly")
+      options.strategy = ama::synthesis::Strategy::on_the_fly;
+    else if (*st != "auto")
+      throw ama::cli::UsageError("--strategy takes monolithic, on-the-fly or auto, not '" + *st + "'");
+  }
   // Progress on stderr, only for runs longer than a second.
   const auto started = std::chrono::steady_clock::now();
   options.progress = [started](const char* stage, std::size_t count) {
@@ -101,6 +111,12 @@ int run_synth(const std::vector<std::string>& argv) {
     j["result"] = o.realizable ? "realizable" : "unrealizable";
     j["game_states"] = o.game_states;
     j["game_transitions"] = o.game_transitions;
+    j["strategy"] = o.strategy;
+    if (o.strategy == "on-the-fly") {
+      j["states_expanded"] = o.states_expanded;
+      j["game_solves"] = o.game_solves;
+    }
+    if (!o.note.empty()) j["note"] = o.note;
     j["controller_states"] = o.controller_states;
     j["controller_transitions"] = o.controller_transitions;
     j["seconds"] = seconds;
@@ -110,6 +126,7 @@ int run_synth(const std::vector<std::string>& argv) {
       j["verified"] = o.verification->ok();
       j["checked"] = o.verification->checked;
       j["verified_states"] = o.verification->product_states;
+      j["verified_plant_states"] = o.verification->environment_states;
       if (!o.verification->ok()) {
         j["verification_failure"] =
             std::string(ama::synthesis::to_string(o.verification->failed)) + ": " + o.verification->message;
@@ -148,7 +165,12 @@ int run_synth(const std::vector<std::string>& argv) {
     }
     if (!json) {
       std::cout << name << ": " << j["result"].get<std::string>() << "\n";
-      std::cout << "  game: " << o.game_states << " states, " << o.game_transitions << " transitions\n";
+      if (o.strategy == "on-the-fly")
+        std::cout << "  game (on the fly): " << o.game_states << " states reached, " << o.states_expanded
+                  << " expanded, " << o.game_transitions << " transitions, " << o.game_solves << " partial solves\n";
+      else
+        std::cout << "  game: " << o.game_states << " states, " << o.game_transitions << " transitions\n";
+      if (!o.note.empty()) std::cout << "  note: " << o.note << "\n";
       if (o.realizable)
         std::cout << "  controller: " << o.controller_states << " states, " << o.controller_transitions
                   << " transitions" << (j.contains("file") ? " -> " + j["file"].get<std::string>() : "") << "\n";
@@ -158,7 +180,8 @@ int run_synth(const std::vector<std::string>& argv) {
                 << " s), peak memory: " << j["peak_rss_mb"].get<double>() << " MB\n";
       if (o.verification) {
         if (o.verification->ok())
-          std::cout << "  verified: all checks hold (" << o.verification->product_states << " states of C || E)\n";
+          std::cout << "  verified: all checks hold (" << o.verification->product_states << " states of C || E, "
+                    << o.verification->environment_states << " of E)\n";
         else
           std::cout << "  verification FAILED: " << j["verification_failure"].get<std::string>()
                     << "\n    trace: " << join(o.verification->trace) << "\n";
@@ -174,11 +197,19 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "synth", "synthesise the controllers of a model (GR(1), safety) and verify them",
     "synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
     "DEPLOYED.json]\n"
-    "            [--modules modules.json] [--strict] [--max-states N] [--max-memory MB] [--quiet]\n"
-    "            [--undefined-as-stop]\n"
+    "            [--modules modules.json] [--strict] [--strategy monolithic|on-the-fly|auto]\n"
+    "            [--breadth-first] [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
     "  Synthesises every `controller` / `heuristic` definition of FILE (or only NAME), prints\n"
     "  realizable or unrealizable (with the reason), game and controller sizes, time and peak memory.\n"
     "  -o OUT writes the controller file (a folder of NAME.json when there are several).\n"
+    "  `heuristic` definitions are synthesised on the fly: the game over the environment's parallel\n"
+    "  parts is explored from the initial state, the states closest to the liveness goals first\n"
+    "  (--breadth-first: in breadth-first order), and solved on the explored part until the initial\n"
+    "  state is known to win or lose; the plant is never composed whole, and the verifier checks the\n"
+    "  controller on the closed loop of the parts. `controller` definitions compose the plant and\n"
+    "  solve the whole game (monolithic). --strategy forces either; the answer is the same, the\n"
+    "  controller may differ. A nondeterministic composition is always played monolithic (on the\n"
+    "  controller's knowledge of the state), with a note. --json gives strategy, states_expanded.\n"
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"
     "  vehicle (f is then in that file's states; a controller that does not fit the model is refused).\n"

@@ -103,6 +103,48 @@ Result<const Lts*> CompiledModel::lts(const std::string& name, const std::vector
   }
 }
 
+Result<std::vector<const Lts*>> CompiledModel::parallel_parts(const std::string& name) {
+  auto whole = [&]() -> Result<std::vector<const Lts*>> {
+    auto l = lts(name);
+    if (!l) return Failure{l.reason()};
+    return std::vector<const Lts*>{l.value()};
+  };
+  auto& im = *impl_;
+  if (im.defined.count(name)) return whole();
+  const auto c = im.composites.find(name);
+  if (c == im.composites.end()) return whole();
+  const auto& def = *c->second;
+  if (def.modifiers.property || def.modifiers.deterministic || def.modifiers.minimal || def.suffixes.hide ||
+      def.suffixes.priority || def.suffixes.alphabet_extension)
+    return whole();
+  if (auto cached = im.parts_cache.find(name); cached != im.parts_cache.end()) return cached->second.list;
+  try {
+    Impl::Parts parts, top;
+    im.unfold_composites = true;
+    struct Reset {
+      bool& flag;
+      ~Reset() { flag = false; }
+    } reset{im.unfold_composites};
+    const Env env = im.bind_parameters(def.parameters, {}, name, def.location);
+    im.collect(*def.body, env, parts);
+    im.apply_composite_suffixes(parts, def.suffixes, env, def.location, top);
+    if (top.list.empty()) return whole();
+    for (const auto* p : top.list)
+      if (p->num_states() > im.max_states)
+        throw CompileError{def.location, "a part of '" + name + "' exceeds " + im.state_limit_text()};
+    auto& slot = im.parts_cache[name];
+    slot = std::move(top);
+    return slot.list;
+  } catch (const UnresolvedController& e) {
+    im.report(Severity::note, e.location, e.message);
+    return Failure{e.message};
+  } catch (const CompileError& e) {
+    im.report(Severity::error, e.location, e.message);
+    return Failure{(e.location.file.empty() ? "<input>" : e.location.file) + ":" + std::to_string(e.location.line) +
+                   ":" + std::to_string(e.location.column) + ": " + e.message};
+  }
+}
+
 const std::vector<logic::Fluent>& CompiledModel::fluents() const { return impl_->fluents; }
 std::optional<std::uint32_t> CompiledModel::find_fluent(std::string_view name) const {
   auto it = impl_->fluent_index.find(std::string(name));
@@ -161,6 +203,9 @@ void CompiledModel::define(const std::string& name, Lts lts) {
       ++it;
     }
   }
+  for (auto& [key, parts] : impl_->parts_cache)
+    for (auto& owned : parts.owned) impl_->retired.push_back(std::move(owned));
+  impl_->parts_cache.clear();
 }
 void CompiledModel::set_resolver(Resolver resolver) { impl_->resolver = std::move(resolver); }
 void CompiledModel::set_state_limit(std::size_t max_states) { impl_->max_states = max_states; }

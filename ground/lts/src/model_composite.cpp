@@ -100,6 +100,22 @@ void CompiledModel::Impl::collect(const spec::CompExpr& e, const Env& env, Parts
       std::vector<std::int64_t> args;
       for (const auto& a : e.args) args.push_back(eval(*a, env));
       for (const auto& a : e.indices) args.push_back(eval(*a, env));
+      if (unfold_composites && !has_suffix(e.suffixes) && !defined.count(e.name)) {
+        const auto c = composites.find(e.name);
+        if (c != composites.end() && !has_suffix(c->second->suffixes) && !c->second->modifiers.property &&
+            !c->second->modifiers.deterministic && !c->second->modifiers.minimal) {
+          const std::string key = "unfold:" + args_key(e.name, args);
+          if (building.count(key)) throw CompileError{e.location, "'" + e.name + "' is composed from itself"};
+          building.insert(key);
+          struct Unmark {
+            std::set<std::string>& s;
+            std::string k;
+            ~Unmark() { s.erase(k); }
+          } unmark{building, key};
+          collect(*c->second->body, bind_parameters(c->second->parameters, args, e.name, e.location), out);
+          return;
+        }
+      }
       const Lts* l = get(e.name, args, e.location);
       if (has_suffix(e.suffixes)) l = out.own(apply_suffixes(*l, e.suffixes, env));
       out.list.push_back(l);

@@ -196,6 +196,10 @@ struct CompiledModel::Impl {
   void apply_composite_suffixes(Parts& sub, const spec::Suffixes& s, const Env& env, const SourceLocation& at,
                                 Parts& out);
   void collect(const spec::CompExpr& e, const Env& env, Parts& out);
+  /// While set, collect() unfolds references to plain composites into their parts (parallel_parts).
+  bool unfold_composites = false;
+  /// The parts of parallel_parts(name), kept alive with the model.
+  std::map<std::string, Parts> parts_cache;
   bool has_suffix(const spec::Suffixes& s) const {
     return !s.relabel.empty() || s.hide || s.priority || s.alphabet_extension;
   }

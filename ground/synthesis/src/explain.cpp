@@ -72,7 +72,14 @@ std::string error_cause(const BuiltGame& built, const GameSpec* spec, StateId fr
                         std::optional<std::size_t>& monitor) {
   if (!spec || from == built.error_state) return "ERROR";
   const auto info = built.info(*spec, from);
-  if (auto t = spec->plant.successor(info.plant, label); t && spec->plant.is_error(*t)) return "ERROR (plant)";
+  if (spec->plant_parts.empty()) {
+    if (auto t = spec->plant.successor(info.plant, label); t && spec->plant.is_error(*t)) return "ERROR (plant)";
+  } else {
+    for (std::size_t i = 0; i < spec->plant_parts.size(); ++i) {
+      const Lts& part = spec->plant_parts[i];
+      if (auto t = part.successor(info.parts[i], label); t && part.is_error(*t)) return "ERROR (plant)";
+    }
+  }
   for (std::size_t k = 0; k < spec->monitors.size(); ++k) {
     const auto& m = spec->monitors[k];
     if (m.kind != Monitor::Kind::safety || !m.lts.has_label(label)) continue;

@@ -54,6 +54,40 @@ FluentFormula FluentFormula::equivalence(const FluentFormula& a, const FluentFor
   return binary(Op::iff, a, b);
 }
 
+void FluentFormula::polarities(std::vector<std::uint8_t>& polarity) const {
+  if (polarity.size() < fluent_bound()) polarity.resize(fluent_bound(), 0);
+  node_polarity(static_cast<std::uint32_t>(nodes_.size() - 1), 1, polarity);
+}
+
+void FluentFormula::node_polarity(std::uint32_t n, std::uint8_t sign, std::vector<std::uint8_t>& polarity) const {
+  const Node& node = nodes_[n];
+  const auto flip = static_cast<std::uint8_t>(sign ^ 3U);
+  switch (node.op) {
+    case Op::true_:
+    case Op::false_:
+      return;
+    case Op::fluent:
+      polarity[node.arg] |= sign;
+      return;
+    case Op::not_:
+      node_polarity(node.lhs, flip, polarity);
+      return;
+    case Op::and_:
+    case Op::or_:
+      node_polarity(node.lhs, sign, polarity);
+      node_polarity(node.rhs, sign, polarity);
+      return;
+    case Op::implies:
+      node_polarity(node.lhs, flip, polarity);
+      node_polarity(node.rhs, sign, polarity);
+      return;
+    case Op::iff:
+      node_polarity(node.lhs, 3, polarity);
+      node_polarity(node.rhs, 3, polarity);
+      return;
+  }
+}
+
 bool FluentFormula::eval_node(std::uint32_t n, std::span<const std::uint64_t> words) const {
   const Node& node = nodes_[n];
   switch (node.op) {

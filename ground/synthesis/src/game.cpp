@@ -5,6 +5,7 @@
 
 #include "ama/common/progress.hpp"
 #include "huge_pages.hpp"
+#include "game_detail.hpp"
 
 namespace ama::synthesis {
 namespace {
@@ -35,6 +36,45 @@ std::size_t Game::memory_bytes() const {
   for (const auto& s : assumptions_) b += s.memory_bytes();
   for (const auto& s : guarantees_) b += s.memory_bytes();
   return b;
+}
+
+Game Game::from_csr(Alphabet alphabet, std::vector<bool> controllable, StateId initial, std::vector<std::uint8_t> owner,
+                    StateSet error, std::vector<std::uint32_t> offsets, std::vector<Edge> edges,
+                    std::vector<StateSet> assumptions, std::vector<std::string> assumption_names,
+                    std::vector<StateSet> guarantees, std::vector<std::string> guarantee_names) {
+  const std::size_t n = owner.size();
+  if (n == 0) throw std::invalid_argument("game has no states");
+  if (initial >= n) throw std::invalid_argument("game initial state out of range");
+  if (offsets.size() != n + 1 || offsets[0] != 0 || offsets[n] != edges.size() || error.size() != n)
+    throw std::invalid_argument("game arrays of inconsistent sizes");
+  if (assumptions.size() != assumption_names.size() || guarantees.size() != guarantee_names.size())
+    throw std::invalid_argument("game state sets and names differ in number");
+  for (const auto* sets : {&assumptions, &guarantees})
+    for (const auto& set : *sets)
+      if (set.size() != n) throw std::invalid_argument("game state set of the wrong size");
+  for (std::size_t s = 0; s < n; ++s) {
+    if (offsets[s] > offsets[s + 1]) throw std::invalid_argument("game offsets decrease");
+    if (error.test(s) && offsets[s] != offsets[s + 1]) throw std::invalid_argument("ERROR state has moves");
+    for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+      if (edges[k].target >= n) throw std::invalid_argument("game move endpoint out of range");
+      if (k > offsets[s] && !(edges[k - 1] < edges[k])) throw std::invalid_argument("game row not sorted");
+    }
+  }
+  Game g;
+  g.initial_ = initial;
+  g.owner_ = std::move(owner);
+  g.error_ = std::move(error);
+  g.offsets_ = std::move(offsets);
+  g.edges_ = std::move(edges);
+  build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
+  g.assumptions_ = std::move(assumptions);
+  g.assumption_names_ = std::move(assumption_names);
+  g.guarantees_ = std::move(guarantees);
+  g.guarantee_names_ = std::move(guarantee_names);
+  g.alphabet_ = std::move(alphabet);
+  g.controllable_ = std::move(controllable);
+  g.controllable_.resize(g.alphabet_.size(), false);
+  return g;
 }
 
 GameBuilder::GameBuilder(Alphabet alphabet, std::vector<bool> controllable, std::vector<std::string> assumption_names,
@@ -111,88 +151,16 @@ GameStateInfo BuiltGame::info(const GameSpec& spec, StateId s) const {
   if (s == error_state || tuple_width == 0) return info;
   const std::uint32_t* t = tuples.data() + static_cast<std::size_t>(s) * tuple_width;
   info.plant = t[0];
-  for (std::size_t k = 0; k < spec.monitors.size(); ++k) info.monitors.push_back(t[1 + k]);
-  const std::uint32_t* f = t + 1 + spec.monitors.size();
+  if (!spec.plant_parts.empty()) info.parts.assign(t, t + plant_width);
+  for (std::size_t k = 0; k < spec.monitors.size(); ++k) info.monitors.push_back(t[plant_width + k]);
+  const std::uint32_t* f = t + plant_width + spec.monitors.size();
   for (std::size_t i = 0; i < spec.fluents.size(); ++i) info.fluents.push_back((f[i / 32] >> (i % 32)) & 1U);
   return info;
 }
 
 std::size_t BuiltGame::memory_bytes() const { return game.memory_bytes() + tuples.capacity() * 4; }
 
-namespace {
-
-/// Open-addressing hash set of fixed-width tuples stored in an arena; values are state ids.
-/// Each slot holds the id and 32 bits of the hash, so most failed probes never touch the arena.
-class TupleIndex {
- public:
-  TupleIndex(const std::vector<std::uint32_t>& arena, std::size_t width) : arena_(arena), width_(width) {
-    slots_.assign(1024, kEmpty);
-  }
-
-  /// Looks `key` (width_ words, not inside the arena) up; when absent, records it under `next_id`
-  /// and the caller must append it to the arena as tuple `next_id`.
-  std::pair<StateId, bool> insert(const std::uint32_t* key, StateId next_id) {
-    if ((count_ + 1) * 2 > slots_.size()) grow();
-    const std::size_t mask = slots_.size() - 1;
-    const std::uint64_t h = hash(key);
-    const auto tag = static_cast<std::uint32_t>(h >> 32);
-    std::size_t i = static_cast<std::size_t>(h) & mask;
-    while (true) {
-      const std::uint64_t v = slots_[i];
-      if (v == kEmpty) {
-        slots_[i] = (static_cast<std::uint64_t>(tag) << 32) | next_id;
-        ++count_;
-        return {next_id, true};
-      }
-      if (static_cast<std::uint32_t>(v >> 32) == tag) {
-        const auto id = static_cast<StateId>(v);
-        const std::uint32_t* t = arena_.data() + static_cast<std::size_t>(id) * width_;
-        bool same = true;
-        for (std::size_t k = 0; k < width_ && same; ++k) same = t[k] == key[k];
-        if (same) return {id, false};
-      }
-      i = (i + 1) & mask;
-    }
-  }
-
-  /// Starts loading the slot `key` hashes to (call before insert, for several keys at once).
-  void prefetch(const std::uint32_t* key) const {
-    __builtin_prefetch(slots_.data() + (static_cast<std::size_t>(hash(key)) & (slots_.size() - 1)));
-  }
-
- private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  [[nodiscard]] std::uint64_t hash(const std::uint32_t* key) const {
-    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
-    for (std::size_t k = 0; k < width_; ++k) {
-      h ^= key[k];
-      h *= 0xBF58476D1CE4E5B9ULL;
-      h ^= h >> 29;
-    }
-    h *= 0x94D049BB133111EBULL;
-    return h ^ (h >> 32);
-  }
-  void grow() {
-    std::vector<std::uint64_t> old = std::move(slots_);
-    slots_ = {};
-    detail::assign_huge(slots_, old.size() * 2, kEmpty);
-    const std::size_t mask = slots_.size() - 1;
-    for (std::uint64_t v : old) {
-      if (v == kEmpty) continue;
-      const auto id = static_cast<StateId>(v);
-      const std::uint64_t h = hash(arena_.data() + static_cast<std::size_t>(id) * width_);
-      std::size_t i = static_cast<std::size_t>(h) & mask;
-      while (slots_[i] != kEmpty) i = (i + 1) & mask;
-      slots_[i] = v;
-    }
-  }
-  const std::vector<std::uint32_t>& arena_;
-  std::size_t width_;
-  std::vector<std::uint64_t> slots_;
-  std::size_t count_ = 0;
-};
-
-std::optional<std::string> check_spec(const GameSpec& spec) {
+std::optional<std::string> detail::check_spec(const GameSpec& spec) {
   const std::size_t labels = spec.alphabet.size();
   auto check_lts = [&](const Lts& lts, const std::string& what) -> std::optional<std::string> {
     if (lts.num_states() == 0) return what + " has no states";
@@ -202,7 +170,11 @@ std::optional<std::string> check_spec(const GameSpec& spec) {
       if (l >= labels) return what + " uses label id " + std::to_string(l) + " outside the alphabet";
     return std::nullopt;
   };
-  if (auto e = check_lts(spec.plant, "plant")) return e;
+  if (spec.plant_parts.empty()) {
+    if (auto e = check_lts(spec.plant, "plant")) return e;
+  }
+  for (std::size_t i = 0; i < spec.plant_parts.size(); ++i)
+    if (auto e = check_lts(spec.plant_parts[i], "plant part " + std::to_string(i + 1))) return e;
   for (const auto& m : spec.monitors)
     if (auto e = check_lts(m.lts, "monitor " + m.name)) return e;
   for (const auto& f : spec.fluents) {
@@ -223,10 +195,9 @@ std::optional<std::string> check_spec(const GameSpec& spec) {
   return std::nullopt;
 }
 
-}  // namespace
-
 Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
-  if (auto e = check_spec(spec)) return Failure{*e};
+  if (auto e = detail::check_spec(spec)) return Failure{*e};
+  if (!spec.plant_parts.empty()) return Failure{"the plant is given as parts: synthesise it on the fly"};
   const std::size_t labels = spec.alphabet.size();
   const std::size_t nm = spec.monitors.size();
   const std::size_t fluent_words32 = (spec.fluents.size() + 31) / 32;
@@ -255,7 +226,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
   BuiltGame built;
   built.tuple_width = width;
   auto& arena = built.tuples;
-  TupleIndex index(arena, width);
+  detail::TupleIndex index(arena, width);
   constexpr StateId kNoError = 0xFFFFFFFFU;
   StateId error_id = kNoError;
   std::size_t num_states = 0;

@@ -12,7 +12,8 @@ namespace {
 /// Converts fluent-only FLTL formulas to FluentFormula, collecting the fluents they use.
 class FormulaConverter {
  public:
-  FormulaConverter(const lts::CompiledModel& model, GameSpec& spec) : model_(model), spec_(spec) {}
+  FormulaConverter(const lts::CompiledModel& model, GameSpec& spec, std::vector<LabelId> plant_alphabet)
+      : model_(model), spec_(spec), plant_alphabet_(std::move(plant_alphabet)) {}
 
   Result<FluentFormula> convert(const logic::Formula& f, const std::string& where) {
     return to_fluent_formula(
@@ -38,7 +39,7 @@ class FormulaConverter {
       for (std::size_t i = 0; i < labels.size(); ++i) f.name += (i ? "," : "") + model_.alphabet().name(labels[i]);
       f.name += "}";
       f.initiating = labels;
-      for (LabelId l : spec_.plant.alphabet())
+      for (LabelId l : plant_alphabet_)
         if (!std::binary_search(labels.begin(), labels.end(), l)) f.terminating.push_back(l);
       spec_.fluents.push_back(std::move(f));
     }
@@ -47,6 +48,7 @@ class FormulaConverter {
 
   const lts::CompiledModel& model_;
   GameSpec& spec_;
+  std::vector<LabelId> plant_alphabet_;
   std::map<std::uint32_t, std::uint32_t> model_index_;
   std::map<std::vector<LabelId>, std::uint32_t> action_index_;
 };
@@ -96,16 +98,31 @@ Result<FluentFormula> to_fluent_formula(const logic::Formula& f,
   }
 }
 
-Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name) {
+Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name,
+                                      PlantForm form) {
   const auto* def = model.find_controller(controller_name);
   if (!def) return Failure{"no controller or heuristic definition named " + controller_name};
   const auto* goal = model.find_controller_spec(def->spec);
   if (!goal) return Failure{controller_name + ": no controllerSpec named " + def->spec};
   GameSpec spec;
   spec.name = controller_name;
-  auto plant = model.lts(def->environment);
-  if (!plant) return Failure{controller_name + ": environment " + def->environment + ": " + plant.reason()};
-  spec.plant = *plant.value();
+  std::vector<LabelId> plant_alphabet;
+  if (form == PlantForm::parts) {
+    auto parts = model.parallel_parts(def->environment);
+    if (!parts) return Failure{controller_name + ": environment " + def->environment + ": " + parts.reason()};
+    for (const Lts* p : parts.value()) {
+      spec.plant_parts.push_back(*p);  // copies share the transitions
+      plant_alphabet.insert(plant_alphabet.end(), p->alphabet().begin(), p->alphabet().end());
+    }
+    std::sort(plant_alphabet.begin(), plant_alphabet.end());
+    plant_alphabet.erase(std::unique(plant_alphabet.begin(), plant_alphabet.end()), plant_alphabet.end());
+    spec.tau = model.tau_label();
+  } else {
+    auto plant = model.lts(def->environment);
+    if (!plant) return Failure{controller_name + ": environment " + def->environment + ": " + plant.reason()};
+    spec.plant = *plant.value();
+    plant_alphabet = spec.plant.alphabet();
+  }
   for (const auto& name : goal->safety) {
     const auto* prop = model.find_safety_property(name);
     const auto* any = model.find_definition(name);
@@ -118,7 +135,7 @@ Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::stri
     spec.monitors.push_back(
         Monitor{name, constraint ? Monitor::Kind::constraint : Monitor::Kind::safety, *monitor.value()});
   }
-  FormulaConverter converter(model, spec);
+  FormulaConverter converter(model, spec, std::move(plant_alphabet));
   auto add = [&](const std::vector<std::string>& names, std::vector<NamedFormula>& into,
                  const char* field) -> std::optional<std::string> {
     for (const auto& name : names) {
@@ -141,7 +158,7 @@ Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::stri
     if (l < spec.controllable.size()) spec.controllable[l] = true;
   // A nondeterministic environment (e.g. one action leading to STOP or to ERROR) is played on the
   // controller's knowledge: the sets of states the environment may be in.
-  if (is_nondeterministic(spec.plant)) {
+  if (form == PlantForm::composed && is_nondeterministic(spec.plant)) {
     auto det = determinise_plant(spec.plant, spec.controllable);
     if (!det) return Failure{controller_name + ": environment " + def->environment + ": " + det.reason()};
     spec.plant = std::move(det.value().lts);
@@ -164,16 +181,41 @@ Lts controller_lts_in_model(const Controller& controller, Alphabet& model_alphab
 
 Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model, const std::string& controller_name,
                                              const SynthesisOptions& options) {
-  auto spec = game_spec_from_model(model, controller_name);
-  if (!spec) return Failure{spec.reason()};
+  const auto* def = model.find_controller(controller_name);
+  bool on_the_fly = options.strategy == Strategy::on_the_fly ||
+                    (options.strategy == Strategy::automatic && def && def->kind == lts::DefinitionKind::heuristic);
   SynthesisOptions solve_only = options;
   solve_only.verify = false;
-  auto out = synthesise(spec.value(), solve_only);
+  std::string note;
+  std::optional<Result<SynthesisOutcome>> result;
+  if (on_the_fly) {
+    auto spec = game_spec_from_model(model, controller_name, PlantForm::parts);
+    if (!spec) return Failure{spec.reason()};
+    auto r = synthesise_on_the_fly(spec.value(), solve_only);
+    if (r) {
+      result = std::move(r);
+    } else {
+      // A nondeterministic composition is played on the controller's knowledge, which needs the
+      // whole plant: the monolithic path.
+      note = "on the fly not possible (" + r.reason() + "): synthesised from the composed plant";
+      on_the_fly = false;
+    }
+  }
+  if (!result) {
+    auto spec = game_spec_from_model(model, controller_name, PlantForm::composed);
+    if (!spec) return Failure{spec.reason()};
+    result = synthesise(spec.value(), solve_only);
+  }
+  auto& out = *result;
   if (!out) return Failure{controller_name + ": " + out.reason()};
+  out.value().note = note;
   if (out.value().controller) {
-    // Checked from the model source by the independent verifier, as `ama-ground verify` does.
+    // Checked from the model source by the independent verifier, as `ama-ground verify` does; after
+    // synthesis on the fly, on the closed loop of the plant's parts (never composed whole).
     if (options.verify)
-      out.value().verification = verify::verify_in_model(model, controller_name, *out.value().controller);
+      out.value().verification = verify::verify_in_model(
+          model, controller_name, *out.value().controller,
+          on_the_fly ? verify::EnvironmentForm::parts : verify::EnvironmentForm::composed);
     model.define(controller_name, controller_lts_in_model(*out.value().controller, model.alphabet()));
   }
   return out;

@@ -12,6 +12,7 @@ std::string SynthesisOutcome::reason() const {
 Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions& options) {
   using Clock = std::chrono::steady_clock;
   auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  if (!spec.plant_parts.empty()) return synthesise_on_the_fly(spec, options);
   SynthesisOutcome out;
   const auto t0 = Clock::now();
   auto built = build_game(spec, options.progress);

@@ -8,6 +8,8 @@ verify::ClosedLoop closed_loop(const GameSpec& spec, const Controller& controlle
   loop.controllable = spec.controllable;
   loop.controllable.resize(spec.alphabet.size(), false);
   loop.environment = spec.plant;
+  loop.environment_parts = spec.plant_parts;
+  loop.environment_tau = spec.tau;
   loop.controller = controller;
   for (const auto& m : spec.monitors) loop.properties.push_back({m.name, m.kind == Monitor::Kind::constraint, m.lts});
   loop.fluents = spec.fluents;

@@ -2,15 +2,23 @@
 
 namespace ama::verify {
 
-Result<ClosedLoop> controller_loop(lts::CompiledModel& model, const std::string& name, const Controller& controller) {
+Result<ClosedLoop> controller_loop(lts::CompiledModel& model, const std::string& name, const Controller& controller,
+                                   EnvironmentForm form) {
   const auto* def = model.find_controller(name);
   if (!def) return Failure{"no controller or heuristic definition named " + name};
   const auto* goal = model.find_controller_spec(def->spec);
   if (!goal) return Failure{name + ": no controllerSpec named " + def->spec};
   ClosedLoop loop;
-  auto env = model.lts(def->environment);
-  if (!env) return Failure{name + ": environment " + def->environment + ": " + env.reason()};
-  loop.environment = *env.value();
+  if (form == EnvironmentForm::parts) {
+    auto parts = model.parallel_parts(def->environment);
+    if (!parts) return Failure{name + ": environment " + def->environment + ": " + parts.reason()};
+    for (const Lts* p : parts.value()) loop.environment_parts.push_back(*p);
+    loop.environment_tau = model.tau_label();
+  } else {
+    auto env = model.lts(def->environment);
+    if (!env) return Failure{name + ": environment " + def->environment + ": " + env.reason()};
+    loop.environment = *env.value();
+  }
   for (const auto& p : goal->safety) {
     auto monitor = model.lts(p);
     if (!monitor) return Failure{def->spec + ": safety property " + p + ": " + monitor.reason()};
@@ -41,8 +49,9 @@ Result<ClosedLoop> controller_loop(lts::CompiledModel& model, const std::string&
   return loop;
 }
 
-Report verify_in_model(lts::CompiledModel& model, const std::string& name, const Controller& controller) {
-  auto loop = controller_loop(model, name, controller);
+Report verify_in_model(lts::CompiledModel& model, const std::string& name, const Controller& controller,
+                       EnvironmentForm form) {
+  auto loop = controller_loop(model, name, controller, form);
   if (!loop) {
     Report bad;
     bad.failed = Check::alphabet;

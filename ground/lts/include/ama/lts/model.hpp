@@ -160,6 +160,13 @@ class CompiledModel {
   /// The same with explicit integer arguments for a parameterised definition.
   Result<const Lts*> lts(const std::string& name, const std::vector<std::int64_t>& args);
 
+  /// The components whose parallel composition lts(name) is, for synthesis on the fly: a composite
+  /// without modifiers (minimal, deterministic, property) and without hiding or priority of its own
+  /// gives the LTSs of its parallel parts, with composites they name unfolded the same way (a part
+  /// with hiding or priority, a prefixed sub-composition or a composite with modifiers is composed
+  /// whole and stays one part); anything else gives the single Lts lts(name). Composing the parts
+  /// gives lts(name) (up to state numbering). The pointers stay valid as long as the model.
+  Result<std::vector<const Lts*>> parallel_parts(const std::string& name);
   /// All fluents (indexed ones expanded), in declaration order.
   [[nodiscard]] const std::vector<logic::Fluent>& fluents() const;
   [[nodiscard]] std::optional<std::uint32_t> find_fluent(std::string_view name) const;

@@ -30,6 +30,10 @@ class FluentFormula {
   [[nodiscard]] bool evaluate(std::span<const std::uint64_t> words) const;
   /// The largest fluent index used plus one (0 when the formula names no fluent).
   [[nodiscard]] std::uint32_t fluent_bound() const;
+  /// How the formula can become true: bit 1 of polarity[i] when making fluent i true can help
+  /// (it occurs under an even number of negations), bit 2 when making it false can. `polarity`
+  /// is grown to fluent_bound() and or-ed into.
+  void polarities(std::vector<std::uint8_t>& polarity) const;
   /// The same formula as an FLTL formula over the same fluent indices.
   [[nodiscard]] logic::FormulaPtr to_formula() const;
   /// Text with fluent names taken from `names`, e.g. "(F1 && !F2)".
@@ -46,6 +50,7 @@ class FluentFormula {
     friend bool operator==(const Node&, const Node&) = default;
   };
   static FluentFormula binary(Op op, const FluentFormula& a, const FluentFormula& b);
+  void node_polarity(std::uint32_t n, std::uint8_t sign, std::vector<std::uint8_t>& polarity) const;
   [[nodiscard]] bool eval_node(std::uint32_t n, std::span<const std::uint64_t> words) const;
   [[nodiscard]] std::string node_string(std::uint32_t n, const std::vector<std::string>& names) const;
   std::vector<Node> nodes_;  ///< the root is nodes_.back()

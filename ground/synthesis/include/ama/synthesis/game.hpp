@@ -55,6 +55,15 @@ class Game {
   /// Bytes held by the game's arrays.
   [[nodiscard]] std::size_t memory_bytes() const;
 
+  /// A game from arrays already in CSR form: `offsets` has num_states + 1 entries, each row of
+  /// `edges` is sorted by (label, target) without duplicates, ERROR states have no moves, one
+  /// state set per assumption and guarantee. Throws std::invalid_argument when it is not so.
+  [[nodiscard]] static Game from_csr(Alphabet alphabet, std::vector<bool> controllable, StateId initial,
+                                     std::vector<std::uint8_t> owner, StateSet error,
+                                     std::vector<std::uint32_t> offsets, std::vector<Edge> edges,
+                                     std::vector<StateSet> assumptions, std::vector<std::string> assumption_names,
+                                     std::vector<StateSet> guarantees, std::vector<std::string> guarantee_names);
+
  private:
   friend class GameBuilder;
   friend Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress);
@@ -109,7 +118,8 @@ class GameBuilder {
 
 /// What each game state stands for: the plant state, the monitor states and the fluent values.
 struct GameStateInfo {
-  StateId plant = 0;
+  StateId plant = 0;           ///< for a composed plant (GameSpec::plant)
+  std::vector<StateId> parts;  ///< for a plant of parts (GameSpec::plant_parts): each part's state
   std::vector<StateId> monitors;
   std::vector<bool> fluents;
 };
@@ -118,6 +128,7 @@ struct GameStateInfo {
 struct BuiltGame {
   Game game;
   std::size_t tuple_width = 0;        ///< 32-bit words per state
+  std::size_t plant_width = 1;        ///< words of the plant's state at the start of a tuple
   std::vector<std::uint32_t> tuples;  ///< num_states * tuple_width words; empty for ERROR
   StateId error_state = 0;            ///< the single ERROR state; num_states() when unreachable
   [[nodiscard]] GameStateInfo info(const GameSpec& spec, StateId s) const;

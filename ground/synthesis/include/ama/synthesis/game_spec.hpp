@@ -46,6 +46,12 @@ struct GameSpec {
   std::string name;   ///< the controller's name, e.g. "DirectedController"
   Alphabet alphabet;  ///< names of all label ids used below
   Lts plant;          ///< its error state (if any) is ERROR
+  /// When non-empty, the plant is the parallel composition of these LTSs (shared labels move the
+  /// parts that have them in their alphabet together, the others move one part; ERROR when a part
+  /// reaches its error state), explored on the fly (synthesise_on_the_fly); `plant` is then unused.
+  /// Its label for hidden actions is `tau`.
+  std::vector<Lts> plant_parts;
+  LabelId tau = 0xFFFFFFFFU;
   std::vector<Monitor> monitors;
   std::vector<logic::Fluent> fluents;     ///< labels are ids of `alphabet`
   std::vector<bool> controllable;         ///< indexed by LabelId; missing entries are uncontrollable

@@ -18,7 +18,12 @@ namespace ama::synthesis {
 /// removed), `assumption` / `liveness` asserts become []<> formulas over the fluents they use
 /// (action atoms become fluents true just after the action). Only the fluents the formulas use
 /// are part of the game. Fails with a reason naming the model element at fault.
-[[nodiscard]] Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name);
+/// With PlantForm::parts, the plant is left as its parallel parts (GameSpec::plant_parts, from
+/// CompiledModel::parallel_parts) for synthesis on the fly, and a nondeterministic plant is not
+/// determinised.
+enum class PlantForm { composed, parts };
+[[nodiscard]] Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name,
+                                                    PlantForm form = PlantForm::composed);
 
 /// A fluent-only FLTL formula as a FluentFormula: `fluent(i)` gives the index standing for the model's
 /// fluent i, `action(labels)` the index of a fluent true just after an action in `labels`. Fails,
@@ -31,7 +36,10 @@ namespace ama::synthesis {
 [[nodiscard]] Lts controller_lts_in_model(const Controller& controller, Alphabet& model_alphabet);
 
 /// Synthesises `controller_name` from the model; when realizable, defines it in the model so that
-/// later composites (e.g. `||Sys = (C || Plant).`) use it.
+/// later composites (e.g. `||Sys = (C || Plant).`) use it. By options.strategy: `heuristic`
+/// definitions on the fly (synthesise_on_the_fly over the environment's parts; a nondeterministic
+/// composition falls back to the monolithic path, said in the outcome's note), `controller`
+/// definitions monolithic.
 [[nodiscard]] Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model,
                                                            const std::string& controller_name,
                                                            const SynthesisOptions& options = {});

@@ -27,16 +27,47 @@ struct SynthesisOutcome {
   std::size_t game_bytes = 0;
   std::size_t solver_rounds = 0;      ///< rounds of the outer fixpoint
   std::size_t solver_iterations = 0;  ///< inner iterations, summed over rounds and guarantees
+  /// How the game was built: "monolithic" (from the composed plant) or "on-the-fly" (from the
+  /// plant's parts, explored from the initial state until its answer is known).
+  std::string strategy = "monolithic";
+  std::size_t states_expanded = 0;  ///< on the fly: game states whose moves were generated
+  std::size_t game_solves = 0;      ///< on the fly: games solved on the explored part
+  std::string note;                 ///< e.g. why the monolithic path was taken instead
   /// "realizable" or the explanation's summary.
   [[nodiscard]] std::string reason() const;
+};
+
+/// How a model's controller is synthesised (synthesise_in_model).
+enum class Strategy {
+  automatic,   ///< `heuristic` definitions on the fly, `controller` ones monolithic
+  monolithic,  ///< compose the plant, build the whole game, solve it
+  on_the_fly,  ///< explore the composition of the plant's parts from the initial state
 };
 
 struct SynthesisOptions {
   bool verify = true;  ///< run the independent verifier on the controller
   ProgressFn progress;
+  Strategy strategy = Strategy::automatic;
+  /// On the fly: expand first the frontier state closest to the liveness goals (by the parts'
+  /// distances to the actions that make them true), else breadth-first.
+  bool guided = true;
+  std::size_t max_states = 0;  ///< on the fly: fail beyond this many game states (0: no limit but 2^32)
 };
 
-/// Fails only on an inconsistent spec; unrealizable is a definite answer.
+/// Fails only on an inconsistent spec; unrealizable is a definite answer. A spec with
+/// plant_parts is synthesised on the fly.
 [[nodiscard]] Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions& options = {});
+
+/// Synthesis on the fly (spec.plant_parts non-empty, each part deterministic): the game over the
+/// parts' composition, the monitors and fluents is explored from its initial state, frontier
+/// state by frontier state; every so often (whenever the explored part has doubled, and when
+/// nothing is left to explore) two games on the explored part are solved: with the unexplored
+/// states losing for the controller (when the initial state wins there, it wins: the controller
+/// is extracted from that game, whose strategy never leaves the explored part) and with them
+/// winning (when the initial state loses there, it loses: the explanation is a play of that
+/// game). The answer is that of the monolithic game; the controller may differ. Fails on a
+/// nondeterministic composition (the monolithic path then plays it on the controller's knowledge).
+[[nodiscard]] Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec,
+                                                             const SynthesisOptions& options = {});
 
 }  // namespace ama::synthesis

@@ -14,10 +14,16 @@ namespace ama::verify {
 /// `controller` closed with the environment of the model's controller definition `name` (as the
 /// model composes it, nondeterminism included), its controllerSpec's safety properties (the
 /// model's monitors: ltl_property, constraint or FSP property), assumptions and liveness goals.
+/// With EnvironmentForm::parts the environment is left as its parallel parts
+/// (CompiledModel::parallel_parts; ClosedLoop::environment_parts), explored only where the closed
+/// loop goes, for plants too large to compose whole.
+enum class EnvironmentForm { composed, parts };
 [[nodiscard]] Result<ClosedLoop> controller_loop(lts::CompiledModel& model, const std::string& name,
-                                                 const Controller& controller);
+                                                 const Controller& controller,
+                                                 EnvironmentForm form = EnvironmentForm::composed);
 
 /// Checks `controller` against the model's definition `name` (controller_loop, then verify).
-[[nodiscard]] Report verify_in_model(lts::CompiledModel& model, const std::string& name, const Controller& controller);
+[[nodiscard]] Report verify_in_model(lts::CompiledModel& model, const std::string& name, const Controller& controller,
+                                     EnvironmentForm form = EnvironmentForm::composed);
 
 }  // namespace ama::verify

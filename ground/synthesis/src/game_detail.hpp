@@ -1,0 +1,93 @@
+#pragma once
+// What the game constructions share (game.cpp, on_the_fly.cpp): the index of fixed-width state
+// tuples and the consistency check of a specification.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ama/common/lts.hpp"
+#include "ama/synthesis/game_spec.hpp"
+#include "huge_pages.hpp"
+
+namespace ama::synthesis::detail {
+
+/// Open-addressing hash set of fixed-width tuples stored in an arena; values are state ids.
+/// Each slot holds the id and 32 bits of the hash, so most failed probes never touch the arena.
+class TupleIndex {
+ public:
+  TupleIndex(const std::vector<std::uint32_t>& arena, std::size_t width) : arena_(arena), width_(width) {
+    slots_.assign(1024, kEmpty);
+  }
+
+  /// Looks `key` (width_ words, not inside the arena) up; when absent, records it under `next_id`
+  /// and the caller must append it to the arena as tuple `next_id`.
+  std::pair<StateId, bool> insert(const std::uint32_t* key, StateId next_id) {
+    if ((count_ + 1) * 2 > slots_.size()) grow();
+    const std::size_t mask = slots_.size() - 1;
+    const std::uint64_t h = hash(key);
+    const auto tag = static_cast<std::uint32_t>(h >> 32);
+    std::size_t i = static_cast<std::size_t>(h) & mask;
+    while (true) {
+      const std::uint64_t v = slots_[i];
+      if (v == kEmpty) {
+        slots_[i] = (static_cast<std::uint64_t>(tag) << 32) | next_id;
+        ++count_;
+        return {next_id, true};
+      }
+      if (static_cast<std::uint32_t>(v >> 32) == tag) {
+        const auto id = static_cast<StateId>(v);
+        const std::uint32_t* t = arena_.data() + static_cast<std::size_t>(id) * width_;
+        bool same = true;
+        for (std::size_t k = 0; k < width_ && same; ++k) same = t[k] == key[k];
+        if (same) return {id, false};
+      }
+      i = (i + 1) & mask;
+    }
+  }
+
+  /// Starts loading the slot `key` hashes to (call before insert, for several keys at once).
+  void prefetch(const std::uint32_t* key) const {
+    __builtin_prefetch(slots_.data() + (static_cast<std::size_t>(hash(key)) & (slots_.size() - 1)));
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  [[nodiscard]] std::uint64_t hash(const std::uint32_t* key) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (std::size_t k = 0; k < width_; ++k) {
+      h ^= key[k];
+      h *= 0xBF58476D1CE4E5B9ULL;
+      h ^= h >> 29;
+    }
+    h *= 0x94D049BB133111EBULL;
+    return h ^ (h >> 32);
+  }
+  void grow() {
+    std::vector<std::uint64_t> old = std::move(slots_);
+    slots_ = {};
+    detail::assign_huge(slots_, old.size() * 2, kEmpty);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::uint64_t v : old) {
+      if (v == kEmpty) continue;
+      const auto id = static_cast<StateId>(v);
+      const std::uint64_t h = hash(arena_.data() + static_cast<std::size_t>(id) * width_);
+      std::size_t i = static_cast<std::size_t>(h) & mask;
+      while (slots_[i] != kEmpty) i = (i + 1) & mask;
+      slots_[i] = v;
+    }
+  }
+  const std::vector<std::uint32_t>& arena_;
+  std::size_t width_;
+  std::vector<std::uint64_t> slots_;
+  std::size_t count_ = 0;
+};
+
+/// Why `spec` is inconsistent (label or fluent ids out of range, a fluent both initiated and
+/// terminated by one label), or nothing.
+[[nodiscard]] std::optional<std::string> check_spec(const GameSpec& spec);
+
+}  // namespace ama::synthesis::detail

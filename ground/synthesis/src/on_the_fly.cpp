@@ -1,0 +1,566 @@
+// Synthesis on the fly: the game over the composition of the plant's parts, explored from the
+// initial state (best first towards the liveness goals) and solved on the explored part until the
+// initial state's answer is known.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <queue>
+
+#include "ama/common/progress.hpp"
+#include "ama/synthesis/synthesise.hpp"
+#include "game_detail.hpp"
+
+namespace ama::synthesis {
+namespace {
+
+constexpr StateId kNone = 0xFFFFFFFFU;
+constexpr std::uint32_t kFar = 0xFFFFU;  ///< distance of a goal action a part can never offer
+
+/// Room for `extra` more elements, grown geometrically on memory advised for huge pages.
+template <class T>
+void make_room(std::vector<T>& v, std::size_t extra) {
+  if (v.size() + extra > v.capacity()) detail::reserve_huge(v, std::max(v.size() + extra, 2 * v.capacity() + 1024));
+}
+
+/// Whether some state of `lts` has two moves with one label.
+bool deterministic(const Lts& lts) {
+  for (StateId s = 0; s < lts.num_states(); ++s) {
+    const auto out = lts.out(s);
+    for (std::size_t k = 1; k < out.size(); ++k)
+      if (out[k].label == out[k - 1].label) return false;
+  }
+  return true;
+}
+
+/// The one target of `label` from `s` in a deterministic Lts, or kNone.
+StateId step_of(const Lts& lts, StateId s, LabelId label) {
+  const auto out = lts.out(s);
+  const auto it = std::lower_bound(out.begin(), out.end(), Edge{label, 0});
+  return it != out.end() && it->label == label ? it->target : kNone;
+}
+
+/// The game over parts x monitors x fluent valuations, built state by state on demand.
+/// A state's tuple: one word per part, one per monitor, then the fluent bits (32 per word).
+class Exploration {
+ public:
+  Exploration(const GameSpec& spec, bool guided)
+      : spec_(spec),
+        np_(spec.plant_parts.size()),
+        nm_(spec.monitors.size()),
+        fw_((spec.fluents.size() + 31) / 32),
+        width_(np_ + nm_ + fw_),
+        index_(arena_, width_) {
+    const std::size_t labels = spec.alphabet.size();
+    participants_.resize(labels);
+    for (std::uint32_t i = 0; i < np_; ++i)
+      for (LabelId l : spec.plant_parts[i].alphabet())
+        if (l < labels && l != spec.tau) participants_[l].push_back(i);
+    monitors_of_.resize(labels);
+    for (std::uint32_t k = 0; k < nm_; ++k)
+      for (LabelId l : spec.monitors[k].lts.alphabet()) monitors_of_[l].push_back(k);
+    set_mask_.assign(labels * fw_, 0);
+    clear_mask_.assign(labels * fw_, 0);
+    touches_.assign(labels, 0);
+    for (std::size_t i = 0; i < spec.fluents.size(); ++i) {
+      const auto bit = std::uint32_t{1} << (i % 32);
+      for (LabelId l : spec.fluents[i].initiating) {
+        set_mask_[l * fw_ + i / 32] |= bit;
+        touches_[l] = 1;
+      }
+      for (LabelId l : spec.fluents[i].terminating) {
+        clear_mask_[l * fw_ + i / 32] |= bit;
+        touches_[l] = 1;
+      }
+    }
+    if (guided) prepare_distances();
+  }
+
+  /// The initial state (state 0).
+  void start() {
+    std::vector<std::uint32_t> t(width_, 0);
+    bool error = false;
+    for (std::size_t i = 0; i < np_; ++i) {
+      const Lts& p = spec_.plant_parts[i];
+      t[i] = p.initial();
+      error = error || p.is_error(p.initial());
+    }
+    for (std::size_t k = 0; k < nm_; ++k) {
+      const auto& m = spec_.monitors[k];
+      t[np_ + k] = m.lts.initial();
+      error = error || (m.kind == Monitor::Kind::safety && m.lts.is_error(m.lts.initial()));
+    }
+    for (std::size_t i = 0; i < spec_.fluents.size(); ++i)
+      if (spec_.fluents[i].initially) t[np_ + nm_ + i / 32] |= std::uint32_t{1} << (i % 32);
+    if (error) {
+      (void)error_state();
+    } else {
+      (void)intern(t.data());
+    }
+  }
+
+  [[nodiscard]] std::size_t num_states() const { return expanded_.size(); }
+  [[nodiscard]] std::size_t num_moves() const { return edges_.size(); }
+  [[nodiscard]] std::size_t num_expanded() const { return num_expanded_; }
+  [[nodiscard]] bool frontier_empty() const { return num_expanded_ + (error_ != kNone ? 1 : 0) == expanded_.size(); }
+  [[nodiscard]] StateId error_id() const { return error_; }
+
+  /// The frontier state to expand next (by distance estimate, then age), or kNone.
+  StateId pop() {
+    while (!queue_.empty()) {
+      static const bool kLifo = std::getenv("AMA_LIFO") != nullptr;
+      const auto s = static_cast<StateId>((kLifo ? queue_.top() : ~queue_.top()) & 0xFFFFFFFFU);
+      queue_.pop();
+      if (!expanded_[s]) return s;  // states expanded out of turn (walk()) leave stale entries
+    }
+    return kNone;
+  }
+  [[nodiscard]] bool is_expanded(StateId s) const { return expanded_[s] != 0; }
+
+  /// The frontier states the controller's strategy in `game` (solved as `sol`, the explored part
+  /// with unexplored states winning) reaches from the initial state: at environment states every
+  /// move, at controller states the move of least rank towards the current guarantee, ties to the
+  /// target with the least distance estimate; states of `closed` (won within the explored part)
+  /// end the walk. None: the initial state is won within the explored part or the strategy never
+  /// leaves it.
+  [[nodiscard]] std::vector<StateId> walk(const Game& game, const Gr1Solution& sol, const StateSet& closed) const {
+    const std::size_t k = sol.rank.size();
+    const auto& goals = game.guarantees();
+    auto next_memory = [&](StateId s, std::size_t m) {
+      return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m;
+    };
+    std::vector<StateId> reached;
+    std::vector<std::uint8_t> seen(k * game.num_states(), 0);
+    std::vector<std::pair<StateId, std::uint32_t>> stack;
+    auto visit = [&](StateId s, std::size_t m) {
+      std::uint8_t& v = seen[m * game.num_states() + s];
+      if (v) return;
+      v = 1;
+      if (closed.test(s)) return;  // won within the explored part already
+      if (!expanded_[s]) {
+        reached.push_back(s);
+        return;
+      }
+      stack.emplace_back(s, static_cast<std::uint32_t>(m));
+    };
+    const StateId s0 = game.initial();
+    visit(s0, next_memory(s0, 0));
+    while (!stack.empty()) {
+      const auto [s, m] = stack.back();
+      stack.pop_back();
+      const auto& rank = sol.rank[m];
+      if (game.owner(s) == Owner::environment) {
+        for (const auto& e : game.out(s)) visit(e.target, next_memory(e.target, m));
+        continue;
+      }
+      const Edge* best = nullptr;
+      for (const auto& e : game.out(s)) {
+        if (rank[e.target] == Gr1Solution::kInfinite) continue;
+        if (!best || rank[e.target] < rank[best->target] ||
+            (rank[e.target] == rank[best->target] && h_[e.target] < h_[best->target]))
+          best = &e;
+      }
+      if (best) visit(best->target, next_memory(best->target, m));
+    }
+    return reached;
+  }
+
+  /// Generates the moves of frontier state `s`. Fails on a nondeterministic composition.
+  std::optional<std::string> expand(StateId s) {
+    cand_.clear();
+    cand_tuples_.clear();
+    const std::uint32_t* cur = arena_.data() + std::size_t{s} * width_;
+    std::copy_n(cur, width_, next_.begin());
+    for (std::uint32_t i = 0; i < np_; ++i) {
+      const Lts& part = spec_.plant_parts[i];
+      for (const auto& e : part.out(cur[i])) {
+        const LabelId l = e.label;
+        bool error = part.is_error(e.target);
+        if (l != spec_.tau && participants_[l].size() > 1) {
+          if (participants_[l][0] != i) continue;  // the first participant generates the move
+          bool enabled = true;
+          next_[i] = e.target;
+          for (std::size_t r = 1; r < participants_[l].size() && enabled; ++r) {
+            const auto j = participants_[l][r];
+            const StateId t = step_of(spec_.plant_parts[j], cur[j], l);
+            if (t == kNone) {
+              enabled = false;
+            } else {
+              next_[j] = t;
+              error = error || spec_.plant_parts[j].is_error(t);
+            }
+          }
+          if (enabled) candidate(cur, l, error);
+          for (auto j : participants_[l]) next_[j] = cur[j];
+          continue;
+        }
+        next_[i] = e.target;
+        candidate(cur, l, error);
+        next_[i] = cur[i];
+      }
+    }
+    bool env = false;
+    for (const auto& c : cand_)
+      if (!spec_.is_controllable(c.label)) env = true;
+    for (std::size_t c = 0; c < cand_.size(); ++c)
+      if (!cand_[c].error) index_.prefetch(cand_tuples_.data() + c * width_);
+    const std::size_t begin = edges_.size();
+    make_room(edges_, cand_.size());
+    for (std::size_t c = 0; c < cand_.size(); ++c) {
+      if (env && spec_.is_controllable(cand_[c].label)) continue;
+      const StateId t = cand_[c].error ? error_state() : intern(cand_tuples_.data() + c * width_);
+      edges_.push_back(Edge{cand_[c].label, t});
+    }
+    std::sort(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end());
+    edges_.erase(std::unique(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end()), edges_.end());
+    for (std::size_t k = begin + 1; k < edges_.size(); ++k)
+      if (edges_[k].label == edges_[k - 1].label)
+        return "action " + spec_.alphabet.name(edges_[k].label) + " leads to two different states";
+    first_[s] = begin;
+    count_[s] = static_cast<std::uint32_t>(edges_.size() - begin);
+    owner_[s] = static_cast<std::uint8_t>(env ? Owner::environment : Owner::controller);
+    expanded_[s] = 1;
+    ++num_expanded_;
+    if (num_states() >= 0xFFFFFFF0U) return "the game exceeds 2^32 states";
+    return std::nullopt;
+  }
+
+  /// The explored part as a game (without the tuples: see tuples()). Unexplored states are dead
+  /// ends of the controller (it loses there) or, when `optimistic`, states where it wins (a
+  /// controllable loop meeting every guarantee, on a label of its own after the alphabet's).
+  [[nodiscard]] Game game(bool optimistic) const {
+    const std::size_t n = num_states();
+    Alphabet alphabet = spec_.alphabet;
+    std::vector<bool> controllable = spec_.controllable;
+    LabelId frontier = 0;
+    if (optimistic) frontier = alphabet.intern("<unexplored>");
+    controllable.resize(alphabet.size(), false);
+    if (optimistic) controllable[frontier] = true;
+    std::vector<std::string> a_names, g_names;
+    for (const auto& a : spec_.assumptions) a_names.push_back(a.name);
+    for (const auto& g : spec_.guarantees) g_names.push_back(g.name);
+    std::vector<StateSet> a_sets(spec_.assumptions.size(), StateSet(n)), g_sets(spec_.guarantees.size(), StateSet(n));
+    std::vector<std::uint8_t> owner(n, static_cast<std::uint8_t>(Owner::controller));
+    StateSet error(n);
+    std::vector<std::uint32_t> offsets(n + 1, 0);
+    std::vector<Edge> edges;
+    edges.reserve(edges_.size() + (optimistic ? n - num_expanded_ : 0));
+    std::vector<std::uint64_t> valuation((spec_.fluents.size() + 63) / 64);
+    for (StateId s = 0; s < n; ++s) {
+      if (s == error_) {
+        error.set(s);
+      } else {
+        const std::uint32_t* f = arena_.data() + std::size_t{s} * width_ + np_ + nm_;
+        std::fill(valuation.begin(), valuation.end(), 0);
+        for (std::size_t w = 0; w < fw_; ++w) valuation[w / 2] |= static_cast<std::uint64_t>(f[w]) << (32 * (w % 2));
+        const bool open = !expanded_[s];
+        for (std::size_t i = 0; i < a_sets.size(); ++i)
+          if (spec_.assumptions[i].formula.evaluate(valuation)) a_sets[i].set(s);
+        for (std::size_t j = 0; j < g_sets.size(); ++j)
+          if ((open && optimistic) || spec_.guarantees[j].formula.evaluate(valuation)) g_sets[j].set(s);
+        if (expanded_[s]) {
+          owner[s] = owner_[s];
+          edges.insert(edges.end(), edges_.begin() + static_cast<std::ptrdiff_t>(first_[s]),
+                       edges_.begin() + static_cast<std::ptrdiff_t>(first_[s] + count_[s]));
+        } else if (optimistic) {
+          edges.push_back(Edge{frontier, s});
+        }
+      }
+      offsets[s + 1] = static_cast<std::uint32_t>(edges.size());
+    }
+    return Game::from_csr(std::move(alphabet), std::move(controllable), 0, std::move(owner), std::move(error),
+                          std::move(offsets), std::move(edges), std::move(a_sets), std::move(a_names),
+                          std::move(g_sets), std::move(g_names));
+  }
+
+  /// The explored game with the tuples of its states (for explanations).
+  [[nodiscard]] BuiltGame built(Game game) const {
+    BuiltGame b;
+    b.game = std::move(game);
+    b.tuple_width = width_;
+    b.plant_width = np_;
+    b.tuples = arena_;
+    b.error_state = error_ == kNone ? static_cast<StateId>(num_states()) : error_;
+    return b;
+  }
+
+  [[nodiscard]] std::size_t memory_bytes() const {
+    return arena_.capacity() * 4 + edges_.capacity() * sizeof(Edge) + first_.capacity() * 8 + count_.capacity() * 4 +
+           expanded_.capacity() * 2 + queue_.size() * 8 + distance_bytes_;
+  }
+
+ private:
+  struct Candidate {
+    LabelId label;
+    bool error;
+  };
+
+  /// Records the move on `l` to next_ (parts set by the caller) with the monitors and fluents.
+  void candidate(const std::uint32_t* cur, LabelId l, bool error) {
+    for (auto k : monitors_of_[l]) {
+      const auto& m = spec_.monitors[k];
+      const StateId t = step_of(m.lts, cur[np_ + k], l);
+      if (t == kNone) return restore_monitors(cur, l);  // the monitor does not allow it here
+      next_[np_ + k] = t;
+      if (m.lts.is_error(t)) {
+        if (m.kind == Monitor::Kind::constraint) return restore_monitors(cur, l);
+        error = true;
+      }
+    }
+    if (touches_[l])
+      for (std::size_t w = 0; w < fw_; ++w)
+        next_[np_ + nm_ + w] = (cur[np_ + nm_ + w] & ~clear_mask_[l * fw_ + w]) | set_mask_[l * fw_ + w];
+    cand_.push_back(Candidate{l, error});
+    cand_tuples_.insert(cand_tuples_.end(), next_.begin(), next_.end());
+    restore_monitors(cur, l);
+  }
+  void restore_monitors(const std::uint32_t* cur, LabelId l) {
+    for (auto k : monitors_of_[l]) next_[np_ + k] = cur[np_ + k];
+    for (std::size_t w = 0; w < fw_; ++w) next_[np_ + nm_ + w] = cur[np_ + nm_ + w];
+  }
+
+  StateId add_state() {
+    const auto id = static_cast<StateId>(expanded_.size());
+    expanded_.push_back(0);
+    owner_.push_back(0);
+    h_.push_back(0);
+    first_.push_back(0);
+    count_.push_back(0);
+    return id;
+  }
+
+  StateId intern(const std::uint32_t* tuple) {
+    auto [id, fresh] = index_.insert(tuple, static_cast<StateId>(expanded_.size()));
+    if (fresh) {
+      make_room(arena_, width_);
+      arena_.insert(arena_.end(), tuple, tuple + width_);
+      (void)add_state();
+      const std::uint32_t h = estimate(tuple);
+      h_[id] = static_cast<std::uint16_t>(h);
+      static const bool kLifo = std::getenv("AMA_LIFO") != nullptr;
+      queue_.push(kLifo ? (~std::uint64_t{h} << 32) | id : ~((std::uint64_t{h} << 32) | id));
+    }
+    return id;
+  }
+
+  StateId error_state() {
+    if (error_ == kNone) {
+      error_ = add_state();
+      expanded_[error_] = 1;  // ERROR has no moves to generate
+      arena_.insert(arena_.end(), width_, 0xFFFFFFFFU);
+    }
+    return error_;
+  }
+
+  /// The estimated distance of a state to a goal action (0 without goals). Frontier states are
+  /// expanded least estimate first, then newest first (depth first among equals).
+  [[nodiscard]] std::uint32_t estimate(const std::uint32_t* tuple) const {
+    if (goals_.empty()) return 0;
+    std::uint32_t h = kFar;
+    for (const auto& g : goals_) {
+      std::uint32_t d = 0;
+      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r) d = std::max<std::uint32_t>(d, g.distance[r][tuple[g.parts[r]]]);
+      h = std::min(h, d);
+    }
+    return h;
+  }
+
+  /// For each action that can make a liveness goal true: per part that synchronises on it, the
+  /// fewest moves of that part (alone) to a state offering it. A state's estimate is, over those
+  /// actions, the least of the largest of its parts' distances (the abstraction reads each part
+  /// alone, ignoring the others it must synchronise with).
+  void prepare_distances() {
+    std::vector<std::uint8_t> polarity;
+    for (const auto& g : spec_.guarantees) g.formula.polarities(polarity);
+    std::vector<LabelId> actions;
+    for (std::size_t i = 0; i < polarity.size(); ++i) {
+      if (polarity[i] & 1U) actions.insert(actions.end(), spec_.fluents[i].initiating.begin(), spec_.fluents[i].initiating.end());
+      if (polarity[i] & 2U)
+        actions.insert(actions.end(), spec_.fluents[i].terminating.begin(), spec_.fluents[i].terminating.end());
+    }
+    std::sort(actions.begin(), actions.end());
+    actions.erase(std::unique(actions.begin(), actions.end()), actions.end());
+    std::size_t cells = 0;
+    for (LabelId l : actions) {
+      if (l >= participants_.size()) continue;
+      for (auto i : participants_[l]) cells += spec_.plant_parts[i].num_states();
+    }
+    if (actions.empty() || cells > (std::size_t{1} << 26)) return;  // no goal, or too costly to guide
+    std::vector<std::vector<StateId>> pred(np_);
+    std::vector<std::vector<std::uint32_t>> pred_offsets(np_);
+    for (LabelId l : actions) {
+      if (l >= participants_.size() || participants_[l].empty()) continue;  // the plant never takes it
+      Goal g;
+      for (auto i : participants_[l]) {
+        const Lts& p = spec_.plant_parts[i];
+        if (pred_offsets[i].empty()) predecessors(p, pred_offsets[i], pred[i]);
+        std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
+        std::vector<StateId> queue;
+        for (StateId s = 0; s < p.num_states(); ++s)
+          if (step_of(p, s, l) != kNone) {
+            d[s] = 0;
+            queue.push_back(s);
+          }
+        for (std::size_t q = 0; q < queue.size(); ++q) {
+          const StateId v = queue[q];
+          for (std::uint32_t k = pred_offsets[i][v]; k < pred_offsets[i][v + 1]; ++k) {
+            const StateId u = pred[i][k];
+            if (d[u] != kFar || std::uint32_t{d[v]} + 1 >= kFar) continue;
+            d[u] = static_cast<std::uint16_t>(d[v] + 1);
+            queue.push_back(u);
+          }
+        }
+        distance_bytes_ += d.size() * 2;
+        g.parts.push_back(i);
+        g.distance.push_back(std::move(d));
+      }
+      goals_.push_back(std::move(g));
+    }
+  }
+  static void predecessors(const Lts& p, std::vector<std::uint32_t>& offsets, std::vector<StateId>& pred) {
+    offsets.assign(p.num_states() + 1, 0);
+    for (const auto& e : p.edges()) ++offsets[e.target + 1];
+    for (std::size_t s = 0; s < p.num_states(); ++s) offsets[s + 1] += offsets[s];
+    pred.resize(p.edges().size());
+    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (StateId s = 0; s < p.num_states(); ++s)
+      for (const auto& e : p.out(s)) pred[fill[e.target]++] = s;
+  }
+
+  struct Goal {
+    std::vector<std::uint32_t> parts;
+    std::vector<std::vector<std::uint16_t>> distance;  ///< by entry of `parts`, by the part's state
+  };
+
+  const GameSpec& spec_;
+  std::size_t np_, nm_, fw_, width_;
+  std::vector<std::vector<std::uint32_t>> participants_, monitors_of_;
+  std::vector<std::uint32_t> set_mask_, clear_mask_;
+  std::vector<char> touches_;
+  std::vector<Goal> goals_;
+  std::size_t distance_bytes_ = 0;
+
+  std::vector<std::uint32_t> arena_;
+  detail::TupleIndex index_;
+  std::vector<std::uint8_t> expanded_, owner_;
+  std::vector<std::uint16_t> h_;
+  std::vector<std::uint64_t> first_;
+  std::vector<std::uint32_t> count_;
+  std::vector<Edge> edges_;
+  std::priority_queue<std::uint64_t> queue_;
+  StateId error_ = kNone;
+  std::size_t num_expanded_ = 0;
+
+  std::vector<std::uint32_t> next_ = std::vector<std::uint32_t>(width_);
+  std::vector<Candidate> cand_;
+  std::vector<std::uint32_t> cand_tuples_;
+};
+
+}  // namespace
+
+Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const SynthesisOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  if (spec.plant_parts.empty()) return Failure{"synthesis on the fly needs the plant's parts"};
+  if (auto e = detail::check_spec(spec)) return Failure{*e};
+  for (std::size_t i = 0; i < spec.plant_parts.size(); ++i)
+    if (!deterministic(spec.plant_parts[i]))
+      return Failure{"plant part " + std::to_string(i + 1) + " is nondeterministic"};
+  for (const auto& m : spec.monitors)
+    if (!deterministic(m.lts)) return Failure{"monitor " + m.name + " is nondeterministic"};
+
+  SynthesisOutcome out;
+  out.strategy = "on-the-fly";
+  const auto t0 = Clock::now();
+  double solve_seconds = 0;
+  Exploration x(spec, options.guided);
+  x.start();
+  const std::size_t limit = options.max_states ? options.max_states : std::size_t{0xFFFFFFF0U};
+  std::optional<Game> decided;
+  std::optional<Gr1Solution> solution;
+  progress::Activity activity("exploring the game on the fly");
+  auto expand = [&](StateId s) -> std::optional<std::string> {
+    if (auto e = x.expand(s)) return "nondeterministic composition: " + *e;
+    activity.update(x.num_states());
+    if (options.progress && (x.num_expanded() & 0xFFFFF) == 0) options.progress("explore", x.num_expanded());
+    if (x.num_states() > limit) return "the game exceeds " + progress::grouped(limit) + " states";
+    return std::nullopt;
+  };
+  auto timed_solve = [&](const Game& g) {
+    const auto s0 = Clock::now();
+    ++out.game_solves;
+    Gr1Solution sol = solve_gr1(g);
+    solve_seconds += seconds(s0, Clock::now());
+    return sol;
+  };
+  // Rounds: solve the explored part with unexplored states winning. When the initial state loses
+  // there, it loses. Otherwise the strategy of that game either stays in the explored part (then it
+  // wins: the explored game with unexplored states losing is solved for the controller) or reaches
+  // unexplored states: those are expanded, then more frontier states best first, so that each round
+  // grows the explored part by at least an eighth (the rounds' solves then cost a few times the
+  // last one).
+  while (!decided) {
+    if (x.frontier_empty()) {
+      Game whole = x.game(false);
+      solution = timed_solve(whole);
+      decided = std::move(whole);
+      break;
+    }
+    Game pessimistic = x.game(false);
+    Gr1Solution won = timed_solve(pessimistic);
+    if (won.realizable(pessimistic)) {
+      solution = std::move(won);
+      decided = std::move(pessimistic);
+      break;
+    }
+    std::vector<StateId> focus;
+    {
+      Game optimistic = x.game(true);
+      Gr1Solution sol = timed_solve(optimistic);
+      if (!sol.realizable(optimistic)) {
+        solution = std::move(sol);
+        decided = std::move(optimistic);
+        break;
+      }
+      focus = x.walk(optimistic, sol, won.winning);
+    }
+    if (focus.empty()) return Failure{"internal: the explored part is neither won nor lost, with nothing to explore"};
+    static const std::size_t kDiv = std::getenv("AMA_DIV") ? std::stoul(std::getenv("AMA_DIV")) : 8;
+    const std::size_t goal = x.num_expanded() + std::max<std::size_t>(focus.size(), kDiv ? x.num_expanded() / kDiv : 0);
+    for (StateId s : focus)
+      if (!x.is_expanded(s))
+        if (auto e = expand(s)) return Failure{*e};
+    while (x.num_expanded() < goal) {
+      const StateId s = x.pop();
+      if (s == kNone) break;
+      if (auto e = expand(s)) return Failure{*e};
+    }
+  }
+  const Game& game = *decided;
+  out.game_states = x.num_states();
+  out.game_transitions = x.num_moves();
+  out.states_expanded = x.num_expanded();
+  out.game_bytes = x.memory_bytes() + decided->memory_bytes();
+  out.solver_rounds = solution->outer_rounds;
+  out.solver_iterations = solution->inner_iterations;
+  out.realizable = solution->realizable(game);
+  out.solve_seconds = solve_seconds;
+  out.build_seconds = seconds(t0, Clock::now()) - solve_seconds;
+  const auto t2 = Clock::now();
+  if (!out.realizable) {
+    out.explanation = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
+    return out;
+  }
+  std::vector<LabelId> plant_alphabet;
+  for (const auto& p : spec.plant_parts) plant_alphabet.insert(plant_alphabet.end(), p.alphabet().begin(), p.alphabet().end());
+  auto extracted = extract_controller(game, *solution, spec.name, plant_alphabet);
+  if (!extracted) return Failure{extracted.reason()};
+  out.extract_seconds = seconds(t2, Clock::now());
+  out.controller_states = extracted.value().states;
+  out.controller_transitions = extracted.value().transitions;
+  out.controller = std::move(extracted.value().controller);
+  if (options.verify) out.verification = verify(spec, *out.controller);
+  return out;
+}
+
+}  // namespace ama::synthesis
