@@ -10,4 +10,4 @@ target_link_libraries(ama_verify_model PUBLIC ama_verify ama_lts PRIVATE ama_war
 target_link_libraries(ama_ground_all INTERFACE ama_verify_model)
 ama_check_headers(TARGET ama_verify_model DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-ama_add_gtest(verify_test SOURCES test/closed_loop_test.cpp LIBS ama_verify)
+ama_add_gtest(verify_test SOURCES test/closed_loop_test.cpp LIBS ama_verify ama_lts)

@@ -1,7 +1,10 @@
 #include "ama/verify/closed_loop.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <map>
+#include <memory>
+#include <span>
 #include <unordered_map>
 
 #include "ama/common/progress.hpp"
@@ -30,6 +33,196 @@ const char* to_string(Check c) {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFU;
+
+std::uint64_t hash_words(const std::uint32_t* w, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= w[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+/// An environment as the explorer reads it: states with their moves, ERROR, and the loop labels it
+/// synchronises on (a label outside them happens without it, one inside only as it offers it).
+class EnvGraph {
+ public:
+  EnvGraph() = default;
+  EnvGraph(const EnvGraph&) = delete;
+  EnvGraph& operator=(const EnvGraph&) = delete;
+  virtual ~EnvGraph() = default;
+  [[nodiscard]] virtual StateId initial() const = 0;
+  /// The moves of `s`, sorted by (label, target); the span stays valid while the graph lives.
+  [[nodiscard]] virtual std::span<const Edge> out(StateId s) = 0;
+  [[nodiscard]] virtual bool is_error(StateId s) const = 0;
+  /// By loop label: 1 when the environment synchronises on it.
+  [[nodiscard]] const std::vector<char>& alphabet() const { return alphabet_; }
+
+ protected:
+  /// Adds the labels of `lts` (its alphabet and those of its transitions) below the loop's labels.
+  void add_labels(const Lts& lts) {
+    for (LabelId l : lts.alphabet())
+      if (l < alphabet_.size()) alphabet_[l] = 1;
+    for (const auto& e : lts.edges())
+      if (e.label < alphabet_.size()) alphabet_[e.label] = 1;
+  }
+  std::vector<char> alphabet_;
+};
+
+/// An environment given whole.
+class LtsEnv final : public EnvGraph {
+ public:
+  LtsEnv(const Lts& lts, std::size_t labels) : lts_(lts) {
+    alphabet_.assign(labels, 0);
+    add_labels(lts);
+  }
+  [[nodiscard]] StateId initial() const override { return lts_.initial(); }
+  [[nodiscard]] std::span<const Edge> out(StateId s) override { return lts_.out(s); }
+  [[nodiscard]] bool is_error(StateId s) const override { return lts_.is_error(s); }
+
+ private:
+  const Lts& lts_;
+};
+
+/// The parallel composition of parts, built only where it is asked: a product state is a tuple of
+/// part states, numbered when first met; its row is computed when first read and kept. A label
+/// shared by several parts' alphabets moves them together (every combination of their targets),
+/// any other label and tau moves its part alone; a target with some part at its ERROR is the one
+/// ERROR state of the product, which has no moves.
+class ProductEnv final : public EnvGraph {
+ public:
+  ProductEnv(const std::vector<Lts>& parts, LabelId tau, std::size_t labels) : parts_(parts), tau_(tau) {
+    alphabet_.assign(labels, 0);
+    LabelId top = 0;
+    for (const auto& p : parts_) {
+      add_labels(p);
+      for (LabelId l : p.alphabet()) top = std::max(top, l);
+    }
+    participants_.assign(std::size_t{top} + 1, {});
+    for (std::uint32_t i = 0; i < parts_.size(); ++i)
+      for (LabelId l : parts_[i].alphabet())
+        if (l != tau_) participants_[l].push_back(i);
+    std::vector<StateId> t(parts_.size());
+    bool error = false;
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      t[i] = parts_[i].initial();
+      error = error || parts_[i].is_error(t[i]);
+    }
+    initial_ = state_of(t, error);
+  }
+  [[nodiscard]] StateId initial() const override { return initial_; }
+  [[nodiscard]] std::span<const Edge> out(StateId s) override {
+    if (row_of_[s] == kNone) build_row(s);
+    return rows_[row_of_[s]];
+  }
+  [[nodiscard]] bool is_error(StateId s) const override { return s == error_; }
+
+ private:
+  /// The product state of tuple `t`, or the ERROR state; numbered when new.
+  StateId state_of(const std::vector<StateId>& t, bool error) {
+    if (error) {
+      if (error_ == kNone) {
+        error_ = fresh_id();
+        words_.insert(words_.end(), t.size(), kNone);  // matches no tuple
+        row_of_.back() = static_cast<std::uint32_t>(rows_.size());
+        rows_.emplace_back();
+      }
+      return error_;
+    }
+    const std::size_t n = parts_.size();
+    const auto h = hash_words(t.data(), n);
+    auto [lo, hi] = index_.equal_range(h);
+    for (auto it = lo; it != hi; ++it)
+      if (std::equal(t.begin(), t.end(), words_.begin() + static_cast<std::ptrdiff_t>(std::size_t{it->second} * n)))
+        return it->second;
+    const StateId id = fresh_id();
+    index_.emplace(h, id);
+    words_.insert(words_.end(), t.begin(), t.end());
+    return id;
+  }
+  StateId fresh_id() {
+    row_of_.push_back(kNone);
+    return static_cast<StateId>(row_of_.size() - 1);
+  }
+
+  void build_row(StateId s) {
+    const std::size_t n = parts_.size();
+    const auto first = words_.begin() + static_cast<std::ptrdiff_t>(std::size_t{s} * n);
+    const std::vector<StateId> cur(first, first + static_cast<std::ptrdiff_t>(n));
+    std::vector<StateId> next;
+    std::vector<Edge> row;
+    std::vector<std::pair<std::uint32_t, std::span<const Edge>>> movers;
+    std::vector<std::size_t> pick;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto edges = parts_[i].out(cur[i]);
+      for (std::size_t k = 0; k < edges.size();) {
+        const LabelId l = edges[k].label;
+        std::size_t end = k;
+        while (end < edges.size() && edges[end].label == l) ++end;
+        const auto own = edges.subspan(k, end - k);
+        k = end;
+        if (l == tau_ || participants_[l].size() <= 1) {
+          for (const auto& e : own) {
+            next = cur;
+            next[i] = e.target;
+            row.push_back({l, state_of(next, parts_[i].is_error(e.target))});
+          }
+          continue;
+        }
+        if (participants_[l].front() != i) continue;  // the move is made once, from its first part
+        movers.clear();
+        bool offered = true;
+        for (std::uint32_t j : participants_[l]) {
+          if (j == i) {
+            movers.emplace_back(j, own);
+            continue;
+          }
+          const auto ej = parts_[j].out(cur[j]);
+          const auto lo = std::lower_bound(ej.begin(), ej.end(), Edge{l, 0});
+          auto hi = lo;
+          while (hi != ej.end() && hi->label == l) ++hi;
+          if (lo == hi) {
+            offered = false;  // a part that synchronises on l blocks it here
+            break;
+          }
+          movers.emplace_back(j,
+                              ej.subspan(static_cast<std::size_t>(lo - ej.begin()), static_cast<std::size_t>(hi - lo)));
+        }
+        if (!offered) continue;
+        pick.assign(movers.size(), 0);
+        while (true) {
+          next = cur;
+          bool error = false;
+          for (std::size_t m = 0; m < movers.size(); ++m) {
+            const StateId t = movers[m].second[pick[m]].target;
+            next[movers[m].first] = t;
+            error = error || parts_[movers[m].first].is_error(t);
+          }
+          row.push_back({l, state_of(next, error)});
+          std::size_t m = 0;
+          for (; m < movers.size(); ++m) {
+            if (++pick[m] < movers[m].second.size()) break;
+            pick[m] = 0;
+          }
+          if (m == movers.size()) break;
+        }
+      }
+    }
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    row_of_[s] = static_cast<std::uint32_t>(rows_.size());
+    rows_.push_back(std::move(row));
+  }
+
+  const std::vector<Lts>& parts_;
+  LabelId tau_;
+  std::vector<std::vector<std::uint32_t>> participants_;  ///< by label: the parts whose alphabet holds it
+  StateId initial_ = 0, error_ = kNone;
+  std::vector<StateId> words_;  ///< the tuple of product state s at s * parts
+  std::unordered_multimap<std::uint64_t, StateId> index_;
+  std::vector<std::uint32_t> row_of_;  ///< by product state: its row in rows_, kNone until read
+  std::deque<std::vector<Edge>> rows_;
+};
 
 /// A controller's LTS over the loop's labels.
 struct Mapped {
@@ -156,6 +349,7 @@ class Explorer {
     explore(report);
     report.product_states = parent_.size();
     report.product_transitions = edges_;
+    report.environment_states = environment_states();
     describe(report);
     if (!report.ok()) return report;
     fair_cycles(report);
@@ -207,20 +401,23 @@ class Explorer {
       return false;
     }
     if (!map_controller(loop_.controller, old_, !loop_.update, report)) return false;
-    auto in_alphabet = [&](const Lts& lts) {
-      std::vector<char> v(loop_.alphabet.size(), 0);
-      for (LabelId l : lts.alphabet())
-        if (l < v.size()) v[l] = 1;
-      for (const auto& e : lts.edges())
-        if (e.label < v.size()) v[e.label] = 1;
-      return v;
+    for (std::size_t i = 0; i < loop_.environment_parts.size(); ++i)
+      if (loop_.environment_parts[i].num_states() == 0) {
+        report.failed = Check::alphabet;
+        report.message = "environment part " + std::to_string(i) + " has no states";
+        return false;
+      }
+    const std::size_t labels = loop_.alphabet.size();
+    auto own = [&](std::unique_ptr<EnvGraph> g) {
+      graphs_.push_back(std::move(g));
+      return graphs_.back().get();
     };
     ctl_.assign(stages_ + 1, {});
     env_.assign(nenv_, nullptr);
-    env_alpha_.assign(nenv_, {});
     ctl_[0] = old_;
-    env_[0] = &loop_.environment;
-    env_alpha_[0] = in_alphabet(loop_.environment);
+    env_[0] = loop_.environment_parts.empty()
+                  ? own(std::make_unique<LtsEnv>(loop_.environment, labels))
+                  : own(std::make_unique<ProductEnv>(loop_.environment_parts, loop_.environment_tau, labels));
     if (loop_.update) {
       const Controller* before = &loop_.controller;
       for (std::size_t i = 0; i < stages_; ++i) {
@@ -239,13 +436,11 @@ class Explorer {
                              std::to_string(u.next.lts().num_states()) + " states";
             return false;
           }
-        env_[i + 1] = &u.mapping;
-        env_alpha_[i + 1] = in_alphabet(u.mapping);
+        env_[i + 1] = own(std::make_unique<LtsEnv>(u.mapping, labels));
         before = &u.next;
       }
     } else {
-      env_[1] = &loop_.environment;  // unused: no mapping environment
-      env_alpha_[1].assign(loop_.alphabet.size(), 0);
+      env_[1] = env_[0];  // unused: no mapping environment
     }
     return true;
   }
@@ -260,17 +455,8 @@ class Explorer {
 
   [[nodiscard]] const std::uint32_t* at(std::uint32_t s) const { return words_.data() + std::size_t{s} * width_; }
 
-  static std::uint64_t hash(const std::vector<std::uint32_t>& key) {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (auto v : key) {
-      h ^= v;
-      h *= 1099511628211ULL;
-    }
-    return h;
-  }
-
   std::uint32_t intern(const std::vector<std::uint32_t>& key, std::uint32_t parent, LabelId label, bool& fresh) {
-    const auto h = hash(key);
+    const auto h = hash_words(key.data(), key.size());
     auto [lo, hi] = index_.equal_range(h);
     for (auto it = lo; it != hi; ++it)
       if (std::equal(key.begin(), key.end(), at(it->second))) {
@@ -314,9 +500,9 @@ class Explorer {
     for (const auto& e : m.lts->out(s))
       if (m.to_loop[e.label] == l) out.push_back(e.target);
   }
-  static void env_targets(const Lts& e, const std::vector<char>& alpha, StateId s, LabelId l,
-                          std::vector<StateId>& out) {
+  static void env_targets(EnvGraph& e, StateId s, LabelId l, std::vector<StateId>& out) {
     out.clear();
+    const auto& alpha = e.alphabet();
     if (l >= alpha.size() || !alpha[l]) {
       out.push_back(s);
       return;
@@ -339,7 +525,7 @@ class Explorer {
     for (std::size_t i = 0; i < v0.size(); ++i) key[base_ + np_ + i] = v0[i];
     bool fresh = false;
     intern(key, kNone, 0, fresh);
-    if (L.environment.is_error(L.environment.initial())) {
+    if (env_[0]->is_error(env_[0]->initial())) {
       fail(report, Check::error_reachable, 0, "the initial state of the environment is ERROR");
       return;
     }
@@ -360,7 +546,7 @@ class Explorer {
       const std::size_t stage = cur[0];
       const bool old_stage = has_update && stage < stages_;
       const Mapped& ctl = ctl_[stage];
-      const Lts& env = *env_[stage];
+      EnvGraph& env = *env_[stage];
       const std::size_t last_follower = old_stage ? nenv_ - 1 : stage;
       const bool check_blocking = !old_stage;
       labels.clear();
@@ -444,7 +630,7 @@ class Explorer {
       };
       for (const LabelId l : labels) {
         targets(ctl, cur[1], l, cs);
-        env_targets(env, env_alpha_[stage], cur[3 + stage], l, es);
+        env_targets(env, cur[3 + stage], l, es);
         if (es.empty()) continue;  // the environment does not offer it
         const LabelId seen = observed(stage, l);
         if (!allowed(seen)) continue;
@@ -463,7 +649,7 @@ class Explorer {
             follow[j] = {cur[3 + j]};
             continue;
           }
-          env_targets(*env_[j], env_alpha_[j], cur[3 + j], l, follow[j]);
+          env_targets(*env_[j], cur[3 + j], l, follow[j]);
           if (follow[j].empty()) {
             fail(report, Check::alphabet, s,
                  "the mapping environment cannot follow the old system: it does not offer " + L.alphabet.name(l) +
@@ -511,6 +697,21 @@ class Explorer {
       report.failed = Check::alphabet;
       report.message = "the closed loop exceeds " + std::to_string(L.max_states) + " states";
     }
+  }
+
+  /// Distinct states of the first environment in the explored states (later stages keep its last one).
+  [[nodiscard]] std::size_t environment_states() const {
+    std::vector<char> seen;
+    std::size_t count = 0;
+    for (std::uint32_t s = 0; s < parent_.size(); ++s) {
+      const std::uint32_t e = at(s)[3];
+      if (e >= seen.size()) seen.resize(std::size_t{e} + 1, 0);
+      if (!seen[e]) {
+        seen[e] = 1;
+        ++count;
+      }
+    }
+    return count;
   }
 
   void describe(Report& report) const {
@@ -605,9 +806,9 @@ class Explorer {
   ConditionEval eval_;
   std::size_t np_, stages_, nenv_, base_ = 0, width_ = 0;
   Mapped old_;
-  std::vector<Mapped> ctl_;      ///< by stage: the first controller, then each update's C'
-  std::vector<const Lts*> env_;  ///< by stage: E, then each update's mapping environment
-  std::vector<std::vector<char>> env_alpha_;
+  std::vector<Mapped> ctl_;  ///< by stage: the first controller, then each update's C'
+  std::vector<std::unique_ptr<EnvGraph>> graphs_;
+  std::vector<EnvGraph*> env_;                       ///< by stage: E, then each update's mapping environment
   std::vector<LabelId> dcu_;                         ///< beginUpdate, stopOldSpec, reconfigure, startNewSpec
   std::vector<std::map<LabelId, LabelId>> renamed_;  ///< by stage: an earlier update's own actions
   std::vector<std::string> names_;                   ///< label names, renamed ones included

@@ -35,6 +35,9 @@ struct Report {
   std::vector<std::string> cycle;  ///< for fair_cycle: actions repeated forever after `trace`
   std::size_t product_states = 0;
   std::size_t product_transitions = 0;
+  /// Distinct states of the environment (`environment`, or the product of `environment_parts`) met
+  /// in the explored closed loop: the plant states the check had to visit.
+  std::size_t environment_states = 0;
   std::vector<std::string> checked;  ///< what was checked, one line each (for reports)
   [[nodiscard]] bool ok() const { return failed == Check::none; }
 };
@@ -72,6 +75,16 @@ struct ClosedLoop {
   Alphabet alphabet;
   std::vector<bool> controllable;  ///< by label; missing entries are uncontrollable
   Lts environment;
+  /// When non-empty, the environment is the parallel composition of these LTSs, explored by the
+  /// verifier only where the closed loop goes (`environment` is then not read): a label in the
+  /// alphabet of several parts moves all of them together (every combination of their targets), a
+  /// label in one part's alphabet, and `environment_tau`, moves that part alone, and a product
+  /// state is ERROR when some part is at its ERROR. The same product as lts::compose(parts, tau),
+  /// never built whole. With an update, this is the environment before the hot swap.
+  std::vector<Lts> environment_parts;
+  /// The label the parts of `environment_parts` never synchronise on (the model's tau); the default
+  /// names no label.
+  LabelId environment_tau = 0xFFFFFFFFU;
   Controller controller;
   std::optional<UpdatePhase> update;
   /// An update of a running update: the updates the vehicle flew before `update`, first one first.
