@@ -31,10 +31,10 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 int run_synth(const std::vector<std::string>& argv) {
-  ama::cli::Args args(argv,
-                      ama::cli::with_model_options(
-                          {"--controller", "-o", "--out", "--old-controller", "--modules", "--strategy"}),
-                      ama::cli::with_model_flags({"--json", "--no-verify", "--strict", "--breadth-first"}));
+  ama::cli::Args args(
+      argv,
+      ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules", "--strategy"}),
+      ama::cli::with_model_flags({"--json", "--no-verify", "--strict", "--breadth-first"}));
   const bool strict = args.flag("--strict");
   std::optional<ama::station::ModulesFile> modules;
   if (auto m = args.value("--modules")) {

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "ama/common/progress.hpp"
-#include "huge_pages.hpp"
 #include "game_detail.hpp"
+#include "huge_pages.hpp"
 
 namespace ama::synthesis {
 namespace {

@@ -98,8 +98,7 @@ Result<FluentFormula> to_fluent_formula(const logic::Formula& f,
   }
 }
 
-Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name,
-                                      PlantForm form) {
+Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::string& controller_name, PlantForm form) {
   const auto* def = model.find_controller(controller_name);
   if (!def) return Failure{"no controller or heuristic definition named " + controller_name};
   const auto* goal = model.find_controller_spec(def->spec);
@@ -213,9 +212,9 @@ Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model, const st
     // Checked from the model source by the independent verifier, as `ama-ground verify` does; after
     // synthesis on the fly, on the closed loop of the plant's parts (never composed whole).
     if (options.verify)
-      out.value().verification = verify::verify_in_model(
-          model, controller_name, *out.value().controller,
-          on_the_fly ? verify::EnvironmentForm::parts : verify::EnvironmentForm::composed);
+      out.value().verification =
+          verify::verify_in_model(model, controller_name, *out.value().controller,
+                                  on_the_fly ? verify::EnvironmentForm::parts : verify::EnvironmentForm::composed);
     model.define(controller_name, controller_lts_in_model(*out.value().controller, model.alphabet()));
   }
   return out;

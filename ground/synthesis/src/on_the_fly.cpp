@@ -3,9 +3,8 @@
 // initial state's answer is known.
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
-#include <string>
 #include <queue>
+#include <string>
 
 #include "ama/common/progress.hpp"
 #include "ama/synthesis/synthesise.hpp"
@@ -108,8 +107,7 @@ class Exploration {
   /// The frontier state to expand next (by distance estimate, then age), or kNone.
   StateId pop() {
     while (!queue_.empty()) {
-      static const bool kLifo = std::getenv("AMA_LIFO") != nullptr;
-      const auto s = static_cast<StateId>((kLifo ? queue_.top() : ~queue_.top()) & 0xFFFFFFFFU);
+      const auto s = static_cast<StateId>(~queue_.top() & 0xFFFFFFFFU);
       queue_.pop();
       if (!expanded_[s]) return s;  // states expanded out of turn (walk()) leave stale entries
     }
@@ -126,9 +124,7 @@ class Exploration {
   [[nodiscard]] std::vector<StateId> walk(const Game& game, const Gr1Solution& sol, const StateSet& closed) const {
     const std::size_t k = sol.rank.size();
     const auto& goals = game.guarantees();
-    auto next_memory = [&](StateId s, std::size_t m) {
-      return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m;
-    };
+    auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
     std::vector<StateId> reached;
     std::vector<std::uint8_t> seen(k * game.num_states(), 0);
     std::vector<std::pair<StateId, std::uint32_t>> stack;
@@ -337,8 +333,7 @@ class Exploration {
       (void)add_state();
       const std::uint32_t h = estimate(tuple);
       h_[id] = static_cast<std::uint16_t>(h);
-      static const bool kLifo = std::getenv("AMA_LIFO") != nullptr;
-      queue_.push(kLifo ? (~std::uint64_t{h} << 32) | id : ~((std::uint64_t{h} << 32) | id));
+      queue_.push(~((std::uint64_t{h} << 32) | id));  // pop() takes the largest: least h, then oldest
     }
     return id;
   }
@@ -353,13 +348,14 @@ class Exploration {
   }
 
   /// The estimated distance of a state to a goal action (0 without goals). Frontier states are
-  /// expanded least estimate first, then newest first (depth first among equals).
+  /// expanded least estimate first, then oldest first.
   [[nodiscard]] std::uint32_t estimate(const std::uint32_t* tuple) const {
     if (goals_.empty()) return 0;
     std::uint32_t h = kFar;
     for (const auto& g : goals_) {
       std::uint32_t d = 0;
-      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r) d = std::max<std::uint32_t>(d, g.distance[r][tuple[g.parts[r]]]);
+      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r)
+        d = std::max<std::uint32_t>(d, g.distance[r][tuple[g.parts[r]]]);
       h = std::min(h, d);
     }
     return h;
@@ -374,7 +370,8 @@ class Exploration {
     for (const auto& g : spec_.guarantees) g.formula.polarities(polarity);
     std::vector<LabelId> actions;
     for (std::size_t i = 0; i < polarity.size(); ++i) {
-      if (polarity[i] & 1U) actions.insert(actions.end(), spec_.fluents[i].initiating.begin(), spec_.fluents[i].initiating.end());
+      if (polarity[i] & 1U)
+        actions.insert(actions.end(), spec_.fluents[i].initiating.begin(), spec_.fluents[i].initiating.end());
       if (polarity[i] & 2U)
         actions.insert(actions.end(), spec_.fluents[i].terminating.begin(), spec_.fluents[i].terminating.end());
     }
@@ -525,8 +522,7 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
       focus = x.walk(optimistic, sol, won.winning);
     }
     if (focus.empty()) return Failure{"internal: the explored part is neither won nor lost, with nothing to explore"};
-    static const std::size_t kDiv = std::getenv("AMA_DIV") ? std::stoul(std::getenv("AMA_DIV")) : 8;
-    const std::size_t goal = x.num_expanded() + std::max<std::size_t>(focus.size(), kDiv ? x.num_expanded() / kDiv : 0);
+    const std::size_t goal = x.num_expanded() + std::max(focus.size(), x.num_expanded() / 8);
     for (StateId s : focus)
       if (!x.is_expanded(s))
         if (auto e = expand(s)) return Failure{*e};
@@ -552,7 +548,8 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
     return out;
   }
   std::vector<LabelId> plant_alphabet;
-  for (const auto& p : spec.plant_parts) plant_alphabet.insert(plant_alphabet.end(), p.alphabet().begin(), p.alphabet().end());
+  for (const auto& p : spec.plant_parts)
+    plant_alphabet.insert(plant_alphabet.end(), p.alphabet().begin(), p.alphabet().end());
   auto extracted = extract_controller(game, *solution, spec.name, plant_alphabet);
   if (!extracted) return Failure{extracted.reason()};
   out.extract_seconds = seconds(t2, Clock::now());

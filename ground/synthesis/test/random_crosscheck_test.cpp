@@ -10,31 +10,6 @@
 namespace ama::synthesis {
 namespace {
 
-FluentFormula random_formula(std::mt19937& rng, std::uint32_t fluents, int depth) {
-  std::uniform_int_distribution<int> pick(0, depth > 0 ? 5 : 1);
-  const int k = pick(rng);
-  auto leaf = [&] {
-    if (fluents == 0) return FluentFormula::constant(rng() % 2 == 0);
-    return FluentFormula::fluent(static_cast<std::uint32_t>(rng() % fluents));
-  };
-  switch (k) {
-    case 0:
-    case 1:
-      return leaf();
-    case 2:
-      return FluentFormula::negation(random_formula(rng, fluents, depth - 1));
-    case 3:
-      return FluentFormula::conjunction(random_formula(rng, fluents, depth - 1),
-                                        random_formula(rng, fluents, depth - 1));
-    case 4:
-      return FluentFormula::disjunction(random_formula(rng, fluents, depth - 1),
-                                        random_formula(rng, fluents, depth - 1));
-    default:
-      return FluentFormula::implication(random_formula(rng, fluents, depth - 1),
-                                        random_formula(rng, fluents, depth - 1));
-  }
-}
-
 /// A random deterministic plant with fluents, an optional safety monitor and GR(1) formulas.
 GameSpec random_spec(std::mt19937& rng) {
   GameSpec spec;
@@ -81,9 +56,9 @@ GameSpec random_spec(std::mt19937& rng) {
   }
   const auto na = rng() % 3, ng = rng() % 4;
   for (unsigned i = 0; i < na; ++i)
-    spec.assumptions.push_back({"A" + std::to_string(i), random_formula(rng, fluents, 2)});
+    spec.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
   for (unsigned j = 0; j < ng; ++j)
-    spec.guarantees.push_back({"G" + std::to_string(j), random_formula(rng, fluents, 2)});
+    spec.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
   return spec;
 }
 

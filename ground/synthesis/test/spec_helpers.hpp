@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for tests and benchmarks: small specs written as transition lists, and patrol grids.
 
+#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -264,6 +265,32 @@ inline std::string obstacle_grid_fsp(const GridLayout& grid) {
   line("}");
   line("controller ||Controller = Grid~{Goal}.");
   return t;
+}
+
+/// A random formula over fluents 0..fluents-1 of nesting depth at most `depth`.
+inline FluentFormula random_formula(std::mt19937& rng, std::uint32_t fluents, int depth) {
+  std::uniform_int_distribution<int> pick(0, depth > 0 ? 5 : 1);
+  const int k = pick(rng);
+  auto leaf = [&] {
+    if (fluents == 0) return FluentFormula::constant(rng() % 2 == 0);
+    return FluentFormula::fluent(static_cast<std::uint32_t>(rng() % fluents));
+  };
+  switch (k) {
+    case 0:
+    case 1:
+      return leaf();
+    case 2:
+      return FluentFormula::negation(random_formula(rng, fluents, depth - 1));
+    case 3:
+      return FluentFormula::conjunction(random_formula(rng, fluents, depth - 1),
+                                        random_formula(rng, fluents, depth - 1));
+    case 4:
+      return FluentFormula::disjunction(random_formula(rng, fluents, depth - 1),
+                                        random_formula(rng, fluents, depth - 1));
+    default:
+      return FluentFormula::implication(random_formula(rng, fluents, depth - 1),
+                                        random_formula(rng, fluents, depth - 1));
+  }
 }
 
 }  // namespace ama::synthesis::test

@@ -1,0 +1,229 @@
+// Synthesis on the fly against the monolithic path: every controller definition of the corpus's
+// MTSA models, and random compositions (seeded), give the same answer; controllers of both paths
+// pass the independent verifier.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "ama/lts/model.hpp"
+#include "ama/lts/operators.hpp"
+#include "ama/synthesis/model_spec.hpp"
+#include "spec_helpers.hpp"
+
+namespace ama::synthesis {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> corpus_models() {
+  std::vector<fs::path> files;
+  const fs::path root = fs::path(AMA_SHARED_DIR) / "corpus/mtsa";
+  for (const char* dir : {"gr1/realizable", "gr1/unrealizable", "dcs", "uav"})
+    for (const auto& e : fs::directory_iterator(root / dir)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Result<SynthesisOutcome> run(const fs::path& file, const std::string& name, Strategy strategy) {
+  lts::CompileOptions compile;
+  compile.undefined_as_stop = true;  // as the corpus's older models need (corpus_test.cpp)
+  auto model = lts::compile_model_file(file, compile);
+  if (!model.ok()) return Failure{"model error"};
+  SynthesisOptions options;
+  options.strategy = strategy;
+  return synthesise_in_model(model, name, options);
+}
+
+TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
+  int compared = 0, on_the_fly = 0, realizable = 0, unrealizable = 0, smaller = 0;
+  for (const auto& file : corpus_models()) {
+    lts::CompileOptions compile;
+    compile.undefined_as_stop = true;
+    auto model = lts::compile_model_file(file, compile);
+    if (!model.ok()) continue;  // templates with parameters left open
+    for (const auto& def : model.controllers()) {
+      SCOPED_TRACE(file.filename().string() + " " + def.name);
+      auto mono = run(file, def.name, Strategy::monolithic);
+      auto fly = run(file, def.name, Strategy::on_the_fly);
+      ASSERT_EQ(mono.ok(), fly.ok()) << (mono.ok() ? fly.reason() : mono.reason());
+      if (!mono.ok()) continue;
+      const auto& m = mono.value();
+      const auto& f = fly.value();
+      ++compared;
+      EXPECT_EQ(m.strategy, "monolithic");
+      EXPECT_EQ(m.realizable, f.realizable) << m.reason() << " / " << f.reason();
+      if (f.strategy == "on-the-fly") {
+        ++on_the_fly;
+        EXPECT_TRUE(f.note.empty()) << f.note;
+        EXPECT_LE(f.states_expanded, f.game_states);
+        EXPECT_GE(f.game_solves, 1U);
+        if (f.game_states < m.game_states) ++smaller;
+      } else {
+        EXPECT_NE(f.note.find("on the fly not possible"), std::string::npos) << f.note;
+      }
+      if (m.realizable) {
+        ++realizable;
+        EXPECT_TRUE(verified(m.verification)) << describe(m.verification);
+        ASSERT_TRUE(f.controller);
+        EXPECT_TRUE(verified(f.verification)) << describe(f.verification);
+      } else {
+        ++unrealizable;
+        EXPECT_FALSE(f.controller);
+        ASSERT_TRUE(f.explanation);
+        EXPECT_NE(f.explanation->kind, LossKind::none);
+      }
+    }
+  }
+  EXPECT_GT(compared, 70);
+  EXPECT_GT(on_the_fly, 60);  // most compositions are deterministic
+  EXPECT_GT(realizable, 30);
+  EXPECT_GT(unrealizable, 15);
+  EXPECT_GT(smaller, 5);  // some answers are known before the whole game is explored
+}
+
+/// A random deterministic part over labels of `pool` (its alphabet a random subset), sometimes with ERROR.
+Lts random_part(std::mt19937& rng, std::size_t pool) {
+  const auto states = 1 + rng() % 4;
+  const bool error = rng() % 4 == 0;
+  LtsBuilder b(states + (error ? 1 : 0));
+  std::vector<LabelId> alphabet;
+  for (LabelId l = 0; l < pool; ++l)
+    if (rng() % 2 == 0) alphabet.push_back(l);
+  if (alphabet.empty()) alphabet.push_back(static_cast<LabelId>(rng() % pool));
+  for (LabelId l : alphabet) b.add_label(l);
+  for (StateId s = 0; s < states; ++s)
+    for (LabelId l : alphabet)
+      if (rng() % 100 < 60) b.add_transition(s, l, static_cast<StateId>(rng() % (states + (error ? 1 : 0))));
+  if (error) b.set_error_state(static_cast<StateId>(states));
+  return std::move(b).build();
+}
+
+TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
+  std::mt19937 rng(20261217);
+  int realizable = 0, unrealizable = 0, early = 0;
+  for (int round = 0; round < 1500; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    GameSpec parts;
+    parts.name = "R";
+    const std::size_t pool = 2 + rng() % 4;
+    for (std::size_t l = 0; l < pool; ++l) parts.alphabet.intern(std::string(1, static_cast<char>('a' + l)));
+    parts.controllable.assign(pool, false);
+    for (std::size_t l = 0; l < pool; ++l) parts.controllable[l] = rng() % 2 == 0;
+    const auto n = 1 + rng() % 3;
+    for (std::size_t i = 0; i < n; ++i) parts.plant_parts.push_back(random_part(rng, pool));
+    if (rng() % 4 == 0) {
+      // A safety property or constraint over two labels: they alternate.
+      LtsBuilder m(3);
+      m.add_transition(0, 0, 1);
+      m.add_transition(1, 1, 0);
+      m.add_transition(0, 1, 2);
+      m.add_transition(1, 0, 2);
+      m.set_error_state(2);
+      parts.monitors.push_back(
+          Monitor{"M", rng() % 2 ? Monitor::Kind::safety : Monitor::Kind::constraint, std::move(m).build()});
+    }
+    const auto fluents = static_cast<std::uint32_t>(rng() % 4);
+    for (std::uint32_t f = 0; f < fluents; ++f) {
+      logic::Fluent fl{"F" + std::to_string(f), {}, {}, rng() % 3 == 0};
+      for (LabelId l = 0; l < pool; ++l) {
+        const auto r = rng() % 4;
+        if (r == 0) fl.initiating.push_back(l);
+        if (r == 1) fl.terminating.push_back(l);
+      }
+      parts.fluents.push_back(std::move(fl));
+    }
+    for (unsigned i = 0, na = rng() % 3; i < na; ++i)
+      parts.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
+    for (unsigned j = 0, ng = rng() % 3; j < ng; ++j)
+      parts.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
+
+    GameSpec whole = parts;
+    whole.plant_parts.clear();
+    std::vector<const Lts*> list;
+    for (const auto& p : parts.plant_parts) list.push_back(&p);
+    auto composed = lts::compose(list, static_cast<LabelId>(pool));  // a tau no part uses
+    ASSERT_TRUE(composed.ok()) << composed.reason();
+    whole.plant = std::move(composed).value();
+
+    auto fly = synthesise_on_the_fly(parts);
+    ASSERT_TRUE(fly.ok()) << fly.reason();
+    auto mono = synthesise(whole);
+    ASSERT_TRUE(mono.ok()) << mono.reason();
+    ASSERT_EQ(fly.value().realizable, mono.value().realizable)
+        << fly.value().reason() << " / " << mono.value().reason();
+    EXPECT_EQ(fly.value().strategy, "on-the-fly");
+    if (fly.value().game_states < mono.value().game_states) ++early;
+    if (fly.value().realizable) {
+      ++realizable;
+      ASSERT_TRUE(fly.value().controller);
+      EXPECT_TRUE(verified(fly.value().verification)) << describe(fly.value().verification);
+      // The same controller on the composed plant, by the verifier's other environment form.
+      const auto report = verify(whole, *fly.value().controller);
+      EXPECT_TRUE(report.ok()) << to_string(report.failed) << ": " << report.message;
+    } else {
+      ++unrealizable;
+      ASSERT_TRUE(fly.value().explanation);
+      EXPECT_NE(fly.value().explanation->kind, LossKind::none);
+    }
+  }
+  EXPECT_GT(realizable, 200);
+  EXPECT_GT(unrealizable, 200);
+  EXPECT_GT(early, 50);
+}
+
+TEST(OnTheFly, NondeterministicCompositionFallsBackWithANote) {
+  auto model = lts::compile_model_text(R"(
+P = (a -> P | a -> STOP).
+Q = (b -> Q).
+||Plant = (P || Q).
+fluent FA = <a, b>
+controllerSpec G = { liveness = {FA} controllable = {a} }
+heuristic ||C = Plant~{G}.
+)",
+                                       "nondet.lts");
+  ASSERT_TRUE(model.ok());
+  auto out = synthesise_in_model(model, "C");
+  ASSERT_TRUE(out.ok()) << out.reason();
+  EXPECT_EQ(out.value().strategy, "monolithic");
+  EXPECT_NE(out.value().note.find("nondeterministic"), std::string::npos) << out.value().note;
+  EXPECT_FALSE(out.value().realizable);  // the environment's b is always possible: FA can be kept false
+  ASSERT_TRUE(out.value().explanation);
+  EXPECT_EQ(out.value().explanation->kind, LossKind::liveness);
+}
+
+TEST(OnTheFly, PartsUnfoldNestedCompositesAndKeepHiddenOnesWhole) {
+  auto model = lts::compile_model_text(R"(
+A = (a -> b -> A).
+B = (b -> c -> B).
+C = (c -> x -> C | y -> C).
+||AB = (A || B).
+||All = (AB || C).
+||Hidden = (AB || C)\{b}.
+minimal ||Min = (A || B).
+)",
+                                       "parts.lts");
+  ASSERT_TRUE(model.ok());
+  auto all = model.parallel_parts("All");
+  ASSERT_TRUE(all.ok()) << all.reason();
+  EXPECT_EQ(all.value().size(), 3U);
+  std::vector<const Lts*> list = all.value();
+  auto composed = lts::compose(list, model.tau_label());
+  ASSERT_TRUE(composed.ok());
+  EXPECT_GT(composed.value().num_states(), 4U);
+  EXPECT_EQ(composed.value().num_states(), model.lts("All").value()->num_states());
+  EXPECT_EQ(composed.value().num_transitions(), model.lts("All").value()->num_transitions());
+  auto hidden = model.parallel_parts("Hidden");
+  ASSERT_TRUE(hidden.ok());
+  EXPECT_EQ(hidden.value().size(), 1U);
+  auto min = model.parallel_parts("Min");
+  ASSERT_TRUE(min.ok());
+  EXPECT_EQ(min.value().size(), 1U);
+  auto prim = model.parallel_parts("A");
+  ASSERT_TRUE(prim.ok());
+  EXPECT_EQ(prim.value().size(), 1U);
+}
+
+}  // namespace
+}  // namespace ama::synthesis
