@@ -194,8 +194,10 @@ ProcessRun run_process(const std::vector<std::string>& argv, int timeout_s) {
 /// `ama-ground synth FILE --quiet [--no-verify] [--controller NAME]`, median of `runs` runs;
 /// prints one line with the answer, the game size and the figures.
 void time_synth_process(const std::string& ground, const std::string& label, const std::string& file,
-                        const std::string& controller, bool verify, int runs, int timeout_s) {
+                        const std::string& controller, bool verify, int runs, int timeout_s,
+                        const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{ground, "synth", file, "--quiet"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
   if (!controller.empty()) argv.insert(argv.end(), {"--controller", controller});
   if (!verify) argv.push_back("--no-verify");
   std::vector<double> wall, cpu;
@@ -289,19 +291,80 @@ void run_dcs(const std::string& dir, const std::string& family, int n, int k, in
       last.realizable ? "realizable" : "unrealizable", last.controller_states, median(build), median(solve),
       median(extract), c, c > 0 ? static_cast<double>(last.game_states) / c / 1e6 : 0.0, rss_mb("VmHWM:"));
 }
+
+/// (g) The grid N, K = 1..max of one family, synthesised on the fly as whole `ama-ground synth`
+/// processes (the instance's own CPU and memory limits). A row stops at its first instance not
+/// solved, and the next row only runs the K below it (an instance larger in N and K than one not
+/// solved is counted as not solved, without running it).
+int run_grid(const std::string& ground, const std::string& dir, const std::string& family, int max_n, int timeout_s) {
+  const auto tmp = std::filesystem::temp_directory_path();
+  int solved = 0, largest_diagonal = 0, k_limit = max_n;
+  double cpu_total = 0, peak = 0;
+  std::string matrix;
+  for (int n = 1; n <= max_n; ++n) {
+    std::string row;
+    int k = 1;
+    for (; k <= k_limit; ++k) {
+      const std::string file =
+          (tmp / ("ama_grid_" + family + "_" + std::to_string(n) + "_" + std::to_string(k) + ".lts")).string();
+      std::ofstream(file) << dcs_instance(dir, family, n, k);
+      const ProcessRun r = run_process({ground, "synth", file, "--quiet", "--no-verify", "--controller",
+                                        "DirectedController", "--strategy", "on-the-fly"},
+                                       timeout_s);
+      std::filesystem::remove(file);
+      std::smatch m;
+      std::string states = "?", expanded = "?";
+      if (std::regex_search(r.output, m, std::regex("([0-9]+) states reached, ([0-9]+) expanded"))) {
+        states = m[1];
+        expanded = m[2];
+      }
+      const bool ok = r.status == 0 && r.output.find("realizable") != std::string::npos;
+      std::printf(
+          "g  %s-%d-%d | %-12s | game %9s states reached, %9s expanded | wall %8.3f s  cpu %8.3f s | peak RSS %7.1f "
+          "MB\n",
+          family.c_str(), n, k,
+          !ok                                                  ? (r.status < 0 ? "limit" : "failed")
+          : r.output.find("unrealizable") != std::string::npos ? "unrealizable"
+                                                               : "realizable",
+          states.c_str(), expanded.c_str(), r.wall, r.cpu, r.peak_mb);
+      std::fflush(stdout);
+      if (!ok) break;
+      ++solved;
+      cpu_total += r.cpu;
+      peak = std::max(peak, r.peak_mb);
+      if (n == k) largest_diagonal = n;
+      row += '#';
+    }
+    k_limit = k - 1;
+    matrix += "g  " + family + " N=" + (n < 10 ? " " : "") + std::to_string(n) + " " + row +
+              std::string(static_cast<std::size_t>(max_n) - row.size(), '.') + "\n";
+  }
+  std::printf("%s", matrix.c_str());
+  std::printf(
+      "g  %s: %d of %d instances solved within %d s of CPU and 8 GB; largest N = K solved: %d; CPU of the "
+      "solved %.1f s, largest peak RSS %.1f MB\n",
+      family.c_str(), solved, max_n * max_n, timeout_s, largest_diagonal, cpu_total, peak);
+  std::fflush(stdout);
+  return solved;
+}
 #endif
 
 void usage(std::FILE* out, const char* self) {
   std::fprintf(out,
-               "usage: %s [--runs N] [--max-cells N] [--only a|b|u|c] [--verify] [--dcs DIR] [--timeout S]\n"
-               "          [--ground PATH] [--write-fsp CELLS]\n"
+               "usage: %s [--runs N] [--max-cells N] [--only a|b|u|c|g] [--verify] [--dcs DIR] [--timeout S]\n"
+               "          [--ground PATH] [--write-fsp CELLS] [--write-dcs FAMILY N K] [--grid-max N]\n"
+               "          [--family F]\n"
                "  Synthesis benchmark (docs/performance.md). Sections: (a) patrol grids, (b) grids with a moving\n"
                "  obstacle (plant built directly), (u) the same games as FSP models through `ama-ground synth` as\n"
                "  whole processes, with and without verification, (c) the DCS families from DIR (the corpus's\n"
                "  -2-2 files), in process and as whole processes. Every figure is the median of --runs runs\n"
                "  (default 5; 3 for the large grids); each instance runs in its own process with --timeout\n"
                "  seconds of CPU (default 60) and 8 GB of address space. --ground: the ama-ground to time\n"
-               "  (default the one beside this binary). --write-fsp CELLS prints the FSP model of (u) and exits.\n",
+               "  (default the one beside this binary). --write-fsp CELLS prints the FSP model of (u) and exits;\n"
+               "  --write-dcs FAMILY N K prints that DCS instance (needs --dcs) and exits. (g): the grid N, K =\n"
+               "  1..--grid-max (default 15) of each family (or --family F), synthesised on the fly as whole\n"
+               "  processes, once each (no median: the grid is about which instances are solved); a row stops\n"
+               "  at its first instance not solved and the next row runs only the K below it.\n",
                self);
 }
 
@@ -317,7 +380,9 @@ std::string load_average() {
 int main(int argc, char** argv) {
   int runs = 5, max_cells = 10000, timeout_s = 60;
   bool check = false;
-  std::string only, dcs_dir;
+  std::string only, dcs_dir, family_only;
+  int grid_max = 15;
+  std::vector<std::string> write_dcs;
   std::string ground = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "ama-ground").string();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -335,6 +400,12 @@ int main(int argc, char** argv) {
       ground = argv[++i];
     else if (a == "--verify")
       check = true;
+    else if (a == "--grid-max" && i + 1 < argc)
+      grid_max = std::clamp(std::atoi(argv[++i]), 1, 60);
+    else if (a == "--family" && i + 1 < argc)
+      family_only = argv[++i];
+    else if (a == "--write-dcs" && i + 3 < argc)
+      write_dcs = {argv[i + 1], argv[i + 2], argv[i + 3]}, i += 3;
     else if (a == "--write-fsp" && i + 1 < argc) {
       std::fputs(test::obstacle_grid_fsp(test::GridLayout(std::atoi(argv[++i]))).c_str(), stdout);
       return 0;
@@ -345,6 +416,21 @@ int main(int argc, char** argv) {
       usage(stderr, argv[0]);
       return 2;
     }
+  }
+  if (!write_dcs.empty()) {
+#ifdef AMA_BENCH_WITH_MODELS
+    if (dcs_dir.empty()) {
+      std::fprintf(stderr, "--write-dcs needs --dcs DIR\n");
+      return 2;
+    }
+    std::fputs(
+        dcs_instance(dcs_dir, write_dcs[0], std::atoi(write_dcs[1].c_str()), std::atoi(write_dcs[2].c_str())).c_str(),
+        stdout);
+    return 0;
+#else
+    std::fprintf(stderr, "built without the model library\n");
+    return 2;
+#endif
   }
   std::printf("median of %d runs; each instance in its own process (peak RSS is its own); load average %s\n", runs,
               load_average().c_str());
@@ -391,15 +477,26 @@ int main(int argc, char** argv) {
         if (::access(ground.c_str(), X_OK) == 0) {
           const std::string file = (dir / ("ama_" + family + "_" + std::to_string(n) + ".lts")).string();
           std::ofstream(file) << dcs_instance(dcs_dir, family, n, n);
-          time_synth_process(ground, label, file, "DirectedController", false, runs, timeout_s);
+          time_synth_process(ground, label, file, "DirectedController", false, runs, timeout_s,
+                             {"--strategy", "monolithic"});
           std::filesystem::remove(file);
         }
       }
       std::printf("c  %s: largest N = K solved within %d s of CPU and 8 GB: %d\n", family.c_str(), timeout_s, largest);
     }
   }
+  if (only == "g" && !dcs_dir.empty()) {
+    int total = 0, count = 0;
+    for (const std::string family : {"AT", "BW", "CM", "DP", "TA", "TL"}) {
+      if (!family_only.empty() && family != family_only) continue;
+      total += run_grid(ground, dcs_dir, family, grid_max, timeout_s);
+      count += grid_max * grid_max;
+    }
+    std::printf("g  all: %d of %d instances solved\n", total, count);
+  }
 #else
-  if (only == "c") std::printf("c: built without the model library; DCS families not available\n");
+  if (only == "c" || only == "g")
+    std::printf("%s: built without the model library; DCS families not available\n", only.c_str());
 #endif
   return 0;
 }

@@ -58,15 +58,19 @@ struct SynthesisOptions {
 /// plant_parts is synthesised on the fly.
 [[nodiscard]] Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions& options = {});
 
-/// Synthesis on the fly (spec.plant_parts non-empty, each part deterministic): the game over the
-/// parts' composition, the monitors and fluents is explored from its initial state, frontier
-/// state by frontier state; every so often (whenever the explored part has doubled, and when
-/// nothing is left to explore) two games on the explored part are solved: with the unexplored
-/// states losing for the controller (when the initial state wins there, it wins: the controller
-/// is extracted from that game, whose strategy never leaves the explored part) and with them
-/// winning (when the initial state loses there, it loses: the explanation is a play of that
-/// game). The answer is that of the monolithic game; the controller may differ. Fails on a
-/// nondeterministic composition (the monolithic path then plays it on the controller's knowledge).
+/// Synthesis on the fly (spec.plant_parts non-empty, each part and monitor deterministic): the
+/// game over the parts' composition, the monitors and fluents is generated state by state from its
+/// initial state and solved, round by round, on the part explored so far. Each round solves it
+/// with the unexplored states losing for the controller: when the initial state wins there, it
+/// wins (the controller is extracted from that game; its strategy never leaves the explored part);
+/// and with them winning: when the initial state loses there, it loses (the explanation is a play
+/// of that game). Otherwise the strategy of the optimistic game, followed from the initial state
+/// until it meets a state already won, reaches unexplored states: they are expanded, then more
+/// frontier states, least distance estimate first (options.guided: per goal action, the largest of
+/// the parts' own distances to a state offering it; else breadth first), so that a round grows
+/// the explored part by at least an eighth. The answer is that of the monolithic game; the
+/// controller may differ. Fails on a nondeterministic composition (the monolithic path then plays
+/// it on the controller's knowledge).
 [[nodiscard]] Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec,
                                                              const SynthesisOptions& options = {});
 
