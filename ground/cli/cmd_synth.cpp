@@ -77,10 +77,11 @@ int run_synth(const std::vector<std::string>& argv) {
   }
   // Progress on stderr, only for runs longer than a second.
   const auto started = std::chrono::steady_clock::now();
-  options.progress = [started](const char* stage, std::size_t count) {
-    if (std::chrono::steady_clock::now() - started < std::chrono::seconds(1)) return;
-    std::cerr << "  " << stage << ": " << count << (std::string(stage) == "solve" ? " steps\n" : " states\n");
-  };
+  if (!args.flag(ama::cli::kQuiet))
+    options.progress = [started](const char* stage, std::size_t count) {
+      if (std::chrono::steady_clock::now() - started < std::chrono::seconds(1)) return;
+      std::cerr << "  " << stage << ": " << count << (std::string(stage) == "solve" ? " steps\n" : " states\n");
+    };
   nlohmann::json results = nlohmann::json::array();
   int status = 0;
   for (const auto& name : names) {
