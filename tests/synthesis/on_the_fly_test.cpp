@@ -114,15 +114,8 @@ TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
     const auto n = 1 + rng() % 3;
     for (std::size_t i = 0; i < n; ++i) parts.plant_parts.push_back(random_part(rng, pool));
     if (rng() % 4 == 0) {
-      // A safety property or constraint over two labels: they alternate.
-      LtsBuilder m(3);
-      m.add_transition(0, 0, 1);
-      m.add_transition(1, 1, 0);
-      m.add_transition(0, 1, 2);
-      m.add_transition(1, 0, 2);
-      m.set_error_state(2);
       parts.monitors.push_back(
-          Monitor{"M", rng() % 2 ? Monitor::Kind::safety : Monitor::Kind::constraint, std::move(m).build()});
+          test::alternation_monitor(rng() % 2 ? Monitor::Kind::safety : Monitor::Kind::constraint));
     }
     const auto fluents = static_cast<std::uint32_t>(rng() % 4);
     for (std::uint32_t f = 0; f < fluents; ++f) {

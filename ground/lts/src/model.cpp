@@ -39,11 +39,7 @@ const Lts* CompiledModel::Impl::get(const std::string& name, const std::vector<s
     throw CompileError{at, "'" + name + "' is built from a chain of more than " + std::to_string(kMaxDefinitionChain) +
                                " definitions"};
   building.insert(key);
-  struct Unmark {
-    std::set<std::string>& s;
-    std::string k;
-    ~Unmark() { s.erase(k); }
-  } unmark{building, key};
+  const Unmark unmark{building, key};
   Lts result;
   if (auto p = processes.find(name); p != processes.end()) {
     const auto& def = *p->second;

@@ -107,11 +107,7 @@ void CompiledModel::Impl::collect(const spec::CompExpr& e, const Env& env, Parts
           const std::string key = "unfold:" + args_key(e.name, args);
           if (building.count(key)) throw CompileError{e.location, "'" + e.name + "' is composed from itself"};
           building.insert(key);
-          struct Unmark {
-            std::set<std::string>& s;
-            std::string k;
-            ~Unmark() { s.erase(k); }
-          } unmark{building, key};
+          const Unmark unmark{building, key};
           collect(*c->second->body, bind_parameters(c->second->parameters, args, e.name, e.location), out);
           return;
         }

@@ -177,6 +177,13 @@ struct CompiledModel::Impl {
   // ------------------------------------------------------------------ primitive processes (model_process.cpp)
   Lts build_process(const spec::ProcessDef& def, const Env& params);
 
+  /// Removes `key` from `set` when it goes out of scope (the definitions being built).
+  struct Unmark {
+    std::set<std::string>& set;
+    std::string key;
+    ~Unmark() { set.erase(key); }
+  };
+
   // ------------------------------------------------------------------ suffixes and composites (model_composite.cpp)
   struct Parts {
     std::vector<const Lts*> list;

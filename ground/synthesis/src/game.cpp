@@ -204,20 +204,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
   const std::size_t width = 1 + nm + fluent_words32;
   const std::size_t fluent_words64 = (spec.fluents.size() + 63) / 64;
 
-  // Per-label fluent effects: clear mask then set mask (32-bit words).
-  std::vector<std::uint32_t> set_mask(labels * fluent_words32, 0), clear_mask(labels * fluent_words32, 0);
-  std::vector<char> touches_fluents(labels, 0);
-  for (std::size_t i = 0; i < spec.fluents.size(); ++i) {
-    const auto bit = std::uint32_t{1} << (i % 32);
-    for (auto l : spec.fluents[i].initiating) {
-      set_mask[l * fluent_words32 + i / 32] |= bit;
-      touches_fluents[l] = 1;
-    }
-    for (auto l : spec.fluents[i].terminating) {
-      clear_mask[l * fluent_words32 + i / 32] |= bit;
-      touches_fluents[l] = 1;
-    }
-  }
+  const detail::FluentEffects effects(spec);
   // Which monitors synchronise on each label.
   std::vector<std::vector<std::uint32_t>> monitors_of(labels);
   for (std::size_t k = 0; k < nm; ++k)
@@ -312,10 +299,10 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
         const LabelId l = e.label;
         // next equals scratch here; the parts changed below are restored after each move.
         next[0] = e.target;
-        if (touches_fluents[l])
+        if (effects.touches[l])
           for (std::size_t w = 0; w < fluent_words32; ++w)
             next[1 + nm + w] =
-                (next[1 + nm + w] & ~clear_mask[l * fluent_words32 + w]) | set_mask[l * fluent_words32 + w];
+                (next[1 + nm + w] & ~effects.clear[l * fluent_words32 + w]) | effects.set[l * fluent_words32 + w];
         bool plant_error = spec.plant.is_error(e.target);
         const auto& mons = monitors_of[l];
         // Enumerate monitor successor combinations (deterministic monitors give one).

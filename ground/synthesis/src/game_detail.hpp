@@ -11,6 +11,7 @@
 
 #include "ama/common/lts.hpp"
 #include "ama/synthesis/game_spec.hpp"
+#include "ama/synthesis/synthesise.hpp"
 #include "huge_pages.hpp"
 
 namespace ama::synthesis::detail {
@@ -85,6 +86,37 @@ class TupleIndex {
   std::vector<std::uint64_t> slots_;
   std::size_t count_ = 0;
 };
+
+/// Each label's effect on the fluent valuation, 32 fluents per word: a state's word w becomes
+/// (w & ~clear) | set after the label.
+struct FluentEffects {
+  std::size_t words = 0;                  ///< words per valuation
+  std::vector<std::uint32_t> set, clear;  ///< by label * words + word
+  std::vector<char> touches;              ///< by label: whether it changes some fluent
+  explicit FluentEffects(const GameSpec& spec)
+      : words((spec.fluents.size() + 31) / 32),
+        set(spec.alphabet.size() * words, 0),
+        clear(spec.alphabet.size() * words, 0),
+        touches(spec.alphabet.size(), 0) {
+    for (std::size_t i = 0; i < spec.fluents.size(); ++i) {
+      const auto bit = std::uint32_t{1} << (i % 32);
+      for (auto l : spec.fluents[i].initiating) {
+        set[l * words + i / 32] |= bit;
+        touches[l] = 1;
+      }
+      for (auto l : spec.fluents[i].terminating) {
+        clear[l * words + i / 32] |= bit;
+        touches[l] = 1;
+      }
+    }
+  }
+};
+
+/// Extracts the controller of a realizable `game` into `out` (and verifies it when `check`);
+/// the reason when extraction fails.
+[[nodiscard]] std::optional<std::string> add_controller(SynthesisOutcome& out, const Game& game,
+                                                        const Gr1Solution& solution, const GameSpec& spec,
+                                                        const std::vector<LabelId>& plant_alphabet, bool check);
 
 /// Why `spec` is inconsistent (label or fluent ids out of range, a fluent both initiated and
 /// terminated by one label), or nothing.

@@ -49,7 +49,8 @@ class Exploration {
         nm_(spec.monitors.size()),
         fw_((spec.fluents.size() + 31) / 32),
         width_(np_ + nm_ + fw_),
-        index_(arena_, width_) {
+        index_(arena_, width_),
+        effects_(spec) {
     const std::size_t labels = spec.alphabet.size();
     participants_.resize(labels);
     for (std::uint32_t i = 0; i < np_; ++i)
@@ -58,20 +59,6 @@ class Exploration {
     monitors_of_.resize(labels);
     for (std::uint32_t k = 0; k < nm_; ++k)
       for (LabelId l : spec.monitors[k].lts.alphabet()) monitors_of_[l].push_back(k);
-    set_mask_.assign(labels * fw_, 0);
-    clear_mask_.assign(labels * fw_, 0);
-    touches_.assign(labels, 0);
-    for (std::size_t i = 0; i < spec.fluents.size(); ++i) {
-      const auto bit = std::uint32_t{1} << (i % 32);
-      for (LabelId l : spec.fluents[i].initiating) {
-        set_mask_[l * fw_ + i / 32] |= bit;
-        touches_[l] = 1;
-      }
-      for (LabelId l : spec.fluents[i].terminating) {
-        clear_mask_[l * fw_ + i / 32] |= bit;
-        touches_[l] = 1;
-      }
-    }
     if (guided) prepare_distances();
   }
 
@@ -303,9 +290,9 @@ class Exploration {
         error = true;
       }
     }
-    if (touches_[l])
+    if (effects_.touches[l])
       for (std::size_t w = 0; w < fw_; ++w)
-        next_[np_ + nm_ + w] = (cur[np_ + nm_ + w] & ~clear_mask_[l * fw_ + w]) | set_mask_[l * fw_ + w];
+        next_[np_ + nm_ + w] = (cur[np_ + nm_ + w] & ~effects_.clear[l * fw_ + w]) | effects_.set[l * fw_ + w];
     cand_.push_back(Candidate{l, error});
     cand_tuples_.insert(cand_tuples_.end(), next_.begin(), next_.end());
     restore_monitors(cur, l);
@@ -432,13 +419,12 @@ class Exploration {
   const GameSpec& spec_;
   std::size_t np_, nm_, fw_, width_;
   std::vector<std::vector<std::uint32_t>> participants_, monitors_of_;
-  std::vector<std::uint32_t> set_mask_, clear_mask_;
-  std::vector<char> touches_;
   std::vector<Goal> goals_;
   std::size_t distance_bytes_ = 0;
 
   std::vector<std::uint32_t> arena_;
   detail::TupleIndex index_;
+  detail::FluentEffects effects_;
   std::vector<std::uint8_t> expanded_, owner_;
   std::vector<std::uint16_t> h_;
   std::vector<std::uint64_t> first_;
@@ -550,13 +536,8 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   std::vector<LabelId> plant_alphabet;
   for (const auto& p : spec.plant_parts)
     plant_alphabet.insert(plant_alphabet.end(), p.alphabet().begin(), p.alphabet().end());
-  auto extracted = extract_controller(game, *solution, spec.name, plant_alphabet);
-  if (!extracted) return Failure{extracted.reason()};
+  if (auto e = detail::add_controller(out, game, *solution, spec, plant_alphabet, options.verify)) return Failure{*e};
   out.extract_seconds = seconds(t2, Clock::now());
-  out.controller_states = extracted.value().states;
-  out.controller_transitions = extracted.value().transitions;
-  out.controller = std::move(extracted.value().controller);
-  if (options.verify) out.verification = verify(spec, *out.controller);
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "game_detail.hpp"
+
 namespace ama::synthesis {
 
 std::string SynthesisOutcome::reason() const {
@@ -35,14 +37,22 @@ Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions
     if (out.game_states <= 1'000'000) out.explanation->culprits = diagnose_unrealizable(spec);
     return out;
   }
-  auto extracted = extract_controller(game, solution, spec.name, spec.plant.alphabet());
-  if (!extracted) return Failure{extracted.reason()};
+  if (auto e = detail::add_controller(out, game, solution, spec, spec.plant.alphabet(), options.verify))
+    return Failure{*e};
   out.extract_seconds = seconds(t2, Clock::now());
+  return out;
+}
+
+std::optional<std::string> detail::add_controller(SynthesisOutcome& out, const Game& game, const Gr1Solution& solution,
+                                                  const GameSpec& spec, const std::vector<LabelId>& plant_alphabet,
+                                                  bool check) {
+  auto extracted = extract_controller(game, solution, spec.name, plant_alphabet);
+  if (!extracted) return extracted.reason();
   out.controller_states = extracted.value().states;
   out.controller_transitions = extracted.value().transitions;
   out.controller = std::move(extracted.value().controller);
-  if (options.verify) out.verification = verify(spec, *out.controller);
-  return out;
+  if (check) out.verification = verify(spec, *out.controller);
+  return std::nullopt;
 }
 
 }  // namespace ama::synthesis

@@ -35,14 +35,8 @@ GameSpec random_spec(std::mt19937& rng) {
   spec.plant = std::move(plant).build();
   if (rng() % 4 == 0) {
     // A monitor over two labels: allows them in alternation, errors otherwise (or removes, as a constraint).
-    const auto kind = rng() % 2 == 0 ? Monitor::Kind::safety : Monitor::Kind::constraint;
-    LtsBuilder m(3);
-    m.add_transition(0, 0, 1);
-    m.add_transition(1, 1, 0);
-    m.add_transition(0, 1, 2);
-    m.add_transition(1, 0, 2);
-    m.set_error_state(2);
-    spec.monitors.push_back(Monitor{"M", kind, std::move(m).build()});
+    spec.monitors.push_back(
+        test::alternation_monitor(rng() % 2 == 0 ? Monitor::Kind::safety : Monitor::Kind::constraint));
   }
   const auto fluents = static_cast<std::uint32_t>(rng() % 4);
   for (std::uint32_t f = 0; f < fluents; ++f) {

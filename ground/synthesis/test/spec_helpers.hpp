@@ -267,6 +267,18 @@ inline std::string obstacle_grid_fsp(const GridLayout& grid) {
   return t;
 }
 
+/// A monitor over labels 0 and 1 that lets them only alternate (0 first): the other order is its
+/// ERROR (a safety property) or is removed (a constraint).
+inline Monitor alternation_monitor(Monitor::Kind kind) {
+  LtsBuilder m(3);
+  m.add_transition(0, 0, 1);
+  m.add_transition(1, 1, 0);
+  m.add_transition(0, 1, 2);
+  m.add_transition(1, 0, 2);
+  m.set_error_state(2);
+  return Monitor{"M", kind, std::move(m).build()};
+}
+
 /// A random formula over fluents 0..fluents-1 of nesting depth at most `depth`.
 inline FluentFormula random_formula(std::mt19937& rng, std::uint32_t fluents, int depth) {
   std::uniform_int_distribution<int> pick(0, depth > 0 ? 5 : 1);
