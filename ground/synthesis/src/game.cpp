@@ -10,9 +10,16 @@
 namespace ama::synthesis {
 namespace {
 
-/// Counting-sort predecessor lists from CSR successor arrays.
-void build_predecessors(std::size_t n, const std::vector<std::uint32_t>& offsets, const std::vector<Edge>& edges,
-                        std::vector<std::uint32_t>& pred_offsets, std::vector<StateId>& pred) {
+void sort_row(std::vector<Edge>& edges, std::size_t begin) {
+  std::sort(edges.begin() + static_cast<std::ptrdiff_t>(begin), edges.end());
+  edges.erase(std::unique(edges.begin() + static_cast<std::ptrdiff_t>(begin), edges.end()), edges.end());
+}
+
+}  // namespace
+
+void detail::build_predecessors(std::size_t n, const std::vector<std::uint32_t>& offsets,
+                                const std::vector<Edge>& edges, std::vector<std::uint32_t>& pred_offsets,
+                                std::vector<StateId>& pred) {
   detail::assign_huge(pred_offsets, n + 1, std::uint32_t{0});
   for (const auto& e : edges) ++pred_offsets[e.target + 1];
   for (std::size_t s = 0; s < n; ++s) pred_offsets[s + 1] += pred_offsets[s];
@@ -22,13 +29,6 @@ void build_predecessors(std::size_t n, const std::vector<std::uint32_t>& offsets
   for (std::size_t s = 0; s < n; ++s)
     for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) pred[fill[edges[k].target]++] = static_cast<StateId>(s);
 }
-
-void sort_row(std::vector<Edge>& edges, std::size_t begin) {
-  std::sort(edges.begin() + static_cast<std::ptrdiff_t>(begin), edges.end());
-  edges.erase(std::unique(edges.begin() + static_cast<std::ptrdiff_t>(begin), edges.end()), edges.end());
-}
-
-}  // namespace
 
 std::size_t Game::memory_bytes() const {
   std::size_t b = owner_.capacity() + error_.memory_bytes() + offsets_.capacity() * 4 +
@@ -66,7 +66,7 @@ Game Game::from_csr(Alphabet alphabet, std::vector<bool> controllable, StateId i
   g.error_ = std::move(error);
   g.offsets_ = std::move(offsets);
   g.edges_ = std::move(edges);
-  build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
+  detail::build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
   g.assumptions_ = std::move(assumptions);
   g.assumption_names_ = std::move(assumption_names);
   g.guarantees_ = std::move(guarantees);
@@ -128,7 +128,7 @@ Game GameBuilder::build() && {
     offsets[s + 1] = static_cast<std::uint32_t>(g.edges_.size());
   }
   g.offsets_ = std::move(offsets);
-  build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
+  detail::build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
   for (auto& marks : assumption_marks_) {
     StateSet set(n);
     for (auto s : marks) set.set(s);
@@ -384,7 +384,7 @@ Result<BuiltGame> build_game(const GameSpec& spec, const ProgressFn& progress) {
   g.error_ = StateSet(n);
   if (error_id != kNoError) g.error_.set(error_id);
   built.error_state = error_id == kNoError ? static_cast<StateId>(n) : error_id;
-  build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
+  detail::build_predecessors(n, g.offsets_, g.edges_, g.pred_offsets_, g.pred_);
   for (std::size_t i = 0; i < na; ++i) {
     StateSet set(n);
     for (auto s : a_marks[i]) set.set(s);

@@ -112,6 +112,10 @@ struct FluentEffects {
   }
 };
 
+/// Predecessor lists (counting sort) of the CSR successor arrays of `n` states.
+void build_predecessors(std::size_t n, const std::vector<std::uint32_t>& offsets, const std::vector<Edge>& edges,
+                        std::vector<std::uint32_t>& pred_offsets, std::vector<StateId>& pred);
+
 /// Extracts the controller of a realizable `game` into `out` (and verifies it when `check`);
 /// the reason when extraction fails.
 [[nodiscard]] std::optional<std::string> add_controller(SynthesisOutcome& out, const Game& game,

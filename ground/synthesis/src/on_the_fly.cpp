@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ama/common/progress.hpp"
+#include "ama/synthesis/determinise.hpp"
 #include "ama/synthesis/synthesise.hpp"
 #include "game_detail.hpp"
 
@@ -22,22 +23,8 @@ void make_room(std::vector<T>& v, std::size_t extra) {
   if (v.size() + extra > v.capacity()) detail::reserve_huge(v, std::max(v.size() + extra, 2 * v.capacity() + 1024));
 }
 
-/// Whether some state of `lts` has two moves with one label.
-bool deterministic(const Lts& lts) {
-  for (StateId s = 0; s < lts.num_states(); ++s) {
-    const auto out = lts.out(s);
-    for (std::size_t k = 1; k < out.size(); ++k)
-      if (out[k].label == out[k - 1].label) return false;
-  }
-  return true;
-}
-
 /// The one target of `label` from `s` in a deterministic Lts, or kNone.
-StateId step_of(const Lts& lts, StateId s, LabelId label) {
-  const auto out = lts.out(s);
-  const auto it = std::lower_bound(out.begin(), out.end(), Edge{label, 0});
-  return it != out.end() && it->label == label ? it->target : kNone;
-}
+StateId step_of(const Lts& lts, StateId s, LabelId label) { return lts.successor(s, label).value_or(kNone); }
 
 /// The game over parts x monitors x fluent valuations, built state by state on demand.
 /// A state's tuple: one word per part, one per monitor, then the fluent bits (32 per word).
@@ -89,7 +76,6 @@ class Exploration {
   [[nodiscard]] std::size_t num_moves() const { return edges_.size(); }
   [[nodiscard]] std::size_t num_expanded() const { return num_expanded_; }
   [[nodiscard]] bool frontier_empty() const { return num_expanded_ + (error_ != kNone ? 1 : 0) == expanded_.size(); }
-  [[nodiscard]] StateId error_id() const { return error_; }
 
   /// The frontier state to expand next (by distance estimate, then age), or kNone.
   StateId pop() {
@@ -377,7 +363,8 @@ class Exploration {
       Goal g;
       for (auto i : participants_[l]) {
         const Lts& p = spec_.plant_parts[i];
-        if (pred_offsets[i].empty()) predecessors(p, pred_offsets[i], pred[i]);
+        if (pred_offsets[i].empty())
+          detail::build_predecessors(p.num_states(), p.offsets(), p.edges(), pred_offsets[i], pred[i]);
         std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
         std::vector<StateId> queue;
         for (StateId s = 0; s < p.num_states(); ++s)
@@ -401,16 +388,6 @@ class Exploration {
       goals_.push_back(std::move(g));
     }
   }
-  static void predecessors(const Lts& p, std::vector<std::uint32_t>& offsets, std::vector<StateId>& pred) {
-    offsets.assign(p.num_states() + 1, 0);
-    for (const auto& e : p.edges()) ++offsets[e.target + 1];
-    for (std::size_t s = 0; s < p.num_states(); ++s) offsets[s + 1] += offsets[s];
-    pred.resize(p.edges().size());
-    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (StateId s = 0; s < p.num_states(); ++s)
-      for (const auto& e : p.out(s)) pred[fill[e.target]++] = s;
-  }
-
   struct Goal {
     std::vector<std::uint32_t> parts;
     std::vector<std::vector<std::uint16_t>> distance;  ///< by entry of `parts`, by the part's state
@@ -447,10 +424,10 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   if (spec.plant_parts.empty()) return Failure{"synthesis on the fly needs the plant's parts"};
   if (auto e = detail::check_spec(spec)) return Failure{*e};
   for (std::size_t i = 0; i < spec.plant_parts.size(); ++i)
-    if (!deterministic(spec.plant_parts[i]))
+    if (is_nondeterministic(spec.plant_parts[i]))
       return Failure{"plant part " + std::to_string(i + 1) + " is nondeterministic"};
   for (const auto& m : spec.monitors)
-    if (!deterministic(m.lts)) return Failure{"monitor " + m.name + " is nondeterministic"};
+    if (is_nondeterministic(m.lts)) return Failure{"monitor " + m.name + " is nondeterministic"};
 
   SynthesisOutcome out;
   out.strategy = "on-the-fly";
