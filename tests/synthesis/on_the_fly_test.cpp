@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 
@@ -37,7 +38,7 @@ Result<SynthesisOutcome> run(const fs::path& file, const std::string& name, Stra
 }
 
 TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
-  int compared = 0, on_the_fly = 0, realizable = 0, unrealizable = 0, smaller = 0;
+  int compared = 0, on_the_fly = 0, realizable = 0, unrealizable = 0, smaller = 0, diagnosed = 0;
   for (const auto& file : corpus_models()) {
     lts::CompileOptions compile;
     compile.undefined_as_stop = true;
@@ -73,9 +74,17 @@ TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
         EXPECT_FALSE(f.controller);
         ASSERT_TRUE(f.explanation);
         EXPECT_NE(f.explanation->kind, LossKind::none);
+        // The requirements to blame, found on the fly by the same smaller games.
+        ASSERT_TRUE(m.explanation);
+        if (!m.explanation->culprits.empty()) {
+          ++diagnosed;
+          EXPECT_EQ(f.explanation->culprits, m.explanation->culprits);
+        }
       }
     }
   }
+  std::printf("compared %d, unrealizable %d, diagnosed %d\n", compared, unrealizable, diagnosed);
+  EXPECT_GT(diagnosed, 5);
   EXPECT_GT(compared, 70);
   EXPECT_GT(on_the_fly, 60);  // most compositions are deterministic
   EXPECT_GT(realizable, 30);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "ama/synthesis/synthesise.hpp"
+
 namespace ama::synthesis {
 
 namespace {
@@ -197,16 +199,31 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
   return u;
 }
 
-std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games) {
-  return diagnose(spec, max_games).text;
+std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games, std::size_t max_states) {
+  return diagnose(spec, max_games, max_states).text;
 }
 
-Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
+Diagnosis diagnose(const GameSpec& spec, std::size_t max_games, std::size_t max_states) {
   Diagnosis out;
   std::size_t games = 0;
+  bool gave_up = false;  // a game was not solved: "none of them" findings are not made
   auto realizable = [&](const GameSpec& s) -> std::optional<bool> {
-    if (games++ >= max_games) return std::nullopt;
+    if (gave_up || games++ >= max_games) {
+      gave_up = true;
+      return std::nullopt;
+    }
+    if (!s.plant_parts.empty()) {
+      SynthesisOptions o;
+      o.verify = false;
+      o.diagnose = false;
+      o.max_states = max_states;
+      auto r = synthesise_on_the_fly(s, o);
+      if (!r) gave_up = true;
+      if (!r) return std::nullopt;
+      return r.value().realizable;
+    }
     auto built = build_game(s);
+    if (!built) gave_up = true;
     if (!built) return std::nullopt;
     return solve_gr1(built.value().game).realizable(built.value().game);
   };
@@ -242,6 +259,11 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
     for (std::size_t i = 0; i < v.size(); ++i) text += (i == 0 ? "" : i + 1 == v.size() ? last : ", ") + v[i];
     return text;
   };
+  // Without safety properties and with one goal at most there is nothing to name beyond the
+  // explanation's play (an ERROR of the plant, or that goal).
+  const bool has_safety = std::any_of(spec.monitors.begin(), spec.monitors.end(),
+                                      [](const Monitor& m) { return m.kind == Monitor::Kind::safety; });
+  if (!has_safety && spec.guarantees.size() < 2) return {};
   if (const auto whole = realizable(spec); !whole || *whole) return {};
   GameSpec safety_only = spec;
   safety_only.guarantees.clear();
@@ -250,6 +272,7 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
   if (!safe) return {};
   if (!*safe) {
     const auto names = conflicting(safety_only);
+    if (names.empty() && (gave_up || !has_safety)) return {};
     out.text = names.empty()
                    ? "the safety requirements cannot be kept together"
                    : "safety " + join(names, " or ") + " cannot be kept (without it a safe controller exists)";
@@ -285,7 +308,7 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games) {
     failing.push_back(why);
   }
   if (failing.empty()) {
-    if (spec.guarantees.size() < 2) return {};
+    if (spec.guarantees.size() < 2 || gave_up) return {};
     std::vector<std::string> goals;
     for (const auto& g : spec.guarantees) goals.push_back(goal_text(g));
     out.text = "each liveness goal can be met alone, but not all of " + join(goals, " and ") + " together";

@@ -335,7 +335,8 @@ class Exploration {
   }
 
   /// For each action that can make a liveness goal true: per part that synchronises on it, the
-  /// fewest moves of that part (alone) to a state offering it. A state's estimate is, over those
+  /// fewest moves of that part (alone) to a state offering it (a move into the part's ERROR is not
+  /// an offer). A state's estimate is, over those
   /// actions, the least of the largest of its parts' distances (the abstraction reads each part
   /// alone, ignoring the others it must synchronise with).
   void prepare_distances() {
@@ -368,7 +369,7 @@ class Exploration {
         std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
         std::vector<StateId> queue;
         for (StateId s = 0; s < p.num_states(); ++s)
-          if (step_of(p, s, l) != kNone) {
+          if (const StateId t = step_of(p, s, l); t != kNone && !p.is_error(t)) {  // not by going to ERROR
             d[s] = 0;
             queue.push_back(s);
           }
@@ -508,6 +509,10 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   const auto t2 = Clock::now();
   if (!out.realizable) {
     out.explanation = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
+    // The requirements to blame, each smaller game on the fly too (within a few times this one).
+    if (options.diagnose && out.game_states <= 1'000'000)
+      out.explanation->culprits = diagnose_unrealizable(
+          spec, 64, std::min<std::size_t>(1'000'000, std::max<std::size_t>(200'000, 4 * out.game_states)));
     return out;
   }
   std::vector<LabelId> plant_alphabet;

@@ -34,7 +34,7 @@ Result<SynthesisOutcome> synthesise(const GameSpec& spec, const SynthesisOptions
   if (!out.realizable) {
     out.explanation = explain_unrealizable(built.value(), solution, &spec);
     // Name the requirements to blame (smaller games; only for games of moderate size).
-    if (out.game_states <= 1'000'000) out.explanation->culprits = diagnose_unrealizable(spec);
+    if (options.diagnose && out.game_states <= 1'000'000) out.explanation->culprits = diagnose_unrealizable(spec);
     return out;
   }
   if (auto e = detail::add_controller(out, game, solution, spec, spec.plant.alphabet(), options.verify))

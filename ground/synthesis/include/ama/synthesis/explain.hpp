@@ -38,8 +38,11 @@ struct Unrealizability {
 /// game without each safety property in turn; without guarantees, each safety property's removal.
 /// Guarantees are named with their formula over fluents. Empty when `spec` is realizable or no
 /// single requirement can be named. Solves a few games per guarantee and safety property;
-/// `max_games` bounds them.
-[[nodiscard]] std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games = 64);
+/// `max_games` bounds them. A spec given as parts (GameSpec::plant_parts) is diagnosed on the fly:
+/// each smaller game explored from its initial state until decided, within `max_states` game
+/// states (0: no bound); a game that passes it ends the diagnosis with what was found before.
+[[nodiscard]] std::string diagnose_unrealizable(const GameSpec& spec, std::size_t max_games = 64,
+                                                std::size_t max_states = 0);
 
 /// diagnose_unrealizable's finding, with the requirements it names as indices.
 struct Diagnosis {
@@ -49,6 +52,6 @@ struct Diagnosis {
   std::vector<std::vector<std::size_t>> safety;
   bool goals_together = false;  ///< each goal can be met alone, but not all together
 };
-[[nodiscard]] Diagnosis diagnose(const GameSpec& spec, std::size_t max_games = 64);
+[[nodiscard]] Diagnosis diagnose(const GameSpec& spec, std::size_t max_games = 64, std::size_t max_states = 0);
 
 }  // namespace ama::synthesis

@@ -52,6 +52,9 @@ struct SynthesisOptions {
   /// distances to the actions that make them true), else breadth-first.
   bool guided = true;
   std::size_t max_states = 0;  ///< on the fly: fail beyond this many game states (0: no limit but 2^32)
+  /// For an unrealizable answer, name the requirements to blame (Unrealizability::culprits) by
+  /// solving smaller games (diagnose_unrealizable), when the game has at most a million states.
+  bool diagnose = true;
 };
 
 /// Fails only on an inconsistent spec; unrealizable is a definite answer. A spec with
