@@ -111,7 +111,7 @@ Lts random_part(std::mt19937& rng, std::size_t pool) {
 
 TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
   std::mt19937 rng(20261217);
-  int realizable = 0, unrealizable = 0, early = 0;
+  int realizable = 0, unrealizable = 0, early = 0, diagnosed = 0;
   for (int round = 0; round < 1500; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
     GameSpec parts;
@@ -168,8 +168,15 @@ TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
       ++unrealizable;
       ASSERT_TRUE(fly.value().explanation);
       EXPECT_NE(fly.value().explanation->kind, LossKind::none);
+      // The requirements to blame: the same findings from the smaller games on the fly.
+      ASSERT_TRUE(mono.value().explanation);
+      EXPECT_EQ(fly.value().explanation->culprits, mono.value().explanation->culprits);
+      if (!fly.value().explanation->culprits.empty()) ++diagnosed;
     }
   }
+  std::printf("realizable %d, unrealizable %d (%d with requirements named), early %d\n", realizable, unrealizable,
+              diagnosed, early);
+  EXPECT_GT(diagnosed, 50);
   EXPECT_GT(realizable, 200);
   EXPECT_GT(unrealizable, 200);
   EXPECT_GT(early, 50);
@@ -193,6 +200,46 @@ heuristic ||C = Plant~{G}.
   EXPECT_FALSE(out.value().realizable);  // the environment's b is always possible: FA can be kept false
   ASSERT_TRUE(out.value().explanation);
   EXPECT_EQ(out.value().explanation->kind, LossKind::liveness);
+}
+
+TEST(OnTheFly, RequirementsToBlameAreNamedOnTheFlyAndNotGuessedPastTheBudget) {
+  auto model = lts::compile_model_text(R"(
+range Dr = 0..1
+Drone(I=0) = Fly,
+  Fly = (low[I] -> Low | patrol[I] -> Fly),
+  Low = (land[I] -> Charge | patrol[I] -> Fly),
+  Charge = (charged[I] -> takeoff[I] -> Fly).
+Pad = Free,
+  Free = (land[i:Dr] -> Busy[i]),
+  Busy[i:Dr] = (takeoff[i] -> Free | land[j:Dr] -> ERROR).
+||Plant = (forall [i:Dr] Drone(i) || Pad).
+fluent Patrolled[i:Dr] = <patrol[i], {low[i], land[i]}>
+assert P0 = Patrolled[0]
+assert P1 = Patrolled[1]
+ltl_property NoPatrolTwo = [](!(Patrolled[0] && Patrolled[1]))
+ltl_property Grounded1 = [](!patrol[1])
+controllerSpec Goal = {
+  safety = {NoPatrolTwo, Grounded1}
+  controllable = {land[Dr], patrol[Dr], takeoff[Dr]}
+  liveness = {P0, P1}
+}
+heuristic ||C = Plant~{Goal}.
+)",
+                                       "pads.lts");
+  ASSERT_TRUE(model.ok());
+  auto out = synthesise_in_model(model, "C");
+  ASSERT_TRUE(out.ok()) << out.reason();
+  EXPECT_EQ(out.value().strategy, "on-the-fly");
+  ASSERT_FALSE(out.value().realizable);
+  ASSERT_TRUE(out.value().explanation);
+  EXPECT_EQ(out.value().explanation->culprits,
+            "the liveness goal P1 (Patrolled[1]) cannot be met under safety Grounded1 (without it, it can)");
+  auto parts = game_spec_from_model(model, "C", PlantForm::parts);
+  ASSERT_TRUE(parts.ok()) << parts.reason();
+  EXPECT_EQ(diagnose_unrealizable(parts.value()), out.value().explanation->culprits);
+  // Smaller games that cannot be explored within the budget name nothing rather than a guess.
+  EXPECT_EQ(diagnose_unrealizable(parts.value(), 64, 2), "");
+  EXPECT_EQ(diagnose_unrealizable(parts.value(), 2), "");  // the whole game, then the budget of games ends
 }
 
 TEST(OnTheFly, PartsUnfoldNestedCompositesAndKeepHiddenOnesWhole) {

@@ -336,9 +336,8 @@ class Exploration {
 
   /// For each action that can make a liveness goal true: per part that synchronises on it, the
   /// fewest moves of that part (alone) to a state offering it (a move into the part's ERROR is not
-  /// an offer). A state's estimate is, over those
-  /// actions, the least of the largest of its parts' distances (the abstraction reads each part
-  /// alone, ignoring the others it must synchronise with).
+  /// an offer). A state's estimate is, over those actions, the least of the largest of its parts'
+  /// distances (the abstraction reads each part alone, ignoring the others it must synchronise with).
   void prepare_distances() {
     std::vector<std::uint8_t> polarity;
     for (const auto& g : spec_.guarantees) g.formula.polarities(polarity);
