@@ -242,6 +242,58 @@ heuristic ||C = Plant~{Goal}.
   EXPECT_EQ(diagnose_unrealizable(parts.value(), 2), "");  // the whole game, then the budget of games ends
 }
 
+/// `drones` drones sharing a pad (ERROR on a second landing), with `safety` over drone 0 and
+/// `controllable` as given, as `heuristic` C and `controller` M.
+std::string drone_model(int drones, const std::string& safety, const std::string& controllable) {
+  return "range Dr = 0.." + std::to_string(drones - 1) + R"(
+Drone(I=0) = Fly,
+  Fly = (low[I] -> Low | patrol[I] -> Fly),
+  Low = (land[I] -> Charge | patrol[I] -> Fly),
+  Charge = (charged[I] -> takeoff[I] -> Fly).
+Pad = Free, Free = (land[i:Dr] -> Busy[i]), Busy[i:Dr] = (takeoff[i] -> Free | land[j:Dr] -> ERROR).
+||Plant = (forall [i:Dr] Drone(i) || Pad).
+ltl_property NoPatrol = [](!patrol[0])
+ltl_property StayUp = [](!land[0])
+ltl_property NoPatrolAgain = [](!patrol[0])
+ltl_property StayUpAgain = [](!land[0])
+controllerSpec Goal = { safety = {)" +
+         safety + "} controllable = {" + controllable + R"(} }
+heuristic ||C = Plant~{Goal}.
+controller ||M = Plant~{Goal}.
+)";
+}
+
+TEST(OnTheFly, SafetyFindingsNameThePropertiesNotThePlant) {
+  struct Case {
+    int drones;
+    std::string safety, controllable, culprits;
+  };
+  const std::vector<Case> cases = {
+      // Either property alone can be kept.
+      {1, "NoPatrol, StayUp", "land[Dr], patrol[Dr], takeoff[Dr]",
+       "safety NoPatrol or StayUp cannot be kept (without it a safe controller exists)"},
+      // No one property's removal helps, removing them all does.
+      {1, "NoPatrol, StayUp, NoPatrolAgain, StayUpAgain", "land[Dr], patrol[Dr], takeoff[Dr]",
+       "the safety requirements cannot be kept together"},
+      // Nothing to blame but the plant (the drones land when they will), whose ERROR the play shows.
+      {2, "NoPatrol", "patrol[Dr], takeoff[Dr]", ""},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.safety + " / " + c.controllable);
+    auto model = lts::compile_model_text(drone_model(c.drones, c.safety, c.controllable), "drones.lts");
+    ASSERT_TRUE(model.ok());
+    for (const char* name : {"C", "M"}) {
+      auto out = synthesise_in_model(model, name);
+      ASSERT_TRUE(out.ok()) << out.reason();
+      EXPECT_EQ(out.value().strategy, std::string(name) == "C" ? "on-the-fly" : "monolithic");
+      ASSERT_FALSE(out.value().realizable);
+      ASSERT_TRUE(out.value().explanation);
+      EXPECT_EQ(out.value().explanation->kind, LossKind::safety);
+      EXPECT_EQ(out.value().explanation->culprits, c.culprits) << name;
+    }
+  }
+}
+
 TEST(OnTheFly, PartsUnfoldNestedCompositesAndKeepHiddenOnesWhole) {
   auto model = lts::compile_model_text(R"(
 A = (a -> b -> A).

@@ -273,6 +273,14 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games, std::size_t max_
   if (!*safe) {
     const auto names = conflicting(safety_only);
     if (names.empty() && (gave_up || !has_safety)) return {};
+    if (names.empty()) {
+      // No one property to blame: they conflict together, or the plant's ERROR cannot be avoided
+      // even without them (the play says that).
+      GameSpec plant_only = safety_only;
+      std::erase_if(plant_only.monitors, [](const Monitor& m) { return m.kind == Monitor::Kind::safety; });
+      const auto r = realizable(plant_only);
+      if (!r || !*r) return {};
+    }
     out.text = names.empty()
                    ? "the safety requirements cannot be kept together"
                    : "safety " + join(names, " or ") + " cannot be kept (without it a safe controller exists)";
