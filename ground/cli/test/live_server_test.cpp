@@ -296,7 +296,8 @@ TEST_F(LiveServerTest, AMissionFileGivesTheMapAndTheDeployAndUpdateControllers) 
   other.controller_id = "Fallback@4567";
   other.mode = VehicleMode::fallback;
   view_.on_status(other);
-  for (const auto& v : view_.state().at("vehicles"))
+  const auto shown = view_.state();  // a copy: the loop must not iterate into a temporary
+  for (const auto& v : shown.at("vehicles"))
     if (v.at("id") == "uav7") {
       EXPECT_EQ(v.at("mission"), "s1_patrol");
       EXPECT_EQ(v.at("map").at("rows"), 13);
