@@ -218,13 +218,17 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games, std::size_t max_
       o.diagnose = false;
       o.max_states = max_states;
       auto r = synthesise_on_the_fly(s, o);
-      if (!r) gave_up = true;
-      if (!r) return std::nullopt;
+      if (!r) {
+        gave_up = true;
+        return std::nullopt;
+      }
       return r.value().realizable;
     }
     auto built = build_game(s);
-    if (!built) gave_up = true;
-    if (!built) return std::nullopt;
+    if (!built) {
+      gave_up = true;
+      return std::nullopt;
+    }
     return solve_gr1(built.value().game).realizable(built.value().game);
   };
   std::vector<std::string> fluent_names;
@@ -291,7 +295,8 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games, std::size_t max_
     const auto& g = spec.guarantees[j];
     GameSpec one = spec;
     one.guarantees = {g};
-    const auto r = realizable(one);
+    // With one goal, that game is the whole one, known to be lost.
+    const auto r = spec.guarantees.size() == 1 ? std::optional<bool>(false) : realizable(one);
     if (!r) break;
     if (*r) continue;
     out.goals.push_back(j);
