@@ -3,6 +3,7 @@
 #include "ama/common/json_input.hpp"
 #include "ama/common/sha256.hpp"
 #include "ama/wire/adapter.hpp"
+#include "ama/wire/enum_field.hpp"
 
 namespace ama::wire {
 
@@ -305,7 +306,7 @@ ama_wire_OnboardMode mode_to_wire(VehicleMode m) {
   return ama_wire_MODE_IDLE;
 }
 
-std::optional<VehicleMode> mode_from_wire(ama_wire_OnboardMode m) {
+std::optional<VehicleMode> mode_from_wire(long long m) {
   switch (m) {
     case ama_wire_MODE_IDLE:
       return VehicleMode::idle;
@@ -339,7 +340,7 @@ ama_wire_UpdatePhase phase_to_wire(UpdatePhase p) {
   return ama_wire_PHASE_NONE;
 }
 
-std::optional<UpdatePhase> phase_from_wire(ama_wire_UpdatePhase p) {
+std::optional<UpdatePhase> phase_from_wire(long long p) {
   switch (p) {
     case ama_wire_PHASE_NONE:
       return UpdatePhase::none;
@@ -369,7 +370,7 @@ ama_wire_AckResult ack_to_wire(AckResult r) {
   return ama_wire_ACK_REJECTED;
 }
 
-std::optional<AckResult> ack_from_wire(ama_wire_AckResult r) {
+std::optional<AckResult> ack_from_wire(long long r) {
   switch (r) {
     case ama_wire_ACK_ACCEPTED:
       return AckResult::accepted;
@@ -401,7 +402,7 @@ ama_wire_CommandKind command_to_wire(OperatorCommand c) {
   return ama_wire_CMD_HOLD;
 }
 
-std::optional<OperatorCommand> command_from_wire(ama_wire_CommandKind k) {
+std::optional<OperatorCommand> command_from_wire(long long k) {
   switch (k) {
     case ama_wire_CMD_START:
       return OperatorCommand::start;
@@ -417,12 +418,6 @@ std::optional<OperatorCommand> command_from_wire(ama_wire_CommandKind k) {
       return OperatorCommand::resume;
   }
   return std::nullopt;
-}
-
-// The enumerations are read from integers that any sender chose: compared as numbers first.
-template <class E>
-int as_int(E e) {
-  return static_cast<int>(e);
 }
 
 }  // namespace
@@ -452,15 +447,15 @@ Result<VehicleStatus> from_wire(const ama_wire_OnboardStatus& m) {
   VehicleStatus v;
   v.vehicle_id = from_wire_str(m.vehicle_id);
   v.time = m.time;
-  const auto mode = mode_from_wire(m.mode);
-  if (!mode) return Failure{"status with unknown mode " + std::to_string(as_int(m.mode))};
+  const auto mode = mode_from_wire(enum_field(m.mode));
+  if (!mode) return Failure{"status with unknown mode " + std::to_string(enum_field(m.mode))};
   v.mode = *mode;
   v.controller_id = from_wire_str(m.controller_id);
   v.controller_hash = from_wire_str(m.controller_hash);
   v.controller_state = m.controller_state;
   v.update_id = from_wire_str(m.update_id);
-  const auto phase = phase_from_wire(m.update_phase);
-  if (!phase) return Failure{"status with unknown update phase " + std::to_string(as_int(m.update_phase))};
+  const auto phase = phase_from_wire(enum_field(m.update_phase));
+  if (!phase) return Failure{"status with unknown update phase " + std::to_string(enum_field(m.update_phase))};
   v.update_phase = *phase;
   if (m.bound_modules._buffer)
     for (std::uint32_t i = 0; i < m.bound_modules._length; ++i)
@@ -552,8 +547,8 @@ Result<PackageAnswer> from_wire(const ama_wire_PackageAck& m) {
   v.sequence_number = m.sequence_number;
   v.package_id = from_wire_str(m.package_id);
   v.package_hash = from_wire_str(m.package_hash);
-  const auto r = ack_from_wire(m.result);
-  if (!r) return Failure{"package ack with unknown result " + std::to_string(as_int(m.result))};
+  const auto r = ack_from_wire(enum_field(m.result));
+  if (!r) return Failure{"package ack with unknown result " + std::to_string(enum_field(m.result))};
   v.result = *r;
   v.reason = from_wire_str(m.reason);
   v.detail = from_wire_str(m.detail);
@@ -575,8 +570,8 @@ Result<CommandAnswer> from_wire(const ama_wire_CommandAck& m) {
   CommandAnswer v;
   v.vehicle_id = from_wire_str(m.vehicle_id);
   v.command_id = m.command_id;
-  const auto r = ack_from_wire(m.result);
-  if (!r) return Failure{"command ack with unknown result " + std::to_string(as_int(m.result))};
+  const auto r = ack_from_wire(enum_field(m.result));
+  if (!r) return Failure{"command ack with unknown result " + std::to_string(enum_field(m.result))};
   v.result = *r;
   v.reason = from_wire_str(m.reason);
   return v;
@@ -595,8 +590,8 @@ Result<CommandMessage> from_wire(const ama_wire_Command& m) {
   CommandMessage v;
   v.vehicle_id = from_wire_str(m.vehicle_id);
   v.command_id = m.command_id;
-  const auto k = command_from_wire(m.kind);
-  if (!k) return Failure{"unknown command kind " + std::to_string(as_int(m.kind))};
+  const auto k = command_from_wire(enum_field(m.kind));
+  if (!k) return Failure{"unknown command kind " + std::to_string(enum_field(m.kind))};
   v.kind = *k;
   v.argument = from_wire_str(m.argument);
   return v;

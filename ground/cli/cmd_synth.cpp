@@ -92,7 +92,8 @@ int run_synth(const std::vector<std::string>& argv) {
         std::filesystem::create_directories(*file);
         file = (std::filesystem::path(*file) / (name + ".json")).string();
       }
-      status |= ama::cli::synth_update(model, name, args.value("--old-controller"), file, json, j);
+      status |= ama::cli::synth_update(model, name, args.value("--old-controller"), file, json, j, options.strategy,
+                                       options.guided);
       ama::cli::print_new_diagnostics(model, printed);
       if (!j.contains("result")) return 1;
       results.push_back(std::move(j));

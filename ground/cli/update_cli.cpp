@@ -37,7 +37,7 @@ std::string join(const std::vector<std::string>& v) {
 
 int synth_update(lts::CompiledModel& model, const std::string& name,
                  const std::optional<std::string>& old_controller_file, const std::optional<std::string>& out,
-                 bool json, nlohmann::json& j) {
+                 bool json, nlohmann::json& j, synthesis::Strategy strategy, bool guided) {
   auto deployed = read_deployed(old_controller_file);
   if (!deployed) {
     std::cerr << "error: " << deployed.reason() << "\n";
@@ -45,6 +45,8 @@ int synth_update(lts::CompiledModel& model, const std::string& name,
   }
   dcu::ModelUpdateOptions options;
   if (deployed.value()) options.deployed = &*deployed.value();
+  options.update.strategy = strategy;
+  options.update.guided = guided;
   const auto started = std::chrono::steady_clock::now();
   options.update.progress = [started](const char* stage, std::size_t count) {
     if (std::chrono::steady_clock::now() - started < std::chrono::seconds(1)) return;
@@ -65,6 +67,12 @@ int synth_update(lts::CompiledModel& model, const std::string& name,
   j["old_controller"] = r.value().old_controller.id().value;
   j["old_controller_hash"] = r.value().old_controller.hash();
   j["old_system_states"] = o.old_system_states;
+  j["strategy"] = o.strategy;
+  if (o.strategy == "on-the-fly") {
+    j["states_expanded"] = o.states_expanded;
+    j["game_solves"] = o.game_solves;
+  }
+  if (!o.note.empty()) j["strategy_note"] = o.note;
   j["controller_states"] = o.controller_states;
   j["controller_transitions"] = o.controller_transitions;
   j["state_map_size"] = o.update ? o.update->state_map.size() : 0;
@@ -108,8 +116,13 @@ int synth_update(lts::CompiledModel& model, const std::string& name,
     std::cout << "  old controller: " << r.value().old_controller.id().value << " ("
               << r.value().old_controller.lts().num_states() << " states)"
               << (r.value().note.empty() ? "" : "; " + r.value().note) << "\n";
-    std::cout << "  game: " << o.game_states << " states, " << o.game_transitions << " transitions (old system "
-              << o.old_system_states << " states)\n";
+    if (o.strategy == "on-the-fly")
+      std::cout << "  game (on the fly): " << o.game_states << " states reached, " << o.states_expanded << " expanded, "
+                << o.game_transitions << " transitions, " << o.game_solves << " partial solves\n";
+    else
+      std::cout << "  game: " << o.game_states << " states, " << o.game_transitions << " transitions (old system "
+                << o.old_system_states << " states)\n";
+    if (!o.note.empty()) std::cout << "  note: " << o.note << "\n";
     if (o.update) {
       std::cout << "  update controller C': " << o.controller_states << " states, " << o.controller_transitions
                 << " transitions; state map f: " << o.update->state_map.size() << " old states"

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "ama/wire/enum_field.hpp"
+
 namespace ama::vehicle::wire {
 namespace {
 
@@ -25,15 +27,6 @@ std::array<double, N> copy_from(const double (&from)[N]) {
   std::array<double, N> a{};
   std::copy(std::begin(from), std::end(from), a.begin());
   return a;
-}
-
-/// An enum field as its integer, without loading a possibly out-of-range enum value.
-template <class E>
-int enum_value(const E& e) {
-  static_assert(sizeof(E) == sizeof(std::int32_t));
-  std::int32_t v = 0;
-  std::memcpy(&v, &e, sizeof v);
-  return v;
 }
 
 Failure bad_version(std::uint32_t v) {
@@ -64,7 +57,7 @@ ama_vehicle_wire_VehicleCommand to_wire(const vehicle::VehicleCommand& c, const 
 
 Result<vehicle::VehicleCommand> from_wire(const ama_vehicle_wire_VehicleCommand& m) {
   if (m.schema_version != kSchemaVersion) return bad_version(m.schema_version);
-  const int k = enum_value(m.kind);
+  const int k = static_cast<int>(::ama::wire::enum_field(m.kind));
   if (k < 0 || k > static_cast<int>(vehicle::CommandKind::gripper_release)) return Failure{"unknown command kind"};
   if (!finite(m.target) || !std::isfinite(m.altitude) || !std::isfinite(m.speed) || !std::isfinite(m.yaw) ||
       !std::isfinite(m.yaw_rate) || !std::isfinite(m.turns) || !std::isfinite(m.gimbal_pitch))
@@ -107,7 +100,7 @@ ama_vehicle_wire_VehicleState to_wire(const vehicle::VehicleState& s, const std:
 
 Result<vehicle::VehicleState> from_wire(const ama_vehicle_wire_VehicleState& m) {
   if (m.schema_version != kSchemaVersion) return bad_version(m.schema_version);
-  const int mode = enum_value(m.mode);
+  const int mode = static_cast<int>(::ama::wire::enum_field(m.mode));
   if (mode < 0 || mode > static_cast<int>(vehicle::FlightMode::rtl)) return Failure{"unknown flight mode"};
   if (!finite(m.position) || !finite(m.velocity) || !finite(m.attitude) || !std::isfinite(m.time))
     return Failure{"state field not finite"};
@@ -143,7 +136,7 @@ ama_vehicle_wire_VehicleNotification to_wire(const vehicle::VehicleNotification&
 
 Result<vehicle::VehicleNotification> from_wire(const ama_vehicle_wire_VehicleNotification& m) {
   if (m.schema_version != kSchemaVersion) return bad_version(m.schema_version);
-  const int k = enum_value(m.kind);
+  const int k = static_cast<int>(::ama::wire::enum_field(m.kind));
   if (k < 0 || k > static_cast<int>(vehicle::NotificationKind::failsafe)) return Failure{"unknown notification kind"};
   vehicle::VehicleNotification n;
   n.time = m.time;

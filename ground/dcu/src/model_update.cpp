@@ -95,6 +95,8 @@ Result<ModelUpdateProblem> single_old_run(lts::CompiledModel& model, const lts::
   synthesis::SynthesisOptions so;
   so.verify = true;
   so.progress = options.update.progress;
+  so.strategy = options.update.strategy;
+  so.guided = options.update.guided;
   auto old = synthesis::synthesise_in_model(model, old_def->name, so);
   if (!old) return Failure{old.reason()};
   if (!old.value().realizable)
@@ -119,9 +121,20 @@ Result<ModelUpdateProblem> single_old_run(lts::CompiledModel& model, const lts::
     result.old_controller = *old.value().controller;
   }
 
-  auto env = model.lts(old_def->environment);
-  if (!env) return Failure{env.reason()};
-  result.problem.old_environment = *env.value();
+  // On the fly (as the old controller of a `heuristic` definition is, or when asked), E and the
+  // mapping environment are left as their parallel parts; complete_problem follows this choice.
+  const auto strategy = options.update.strategy;
+  if (strategy == synthesis::Strategy::on_the_fly ||
+      (strategy == synthesis::Strategy::automatic && old_def->kind == lts::DefinitionKind::heuristic)) {
+    auto parts = model.parallel_parts(old_def->environment);
+    if (!parts) return Failure{parts.reason()};
+    for (const Lts* part : parts.value()) result.problem.old_environment_parts.push_back(*part);
+    result.problem.tau = model.tau_label();
+  } else {
+    auto env = model.lts(old_def->environment);
+    if (!env) return Failure{env.reason()};
+    result.problem.old_environment = *env.value();
+  }
   result.problem.old_controller = result.old_controller;
   return result;
 }
@@ -136,7 +149,11 @@ Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts
   const std::string& name = def->name;
   UpdateProblem& p = result.problem;
   p.name = name;
-  if (!def->mapping.empty()) {
+  if (!def->mapping.empty() && !p.old_environment_parts.empty()) {
+    auto parts = model.parallel_parts(def->mapping);
+    if (!parts) return Failure{parts.reason()};
+    for (const Lts* part : parts.value()) p.mapping_parts.push_back(*part);
+  } else if (!def->mapping.empty()) {
     auto m = model.lts(def->mapping);
     if (!m) return Failure{m.reason()};
     p.mapping_environment = *m.value();
@@ -232,11 +249,14 @@ Result<ModelUpdateProblem> chained_old_run(lts::CompiledModel& model, const lts:
                      synthesis::to_string(o.verification->failed) + ": " + o.verification->message};
     running = *o.update;
   }
+  // The chain is played on explicit environments: the earlier update's, composed if given as parts.
+  auto earlier = with_composed_environments(prev.value().problem);
+  if (!earlier) return Failure{previous.name + ": " + earlier.reason()};
   UpdateProblem& p = result.problem;
-  p.earlier = prev.value().problem.earlier;
-  p.earlier.push_back({prev.value().problem.old_controller, prev.value().problem.old_environment, running.state_map});
+  p.earlier = earlier.value().earlier;
+  p.earlier.push_back({earlier.value().old_controller, earlier.value().old_environment, running.state_map});
   p.old_controller = running.update_controller;
-  p.old_environment = prev.value().problem.mapping_environment;
+  p.old_environment = earlier.value().mapping_environment;
   result.old_controller_name = previous.name;
   result.old_controller = running.update_controller;
   result.note = prev.value().note;

@@ -10,6 +10,7 @@
 #include "ama/common/progress.hpp"
 #include "ama/common/sha256.hpp"
 #include "ama/logic/automata.hpp"
+#include "ama/lts/operators.hpp"
 #include "ama/synthesis/determinise.hpp"
 #include "ama/verify/update_loop.hpp"
 
@@ -690,8 +691,7 @@ Result<bool> add_update_monitors(const UpdateProblem& p, const UpdateLabels& u, 
 
 // Who controls what (the old run's moves and beginUpdate are the environment's, the update's own
 // actions the controller's), the plant the game is played on, and the GR(1) goals.
-Result<bool> set_update_goals(const UpdateProblem& p, const UpdateLabels& u, const UpdateFluents& fl, Lts plant,
-                              UpdateGame& g) {
+void set_update_control(const UpdateProblem& p, const UpdateLabels& u, const UpdateFluents& fl, UpdateGame& g) {
   synthesis::GameSpec& spec = g.spec;
   spec.controllable.assign(spec.alphabet.size(), false);
   for (auto l : p.controllable)
@@ -699,6 +699,22 @@ Result<bool> set_update_goals(const UpdateProblem& p, const UpdateLabels& u, con
   for (auto l : {u.stop, u.start, u.reconf}) spec.controllable[l] = true;
   for (auto [l, t] : g.twin) spec.controllable[t] = false;
   spec.controllable[u.begin] = false;
+  using synthesis::FluentFormula;
+  spec.assumptions.push_back({"hot swap (beginUpdate) happened", FluentFormula::fluent(fl.hot)});
+  for (const auto& a : p.new_assumptions)
+    spec.assumptions.push_back(
+        {a.name + " (from startNewSpec)", FluentFormula::implication(FluentFormula::fluent(fl.start), a.formula)});
+  spec.guarantees.push_back({"update completes (stopOldSpec, startNewSpec and reconfigure)",
+                             FluentFormula::conjunction(FluentFormula::conjunction(FluentFormula::fluent(fl.stop),
+                                                                                   FluentFormula::fluent(fl.start)),
+                                                        FluentFormula::fluent(fl.reconf))});
+  for (const auto& ng : p.new_guarantees) spec.guarantees.push_back({ng.name, ng.formula});
+}
+
+Result<bool> set_update_goals(const UpdateProblem& p, const UpdateLabels& u, const UpdateFluents& fl, Lts plant,
+                              UpdateGame& g) {
+  synthesis::GameSpec& spec = g.spec;
+  set_update_control(p, u, fl, g);
   // A nondeterministic plant (e.g. a reconfiguration whose target cell the controller cannot choose)
   // is played on the sets of states the controller knows the plant may be in.
   auto& members = g.members;
@@ -714,17 +730,6 @@ Result<bool> set_update_goals(const UpdateProblem& p, const UpdateLabels& u, con
     for (StateId s = 0; s < plant.num_states(); ++s) members[s] = {s};
     spec.plant = std::move(plant);
   }
-  using synthesis::FluentFormula;
-  spec.assumptions.push_back({"hot swap (beginUpdate) happened", FluentFormula::fluent(fl.hot)});
-  for (const auto& a : p.new_assumptions)
-    spec.assumptions.push_back(
-        {a.name + " (from startNewSpec)", FluentFormula::implication(FluentFormula::fluent(fl.start), a.formula)});
-  spec.guarantees.push_back({"update completes (stopOldSpec, startNewSpec and reconfigure)",
-                             FluentFormula::conjunction(FluentFormula::conjunction(FluentFormula::fluent(fl.stop),
-                                                                                   FluentFormula::fluent(fl.start)),
-                                                        FluentFormula::fluent(fl.reconf))});
-  for (const auto& ng : p.new_guarantees) spec.guarantees.push_back({ng.name, ng.formula});
-
   return true;
 }
 
@@ -761,147 +766,17 @@ const char* update_part(synthesis::Monitor::Role role) {
 }
 }  // namespace
 
-Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  UpdateOutcome out;
-  auto built = build_update_game(p);
-  if (!built) return Failure{built.reason()};
-  UpdateGame& g = built.value();
-  synthesis::GameSpec& spec = g.spec;
-  const Alphabet& alpha = spec.alphabet;
-  const LabelId begin = g.begin;
-  const auto& members = g.members;
-  const PlantBuilder& pb = g.pb;
+namespace {
+
+// C' and f from the whole update controller K (a strategy of the update game) and f_k, the K state
+// right after beginUpdate from each old controller state (empty where none was met); then the
+// update as the vehicle runs it, checked by the verifier when asked.
+Result<bool> finish_update(const UpdateProblem& p, const Controller& k, std::vector<std::optional<StateId>> f_k,
+                           LabelId begin, const Alphabet& alpha, const synthesis::GameSpec& spec,
+                           const UpdateOptions& options, UpdateOutcome& out) {
   const Controller& old_c = p.old_controller;
   const Lts& c_lts = old_c.lts();
-  out.warnings = g.warnings;
-  out.old_system_states = g.old_system_states;
-  out.theta_given = g.theta_given;
-  // The full-information game, then the game on the controller's knowledge at the hot swap.
-  auto full = synthesis::build_game(spec, options.progress);
-  if (!full) return Failure{full.reason()};
-  const synthesis::Game& fg = full.value().game;
-  std::vector<char> phase1(fg.num_states(), 0);
-  std::vector<std::vector<StateId>> old_states(fg.num_states());
-  for (StateId s = 0; s < fg.num_states(); ++s) {
-    if (s == full.value().error_state || fg.is_error(s)) continue;
-    const StateId plant_state = full.value().info(spec, s).plant;
-    for (StateId member : members[plant_state])
-      if (pb.keys[member].phase == 1) {
-        phase1[s] = 1;
-        if (const StateId c = g.old.swap_from[pb.keys[member].a]; c != kNoSwap) old_states[s].push_back(c);
-      }
-    std::sort(old_states[s].begin(), old_states[s].end());
-    old_states[s].erase(std::unique(old_states[s].begin(), old_states[s].end()), old_states[s].end());
-  }
-  auto knowledge = knowledge_game(full.value(), phase1, old_states, begin);
-  if (!knowledge) return Failure{knowledge.reason()};
-  KnowledgeGame& kg = knowledge.value();
-  if (kg.sets > 0)
-    out.warnings.push_back(
-        "the vehicle knows only its old controller's state at the hot swap: " + std::to_string(kg.sets) +
-        " states of the update game stand for several states of the full game (up to " +
-        std::to_string(kg.largest_set) + ")" +
-        (kg.undecided_sets ? "; " + std::to_string(kg.undecided_sets) +
-                                 " of them are lost because the controller cannot tell whether it must act"
-                           : std::string{}));
-  const synthesis::Game& game = kg.built.game;
-  out.game_states = game.num_states();
-  out.game_transitions = game.num_transitions();
-  const synthesis::Gr1Solution solution = synthesis::solve_gr1(game, options.progress);
-  out.realizable = solution.realizable(game);
-  if (!out.realizable && kg.sets > 0) {
-    // Would a controller that knew the whole old run (MTSA's C_u, fluents tracked from the start) exist?
-    const synthesis::Gr1Solution with_history = synthesis::solve_gr1(fg, options.progress);
-    if (with_history.realizable(fg)) {
-      auto kf = synthesis::extract_controller(fg, with_history, spec.name, spec.plant.alphabet());
-      if (!kf) return Failure{"internal: " + kf.reason()};
-      whole_update_controller(kf.value().controller, alpha, spec, out);
-      std::string names;
-      for (const auto& n : untracked_fluents(full.value(), kg, spec, p)) names += (names.empty() ? "" : ", ") + n;
-      out.failed_part = "no hot swap from the old controller's state";
-      out.history_dependent = true;
-      out.history_note =
-          "no update from the old controller's state alone: that state does not determine " +
-          (names.empty() ? std::string("the fluents the requirements depend on") : names) +
-          ", on which the requirements depend (an update controller that tracks them over the whole old run "
-          "exists: MTSA's C_u, defined in the model for asserts)";
-    }
-  }
-  if (!out.realizable) {
-    out.explanation = synthesis::explain_unrealizable(kg.built, solution, &spec);
-    if (out.explanation) {
-      const auto& x = *out.explanation;
-      // Which of the four requirements of an update fails.
-      if (x.kind == synthesis::LossKind::safety) {
-        out.failed_part = "safety of the environment (ERROR or a dead end)";
-        if (x.error_monitor)
-          if (const auto part = update_part(spec.monitors[*x.error_monitor].role)) out.failed_part = part;
-      } else if (x.failed_part == spec.guarantees.front().name) {
-        out.failed_part = "(4) update completion: stopOldSpec, startNewSpec and reconfigure";
-      } else {
-        out.failed_part = "(3) new mission liveness " + x.failed_part;
-      }
-    }
-    if (!out.history_dependent && out.explanation && fg.num_states() <= 1'000'000) {
-      // The requirements to blame, named on the full-information game (smaller games).
-      const synthesis::Diagnosis d = synthesis::diagnose(spec);
-      out.explanation->culprits = d.text;
-      // A finding that names a monitor of `role` first.
-      const auto blamed = [&](synthesis::Monitor::Role role) {
-        return std::any_of(d.safety.begin(), d.safety.end(),
-                           [&](const auto& ks) { return spec.monitors[ks.front()].role == role; });
-      };
-      // The update's completion is the first guarantee; a failing goal other than it is the new mission's.
-      const bool completion_fails = std::find(d.goals.begin(), d.goals.end(), std::size_t{0}) != d.goals.end();
-      if ((!d.goals.empty() || d.goals_together) && !completion_fails)
-        out.failed_part = "(3) new mission liveness";
-      else if (blamed(synthesis::Monitor::Role::new_safety))
-        out.failed_part = "(3) new mission safety from startNewSpec";
-      else if (blamed(synthesis::Monitor::Role::transition))
-        out.failed_part = "(2) transition requirement";
-    }
-    if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return out;
-  }
-  auto extracted = synthesis::extract_controller(game, solution, spec.name, spec.plant.alphabet());
-  if (!extracted) return Failure{"internal: " + extracted.reason()};
-
-  // --- C' and f from the whole update controller K.
-  const Controller& k = extracted.value().controller;
   const Lts& k_lts = k.lts();
-  auto k_id = [&](LabelId model_label) { return k.alphabet().find(alpha.name(model_label)); };
-  const auto k_begin = k_id(begin);
-  std::vector<std::optional<StateId>> f_k(c_lts.num_states());  // old state -> K state right after beginUpdate
-  {
-    std::vector<char> seen_k(k_lts.num_states(), 0);
-    std::deque<std::pair<StateId, StateId>>
-        q;  // (knowledge game state, K state); K is a strategy, so its state decides
-    q.emplace_back(game.initial(), k_lts.initial());
-    seen_k[k_lts.initial()] = 1;
-    while (!q.empty()) {
-      auto [s, ks] = q.front();
-      q.pop_front();
-      if (kg.phase1_of[s] == kNoState) continue;
-      for (const auto& edge : game.out(s)) {
-        const auto kl = k.alphabet().find(alpha.name(edge.label));
-        if (!kl) continue;
-        const auto k2 = k_lts.successor(ks, *kl);
-        if (!k2) continue;
-        if (edge.label == begin) {
-          for (StateId c : old_states[kg.phase1_of[s]])
-            if (!f_k[c]) f_k[c] = *k2;
-          continue;
-        }
-        if (!seen_k[*k2]) {
-          seen_k[*k2] = 1;
-          q.emplace_back(edge.target, *k2);
-        }
-      }
-    }
-  }
-  if (!k_begin) return Failure{"internal: the update controller has no beginUpdate"};
   // States of C never reached with E are mapped like the initial state; for an update of a running
   // update, the states where it may not be hot-swapped like the first state where it may.
   std::optional<StateId> like = f_k[c_lts.initial()];
@@ -979,8 +854,392 @@ Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& 
   // The update as the vehicle runs it (C', f and the old controller), checked by the verifier.
   if (options.verify) out.verification = verify_update(p, u);
   out.update = std::move(u);
+  return true;
+}
+
+// Which of the four requirements of an update fails, read from the explanation; with `diagnose`,
+// refined by the requirements to blame (smaller games, each within `max_states`; 0: no limit).
+void name_failed_part(UpdateOutcome& out, const synthesis::GameSpec& spec, bool diagnose, std::size_t max_states) {
+  if (!out.explanation) return;
+  {
+    const auto& x = *out.explanation;
+    if (x.kind == synthesis::LossKind::safety) {
+      out.failed_part = "safety of the environment (ERROR or a dead end)";
+      if (x.error_monitor)
+        if (const auto part = update_part(spec.monitors[*x.error_monitor].role)) out.failed_part = part;
+    } else if (x.failed_part == spec.guarantees.front().name) {
+      out.failed_part = "(4) update completion: stopOldSpec, startNewSpec and reconfigure";
+    } else {
+      out.failed_part = "(3) new mission liveness " + x.failed_part;
+    }
+  }
+  if (!diagnose) return;
+  // The requirements to blame, named on the full-information game (smaller games).
+  const synthesis::Diagnosis d = synthesis::diagnose(spec, 64, max_states);
+  out.explanation->culprits = d.text;
+  // A finding that names a monitor of `role` first.
+  const auto blamed = [&](synthesis::Monitor::Role role) {
+    return std::any_of(d.safety.begin(), d.safety.end(),
+                       [&](const auto& ks) { return spec.monitors[ks.front()].role == role; });
+  };
+  // The update's completion is the first guarantee; a failing goal other than it is the new mission's.
+  const bool completion_fails = std::find(d.goals.begin(), d.goals.end(), std::size_t{0}) != d.goals.end();
+  if ((!d.goals.empty() || d.goals_together) && !completion_fails)
+    out.failed_part = "(3) new mission liveness";
+  else if (blamed(synthesis::Monitor::Role::new_safety))
+    out.failed_part = "(3) new mission safety from startNewSpec";
+  else if (blamed(synthesis::Monitor::Role::transition))
+    out.failed_part = "(2) transition requirement";
+}
+
+// The monolithic path: the whole update game over the composed E and mapping environment.
+Result<UpdateOutcome> solve_whole_update(const UpdateProblem& p, const UpdateOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  UpdateOutcome out;
+  auto built = build_update_game(p);
+  if (!built) return Failure{built.reason()};
+  UpdateGame& g = built.value();
+  synthesis::GameSpec& spec = g.spec;
+  const Alphabet& alpha = spec.alphabet;
+  const LabelId begin = g.begin;
+  const auto& members = g.members;
+  const PlantBuilder& pb = g.pb;
+  const Controller& old_c = p.old_controller;
+  const Lts& c_lts = old_c.lts();
+  out.warnings = g.warnings;
+  out.old_system_states = g.old_system_states;
+  out.theta_given = g.theta_given;
+  // The full-information game, then the game on the controller's knowledge at the hot swap.
+  auto full = synthesis::build_game(spec, options.progress);
+  if (!full) return Failure{full.reason()};
+  const synthesis::Game& fg = full.value().game;
+  std::vector<char> phase1(fg.num_states(), 0);
+  std::vector<std::vector<StateId>> old_states(fg.num_states());
+  for (StateId s = 0; s < fg.num_states(); ++s) {
+    if (s == full.value().error_state || fg.is_error(s)) continue;
+    const StateId plant_state = full.value().info(spec, s).plant;
+    for (StateId member : members[plant_state])
+      if (pb.keys[member].phase == 1) {
+        phase1[s] = 1;
+        if (const StateId c = g.old.swap_from[pb.keys[member].a]; c != kNoSwap) old_states[s].push_back(c);
+      }
+    std::sort(old_states[s].begin(), old_states[s].end());
+    old_states[s].erase(std::unique(old_states[s].begin(), old_states[s].end()), old_states[s].end());
+  }
+  auto knowledge = knowledge_game(full.value(), phase1, old_states, begin);
+  if (!knowledge) return Failure{knowledge.reason()};
+  KnowledgeGame& kg = knowledge.value();
+  if (kg.sets > 0)
+    out.warnings.push_back(
+        "the vehicle knows only its old controller's state at the hot swap: " + std::to_string(kg.sets) +
+        " states of the update game stand for several states of the full game (up to " +
+        std::to_string(kg.largest_set) + ")" +
+        (kg.undecided_sets ? "; " + std::to_string(kg.undecided_sets) +
+                                 " of them are lost because the controller cannot tell whether it must act"
+                           : std::string{}));
+  const synthesis::Game& game = kg.built.game;
+  out.game_states = game.num_states();
+  out.game_transitions = game.num_transitions();
+  const synthesis::Gr1Solution solution = synthesis::solve_gr1(game, options.progress);
+  out.realizable = solution.realizable(game);
+  if (!out.realizable && kg.sets > 0) {
+    // Would a controller that knew the whole old run (MTSA's C_u, fluents tracked from the start) exist?
+    const synthesis::Gr1Solution with_history = synthesis::solve_gr1(fg, options.progress);
+    if (with_history.realizable(fg)) {
+      auto kf = synthesis::extract_controller(fg, with_history, spec.name, spec.plant.alphabet());
+      if (!kf) return Failure{"internal: " + kf.reason()};
+      whole_update_controller(kf.value().controller, alpha, spec, out);
+      std::string names;
+      for (const auto& n : untracked_fluents(full.value(), kg, spec, p)) names += (names.empty() ? "" : ", ") + n;
+      out.failed_part = "no hot swap from the old controller's state";
+      out.history_dependent = true;
+      out.history_note =
+          "no update from the old controller's state alone: that state does not determine " +
+          (names.empty() ? std::string("the fluents the requirements depend on") : names) +
+          ", on which the requirements depend (an update controller that tracks them over the whole old run "
+          "exists: MTSA's C_u, defined in the model for asserts)";
+    }
+  }
+  if (!out.realizable) {
+    out.explanation = synthesis::explain_unrealizable(kg.built, solution, &spec);
+    name_failed_part(out, spec, !out.history_dependent && fg.num_states() <= 1'000'000, 0);
+    if (out.history_dependent) out.failed_part = out.history_note + "; from that state: " + out.failed_part;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+  auto extracted = synthesis::extract_controller(game, solution, spec.name, spec.plant.alphabet());
+  if (!extracted) return Failure{"internal: " + extracted.reason()};
+
+  // --- C' and f from the whole update controller K.
+  const Controller& k = extracted.value().controller;
+  const Lts& k_lts = k.lts();
+  auto k_id = [&](LabelId model_label) { return k.alphabet().find(alpha.name(model_label)); };
+  const auto k_begin = k_id(begin);
+  std::vector<std::optional<StateId>> f_k(c_lts.num_states());  // old state -> K state right after beginUpdate
+  {
+    std::vector<char> seen_k(k_lts.num_states(), 0);
+    std::deque<std::pair<StateId, StateId>>
+        q;  // (knowledge game state, K state); K is a strategy, so its state decides
+    q.emplace_back(game.initial(), k_lts.initial());
+    seen_k[k_lts.initial()] = 1;
+    while (!q.empty()) {
+      auto [s, ks] = q.front();
+      q.pop_front();
+      if (kg.phase1_of[s] == kNoState) continue;
+      for (const auto& edge : game.out(s)) {
+        const auto kl = k.alphabet().find(alpha.name(edge.label));
+        if (!kl) continue;
+        const auto k2 = k_lts.successor(ks, *kl);
+        if (!k2) continue;
+        if (edge.label == begin) {
+          for (StateId c : old_states[kg.phase1_of[s]])
+            if (!f_k[c]) f_k[c] = *k2;
+          continue;
+        }
+        if (!seen_k[*k2]) {
+          seen_k[*k2] = 1;
+          q.emplace_back(edge.target, *k2);
+        }
+      }
+    }
+  }
+  if (!k_begin) return Failure{"internal: the update controller has no beginUpdate"};
+  if (auto r = finish_update(p, k, std::move(f_k), begin, alpha, spec, options, out); !r) return Failure{r.reason()};
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+// --- On the fly.
+
+// Why the update is not synthesised on the fly, or "".
+std::string on_the_fly_refusal(const UpdateProblem& p, const UpdateLabels& u) {
+  if (p.old_environment_parts.empty() || p.mapping_parts.empty()) return "the environments are not given as parts";
+  if (!p.earlier.empty()) return "an update of a running update is played on the composed environments";
+  const Alphabet& ca = p.old_controller.alphabet();
+  for (LabelId l = 0; l < ca.size(); ++l)
+    for (const char* n : {kBeginUpdate, kStopOldSpec, kStartNewSpec, kReconfigure})
+      if (ca.name(l) == n) return "the old controller performs the update's own action " + ca.name(l);
+  for (const auto& e : p.old_environment_parts)
+    for (LabelId l : e.alphabet()) {
+      if (l == p.tau) return "the old environment has hidden actions (tau)";
+      if (u.is_dcu(l)) return "the old environment has the update's own action " + p.alphabet.name(l);
+    }
+  for (const auto& m : p.mapping_parts)
+    for (LabelId l : m.alphabet()) {
+      if (l == p.tau) return "the mapping environment has hidden actions (tau)";
+      if (l == u.begin || l == u.stop || l == u.start)
+        return "the mapping environment has the update's own action " + p.alphabet.name(l);
+    }
+  return {};
+}
+
+// The update game with its plant as parts: the old controller on copies of its actions (the old
+// run's moves), with beginUpdate from each of its states into a sink; a phase part that lets the
+// old run's moves the controller does not name (uncontrollable ones of E) happen before the hot
+// swap and the mapping environment's own actions, stopOldSpec and startNewSpec (once each) after
+// it; E's parts on the copies; the mapping environment's parts on both, so that they follow the old
+// run and then play. Composed, this is the plant of build_update_plant.
+Result<UpdateGame> build_update_game_on_the_fly(const UpdateProblem& p, std::string& refusal) {
+  UpdateGame g;
+  g.spec.name = p.name;
+  g.spec.alphabet = p.alphabet;
+  Alphabet& alpha = g.spec.alphabet;
+  const UpdateLabels u(alpha);
+  refusal = on_the_fly_refusal(p, u);
+  if (!refusal.empty()) return g;
+  const Controller& c = p.old_controller;
+  const Lts& c_lts = c.lts();
+  std::vector<LabelId> c_label(c.alphabet().size());
+  for (LabelId l = 0; l < c_label.size(); ++l) c_label[l] = alpha.intern(c.alphabet().name(l));
+  // The old run's labels (the old controller's and E's), each with its copy.
+  std::set<LabelId> old_labels(c_label.begin(), c_label.end());
+  for (const auto& e : p.old_environment_parts) old_labels.insert(e.alphabet().begin(), e.alphabet().end());
+  for (LabelId l : old_labels) g.twin.emplace(l, alpha.intern(std::string(kOldPrefix) + alpha.name(l)));
+  std::vector<char> in_c(alpha.size(), 0);
+  for (LabelId l : c_label) in_c[l] = 1;
+  const auto free_in_old_run = [&](LabelId l) { return !in_c[l] && !sorted_contains(p.controllable, l); };
+
+  std::vector<Lts>& parts = g.spec.plant_parts;
+  {
+    const auto n = static_cast<StateId>(c_lts.num_states());
+    LtsBuilder b(std::size_t{n} + 1);
+    b.set_initial(c_lts.initial());
+    for (StateId s = 0; s < n; ++s) {
+      for (const auto& e : c_lts.out(s)) b.add_transition(s, g.twin.at(c_label[e.label]), e.target);
+      b.add_transition(s, u.begin, n);
+    }
+    // The copies of the old run's actions it does not let happen freely: its own, and controllable ones.
+    for (LabelId l : old_labels)
+      if (!free_in_old_run(l)) b.add_label(g.twin.at(l));
+    b.add_label(u.begin);
+    parts.push_back(std::move(b).build());
+  }
+  {
+    std::set<LabelId> m_labels;
+    for (const auto& m : p.mapping_parts) m_labels.insert(m.alphabet().begin(), m.alphabet().end());
+    LtsBuilder b(5);  // 0: before the hot swap; 1 + flags (1: stopOldSpec done, 2: startNewSpec done)
+    b.set_initial(0);
+    for (LabelId l : old_labels)
+      if (free_in_old_run(l)) b.add_transition(0, g.twin.at(l), 0);
+    b.add_transition(0, u.begin, 1);
+    for (StateId f = 0; f < 4; ++f) {
+      for (LabelId l : m_labels) b.add_transition(1 + f, l, 1 + f);
+      if (!(f & 1U)) b.add_transition(1 + f, u.stop, 1 + (f | 1U));
+      if (!(f & 2U)) b.add_transition(1 + f, u.start, 1 + (f | 2U));
+    }
+    parts.push_back(std::move(b).build());
+  }
+  for (const auto& e : p.old_environment_parts) {
+    std::vector<std::pair<LabelId, LabelId>> copies;
+    for (LabelId l : e.alphabet()) copies.emplace_back(l, g.twin.at(l));
+    parts.push_back(lts::relabel(e, copies));
+  }
+  for (const auto& m : p.mapping_parts) {
+    std::vector<std::pair<LabelId, LabelId>> both;
+    for (LabelId l : m.alphabet())
+      if (auto it = g.twin.find(l); it != g.twin.end() && !u.is_dcu(l)) {
+        both.emplace_back(l, l);
+        both.emplace_back(l, it->second);
+      }
+    parts.push_back(lts::relabel(m, both));
+  }
+  const UpdateFluents fl = build_update_fluents(p, u, g);
+  if (auto r = add_update_monitors(p, u, fl, g); !r) return Failure{r.reason()};
+  g.theta_given = !p.transition.empty();
+  set_update_control(p, u, fl, g);
+  g.begin = u.begin;
+  return g;
+}
+
+// The update on the fly, or nothing (with `note` saying why) when the monolithic path must answer.
+Result<std::optional<UpdateOutcome>> solve_update_on_the_fly(const UpdateProblem& p, const UpdateOptions& options,
+                                                             std::string& note) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string refusal;
+  auto built = build_update_game_on_the_fly(p, refusal);
+  if (!built) return Failure{built.reason()};
+  if (!refusal.empty()) {
+    note = "played on the composed environments: " + refusal;
+    return std::optional<UpdateOutcome>{};
+  }
+  UpdateGame& g = built.value();
+  const synthesis::GameSpec& spec = g.spec;
+  synthesis::SynthesisOptions so;
+  so.verify = false;  // the update is verified as the vehicle runs it, below
+  so.diagnose = false;
+  so.guided = options.guided;
+  so.progress = options.progress;
+  auto solved = synthesis::synthesise_on_the_fly(spec, so);
+  if (!solved) {
+    note = "played on the composed environments: on the fly, " + solved.reason();
+    return std::optional<UpdateOutcome>{};
+  }
+  synthesis::SynthesisOutcome& o = solved.value();
+  UpdateOutcome out;
+  out.strategy = "on-the-fly";
+  out.game_states = o.game_states;
+  out.game_transitions = o.game_transitions;
+  out.states_expanded = o.states_expanded;
+  out.game_solves = o.game_solves;
+  out.theta_given = g.theta_given;
+  out.warnings = g.warnings;
+  out.realizable = o.realizable;
+  if (!o.realizable) {
+    out.explanation = std::move(o.explanation);
+    name_failed_part(out, spec, o.game_states <= 1'000'000,
+                     std::min<std::size_t>(1'000'000, std::max<std::size_t>(200'000, 4 * o.game_states)));
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::optional<UpdateOutcome>{std::move(out)};
+  }
+  // f_k: the strategy's state right after beginUpdate from each old controller state, found by
+  // following the old run (the strategy's moves on the copies) beside the old controller.
+  const Controller& k = *o.controller;
+  const Lts& k_lts = k.lts();
+  const Controller& old_c = p.old_controller;
+  const Lts& c_lts = old_c.lts();
+  constexpr LabelId kBegin = 0xFFFFFFFEU, kOther = 0xFFFFFFFFU;
+  std::vector<LabelId> old_move(k.alphabet().size(), kOther);  // K label -> old controller label, kBegin, kOther
+  const std::size_t prefix = std::char_traits<char>::length(kOldPrefix);
+  for (LabelId l = 0; l < k.alphabet().size(); ++l) {
+    const std::string& n = k.alphabet().name(l);
+    if (n == kBeginUpdate) {
+      old_move[l] = kBegin;
+    } else if (n.rfind(kOldPrefix, 0) == 0) {
+      const auto cl = old_c.alphabet().find(n.substr(prefix));
+      old_move[l] = cl ? *cl : kOther - 1;  // kOther - 1: a move the old controller does not name
+    }
+  }
+  std::vector<std::optional<StateId>> f_k(c_lts.num_states());
+  std::set<std::pair<StateId, StateId>> seen{{k_lts.initial(), c_lts.initial()}};
+  std::deque<std::pair<StateId, StateId>> queue{{k_lts.initial(), c_lts.initial()}};
+  while (!queue.empty()) {
+    const auto [ks, cs] = queue.front();
+    queue.pop_front();
+    for (const auto& e : k_lts.out(ks)) {
+      const LabelId m = old_move[e.label];
+      if (m == kOther) continue;
+      if (m == kBegin) {
+        if (f_k[cs] && *f_k[cs] != e.target) {
+          note =
+              "played on the composed environments: the strategy found on the fly enters different states at "
+              "hot swaps from old controller state " +
+              std::to_string(cs) + " (it uses more than that state)";
+          return std::optional<UpdateOutcome>{};
+        }
+        f_k[cs] = e.target;
+        continue;
+      }
+      std::optional<StateId> c2 = cs;
+      if (m != kOther - 1) c2 = c_lts.successor(cs, m);
+      if (c2 && seen.emplace(e.target, *c2).second) queue.emplace_back(e.target, *c2);
+    }
+  }
+  if (auto r = finish_update(p, k, std::move(f_k), g.begin, spec.alphabet, spec, options, out); !r)
+    return Failure{r.reason()};
+  if (out.verification && !out.verification->ok()) {
+    note = "played on the composed environments: the update found on the fly fails the verifier (" +
+           std::string(synthesis::to_string(out.verification->failed)) + ": " + out.verification->message + ")";
+    return std::optional<UpdateOutcome>{};
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::optional<UpdateOutcome>{std::move(out)};
+}
+
+}  // namespace
+
+Result<UpdateOutcome> solve_update(const UpdateProblem& p, const UpdateOptions& options) {
+  std::string note;
+  if (options.strategy != synthesis::Strategy::monolithic &&
+      !(p.old_environment_parts.empty() && p.mapping_parts.empty())) {
+    auto r = solve_update_on_the_fly(p, options, note);
+    if (!r) return Failure{r.reason()};
+    if (r.value()) return std::move(*r.value());
+  }
+  auto q = with_composed_environments(p);
+  if (!q) return Failure{q.reason()};
+  auto r = solve_whole_update(q.value(), options);
+  if (r) r.value().note = note;
+  return r;
+}
+
+Result<UpdateProblem> with_composed_environments(const UpdateProblem& p) {
+  UpdateProblem q = p;
+  // lts::compose takes a label for tau: without one, a label no part uses.
+  const LabelId tau = p.tau != 0xFFFFFFFFU ? p.tau : static_cast<LabelId>(p.alphabet.size());
+  auto compose = [&](const std::vector<Lts>& parts, Lts& into, const char* what) -> Result<bool> {
+    if (into.num_states() > 0 || parts.empty()) return true;
+    std::vector<const Lts*> ptrs;
+    for (const auto& part : parts) ptrs.push_back(&part);
+    auto c = lts::compose(ptrs, tau, 20'000'000, what);
+    if (!c) return Failure{c.reason()};
+    into = std::move(c).value();
+    return true;
+  };
+  if (auto r = compose(p.old_environment_parts, q.old_environment, "composing the old environment"); !r)
+    return Failure{r.reason()};
+  if (auto r = compose(p.mapping_parts, q.mapping_environment, "composing the mapping environment"); !r)
+    return Failure{r.reason()};
+  return q;
 }
 
 }  // namespace ama::dcu
@@ -993,6 +1252,11 @@ verify::UpdateRequirements update_requirements(const UpdateProblem& p) {
   r.fluents = p.fluents;
   r.old_environment = p.old_environment;
   r.mapping_environment = p.mapping_environment;
+  if (p.earlier.empty()) {  // a chain is checked on the environments its updates give
+    r.old_environment_parts = p.old_environment_parts;
+    r.mapping_parts = p.mapping_parts;
+    r.tau = p.tau;
+  }
   r.controllable = p.controllable;
   for (const auto& [from, to] : {std::pair{&p.old_safety, &r.old_safety}, std::pair{&p.new_safety, &r.new_safety},
                                  std::pair{&p.transition, &r.transition}})

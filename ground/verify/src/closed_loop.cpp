@@ -436,7 +436,15 @@ class Explorer {
                              std::to_string(u.next.lts().num_states()) + " states";
             return false;
           }
-        env_[i + 1] = own(std::make_unique<LtsEnv>(u.mapping, labels));
+        for (std::size_t k = 0; k < u.mapping_parts.size(); ++k)
+          if (u.mapping_parts[k].num_states() == 0) {
+            report.failed = Check::alphabet;
+            report.message = "mapping environment part " + std::to_string(k) + " has no states";
+            return false;
+          }
+        env_[i + 1] = u.mapping_parts.empty()
+                          ? own(std::make_unique<LtsEnv>(u.mapping, labels))
+                          : own(std::make_unique<ProductEnv>(u.mapping_parts, u.mapping_tau, labels));
         before = &u.next;
       }
     } else {

@@ -105,12 +105,16 @@ Result<ClosedLoop> update_loop(const UpdateRequirements& r, const Controller& fi
   for (const auto& g : r.new_guarantees) loop.guarantees.push_back({"(3) new liveness " + g.name, g.formula});
 
   loop.environment = r.old_environment;
+  loop.environment_parts = r.old_environment_parts;
+  loop.environment_tau = r.tau;
   loop.controller = first;
   for (const auto& u : flown)
-    loop.earlier.push_back({begin, u.mapping, u.update.update_controller, u.update.state_map.targets()});
+    loop.earlier.push_back({begin, u.mapping, u.update.update_controller, u.update.state_map.targets(), {}, r.tau});
   UpdatePhase phase;
   phase.begin = begin;
   phase.mapping = r.mapping_environment;
+  phase.mapping_parts = r.mapping_parts;
+  phase.mapping_tau = r.tau;
   phase.next = update.update_controller;
   phase.state_map = update.state_map.targets();
   loop.update = std::move(phase);

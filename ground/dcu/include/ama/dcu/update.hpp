@@ -43,9 +43,15 @@ struct UpdateProblem {
   std::string name;  ///< e.g. "UpdCont"
   Alphabet alphabet;
   std::vector<logic::Fluent> fluents;
-  Controller old_controller;          ///< the running controller C (actions matched by name)
-  Lts old_environment;                ///< E
-  Lts mapping_environment;            ///< E ->reconfigure E'
+  Controller old_controller;  ///< the running controller C (actions matched by name)
+  Lts old_environment;        ///< E
+  Lts mapping_environment;    ///< E ->reconfigure E'
+  /// When non-empty, E (resp. the mapping environment) is the parallel composition of these parts
+  /// (labels of `alphabet`; `tau` moves one part alone). The update is then synthesised on the fly
+  /// (see solve_update) and verified on the parts, and the Lts above may be left empty: it is
+  /// composed from the parts only when the monolithic path is taken.
+  std::vector<Lts> old_environment_parts, mapping_parts;
+  LabelId tau = 0xFFFFFFFFU;
   std::vector<LabelId> controllable;  ///< labels the update controller issues (old and new)
   std::vector<NamedSafety> old_safety;
   std::vector<NamedSafety> new_safety;
@@ -64,6 +70,10 @@ struct UpdateProblem {
 struct UpdateOptions {
   bool verify = true;
   synthesis::ProgressFn progress;
+  /// automatic and on_the_fly: on the fly when the problem gives E and the mapping environment as
+  /// parts; monolithic: compose them and build the whole update game.
+  synthesis::Strategy strategy = synthesis::Strategy::automatic;
+  bool guided = true;  ///< on the fly: expand towards the goals first (else breadth first)
 };
 
 struct UpdateOutcome {
@@ -83,6 +93,12 @@ struct UpdateOutcome {
   std::string history_note;
   std::optional<synthesis::VerifyReport> verification;
   std::size_t game_states = 0, game_transitions = 0;
+  /// "monolithic" (the whole update game, built from the composed E and mapping environment) or
+  /// "on-the-fly" (explored from the parts until the answer is known; old_system_states is then 0).
+  std::string strategy = "monolithic";
+  std::size_t states_expanded = 0;         ///< on the fly: game states whose moves were generated
+  std::size_t game_solves = 0;             ///< on the fly: games solved on the explored part
+  std::string note;                        ///< e.g. why the monolithic path was taken instead
   std::size_t old_system_states = 0;       ///< states of C || E
   std::size_t unreachable_old_states = 0;  ///< states of C never reached with E (mapped like the initial one)
   /// For an update of a running update: states of the running C' where it may not be hot-swapped
@@ -98,7 +114,22 @@ struct UpdateOutcome {
 
 /// Solves the update problem. Fails only on inconsistent input (e.g. a mapping environment that
 /// cannot follow the old system); an unrealizable update is a definite answer.
+///
+/// On the fly (E and the mapping environment given as parts, no earlier updates): the update game's
+/// plant is left as parts (the old controller with the old run's moves as copies of the actions,
+/// then a sink from its hot swap; a phase part for beginUpdate, stopOldSpec and startNewSpec; E's
+/// parts on the copies; the mapping environment's parts on both) and synthesised on the fly
+/// (synthesis::synthesise_on_the_fly), so the mapping environment is explored only where the update
+/// strategy goes. That game gives the controller the whole old run; its strategy is the update only
+/// when it enters the same state at every hot swap from one old controller state (then it wins
+/// against every run that led there, which is what the vehicle's knowledge asks). Otherwise, for a
+/// composition that is not deterministic, or when the update fails the verifier, the monolithic
+/// path answers (UpdateOutcome::note says why).
 [[nodiscard]] Result<UpdateOutcome> solve_update(const UpdateProblem& problem, const UpdateOptions& options = {});
+
+/// The problem with E and the mapping environment composed from their parts where only the parts
+/// are given (the monolithic path and chains of updates need them whole).
+[[nodiscard]] Result<UpdateProblem> with_composed_environments(const UpdateProblem& problem);
 
 /// Checks a given update (C' and f, e.g. read from a file) against the problem with the independent
 /// verifier (ama/verify): the closed loop the vehicle runs (old controller with E until beginUpdate

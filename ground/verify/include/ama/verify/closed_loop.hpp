@@ -64,6 +64,10 @@ struct UpdatePhase {
   Lts mapping;
   Controller next;
   std::vector<StateId> state_map;
+  /// When non-empty, the mapping environment is the parallel composition of these LTSs, explored
+  /// only where the loop goes (`mapping` is then not read), as `environment_parts` is.
+  std::vector<Lts> mapping_parts;
+  LabelId mapping_tau = 0xFFFFFFFFU;  ///< the label the parts of `mapping_parts` never synchronise on
 };
 
 /// The closed loop to check. Labels of every LTS are ids of `alphabet`; controllers name actions.

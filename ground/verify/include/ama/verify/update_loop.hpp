@@ -26,8 +26,12 @@ struct NamedRequirement {
 struct UpdateRequirements {
   Alphabet alphabet;
   std::vector<logic::Fluent> fluents;
-  Lts old_environment;                ///< E
-  Lts mapping_environment;            ///< E ->reconfigure E'
+  Lts old_environment;      ///< E
+  Lts mapping_environment;  ///< E ->reconfigure E'
+  /// When non-empty, E (resp. the mapping environment) is the composition of these parts, explored
+  /// only where the loop goes; the Lts above is then not read.
+  std::vector<Lts> old_environment_parts, mapping_parts;
+  LabelId tau = 0xFFFFFFFFU;          ///< the label the parts never synchronise on (the model's tau)
   std::vector<LabelId> controllable;  ///< old and new controllable actions
   std::vector<NamedRequirement> old_safety, new_safety, transition;
   std::vector<Condition> new_assumptions, new_guarantees;  ///< state predicates
