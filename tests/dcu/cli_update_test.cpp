@@ -49,6 +49,29 @@ TEST_F(CliUpdate, SynthesiseAgainstTheDeployedControllerThenVerify) {
   EXPECT_EQ(read_file(upd).value(), read_file(upd2).value());
 }
 
+// An update of a `heuristic` old controller goes on the fly; --strategy forces either path, with the
+// same answer; the update found on the fly verifies from the file, against the deployed controller.
+TEST_F(CliUpdate, AnUpdateOfAHeuristicControllerIsSynthesisedOnTheFly) {
+  const std::string fleet = AMA_SOURCE_DIR "/tests/dcu/models/fleet_update.lts";
+  const auto old_file = (dir_ / "old.json").string(), upd = (dir_ / "upd.json").string();
+  ASSERT_EQ(ground({"synth", fleet, "--controller", "OldC", "-o", old_file, "--quiet"}).first, 0);
+  auto [rc, out] =
+      ground({"synth", fleet, "--controller", "Upd", "--old-controller", old_file, "-o", upd, "--json", "--quiet"});
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("\"result\": \"realizable\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"strategy\": \"on-the-fly\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"states_expanded\""), std::string::npos) << out;
+  auto [mrc, mono] = ground({"synth", fleet, "--controller", "Upd", "--strategy", "monolithic", "--quiet"});
+  ASSERT_EQ(mrc, 0) << mono;
+  EXPECT_NE(mono.find("Upd: realizable"), std::string::npos) << mono;
+  EXPECT_NE(mono.find("(old system"), std::string::npos) << mono;
+  auto [frc, fly] = ground({"synth", fleet, "--controller", "Upd", "--quiet"});
+  ASSERT_EQ(frc, 0) << fly;
+  EXPECT_NE(fly.find("game (on the fly):"), std::string::npos) << fly;
+  auto [vrc, vout] = ground({"verify", fleet, "--controller", "Upd", upd, "--old-controller", old_file});
+  EXPECT_EQ(vrc, 0) << vout;
+}
+
 TEST_F(CliUpdate, UnrealizableReportedAsADefiniteAnswer) {
   auto [rc, out] = ground({"synth", kModel, "--controller", "UpdEmpty", "--json"});
   EXPECT_EQ(rc, 0) << out;

@@ -1089,10 +1089,19 @@ Result<UpdateGame> build_update_game_on_the_fly(const UpdateProblem& p, std::str
     }
     parts.push_back(std::move(b).build());
   }
+  // E's parts on the copies, each left for a state of its own at the hot swap (what E was then does
+  // not matter after it: the mapping environment has followed it).
   for (const auto& e : p.old_environment_parts) {
-    std::vector<std::pair<LabelId, LabelId>> copies;
-    for (LabelId l : e.alphabet()) copies.emplace_back(l, g.twin.at(l));
-    parts.push_back(lts::relabel(e, copies));
+    const auto n = static_cast<StateId>(e.num_states());
+    LtsBuilder b(std::size_t{n} + 1);
+    b.set_initial(e.initial());
+    if (e.error_state()) b.set_error_state(*e.error_state());
+    for (StateId s = 0; s < n; ++s) {
+      for (const auto& x : e.out(s)) b.add_transition(s, g.twin.at(x.label), x.target);
+      if (!e.is_error(s)) b.add_transition(s, u.begin, n);
+    }
+    for (LabelId l : e.alphabet()) b.add_label(g.twin.at(l));
+    parts.push_back(std::move(b).build());
   }
   for (const auto& m : p.mapping_parts) {
     std::vector<std::pair<LabelId, LabelId>> both;
