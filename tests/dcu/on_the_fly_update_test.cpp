@@ -78,7 +78,7 @@ TEST(UpdateOnTheFly, EveryCorpusUpdateHasTheMonolithicAnswer) {
   std::printf("compared %d updates: %d answered on the fly, %d by the monolithic path\n", compared, on_the_fly,
               fell_back);
   EXPECT_GE(compared, 8);
-  EXPECT_GE(on_the_fly, 4);
+  EXPECT_GE(on_the_fly, 12);
 }
 
 // The Industry case study's update reads a fluent the old controller does not track: the strategy

@@ -157,6 +157,17 @@ Result<ModelUpdateProblem> complete_problem(lts::CompiledModel& model, const lts
     auto m = model.lts(def->mapping);
     if (!m) return Failure{m.reason()};
     p.mapping_environment = *m.value();
+  } else if (!p.old_environment_parts.empty() && !def->old_environment.empty() &&
+             def->old_environment == def->new_environment) {
+    // E reconfigured into itself: E's parts beside a part that lets reconfigure happen once (the
+    // composition behaves as identity_mapping's).
+    auto parts = model.parallel_parts(def->old_environment);
+    if (!parts) return Failure{parts.reason()};
+    for (const Lts* part : parts.value()) p.mapping_parts.push_back(*part);
+    LtsBuilder once(2);
+    once.set_initial(0);
+    once.add_transition(0, model.alphabet().intern(kReconfigure), 1);
+    p.mapping_parts.push_back(std::move(once).build());
   } else if (!def->old_environment.empty() && !def->new_environment.empty()) {
     auto e_old = model.lts(def->old_environment);
     if (!e_old) return Failure{e_old.reason()};
