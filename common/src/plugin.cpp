@@ -37,12 +37,11 @@ Result<Plugin> load(const std::filesystem::path& file, const Spec& spec) {
   const auto interface = plugin.function<InterfaceFn>(spec.interface_symbol);
   bool complete = interface != nullptr;
   for (const auto& entry : spec.entry_points) complete = complete && plugin.symbol(entry) != nullptr;
-  if (!complete) {
-    ::dlclose(handle);
-    return Failure{the + " lacks its entry points (not an AMA " + spec.what + " plugin?)"};
-  }
+  // A refused library stays loaded, unused: its constructors have run, and what they registered
+  // with the process (exit handlers, thread keys, caches of the libraries it pulled in) would be
+  // left pointing into unmapped code by dlclose.
+  if (!complete) return Failure{the + " lacks its entry points (not an AMA " + spec.what + " plugin?)"};
   if (const int version = interface(); version != spec.interface) {
-    ::dlclose(handle);
     return Failure{the + " has interface " + std::to_string(version) + ", this program needs " +
                    std::to_string(spec.interface) + " (rebuild or reinstall them together)"};
   }

@@ -2,6 +2,7 @@
 // error past the documented limits (docs/spec-language.md, "Limits"); never a crash. The same four
 // chains go through `ama-ground check`.
 #include <gtest/gtest.h>
+#include <pthread.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -178,7 +179,8 @@ TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
     std::string text, name, what;
   };
   for (const auto& c :
-       {Case{consts, "P", "nests more than 5000 levels"}, Case{sets, "P", "defined through more than 1000"},
+       {// past kMaxEvalDepth, or, where frames are larger (sanitizers), past what the stack holds
+        Case{consts, "P", "expression evaluation nests"}, Case{sets, "P", "defined through more than 1000"},
         Case{asserts, "S", "defined through more than 1000"},
         Case{composites, "C0", "chain of more than 1000 definitions"}}) {
     auto m = compile_model_text(c.text, "chain.lts");
@@ -188,6 +190,41 @@ TEST(ModelChains, DefinitionChainsPastTheLimitAreLocatedErrors) {
     EXPECT_NE(e.find("chain.lts:"), std::string::npos) << e.substr(0, 300);
     EXPECT_NE(e.find(c.what), std::string::npos) << e.substr(0, 300);
   }
+}
+
+// Within kMaxEvalDepth but on a thread with a small stack: the stack guard stops the evaluation
+// with a located error before the stack runs out.
+TEST(ModelChains, OnASmallStackADeepChainIsALocatedErrorNotACrash) {
+  const int n = 4999;
+  std::string consts;
+  for (int i = 0; i + 1 < n; ++i) consts += "const C" + std::to_string(i) + " = C" + std::to_string(i + 1) + "\n";
+  consts += "const C" + std::to_string(n - 1) + " = 1\nP = (a[C0] -> P).\n";
+  struct Job {
+    const std::string* text;
+    std::string errors;
+    bool built = false;
+  } job{&consts, {}, false};
+  pthread_attr_t attr;
+  ASSERT_EQ(pthread_attr_init(&attr), 0);
+  ASSERT_EQ(pthread_attr_setstacksize(&attr, std::size_t{512} * 1024), 0);
+  pthread_t thread;
+  ASSERT_EQ(pthread_create(
+                &thread, &attr,
+                [](void* arg) -> void* {
+                  auto* j = static_cast<Job*>(arg);
+                  auto m = compile_model_text(*j->text, "chain.lts");
+                  auto l = m.lts("P");
+                  j->built = m.ok() && l.ok();
+                  j->errors = errors(m) + l.reason();
+                  return nullptr;
+                },
+                &job),
+            0);
+  pthread_join(thread, nullptr);
+  pthread_attr_destroy(&attr);
+  EXPECT_FALSE(job.built);
+  EXPECT_NE(job.errors.find("chain.lts:"), std::string::npos) << job.errors.substr(0, 300);
+  EXPECT_NE(job.errors.find("more than the stack holds"), std::string::npos) << job.errors.substr(0, 300);
 }
 
 TEST(ModelChains, QuantifierOverALargeRangeIsShallow) {

@@ -3,6 +3,8 @@
 
 #include <limits>
 
+#include "ama/common/stack_guard.hpp"
+
 namespace ama::lts {
 
 bool ExprCode::in_scope(const Scope& scope, const std::string& name) {
@@ -140,6 +142,10 @@ std::int64_t ExprCode::eval(NodeId id, const std::int64_t* frame) {
     throw CompileError{n.source ? n.source->location : SourceLocation{},
                        "expression evaluation nests more than " + std::to_string(kMaxEvalDepth) +
                            " levels (constants or functions defined through each other)"};
+  if (depth_ % 16 == 0 && stack_nearly_exhausted())
+    throw CompileError{n.source ? n.source->location : SourceLocation{},
+                       "expression evaluation nests " + std::to_string(depth_) +
+                           " levels, more than the stack holds (constants or functions defined through each other)"};
   return eval_node(n, frame);
 }
 

@@ -1,6 +1,7 @@
 // Expressions, ranges, sets and labels of the compiled model.
 #include <limits>
 
+#include "ama/common/stack_guard.hpp"
 #include "model_impl.hpp"
 
 namespace ama::lts {
@@ -73,6 +74,10 @@ std::int64_t CompiledModel::Impl::eval(const spec::Expr& e, const Env& env) {
   if (eval_depth > kMaxEvalDepth)
     throw CompileError{e.location, "expression evaluation nests more than " + std::to_string(kMaxEvalDepth) +
                                        " levels (constants or functions defined through each other)"};
+  if (eval_depth % 16 == 0 && stack_nearly_exhausted())
+    throw CompileError{e.location, "expression evaluation nests " + std::to_string(eval_depth) +
+                                       " levels, more than the stack holds (constants or functions defined "
+                                       "through each other)"};
   return eval_node(e, env);
 }
 
