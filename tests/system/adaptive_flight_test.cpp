@@ -328,7 +328,10 @@ TEST_F(AdaptiveFlight, VehicleFliesOnWhileTheGroundIsGoneAndStatusResumes) {
 
 TEST_F(AdaptiveFlight, FliesASeparateSimulatorOverTheDdsVehicleLink) {
   const std::string vehicle_domain = std::to_string(domain_ + 1);
-  ChildProcess serve({kBin + "ama-sim", "serve", "--vehicle", "uav1", "--domain", vehicle_domain, "--rate", "8"},
+  // Paced at 4x real time: the simulated autopilot's link failsafe (2 s of simulated time without a
+  // heartbeat) then needs half a second of wall time without one, which a loaded machine's
+  // scheduling does not produce (at 8x it once did: a quarter of a second).
+  ChildProcess serve({kBin + "ama-sim", "serve", "--vehicle", "uav1", "--domain", vehicle_domain, "--rate", "4"},
                      dir_ / "serve.log", env_);
   ASSERT_TRUE(serve.wait_for_output("serving vehicle uav1", 30s)) << serve.output();
   ChildProcess onboard({kBin + "ama-onboard", "--vehicle", "uav1", "--state-dir", (dir_ / "uav1").string(), "--domain",

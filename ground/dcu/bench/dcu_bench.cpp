@@ -84,12 +84,13 @@ ama::discretizer::Mission scaled_s1(const ama::discretizer::Mission& s1, std::ui
 
 const char* kUsage =
     "usage: ama_dcu_bench [--runs N] [--only corpus|s1|fleet] [--corpus DIR] [--mission FILE] [--sizes 33,50,100]\n"
-    "                     [--fleet 4,5,6]\n"
+    "                     [--fleet 4,5,6,8]\n"
     "       ama_dcu_bench --write-fleet N FILE\n"
     "Update synthesis figures, median of --runs runs (default 5): the TSE case studies, the paper's models, S1\n"
     "at growing sizes (in this process: peak memory is the process's so far), and the fleet update of N drones\n"
     "(tests/dcu/models/fleet_update.lts grown to N; each run in a child process of its own: wall and CPU time,\n"
-    "peak memory of that run) on the fly and monolithic, with verification. --write-fleet writes that model.\n";
+    "peak memory of that run) on the fly and, up to 6 drones, monolithic, with verification (default --fleet\n"
+    "4,5,6,8). --write-fleet writes that model.\n";
 
 /// The fleet model of tests/dcu/models/fleet_update.lts (3 drones) for n drones.
 std::string fleet_model(int n) {
@@ -172,6 +173,11 @@ void fleet_rows(const std::vector<int>& fleets, int runs) {
   for (int n : fleets) {
     const std::string text = fleet_model(n);
     for (auto strategy : {ama::synthesis::Strategy::on_the_fly, ama::synthesis::Strategy::monolithic}) {
+      // Past 6 drones the mapping environment has more than 24^7 = 4.6e9 states: not composed.
+      if (strategy == ama::synthesis::Strategy::monolithic && n > 6) {
+        std::printf("%-8d %-11s (the mapping environment has 24^%d states: not composed)\n", n, "monolithic", n);
+        continue;
+      }
       std::vector<ChildRun> r;
       for (int i = 0; i < runs; ++i) r.push_back(run_in_child(text, strategy));
       auto median = [&](auto field) {
@@ -201,7 +207,7 @@ int main(int argc, char** argv) {
   std::string corpus = AMA_SHARED_DIR "/corpus/mtsa/dcu";
   std::string mission_file = AMA_SOURCE_DIR "/deploy/missions/s1_patrol.json";
   std::vector<std::uint32_t> sizes = {33, 50, 100};
-  std::vector<int> fleets = {4, 5, 6};
+  std::vector<int> fleets = {4, 5, 6, 8};
   std::string only;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {

@@ -446,9 +446,11 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
     if (x.num_states() > limit) return "the game exceeds " + progress::grouped(limit) + " states";
     return std::nullopt;
   };
+  std::size_t solved_states = 0;  // summed over the games solved so far
   auto timed_solve = [&](const Game& g) {
     const auto s0 = Clock::now();
     ++out.game_solves;
+    solved_states += g.num_states();
     Gr1Solution sol = solve_gr1(g);
     solve_seconds += seconds(s0, Clock::now());
     return sol;
@@ -485,7 +487,9 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
       focus = x.walk(optimistic, sol, won.winning);
     }
     if (focus.empty()) return Failure{"internal: the explored part is neither won nor lost, with nothing to explore"};
-    const std::size_t goal = x.num_expanded() + std::max(focus.size(), x.num_expanded() / 8);
+    // With options.focus_work, only the strategy's frontier while the solves so far are cheap.
+    const bool grow = options.focus_work == 0 || solved_states > options.focus_work * x.num_states();
+    const std::size_t goal = x.num_expanded() + std::max(focus.size(), grow ? x.num_expanded() / 8 : 0);
     for (StateId s : focus)
       if (!x.is_expanded(s))
         if (auto e = expand(s)) return Failure{*e};

@@ -52,6 +52,12 @@ struct SynthesisOptions {
   /// distances to the actions that make them true), else breadth-first.
   bool guided = true;
   std::size_t max_states = 0;  ///< on the fly: fail beyond this many game states (0: no limit but 2^32)
+  /// On the fly: while the games solved so far sum to at most this many times the explored states,
+  /// a round expands only the frontier states the strategy reaches; past that (and always when 0),
+  /// it also grows the explored part by an eighth, best first. For games whose winning region is a
+  /// small part of what the environment can reach (update games: docs/dcu.md), the strategy's
+  /// frontier alone finds it in far fewer states; for the DCS families it costs more solves.
+  std::size_t focus_work = 0;
   /// For an unrealizable answer, name the requirements to blame (Unrealizability::culprits) by
   /// solving smaller games (diagnose_unrealizable), when the game has at most a million states.
   bool diagnose = true;
