@@ -215,6 +215,8 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"
     "  vehicle (f is then in that file's states; a controller that does not fit the model is refused).\n"
+    "  The update goes on the fly when its old controller is a `heuristic` (the old and mapping\n"
+    "  environments stay parts; --strategy forces either), with a note when it must compose them.\n"
     "  A controller that can cycle forever through actions that take no time on board (logical\n"
     "  actions and the iterator's and region sensors' questions and answers, e.g. has_next, no_next,\n"
     "  has_next, ...) gets a warning naming the cycle; --strict makes it an error (exit 1, no file\n"

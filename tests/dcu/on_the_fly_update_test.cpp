@@ -97,6 +97,25 @@ TEST(UpdateOnTheFly, AStrategyThatNeedsTheWholeOldRunFallsBackAndSaysWhy) {
   EXPECT_NE(o.note.find("uses more than that state"), std::string::npos) << o.note;
 }
 
+// The fleet: on the fly the mapping environment is never composed, and the update game is explored
+// only where the update strategy goes (its frontier while the solves are cheap).
+TEST(UpdateOnTheFly, TheFleetUpdateExploresAFractionOfTheWholeGame) {
+  const fs::path file = AMA_SOURCE_DIR "/tests/dcu/models/fleet_update.lts";
+  auto fly = run(file, "Upd", Strategy::automatic);  // the old controller is a heuristic
+  auto mono = run(file, "Upd", Strategy::monolithic);
+  ASSERT_TRUE(fly.ok()) << fly.reason();
+  ASSERT_TRUE(mono.ok()) << mono.reason();
+  const auto& f = fly.value().outcome;
+  const auto& m = mono.value().outcome;
+  EXPECT_EQ(f.strategy, "on-the-fly");
+  ASSERT_TRUE(f.realizable) << f.reason();
+  ASSERT_TRUE(m.realizable) << m.reason();
+  ASSERT_TRUE(f.verification.has_value());
+  EXPECT_TRUE(f.verification->ok()) << f.verification->message;
+  EXPECT_LT(f.game_states * 4, m.game_states) << f.game_states << " of " << m.game_states;
+  EXPECT_EQ(f.update->state_map.size(), fly.value().old_controller.lts().num_states());
+}
+
 // --- Random update problems.
 
 struct RandomProblem {
