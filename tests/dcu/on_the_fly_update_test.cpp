@@ -136,8 +136,9 @@ Lts random_lts(std::mt19937& rng, const std::vector<LabelId>& alphabet, std::siz
 }
 
 /// E_i interrupted by reconfigure (from each of its states, into a random state) into E'_i, another
-/// random LTS over the same alphabet.
-Lts mapping_of(std::mt19937& rng, const Lts& e, LabelId reconfigure) {
+/// random LTS over the same alphabet. With `drop`, one of E_i's moves is missing from it: the
+/// mapping environment may then be unable to follow the old run (both paths refuse the problem).
+Lts mapping_of(std::mt19937& rng, const Lts& e, LabelId reconfigure, bool drop) {
   const auto n = static_cast<StateId>(e.num_states());
   const std::size_t m = 1 + rng() % 3;
   const Lts e2 = random_lts(rng, e.alphabet(), m, true);
@@ -147,8 +148,11 @@ Lts mapping_of(std::mt19937& rng, const Lts& e, LabelId reconfigure) {
   b.add_label(reconfigure);
   std::optional<StateId> error = e.error_state();
   if (!error && e2.error_state()) error = n + *e2.error_state();
+  const std::size_t dropped = drop && e.num_transitions() > 0 ? rng() % e.num_transitions() : e.num_transitions();
+  std::size_t k = 0;
   for (StateId s = 0; s < n; ++s) {
-    for (const auto& x : e.out(s)) b.add_transition(s, x.label, x.target);
+    for (const auto& x : e.out(s))
+      if (k++ != dropped) b.add_transition(s, x.label, x.target);
     if (!e.is_error(s)) b.add_transition(s, reconfigure, n + static_cast<StateId>(rng() % e2.num_states()));
   }
   for (StateId s = 0; s < e2.num_states(); ++s)
@@ -196,7 +200,7 @@ RandomProblem random_problem(std::mt19937& rng) {
       if (rng() % 3 != 0) alphabet.push_back(l);
     if (alphabet.empty()) alphabet.push_back(labels[rng() % labels.size()]);
     p.old_environment_parts.push_back(random_lts(rng, alphabet, 1 + rng() % 3, i == 0));
-    p.mapping_parts.push_back(mapping_of(rng, p.old_environment_parts.back(), reconf));
+    p.mapping_parts.push_back(mapping_of(rng, p.old_environment_parts.back(), reconf, rng() % 8 == 0));
   }
   // The old controller: a random deterministic LTS over some of the labels.
   {
@@ -243,7 +247,7 @@ RandomProblem random_problem(std::mt19937& rng) {
 
 TEST(UpdateOnTheFly, RandomUpdateProblemsHaveTheMonolithicAnswer) {
   std::mt19937 rng(20261217);
-  int realizable = 0, unrealizable = 0, on_the_fly = 0, early = 0, diagnosed = 0;
+  int realizable = 0, unrealizable = 0, on_the_fly = 0, early = 0, diagnosed = 0, refused = 0;
   std::map<std::string, int> fallbacks, failed;
   for (int round = 0; round < 2000; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
@@ -255,14 +259,27 @@ TEST(UpdateOnTheFly, RandomUpdateProblemsHaveTheMonolithicAnswer) {
     mono_options.strategy = Strategy::monolithic;
     auto mono = solve_update(p.whole, mono_options);
     ASSERT_EQ(fly.ok(), mono.ok()) << (fly.ok() ? mono.reason() : fly.reason());
-    if (!mono.ok()) continue;
+    if (!mono.ok()) {
+      // The mapping environment cannot follow the old run: refused both ways, saying so.
+      EXPECT_NE(fly.reason().find("cannot follow the old system"), std::string::npos) << fly.reason();
+      EXPECT_NE(mono.reason().find("cannot follow the old system"), std::string::npos) << mono.reason();
+      ++refused;
+      continue;
+    }
     const auto& f = fly.value();
     const auto& m = mono.value();
     ASSERT_EQ(f.realizable, m.realizable) << f.reason() << " / " << m.reason() << " (" << f.note << ")";
     EXPECT_EQ(f.history_dependent, m.history_dependent);
     (f.realizable ? realizable : unrealizable)++;
     if (f.strategy != "on-the-fly") {
-      EXPECT_EQ(f.note.find("fails the verifier"), std::string::npos) << f.note;
+      // The update found on the fly fails the verifier only where E moves into its ERROR on a move
+      // M does not offer: the monolithic path lets the old run end there without M (so the update
+      // is unrealizable), the game of parts has M block that move, and the verifier, which asks M
+      // to follow every move of the old run, refuses the update found.
+      if (f.note.find("fails the verifier") != std::string::npos) {
+        EXPECT_NE(f.note.find("cannot follow the old system"), std::string::npos) << f.note;
+        EXPECT_FALSE(m.realizable);
+      }
       ++fallbacks[f.note.substr(0, f.note.find(" from old controller state"))];
       continue;
     }
@@ -293,15 +310,16 @@ TEST(UpdateOnTheFly, RandomUpdateProblemsHaveTheMonolithicAnswer) {
   }
   for (const auto& [why, count] : failed) std::printf("  unrealizable %d: %s\n", count, why.c_str());
   std::printf(
-      "realizable %d, unrealizable %d (%d with requirements named); on the fly %d (%d with fewer states than the "
-      "whole game)\n",
-      realizable, unrealizable, diagnosed, on_the_fly, early);
+      "realizable %d, unrealizable %d (%d with requirements named), refused %d; on the fly %d (%d with fewer states "
+      "than the whole game)\n",
+      realizable, unrealizable, diagnosed, refused, on_the_fly, early);
   for (const auto& [why, count] : fallbacks) std::printf("  monolithic %d: %s\n", count, why.c_str());
   EXPECT_GT(realizable, 200);
   EXPECT_GT(unrealizable, 200);
   EXPECT_GT(on_the_fly, 1500);
   EXPECT_GT(early, 100);
   EXPECT_GT(diagnosed, 100);
+  EXPECT_GT(refused, 20);
   EXPECT_GT(fallbacks.size(), 0U);  // the strategy on the fly sometimes needs the whole old run
 }
 

@@ -1120,6 +1120,84 @@ Result<UpdateGame> build_update_game_on_the_fly(const UpdateProblem& p, std::str
   return g;
 }
 
+// The old run on the fly with the mapping environment following it: "" when it always can, else
+// the first action (after a trace of the old run) it cannot follow. Played as a safety game of the
+// environment alone: the old controller and E's parts on the copies (their ERROR a state like any
+// other), the mapping environment's parts on the copies, each with a move to ERROR on a copy it
+// does not offer; an idle move keeps the old run's dead ends from losing.
+Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGame& g, const UpdateLabels& u) {
+  synthesis::GameSpec check;
+  check.name = p.name + " (the mapping environment follows the old run)";
+  check.alphabet = g.spec.alphabet;
+  const LabelId idle = check.alphabet.intern("@idle");
+  check.controllable.assign(check.alphabet.size(), false);
+  const Lts& cpart = g.spec.plant_parts[0];
+  // A part without `drop` and without its moves into ERROR (where the old run ends, M need not follow).
+  auto without = [](const Lts& l, LabelId drop) {
+    LtsBuilder b(l.num_states());
+    b.set_initial(l.initial());
+    for (StateId s = 0; s < l.num_states(); ++s)
+      for (const auto& e : l.out(s))
+        if (e.label != drop && !l.is_error(e.target)) b.add_transition(s, e.label, e.target);
+    for (LabelId x : l.alphabet())
+      if (x != drop) b.add_label(x);
+    return std::move(b).build();
+  };
+  check.plant_parts.push_back(without(cpart, u.begin));
+  {
+    LtsBuilder b(1);  // the phase part before the hot swap, and the idle move
+    b.set_initial(0);
+    for (const auto& e : g.spec.plant_parts[1].out(0))
+      if (e.label != u.begin) b.add_transition(0, e.label, 0);
+    b.add_transition(0, idle, 0);
+    check.plant_parts.push_back(std::move(b).build());
+  }
+  const std::size_t ne = p.old_environment_parts.size();
+  for (std::size_t i = 0; i < ne; ++i) check.plant_parts.push_back(without(g.spec.plant_parts[2 + i], u.begin));
+  for (const auto& m : p.mapping_parts) {
+    const auto n = static_cast<StateId>(m.num_states());
+    LtsBuilder b(std::size_t{n} + 1);
+    b.set_initial(m.initial());
+    b.set_error_state(n);
+    std::vector<LabelId> copied;
+    for (LabelId l : m.alphabet())
+      if (auto it = g.twin.find(l); it != g.twin.end() && !u.is_dcu(l)) copied.push_back(l);
+    for (LabelId l : copied) b.add_label(g.twin.at(l));
+    for (StateId s = 0; s < n; ++s)
+      for (LabelId l : copied) {
+        if (m.is_error(s)) {  // the old run ended there
+          b.add_transition(s, g.twin.at(l), s);
+          continue;
+        }
+        bool offered = false;
+        for (const auto& e : m.out(s))
+          if (e.label == l) {
+            offered = true;
+            b.add_transition(s, g.twin.at(l), e.target);
+          }
+        if (!offered) b.add_transition(s, g.twin.at(l), n);
+      }
+    check.plant_parts.push_back(std::move(b).build());
+  }
+  synthesis::SynthesisOptions so;
+  so.verify = false;
+  so.diagnose = false;
+  auto r = synthesis::synthesise_on_the_fly(check, so);
+  if (!r) return Failure{r.reason()};
+  if (r.value().realizable || !r.value().explanation) return std::string{};
+  auto name = [](std::string a) {
+    const std::size_t k = std::char_traits<char>::length(kOldPrefix);
+    return a.rfind(kOldPrefix, 0) == 0 ? a.substr(k) : a;
+  };
+  const auto& trace = r.value().explanation->trace;
+  std::string after;
+  for (std::size_t i = 0; i + 1 < trace.size(); ++i) after += (after.empty() ? "" : ", ") + name(trace[i]);
+  return "the mapping environment cannot follow the old system: '" +
+         (trace.empty() ? std::string("?") : name(trace.back())) +
+         "' is possible in the old controlled system but not in the mapping environment" +
+         (after.empty() ? std::string(" (from the start)") : " (after " + after + ")");
+}
+
 // The update on the fly, or nothing (with `note` saying why) when the monolithic path must answer.
 Result<std::optional<UpdateOutcome>> solve_update_on_the_fly(const UpdateProblem& p, const UpdateOptions& options,
                                                              std::string& note) {
@@ -1158,6 +1236,12 @@ Result<std::optional<UpdateOutcome>> solve_update_on_the_fly(const UpdateProblem
   out.warnings = g.warnings;
   out.realizable = o.realizable;
   if (!o.realizable) {
+    // A realizable answer is checked by the verifier, which refuses a mapping environment that
+    // cannot follow the old run; an unrealizable one is checked here (the monolithic path refuses it).
+    const UpdateLabels u(g.spec.alphabet);
+    auto follows = mapping_cannot_follow(p, g, u);
+    if (!follows) return Failure{follows.reason()};
+    if (!follows.value().empty()) return Failure{follows.value()};
     out.explanation = std::move(o.explanation);
     name_failed_part(out, spec, o.game_states <= 1'000'000,
                      std::min<std::size_t>(1'000'000, std::max<std::size_t>(200'000, 4 * o.game_states)));
