@@ -92,6 +92,37 @@ TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
   EXPECT_GT(smaller, 5);  // some answers are known before the whole game is explored
 }
 
+TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
+  // The corpus's N = K = 3 instance of each DCS family: the guided search (the best partial
+  // solution of the greedy AND-OR search, deepened) expands fewer states than breadth first, with
+  // the same answer, and for the families where the goal is near (BW, CM, TL) under an eighth of
+  // the monolithic game.
+  const fs::path dir = fs::path(AMA_SHARED_DIR) / "corpus/mtsa/dcs";
+  for (const char* family : {"AT", "BW", "CM", "DP", "TA", "TL"}) {
+    SCOPED_TRACE(family);
+    const fs::path file = dir / (std::string(family) + "-3-3.fsp");
+    auto model = lts::compile_model_file(file);
+    ASSERT_TRUE(model.ok());
+    SynthesisOptions options;
+    options.strategy = Strategy::on_the_fly;
+    auto guided = synthesise_in_model(model, "DirectedController", options);
+    options.guided = false;
+    auto breadth = synthesise_in_model(model, "DirectedController", options);
+    options.strategy = Strategy::monolithic;
+    auto mono = synthesise_in_model(model, "MonolithicController", options);
+    ASSERT_TRUE(guided.ok() && breadth.ok() && mono.ok());
+    EXPECT_EQ(guided.value().strategy, "on-the-fly");
+    EXPECT_TRUE(guided.value().realizable);
+    EXPECT_EQ(breadth.value().realizable, guided.value().realizable);
+    EXPECT_EQ(mono.value().realizable, guided.value().realizable);
+    EXPECT_TRUE(verified(guided.value().verification)) << describe(guided.value().verification);
+    EXPECT_LT(guided.value().states_expanded, breadth.value().states_expanded);
+    if (std::string(family) == "BW" || std::string(family) == "CM" || std::string(family) == "TL") {
+      EXPECT_LT(8 * guided.value().states_expanded, mono.value().game_states);
+    }
+  }
+}
+
 /// A random deterministic part over labels of `pool` (its alphabet a random subset), sometimes with ERROR.
 Lts random_part(std::mt19937& rng, std::size_t pool) {
   const auto states = 1 + rng() % 4;

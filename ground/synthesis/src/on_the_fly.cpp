@@ -3,6 +3,7 @@
 // initial state's answer is known.
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <queue>
 #include <string>
 
@@ -132,6 +133,125 @@ class Exploration {
       if (best) visit(best->target, next_memory(best->target, m));
     }
     return reached;
+  }
+
+  /// The frontier states a guided search would expand next: like walk(), but at controller states
+  /// the move of least value towards the current guarantee, where an unexplored state is worth its
+  /// distance estimate, an explored guarantee state nothing, a controller state its cheapest move
+  /// and an environment state its dearest (an AND-OR search's best partial solution, greedy: the
+  /// length of the way is not counted, so the search goes deep), over the optimistic game's
+  /// winning region; ties to the target of least estimate, then to the newest. Moves do not count,
+  /// so a walk may loop inside the explored part: it can then return no frontier state (the caller
+  /// walks by rank instead).
+  [[nodiscard]] std::vector<StateId> guided_walk(const Game& game, const Gr1Solution& sol,
+                                                 const StateSet& closed) const {
+    const std::size_t k = sol.rank.size();
+    const std::size_t n = game.num_states();
+    const auto& goals = game.guarantees();
+    constexpr std::uint32_t kInf = 0xFFFFFFFFU;
+    std::vector<std::vector<std::uint32_t>> value(k, std::vector<std::uint32_t>(n, kInf));
+    std::vector<std::uint32_t> pending(n);
+    using Item = std::pair<std::uint32_t, StateId>;
+    std::vector<Item> heap;
+    for (std::size_t j = 0; j < k; ++j) {
+      auto& v = value[j];
+      // Knuth's generalisation of Dijkstra to AND-OR graphs: a controller state is settled by its
+      // first settled move, an environment state by its last.
+      heap.clear();
+      for (StateId s = 0; s < n; ++s) {
+        pending[s] = 0;
+        if (!sol.winning.test(s)) continue;
+        if (!expanded_[s]) {
+          v[s] = h_[s];
+        } else if (goals.empty() || goals[j].test(s)) {
+          v[s] = 0;
+        } else {
+          pending[s] = game.owner(s) == Owner::environment ? static_cast<std::uint32_t>(game.out(s).size()) : 1;
+          continue;
+        }
+        heap.emplace_back(v[s], s);
+      }
+      std::make_heap(heap.begin(), heap.end(), std::greater<>{});
+      while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+        const auto [worth, t] = heap.back();
+        heap.pop_back();
+        for (StateId p : game.in(t)) {
+          if (pending[p] == 0) continue;
+          if (--pending[p] == 0 || game.owner(p) == Owner::controller) {
+            pending[p] = 0;
+            v[p] = worth;
+            heap.emplace_back(worth, p);
+            std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+          }
+        }
+      }
+    }
+    auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
+    std::vector<StateId> reached;
+    std::vector<std::uint8_t> seen(k * n, 0);
+    std::vector<std::pair<StateId, std::uint32_t>> stack;
+    auto visit = [&](StateId s, std::size_t m) {
+      std::uint8_t& v = seen[m * n + s];
+      if (v) return;
+      v = 1;
+      if (closed.test(s)) return;
+      if (!expanded_[s]) {
+        reached.push_back(s);
+        return;
+      }
+      stack.emplace_back(s, static_cast<std::uint32_t>(m));
+    };
+    const StateId s0 = game.initial();
+    visit(s0, next_memory(s0, 0));
+    while (!stack.empty()) {
+      const auto [s, m] = stack.back();
+      stack.pop_back();
+      if (game.owner(s) == Owner::environment) {
+        for (const auto& e : game.out(s)) visit(e.target, next_memory(e.target, m));
+        continue;
+      }
+      const auto& rank = sol.rank[m];
+      const auto& v = value[m];
+      StateId best = kNone;
+      for (const auto& e : game.out(s)) {
+        const StateId t = e.target;
+        if (rank[t] == Gr1Solution::kInfinite) continue;
+        if (best == kNone || v[t] < v[best] ||
+            (v[t] == v[best] && (h_[t] < h_[best] || (h_[t] == h_[best] && t > best))))
+          best = t;
+      }
+      if (best != kNone) visit(best, next_memory(best, m));
+    }
+    return reached;
+  }
+
+  /// Expands from `s` along the moves a guided search would take first: at a controller state the
+  /// unexplored target of least estimate (ties to the newest), at an environment state every
+  /// unexplored target; depth first, until `goal` states are expanded.
+  std::optional<std::string> deepen(StateId s, std::size_t goal,
+                                    const std::function<std::optional<std::string>(StateId)>& expand_one) {
+    std::vector<StateId> stack{s};
+    while (!stack.empty() && num_expanded_ < goal) {
+      const StateId v = stack.back();
+      stack.pop_back();
+      if (expanded_[v]) continue;
+      if (auto e = expand_one(v)) return e;
+      const auto begin = edges_.begin() + static_cast<std::ptrdiff_t>(first_[v]);
+      const auto end = begin + count_[v];
+      if (owner_[v] == static_cast<std::uint8_t>(Owner::environment)) {
+        for (auto it = end; it != begin;) {
+          --it;
+          if (!expanded_[it->target]) stack.push_back(it->target);
+        }
+      } else {
+        StateId best = kNone;
+        for (auto it = begin; it != end; ++it)
+          if (!expanded_[it->target] && (best == kNone || h_[it->target] <= h_[best])) best = it->target;
+        if (best != kNone) stack.push_back(best);
+      }
+    }
+    return std::nullopt;
   }
 
   /// Generates the moves of frontier state `s`. Fails on a nondeterministic composition.
@@ -458,9 +578,10 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   // Rounds: solve the explored part with unexplored states winning. When the initial state loses
   // there, it loses. Otherwise the strategy of that game either stays in the explored part (then it
   // wins: the explored game with unexplored states losing is solved for the controller) or reaches
-  // unexplored states: those are expanded, then more frontier states best first, so that each round
-  // grows the explored part by at least an eighth (the rounds' solves then cost a few times the
-  // last one).
+  // unexplored states: those are expanded (guided: the best partial solution's, each deepened
+  // along the moves a guided search takes first), then more frontier states best first, so that
+  // each round grows the explored part by at least an eighth (the rounds' solves then cost a few
+  // times the last one).
   while (!decided) {
     if (x.frontier_empty()) {
       Game whole = x.game(false);
@@ -484,12 +605,19 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
         decided = std::move(optimistic);
         break;
       }
-      focus = x.walk(optimistic, sol, won.winning);
+      if (options.guided) focus = x.guided_walk(optimistic, sol, won.winning);
+      if (focus.empty()) focus = x.walk(optimistic, sol, won.winning);
     }
     if (focus.empty()) return Failure{"internal: the explored part is neither won nor lost, with nothing to explore"};
     // With options.focus_work, only the strategy's frontier while the solves so far are cheap.
     const bool grow = options.focus_work == 0 || solved_states > options.focus_work * x.num_states();
     const std::size_t goal = x.num_expanded() + std::max(focus.size(), grow ? x.num_expanded() / 8 : 0);
+    if (options.guided) {  // the growth shared among the frontier states reached, each deepened
+      const std::size_t share = std::max<std::size_t>(1, (goal - x.num_expanded()) / focus.size());
+      for (StateId s : focus)
+        if (!x.is_expanded(s))
+          if (auto e = x.deepen(s, std::min(goal, x.num_expanded() + share), expand)) return Failure{*e};
+    }
     for (StateId s : focus)
       if (!x.is_expanded(s))
         if (auto e = expand(s)) return Failure{*e};

@@ -73,11 +73,15 @@ struct SynthesisOptions {
 /// with the unexplored states losing for the controller: when the initial state wins there, it
 /// wins (the controller is extracted from that game; its strategy never leaves the explored part);
 /// and with them winning: when the initial state loses there, it loses (the explanation is a play
-/// of that game). Otherwise the strategy of the optimistic game, followed from the initial state
+/// of that game). Otherwise a strategy of the optimistic game, followed from the initial state
 /// until it meets a state already won, reaches unexplored states: they are expanded, then more
-/// frontier states, least distance estimate first (options.guided: per goal action, the largest of
-/// the parts' own distances to a state offering it; else breadth first), so that a round grows
-/// the explored part by at least an eighth. The answer is that of the monolithic game; the
+/// frontier states, so that a round grows the explored part by at least an eighth. Guided
+/// (options.guided), that strategy is the best partial solution of a greedy AND-OR search, where
+/// an unexplored state is worth its distance estimate (per goal action, the largest of the parts'
+/// own distances to a state offering it), a controller state its cheapest move and an environment
+/// state its dearest; the growth goes depth first from the states it reaches (at controller states
+/// the move of least estimate, at environment states every move), then least estimate first.
+/// Without guidance: the rank-based strategy and breadth first. The answer is that of the monolithic game; the
 /// controller may differ. Fails on a nondeterministic composition (the monolithic path then plays
 /// it on the controller's knowledge).
 [[nodiscard]] Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec,
