@@ -17,7 +17,8 @@
 namespace ama::synthesis::detail {
 
 /// Open-addressing hash set of fixed-width tuples stored in an arena; values are state ids.
-/// Each slot holds the id and 32 bits of the hash, so most failed probes never touch the arena.
+/// Each slot holds the id and 32 bits of the hash (which also place it: growing never reads the
+/// tuples again), so most failed probes never touch the arena.
 class TupleIndex {
  public:
   TupleIndex(const std::vector<std::uint32_t>& arena, std::size_t width) : arena_(arena), width_(width) {
@@ -29,9 +30,8 @@ class TupleIndex {
   std::pair<StateId, bool> insert(const std::uint32_t* key, StateId next_id) {
     if ((count_ + 1) * 2 > slots_.size()) grow();
     const std::size_t mask = slots_.size() - 1;
-    const std::uint64_t h = hash(key);
-    const auto tag = static_cast<std::uint32_t>(h >> 32);
-    std::size_t i = static_cast<std::size_t>(h) & mask;
+    const auto tag = static_cast<std::uint32_t>(hash(key) >> 32);
+    std::size_t i = home(tag);
     while (true) {
       const std::uint64_t v = slots_[i];
       if (v == kEmpty) {
@@ -52,7 +52,7 @@ class TupleIndex {
 
   /// Starts loading the slot `key` hashes to (call before insert, for several keys at once).
   void prefetch(const std::uint32_t* key) const {
-    __builtin_prefetch(slots_.data() + (static_cast<std::size_t>(hash(key)) & (slots_.size() - 1)));
+    __builtin_prefetch(slots_.data() + home(static_cast<std::uint32_t>(hash(key) >> 32)));
   }
 
  private:
@@ -72,14 +72,16 @@ class TupleIndex {
     slots_ = {};
     detail::assign_huge(slots_, old.size() * 2, kEmpty);
     const std::size_t mask = slots_.size() - 1;
-    for (std::uint64_t v : old) {
+    for (std::uint64_t v : old) {  // the slot's tag gives its place: no tuple is read again
       if (v == kEmpty) continue;
-      const auto id = static_cast<StateId>(v);
-      const std::uint64_t h = hash(arena_.data() + static_cast<std::size_t>(id) * width_);
-      std::size_t i = static_cast<std::size_t>(h) & mask;
+      std::size_t i = home(static_cast<std::uint32_t>(v >> 32));
       while (slots_[i] != kEmpty) i = (i + 1) & mask;
       slots_[i] = v;
     }
+  }
+  /// The first slot a tag probes: its top bits scaled to the table (tables of up to 2^32 slots).
+  [[nodiscard]] std::size_t home(std::uint32_t tag) const {
+    return static_cast<std::size_t>((std::uint64_t{tag} * slots_.size()) >> 32);
   }
   const std::vector<std::uint32_t>& arena_;
   std::size_t width_;

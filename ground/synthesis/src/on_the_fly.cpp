@@ -100,7 +100,8 @@ class Exploration {
     const auto& goals = game.guarantees();
     auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
     std::vector<StateId> reached;
-    std::vector<std::uint8_t> seen(k * game.num_states(), 0);
+    std::vector<std::uint8_t> seen;
+    detail::assign_huge(seen, k * game.num_states(), std::uint8_t{0});
     std::vector<std::pair<StateId, std::uint32_t>> stack;
     auto visit = [&](StateId s, std::size_t m) {
       std::uint8_t& v = seen[m * game.num_states() + s];
@@ -149,15 +150,18 @@ class Exploration {
     const std::size_t n = game.num_states();
     const auto& goals = game.guarantees();
     constexpr std::uint32_t kInf = 0xFFFFFFFFU;
-    std::vector<std::vector<std::uint32_t>> value(k, std::vector<std::uint32_t>(n, kInf));
-    std::vector<std::uint32_t> pending(n);
-    using Item = std::pair<std::uint32_t, StateId>;
-    std::vector<Item> heap;
+    std::vector<std::vector<std::uint32_t>> value(k);
+    for (auto& v : value) detail::assign_huge(v, n, kInf);
+    std::vector<std::uint32_t> pending;
+    detail::assign_huge(pending, n, std::uint32_t{0});
+    std::vector<std::pair<std::uint32_t, StateId>> sources;
+    std::vector<StateId> settled;
     for (std::size_t j = 0; j < k; ++j) {
       auto& v = value[j];
       // Knuth's generalisation of Dijkstra to AND-OR graphs: a controller state is settled by its
-      // first settled move, an environment state by its last.
-      heap.clear();
+      // first settled move, an environment state by its last. Moves cost nothing, so a settled
+      // state takes its move's value: sources in order of value, each level closed depth first.
+      sources.clear();
       for (StateId s = 0; s < n; ++s) {
         pending[s] = 0;
         if (!sol.winning.test(s)) continue;
@@ -169,27 +173,29 @@ class Exploration {
           pending[s] = game.owner(s) == Owner::environment ? static_cast<std::uint32_t>(game.out(s).size()) : 1;
           continue;
         }
-        heap.emplace_back(v[s], s);
+        sources.emplace_back(v[s], s);
       }
-      std::make_heap(heap.begin(), heap.end(), std::greater<>{});
-      while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
-        const auto [worth, t] = heap.back();
-        heap.pop_back();
-        for (StateId p : game.in(t)) {
-          if (pending[p] == 0) continue;
-          if (--pending[p] == 0 || game.owner(p) == Owner::controller) {
-            pending[p] = 0;
-            v[p] = worth;
-            heap.emplace_back(worth, p);
-            std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+      std::sort(sources.begin(), sources.end());
+      for (const auto& [worth, source] : sources) {
+        settled.push_back(source);
+        while (!settled.empty()) {
+          const StateId t = settled.back();
+          settled.pop_back();
+          for (StateId p : game.in(t)) {
+            if (pending[p] == 0) continue;
+            if (--pending[p] == 0 || game.owner(p) == Owner::controller) {
+              pending[p] = 0;
+              v[p] = worth;
+              settled.push_back(p);
+            }
           }
         }
       }
     }
     auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
     std::vector<StateId> reached;
-    std::vector<std::uint8_t> seen(k * n, 0);
+    std::vector<std::uint8_t> seen;
+    detail::assign_huge(seen, k * n, std::uint8_t{0});
     std::vector<std::pair<StateId, std::uint32_t>> stack;
     auto visit = [&](StateId s, std::size_t m) {
       std::uint8_t& v = seen[m * n + s];
@@ -329,11 +335,13 @@ class Exploration {
     for (const auto& a : spec_.assumptions) a_names.push_back(a.name);
     for (const auto& g : spec_.guarantees) g_names.push_back(g.name);
     std::vector<StateSet> a_sets(spec_.assumptions.size(), StateSet(n)), g_sets(spec_.guarantees.size(), StateSet(n));
-    std::vector<std::uint8_t> owner(n, static_cast<std::uint8_t>(Owner::controller));
+    std::vector<std::uint8_t> owner;
+    detail::assign_huge(owner, n, static_cast<std::uint8_t>(Owner::controller));
     StateSet error(n);
-    std::vector<std::uint32_t> offsets(n + 1, 0);
+    std::vector<std::uint32_t> offsets;
+    detail::assign_huge(offsets, n + 1, std::uint32_t{0});
     std::vector<Edge> edges;
-    edges.reserve(edges_.size() + (optimistic ? n - num_expanded_ : 0));
+    detail::reserve_huge(edges, edges_.size() + (optimistic ? n - num_expanded_ : 0));
     std::vector<std::uint64_t> valuation((spec_.fluents.size() + 63) / 64);
     for (StateId s = 0; s < n; ++s) {
       if (s == error_) {
