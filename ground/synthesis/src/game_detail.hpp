@@ -79,9 +79,11 @@ class TupleIndex {
       slots_[i] = v;
     }
   }
-  /// The first slot a tag probes: its top bits scaled to the table (tables of up to 2^32 slots).
+  /// The first slot a tag probes: the tag scaled to the table.
   [[nodiscard]] std::size_t home(std::uint32_t tag) const {
-    return static_cast<std::size_t>((std::uint64_t{tag} * slots_.size()) >> 32);
+    const std::size_t size = slots_.size();
+    if (size <= (std::size_t{1} << 32)) return static_cast<std::size_t>((std::uint64_t{tag} * size) >> 32);
+    return std::size_t{tag} * (size >> 32);  // past 2^32 slots (2^31 states), spaced out
   }
   const std::vector<std::uint32_t>& arena_;
   std::size_t width_;
