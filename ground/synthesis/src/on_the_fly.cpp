@@ -96,15 +96,34 @@ class Exploration {
   /// end the walk. None: the initial state is won within the explored part or the strategy never
   /// leaves it.
   [[nodiscard]] std::vector<StateId> walk(const Game& game, const Gr1Solution& sol, const StateSet& closed) const {
+    return follow(game, sol, closed, [&](StateId s, std::size_t m) {
+      const auto& rank = sol.rank[m];
+      StateId best = kNone;
+      for (const auto& e : game.out(s)) {
+        const StateId t = e.target;
+        if (rank[t] == Gr1Solution::kInfinite) continue;
+        if (best == kNone || rank[t] < rank[best] || (rank[t] == rank[best] && h_[t] < h_[best])) best = t;
+      }
+      return best;
+    });
+  }
+
+  /// The frontier states reached from the initial state by every move at environment states and
+  /// the move `choose(state, guarantee)` at controller states (kNone: none), counting guarantees
+  /// met as the extracted controller does; states of `closed` end the walk.
+  template <class Choose>
+  [[nodiscard]] std::vector<StateId> follow(const Game& game, const Gr1Solution& sol, const StateSet& closed,
+                                            const Choose& choose) const {
     const std::size_t k = sol.rank.size();
+    const std::size_t n = game.num_states();
     const auto& goals = game.guarantees();
     auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
     std::vector<StateId> reached;
     std::vector<std::uint8_t> seen;
-    detail::assign_huge(seen, k * game.num_states(), std::uint8_t{0});
+    detail::assign_huge(seen, k * n, std::uint8_t{0});
     std::vector<std::pair<StateId, std::uint32_t>> stack;
     auto visit = [&](StateId s, std::size_t m) {
-      std::uint8_t& v = seen[m * game.num_states() + s];
+      std::uint8_t& v = seen[m * n + s];
       if (v) return;
       v = 1;
       if (closed.test(s)) return;  // won within the explored part already
@@ -119,19 +138,11 @@ class Exploration {
     while (!stack.empty()) {
       const auto [s, m] = stack.back();
       stack.pop_back();
-      const auto& rank = sol.rank[m];
       if (game.owner(s) == Owner::environment) {
         for (const auto& e : game.out(s)) visit(e.target, next_memory(e.target, m));
         continue;
       }
-      const Edge* best = nullptr;
-      for (const auto& e : game.out(s)) {
-        if (rank[e.target] == Gr1Solution::kInfinite) continue;
-        if (!best || rank[e.target] < rank[best->target] ||
-            (rank[e.target] == rank[best->target] && h_[e.target] < h_[best->target]))
-          best = &e;
-      }
-      if (best) visit(best->target, next_memory(best->target, m));
+      if (const StateId t = choose(s, m); t != kNone) visit(t, next_memory(t, m));
     }
     return reached;
   }
@@ -192,31 +203,7 @@ class Exploration {
         }
       }
     }
-    auto next_memory = [&](StateId s, std::size_t m) { return goals.empty() ? m : goals[m].test(s) ? (m + 1) % k : m; };
-    std::vector<StateId> reached;
-    std::vector<std::uint8_t> seen;
-    detail::assign_huge(seen, k * n, std::uint8_t{0});
-    std::vector<std::pair<StateId, std::uint32_t>> stack;
-    auto visit = [&](StateId s, std::size_t m) {
-      std::uint8_t& v = seen[m * n + s];
-      if (v) return;
-      v = 1;
-      if (closed.test(s)) return;
-      if (!expanded_[s]) {
-        reached.push_back(s);
-        return;
-      }
-      stack.emplace_back(s, static_cast<std::uint32_t>(m));
-    };
-    const StateId s0 = game.initial();
-    visit(s0, next_memory(s0, 0));
-    while (!stack.empty()) {
-      const auto [s, m] = stack.back();
-      stack.pop_back();
-      if (game.owner(s) == Owner::environment) {
-        for (const auto& e : game.out(s)) visit(e.target, next_memory(e.target, m));
-        continue;
-      }
+    return follow(game, sol, closed, [&](StateId s, std::size_t m) {
       const auto& rank = sol.rank[m];
       const auto& v = value[m];
       StateId best = kNone;
@@ -227,9 +214,8 @@ class Exploration {
             (v[t] == v[best] && (h_[t] < h_[best] || (h_[t] == h_[best] && t > best))))
           best = t;
       }
-      if (best != kNone) visit(best, next_memory(best, m));
-    }
-    return reached;
+      return best;
+    });
   }
 
   /// Expands from `s` along the moves a guided search would take first: at a controller state the
