@@ -23,6 +23,12 @@ using logic::Op;
 
 constexpr const char* kOldPrefix = "old:";
 
+/// The action a copy `old:<a>` of the old run stands for, or nothing for any other name.
+std::optional<std::string> original_of_copy(const std::string& name) {
+  if (name.rfind(kOldPrefix, 0) != 0) return std::nullopt;
+  return name.substr(std::char_traits<char>::length(kOldPrefix));
+}
+
 FormulaPtr node(Op op, FormulaPtr a = nullptr, FormulaPtr b = nullptr) {
   auto f = std::make_shared<Formula>();
   f->op = op;
@@ -438,9 +444,8 @@ void whole_update_controller(const Controller& k, const Alphabet& alpha, const s
   const Lts& k_lts = k.lts();
   std::vector<LabelId> to_full(k.alphabet().size());
   for (LabelId l = 0; l < k.alphabet().size(); ++l) {
-    std::string n = k.alphabet().name(l);
-    if (n.rfind(kOldPrefix, 0) == 0) n = n.substr(std::char_traits<char>::length(kOldPrefix));
-    to_full[l] = out.full_alphabet.intern(n);
+    const std::string& n = k.alphabet().name(l);
+    to_full[l] = out.full_alphabet.intern(original_of_copy(n).value_or(n));
   }
   set_full_controllable(alpha, spec, out);
   LtsBuilder fb(k_lts.num_states());
@@ -1039,6 +1044,10 @@ std::string on_the_fly_refusal(const UpdateProblem& p, const UpdateLabels& u) {
 // swap and the mapping environment's own actions, stopOldSpec and startNewSpec (once each) after
 // it; E's parts on the copies; the mapping environment's parts on both, so that they follow the old
 // run and then play. Composed, this is the plant of build_update_plant.
+// The update game's parts on the fly, in this order: the old controller, the phase part, E's parts,
+// then M's parts.
+constexpr std::size_t kOldControllerPart = 0, kPhasePart = 1, kFirstOldEnvironmentPart = 2;
+
 Result<UpdateGame> build_update_game_on_the_fly(const UpdateProblem& p, std::string& refusal) {
   UpdateGame g;
   g.spec.name = p.name;
@@ -1059,7 +1068,7 @@ Result<UpdateGame> build_update_game_on_the_fly(const UpdateProblem& p, std::str
   for (LabelId l : c_label) in_c[l] = 1;
   const auto free_in_old_run = [&](LabelId l) { return !in_c[l] && !sorted_contains(p.controllable, l); };
 
-  std::vector<Lts>& parts = g.spec.plant_parts;
+  std::vector<Lts>& parts = g.spec.plant_parts;  // in the order of kOldControllerPart, kPhasePart, ...
   {
     const auto n = static_cast<StateId>(c_lts.num_states());
     LtsBuilder b(std::size_t{n} + 1);
@@ -1131,7 +1140,7 @@ Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGa
   check.alphabet = g.spec.alphabet;
   const LabelId idle = check.alphabet.intern("@idle");
   check.controllable.assign(check.alphabet.size(), false);
-  const Lts& cpart = g.spec.plant_parts[0];
+  const Lts& cpart = g.spec.plant_parts[kOldControllerPart];
   // A part without `drop` and without its moves into ERROR (where the old run ends, M need not follow).
   auto without = [](const Lts& l, LabelId drop) {
     LtsBuilder b(l.num_states());
@@ -1147,13 +1156,14 @@ Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGa
   {
     LtsBuilder b(1);  // the phase part before the hot swap, and the idle move
     b.set_initial(0);
-    for (const auto& e : g.spec.plant_parts[1].out(0))
+    for (const auto& e : g.spec.plant_parts[kPhasePart].out(0))
       if (e.label != u.begin) b.add_transition(0, e.label, 0);
     b.add_transition(0, idle, 0);
     check.plant_parts.push_back(std::move(b).build());
   }
   const std::size_t ne = p.old_environment_parts.size();
-  for (std::size_t i = 0; i < ne; ++i) check.plant_parts.push_back(without(g.spec.plant_parts[2 + i], u.begin));
+  for (std::size_t i = 0; i < ne; ++i)
+    check.plant_parts.push_back(without(g.spec.plant_parts[kFirstOldEnvironmentPart + i], u.begin));
   for (const auto& m : p.mapping_parts) {
     const auto n = static_cast<StateId>(m.num_states());
     LtsBuilder b(std::size_t{n} + 1);
@@ -1163,20 +1173,18 @@ Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGa
     for (LabelId l : m.alphabet())
       if (auto it = g.twin.find(l); it != g.twin.end() && !u.is_dcu(l)) copied.push_back(l);
     for (LabelId l : copied) b.add_label(g.twin.at(l));
-    for (StateId s = 0; s < n; ++s)
-      for (LabelId l : copied) {
-        if (m.is_error(s)) {  // the old run ended there
-          b.add_transition(s, g.twin.at(l), s);
-          continue;
-        }
-        bool offered = false;
+    std::set<LabelId> offered;
+    for (StateId s = 0; s < n; ++s) {
+      offered.clear();
+      if (!m.is_error(s))  // where the old run ended, any move stays
         for (const auto& e : m.out(s))
-          if (e.label == l) {
-            offered = true;
-            b.add_transition(s, g.twin.at(l), e.target);
+          if (auto it = g.twin.find(e.label); it != g.twin.end() && !u.is_dcu(e.label)) {
+            offered.insert(e.label);
+            b.add_transition(s, it->second, e.target);
           }
-        if (!offered) b.add_transition(s, g.twin.at(l), n);
-      }
+      for (LabelId l : copied)
+        if (!offered.count(l)) b.add_transition(s, g.twin.at(l), m.is_error(s) ? s : n);
+    }
     check.plant_parts.push_back(std::move(b).build());
   }
   synthesis::SynthesisOptions so;
@@ -1185,10 +1193,7 @@ Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGa
   auto r = synthesis::synthesise_on_the_fly(check, so);
   if (!r) return Failure{r.reason()};
   if (r.value().realizable || !r.value().explanation) return std::string{};
-  auto name = [](std::string a) {
-    const std::size_t k = std::char_traits<char>::length(kOldPrefix);
-    return a.rfind(kOldPrefix, 0) == 0 ? a.substr(k) : a;
-  };
+  auto name = [](const std::string& a) { return original_of_copy(a).value_or(a); };
   const auto& trace = r.value().explanation->trace;
   std::string after;
   for (std::size_t i = 0; i + 1 < trace.size(); ++i) after += (after.empty() ? "" : ", ") + name(trace[i]);
@@ -1256,13 +1261,12 @@ Result<std::optional<UpdateOutcome>> solve_update_on_the_fly(const UpdateProblem
   const Lts& c_lts = old_c.lts();
   constexpr LabelId kBegin = 0xFFFFFFFEU, kOther = 0xFFFFFFFFU;
   std::vector<LabelId> old_move(k.alphabet().size(), kOther);  // K label -> old controller label, kBegin, kOther
-  const std::size_t prefix = std::char_traits<char>::length(kOldPrefix);
   for (LabelId l = 0; l < k.alphabet().size(); ++l) {
     const std::string& n = k.alphabet().name(l);
     if (n == kBeginUpdate) {
       old_move[l] = kBegin;
-    } else if (n.rfind(kOldPrefix, 0) == 0) {
-      const auto cl = old_c.alphabet().find(n.substr(prefix));
+    } else if (const auto original = original_of_copy(n)) {
+      const auto cl = old_c.alphabet().find(*original);
       old_move[l] = cl ? *cl : kOther - 1;  // kOther - 1: a move the old controller does not name
     }
   }

@@ -3,7 +3,6 @@
 // initial state's answer is known.
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <queue>
 #include <string>
 
@@ -221,8 +220,8 @@ class Exploration {
   /// Expands from `s` along the moves a guided search would take first: at a controller state the
   /// unexplored target of least estimate (ties to the newest), at an environment state every
   /// unexplored target; depth first, until `goal` states are expanded.
-  std::optional<std::string> deepen(StateId s, std::size_t goal,
-                                    const std::function<std::optional<std::string>(StateId)>& expand_one) {
+  template <class ExpandOne>
+  std::optional<std::string> deepen(StateId s, std::size_t goal, const ExpandOne& expand_one) {
     std::vector<StateId> stack{s};
     while (!stack.empty() && num_expanded_ < goal) {
       const StateId v = stack.back();
