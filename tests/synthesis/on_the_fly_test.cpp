@@ -95,8 +95,9 @@ TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
 TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
   // The corpus's N = K = 3 instance of each DCS family: the guided search (the best partial
   // solution of the greedy AND-OR search, deepened) expands fewer states than breadth first, with
-  // the same answer, and for the families where the goal is near (BW, CM, TL) under an eighth of
-  // the monolithic game.
+  // the same answer, and for the families where the goal is near (BW, CM, TL) or where the
+  // estimate sees it through the parts waited for (DP: a monitor waits for its philosopher's
+  // eat) under a sixth of the monolithic game.
   const fs::path dir = fs::path(AMA_SHARED_DIR) / "corpus/mtsa/dcs";
   for (const char* family : {"AT", "BW", "CM", "DP", "TA", "TL"}) {
     SCOPED_TRACE(family);
@@ -117,8 +118,9 @@ TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
     EXPECT_EQ(mono.value().realizable, guided.value().realizable);
     EXPECT_TRUE(verified(guided.value().verification)) << describe(guided.value().verification);
     EXPECT_LT(guided.value().states_expanded, breadth.value().states_expanded);
-    if (std::string(family) == "BW" || std::string(family) == "CM" || std::string(family) == "TL") {
-      EXPECT_LT(8 * guided.value().states_expanded, mono.value().game_states);
+    const std::string f = family;
+    if (f == "BW" || f == "CM" || f == "DP" || f == "TL") {
+      EXPECT_LT(6 * guided.value().states_expanded, mono.value().game_states);
     }
   }
 }

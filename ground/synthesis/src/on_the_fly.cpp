@@ -3,6 +3,7 @@
 // initial state's answer is known.
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <queue>
 #include <string>
 
@@ -440,17 +441,66 @@ class Exploration {
     std::uint32_t h = kFar;
     for (const auto& g : goals_) {
       std::uint32_t d = 0;
-      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r)
-        d = std::max<std::uint32_t>(d, g.distance[r][tuple[g.parts[r]]]);
+      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r) {
+        const StateId s = tuple[g.parts[r]];
+        std::uint32_t local = g.distance[r][s];
+        if (local < kFar && !g.wait_offsets[r].empty()) {
+          std::uint32_t wait = 0;
+          for (std::uint32_t w = g.wait_offsets[r][s]; w < g.wait_offsets[r][s + 1]; ++w) {
+            const Wait& x = waits_[g.waits[r][w]];
+            const std::uint32_t ready = x.distance[tuple[x.part]], at = g.wait_steps[r][w];
+            if (ready > at) wait = std::max(wait, ready - at);
+          }
+          local = std::min(kFar, local + wait);
+        }
+        d = std::max(d, local);
+      }
       h = std::min(h, d);
     }
     return h;
   }
 
+  /// Part `i`'s fewest moves (alone) from each of its states to a state offering `l` (a move into
+  /// the part's ERROR is not an offer); with `next`, the label of each state's first move on such a
+  /// way and its target (kNone where there is none).
+  std::vector<std::uint16_t> offer_distance(std::uint32_t i, LabelId l, std::vector<Edge>* next) {
+    const Lts& p = spec_.plant_parts[i];
+    if (pred_offsets_[i].empty())
+      detail::build_predecessors(p.num_states(), p.offsets(), p.edges(), pred_offsets_[i], pred_[i]);
+    std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
+    if (next) next->assign(p.num_states(), Edge{kNone, kNone});
+    std::vector<StateId> queue;
+    for (StateId s = 0; s < p.num_states(); ++s)
+      if (const StateId t = step_of(p, s, l); t != kNone && !p.is_error(t)) {
+        d[s] = 0;
+        queue.push_back(s);
+      }
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const StateId v = queue[q];
+      for (std::uint32_t k = pred_offsets_[i][v]; k < pred_offsets_[i][v + 1]; ++k) {
+        const StateId u = pred_[i][k];
+        if (d[u] != kFar || std::uint32_t{d[v]} + 1 >= kFar) continue;
+        d[u] = static_cast<std::uint16_t>(d[v] + 1);
+        queue.push_back(u);
+        if (next)
+          for (const auto& e : p.out(u))
+            if (e.target == v) {
+              (*next)[u] = e;
+              break;
+            }
+      }
+    }
+    distance_bytes_ += d.size() * 2;
+    return d;
+  }
+
   /// For each action that can make a liveness goal true: per part that synchronises on it, the
   /// fewest moves of that part (alone) to a state offering it (a move into the part's ERROR is not
-  /// an offer). A state's estimate is, over those actions, the least of the largest of its parts'
-  /// distances (the abstraction reads each part alone, ignoring the others it must synchronise with).
+  /// an offer), and the waits on that way: the actions of the way that other parts share, each
+  /// with those parts' own distances to offering it. A part's distance is its moves plus its
+  /// longest wait, read in the current state of the parts it waits for; a state's estimate is, over
+  /// the goal actions, the least of the largest of its parts' distances (one level deep: the parts
+  /// waited for are read alone).
   void prepare_distances() {
     std::vector<std::uint8_t> polarity;
     for (const auto& g : spec_.guarantees) g.formula.polarities(polarity);
@@ -469,47 +519,81 @@ class Exploration {
       for (auto i : participants_[l]) cells += spec_.plant_parts[i].num_states();
     }
     if (actions.empty() || cells > (std::size_t{1} << 26)) return;  // no goal, or too costly to guide
-    std::vector<std::vector<StateId>> pred(np_);
-    std::vector<std::vector<std::uint32_t>> pred_offsets(np_);
+    pred_.assign(np_, {});
+    pred_offsets_.assign(np_, {});
+    std::map<std::pair<std::uint32_t, LabelId>, std::uint32_t> wait_of;  // (part, action) -> waits_
+    std::size_t wait_cells = 0;
+    constexpr std::size_t kWaitBudget = std::size_t{1} << 25;  // distances and waits, in entries
+    std::vector<Edge> next;
     for (LabelId l : actions) {
       if (l >= participants_.size() || participants_[l].empty()) continue;  // the plant never takes it
       Goal g;
       for (auto i : participants_[l]) {
         const Lts& p = spec_.plant_parts[i];
-        if (pred_offsets[i].empty())
-          detail::build_predecessors(p.num_states(), p.offsets(), p.edges(), pred_offsets[i], pred[i]);
-        std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
-        std::vector<StateId> queue;
-        for (StateId s = 0; s < p.num_states(); ++s)
-          if (const StateId t = step_of(p, s, l); t != kNone && !p.is_error(t)) {  // not by going to ERROR
-            d[s] = 0;
-            queue.push_back(s);
+        std::vector<std::uint16_t> d = offer_distance(i, l, &next);
+        std::vector<std::uint32_t> offsets{0}, list;
+        std::vector<std::uint16_t> steps;
+        bool within = true;
+        for (StateId s = 0; s < p.num_states() && within; ++s) {
+          const std::size_t first = list.size();
+          for (StateId v = s; d[v] != 0 && d[v] != kFar && next[v].target != kNone;) {
+            const LabelId a = next[v].label;
+            if (a != spec_.tau && participants_[a].size() > 1)
+              for (auto j : participants_[a]) {
+                if (j == i) continue;
+                auto [it, fresh] = wait_of.try_emplace({j, a}, static_cast<std::uint32_t>(waits_.size()));
+                if (fresh) {
+                  wait_cells += spec_.plant_parts[j].num_states();
+                  waits_.push_back(Wait{j, offer_distance(j, a, nullptr)});
+                }
+                if (std::find(list.begin() + static_cast<std::ptrdiff_t>(first), list.end(), it->second) ==
+                    list.end()) {
+                  list.push_back(it->second);
+                  steps.push_back(static_cast<std::uint16_t>(d[s] - d[v]));
+                }
+              }
+            v = next[v].target;
           }
-        for (std::size_t q = 0; q < queue.size(); ++q) {
-          const StateId v = queue[q];
-          for (std::uint32_t k = pred_offsets[i][v]; k < pred_offsets[i][v + 1]; ++k) {
-            const StateId u = pred[i][k];
-            if (d[u] != kFar || std::uint32_t{d[v]} + 1 >= kFar) continue;
-            d[u] = static_cast<std::uint16_t>(d[v] + 1);
-            queue.push_back(u);
-          }
+          offsets.push_back(static_cast<std::uint32_t>(list.size()));
+          within = list.size() + wait_cells <= kWaitBudget;
         }
-        distance_bytes_ += d.size() * 2;
+        if (within && !list.empty()) {
+          distance_bytes_ += (offsets.size() + list.size()) * 4 + steps.size() * 2;
+          g.wait_offsets.push_back(std::move(offsets));
+          g.waits.push_back(std::move(list));
+          g.wait_steps.push_back(std::move(steps));
+        } else {
+          g.wait_offsets.emplace_back();
+          g.waits.emplace_back();
+          g.wait_steps.emplace_back();
+        }
         g.parts.push_back(i);
         g.distance.push_back(std::move(d));
       }
       goals_.push_back(std::move(g));
     }
+    pred_.clear();
+    pred_offsets_.clear();
   }
   struct Goal {
     std::vector<std::uint32_t> parts;
     std::vector<std::vector<std::uint16_t>> distance;  ///< by entry of `parts`, by the part's state
+    /// By entry of `parts`: the waits (into waits_) on the way of each of the part's states.
+    std::vector<std::vector<std::uint32_t>> wait_offsets, waits;
+    std::vector<std::vector<std::uint16_t>> wait_steps;  ///< the moves before each wait's action
+  };
+  struct Wait {
+    std::uint32_t part;
+    std::vector<std::uint16_t> distance;  ///< by the part's state, to offering the action waited on
   };
 
   const GameSpec& spec_;
   std::size_t np_, nm_, fw_, width_;
   std::vector<std::vector<std::uint32_t>> participants_, monitors_of_;
   std::vector<Goal> goals_;
+  std::vector<Wait> waits_;
+  std::vector<std::vector<StateId>> pred_;  ///< by part, while preparing the distances
+  std::vector<std::vector<std::uint32_t>> pred_offsets_;
   std::size_t distance_bytes_ = 0;
 
   std::vector<std::uint32_t> arena_;
