@@ -125,6 +125,53 @@ TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
   }
 }
 
+TEST(OnTheFly, TheEstimateSeesTheGoalThroughThePartsAMonitorWaitsFor) {
+  // The goal action (batch) is in the trackers only; each tracker waits for its machine's done,
+  // which the machine offers only after its start and its ticks, and every machine but the one at
+  // work is a tracker away from the goal at once. The estimate reads the machines through the
+  // trackers' waits and their sum tells how many are left: without them the search explores the
+  // whole reachable game.
+  auto model = lts::compile_model_text(R"(
+const N = 8
+const K = 4
+const C = 2
+range M = 0..N-1
+Machine(I=0) = Idle,
+  Idle = (start[I] -> Work[K]),
+  Work[k:0..K] = if (k == 0) then (done[I] -> Cool) else (tick[I] -> Work[k-1]),
+  Cool = (stop[I] -> Idle).
+Power = Level[0],
+  Level[l:0..C] = (when (l < C) start[M] -> Level[l+1] | when (l > 0) stop[M] -> Level[l-1]).
+Tracker(I=0) = (done[I] -> Seen),
+  Seen = (done[I] -> Seen | batch -> Tracker).
+||Plant = (Power || forall [i:M] (Machine(i) || Tracker(i))).
+set All = {start[M], tick[M], done[M], stop[M], batch}
+fluent B = <batch, All\{batch}>
+assert Batch = B
+controllerSpec Goal = {
+  controllable = {start[M]}
+  liveness = {Batch}
+}
+controller ||Mono = Plant~{Goal}.
+heuristic ||Directed = Plant~{Goal}.
+)",
+                                       "line.lts");
+  ASSERT_TRUE(model.ok());
+  SynthesisOptions options;
+  auto guided = synthesise_in_model(model, "Directed", options);
+  options.guided = false;
+  auto breadth = synthesise_in_model(model, "Directed", options);
+  options.strategy = Strategy::monolithic;
+  auto mono = synthesise_in_model(model, "Mono", options);
+  ASSERT_TRUE(guided.ok() && breadth.ok() && mono.ok());
+  EXPECT_EQ(guided.value().strategy, "on-the-fly");
+  EXPECT_TRUE(guided.value().realizable);
+  EXPECT_TRUE(mono.value().realizable);
+  EXPECT_TRUE(verified(guided.value().verification)) << describe(guided.value().verification);
+  EXPECT_EQ(breadth.value().states_expanded, mono.value().game_states);  // breadth first: everything
+  EXPECT_LT(10 * guided.value().states_expanded, mono.value().game_states);
+}
+
 /// A random deterministic part over labels of `pool` (its alphabet a random subset), sometimes with ERROR.
 Lts random_part(std::mt19937& rng, std::size_t pool) {
   const auto states = 1 + rng() % 4;

@@ -18,6 +18,10 @@ namespace {
 constexpr StateId kNone = 0xFFFFFFFFU;
 constexpr std::uint32_t kFar = 0xFFFFU;  ///< distance of a goal action a part can never offer
 
+/// A state's estimate: its distance to a goal action (the high 16 bits), then the parts' waits
+/// summed (the low 16 bits, to tell apart states whose distance is that of their slowest part).
+constexpr std::uint32_t distance_of(std::uint32_t estimate) { return estimate >> 16; }
+
 /// Room for `extra` more elements, grown geometrically on memory advised for huge pages.
 template <class T>
 void make_room(std::vector<T>& v, std::size_t extra) {
@@ -102,7 +106,9 @@ class Exploration {
       for (const auto& e : game.out(s)) {
         const StateId t = e.target;
         if (rank[t] == Gr1Solution::kInfinite) continue;
-        if (best == kNone || rank[t] < rank[best] || (rank[t] == rank[best] && h_[t] < h_[best])) best = t;
+        if (best == kNone || rank[t] < rank[best] ||
+            (rank[t] == rank[best] && distance_of(h_[t]) < distance_of(h_[best])))
+          best = t;
       }
       return best;
     });
@@ -177,7 +183,7 @@ class Exploration {
         pending[s] = 0;
         if (!sol.winning.test(s)) continue;
         if (!expanded_[s]) {
-          v[s] = h_[s];
+          v[s] = distance_of(h_[s]);
         } else if (goals.empty() || goals[j].test(s)) {
           v[s] = 0;
         } else {
@@ -211,7 +217,8 @@ class Exploration {
         const StateId t = e.target;
         if (rank[t] == Gr1Solution::kInfinite) continue;
         if (best == kNone || v[t] < v[best] ||
-            (v[t] == v[best] && (h_[t] < h_[best] || (h_[t] == h_[best] && t > best))))
+            (v[t] == v[best] &&
+             (distance_of(h_[t]) < distance_of(h_[best]) || (distance_of(h_[t]) == distance_of(h_[best]) && t > best))))
           best = t;
       }
       return best;
@@ -219,7 +226,8 @@ class Exploration {
   }
 
   /// Expands from `s` along the moves a guided search would take first: at a controller state the
-  /// unexplored target of least estimate (ties to the newest), at an environment state every
+  /// unexplored target of least estimate (distance, then summed waits; ties to the newest: a part
+  /// that waits on a slow one is then served before another), at an environment state every
   /// unexplored target; depth first, until `goal` states are expanded.
   template <class ExpandOne>
   std::optional<std::string> deepen(StateId s, std::size_t goal, const ExpandOne& expand_one) {
@@ -369,7 +377,7 @@ class Exploration {
 
   [[nodiscard]] std::size_t memory_bytes() const {
     return arena_.capacity() * 4 + edges_.capacity() * sizeof(Edge) + first_.capacity() * 8 + count_.capacity() * 4 +
-           expanded_.capacity() * 2 + queue_.size() * 8 + distance_bytes_;
+           expanded_.capacity() * 2 + h_.capacity() * 4 + queue_.size() * 8 + distance_bytes_;
   }
 
  private:
@@ -419,8 +427,8 @@ class Exploration {
       arena_.insert(arena_.end(), tuple, tuple + width_);
       (void)add_state();
       const std::uint32_t h = estimate(tuple);
-      h_[id] = static_cast<std::uint16_t>(h);
-      queue_.push(~((std::uint64_t{h} << 32) | id));  // pop() takes the largest: least h, then oldest
+      h_[id] = h;
+      queue_.push(~((std::uint64_t{distance_of(h)} << 32) | id));  // pop() takes the largest: least h, then oldest
     }
     return id;
   }
@@ -434,18 +442,20 @@ class Exploration {
     return error_;
   }
 
-  /// The estimated distance of a state to a goal action (0 without goals). Frontier states are
-  /// expanded least estimate first, then oldest first.
+  /// The estimate of a state (0 without goals): its distance to a goal action and the waits of
+  /// that action's parts summed (see distance_of()). Frontier states are expanded least distance
+  /// first, then oldest first; deepen() also reads the waits.
   [[nodiscard]] std::uint32_t estimate(const std::uint32_t* tuple) const {
     if (goals_.empty()) return 0;
-    std::uint32_t h = kFar;
+    constexpr std::uint32_t kSumCap = 0xFFFEU;
+    std::uint32_t h = (kFar << 16) | kSumCap;
     for (const auto& g : goals_) {
-      std::uint32_t d = 0;
-      for (std::size_t r = 0; r < g.parts.size() && d < h; ++r) {
+      std::uint32_t d = 0, waits = 0;
+      for (std::size_t r = 0; r < g.parts.size() && (d << 16) <= h; ++r) {
         const StateId s = tuple[g.parts[r]];
         std::uint32_t local = g.distance[r][s];
+        std::uint32_t wait = 0;
         if (local < kFar && !g.wait_offsets[r].empty()) {
-          std::uint32_t wait = 0;
           for (std::uint32_t w = g.wait_offsets[r][s]; w < g.wait_offsets[r][s + 1]; ++w) {
             const Wait& x = waits_[g.waits[r][w]];
             const std::uint32_t ready = x.distance[tuple[x.part]], at = g.wait_steps[r][w];
@@ -454,8 +464,9 @@ class Exploration {
           local = std::min(kFar, local + wait);
         }
         d = std::max(d, local);
+        waits = std::min(kSumCap, waits + wait);
       }
-      h = std::min(h, d);
+      h = std::min(h, (d << 16) | waits);
     }
     return h;
   }
@@ -600,7 +611,7 @@ class Exploration {
   detail::TupleIndex index_;
   detail::FluentEffects effects_;
   std::vector<std::uint8_t> expanded_, owner_;
-  std::vector<std::uint16_t> h_;
+  std::vector<std::uint32_t> h_;
   std::vector<std::uint64_t> first_;
   std::vector<std::uint32_t> count_;
   std::vector<Edge> edges_;
