@@ -18,12 +18,11 @@ namespace ama::synthesis::detail {
 
 /// Open-addressing hash set of fixed-width tuples stored in an arena; values are state ids.
 /// Each slot holds the id and 32 bits of the hash (which also place it: growing never reads the
-/// tuples again), so most failed probes never touch the arena.
-class TupleIndex {
+/// tuples again), so most failed probes never touch the arena (a container of words with data()).
+template <class Arena>
+class BasicTupleIndex {
  public:
-  TupleIndex(const std::vector<std::uint32_t>& arena, std::size_t width) : arena_(arena), width_(width) {
-    slots_.assign(1024, kEmpty);
-  }
+  BasicTupleIndex(const Arena& arena, std::size_t width) : arena_(arena), width_(width) { slots_.assign(1024, kEmpty); }
 
   /// Looks `key` (width_ words, not inside the arena) up; when absent, records it under `next_id`
   /// and the caller must append it to the arena as tuple `next_id`.
@@ -85,11 +84,12 @@ class TupleIndex {
     if (size <= (std::size_t{1} << 32)) return static_cast<std::size_t>((std::uint64_t{tag} * size) >> 32);
     return std::size_t{tag} * (size >> 32);  // past 2^32 slots (2^31 states), spaced out
   }
-  const std::vector<std::uint32_t>& arena_;
+  const Arena& arena_;
   std::size_t width_;
   std::vector<std::uint64_t> slots_;
   std::size_t count_ = 0;
 };
+using TupleIndex = BasicTupleIndex<std::vector<std::uint32_t>>;
 
 /// Each label's effect on the fluent valuation, 32 fluents per word: a state's word w becomes
 /// (w & ~clear) | set after the label.

@@ -370,7 +370,7 @@ class Exploration {
     b.game = std::move(game);
     b.tuple_width = width_;
     b.plant_width = np_;
-    b.tuples = arena_;
+    b.tuples.assign(arena_.begin(), arena_.end());
     b.error_state = error_ == kNone ? static_cast<StateId>(num_states()) : error_;
     return b;
   }
@@ -423,8 +423,7 @@ class Exploration {
   StateId intern(const std::uint32_t* tuple) {
     auto [id, fresh] = index_.insert(tuple, static_cast<StateId>(expanded_.size()));
     if (fresh) {
-      make_room(arena_, width_);
-      arena_.insert(arena_.end(), tuple, tuple + width_);
+      arena_.append(tuple, width_);
       (void)add_state();
       const std::uint32_t h = estimate(tuple);
       h_[id] = h;
@@ -437,7 +436,7 @@ class Exploration {
     if (error_ == kNone) {
       error_ = add_state();
       expanded_[error_] = 1;  // ERROR has no moves to generate
-      arena_.insert(arena_.end(), width_, 0xFFFFFFFFU);
+      arena_.append(width_, 0xFFFFFFFFU);
     }
     return error_;
   }
@@ -607,8 +606,8 @@ class Exploration {
   std::vector<std::vector<std::uint32_t>> pred_offsets_;
   std::size_t distance_bytes_ = 0;
 
-  std::vector<std::uint32_t> arena_;
-  detail::TupleIndex index_;
+  detail::MappedArray<std::uint32_t> arena_;  ///< the tuples, width_ words per state
+  detail::BasicTupleIndex<detail::MappedArray<std::uint32_t>> index_;
   detail::FluentEffects effects_;
   std::vector<std::uint8_t> expanded_, owner_;
   std::vector<std::uint32_t> h_;
