@@ -104,6 +104,65 @@ controller ||F = Plant~{LiveFree}.
   EXPECT_FALSE(synth(m, "F").realizable);
 }
 
+TEST(ModelBridge, AConjunctionOfSafetyGoalsIsOneMonitorPerConjunctWithTheSameAnswer) {
+  // `forall [i:R] [](Lapped[i] -> !baton[i])`: the monitor of the whole tracks every Lapped[i]
+  // (2^N states); one monitor per conjunct tracks one each. Same answers both ways, with the
+  // controller's relay kept safe (it never hands a runner the baton twice in a round) and, with
+  // a runner that must run twice, unrealizable.
+  const std::string relay = R"(
+const N = 5
+range R = 0..N-1
+Runner(I=0) = Wait,
+  Wait = (baton[I] -> Run[2]),
+  Run[k:0..2] = if (k == 0) then (lap[I] -> Wait) else (step[I] -> Run[k-1]).
+Gate = (baton[i:R] -> Busy[i]),
+  Busy[i:R] = (lap[i] -> Gate).
+Judge(I=0) = (lap[I] -> Seen),
+  Seen = (lap[I] -> Seen | finish -> Judge).
+Twice = (lap[0] -> lap[0] -> finish -> Twice).
+||Plant = (Gate || forall [i:R] (Runner(i) || Judge(i))).
+||TwicePlant = (Plant || Twice).
+set All = {baton[R], step[R], lap[R], finish}
+fluent Round = <finish, All\{finish}>
+fluent Lapped[i:R] = <lap[i], finish>
+assert Finish = Round
+ltl_property Once = forall [i:R] [](Lapped[i] -> !baton[i])
+controllerSpec Goal = { safety = {Once} controllable = {baton[R]} liveness = {Finish} }
+controller ||C = Plant~{Goal}.
+heuristic ||H = Plant~{Goal}.
+controller ||T = TwicePlant~{Goal}.
+)";
+  auto m = compile(relay);
+  ASSERT_TRUE(m.ok());
+  auto split = m.safety_monitors("Once");
+  ASSERT_TRUE(split.ok()) << split.reason();
+  EXPECT_EQ(split.value().size(), 5U);
+  auto whole = m.lts("Once");
+  ASSERT_TRUE(whole.ok());
+  EXPECT_GE(whole.value()->num_states(), 32U);  // every valuation of the five Lapped fluents
+  for (const Lts* part : split.value()) EXPECT_LE(part->num_states(), 3U);
+  for (const char* name : {"C", "H", "T"}) {
+    SCOPED_TRACE(name);
+    auto spec = game_spec_from_model(m, name);
+    ASSERT_TRUE(spec.ok()) << spec.reason();
+    EXPECT_EQ(spec.value().monitors.size(), 5U);
+    for (const auto& mon : spec.value().monitors) EXPECT_EQ(mon.name, "Once");
+    GameSpec one = spec.value();  // the same game with the monitor of the whole formula
+    one.monitors.assign(1, Monitor{"Once", Monitor::Kind::safety, *whole.value()});
+    auto a = synthesise(spec.value());
+    auto b = synthesise(one);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.value().realizable, b.value().realizable);
+    EXPECT_EQ(a.value().realizable, std::string(name) != "T");
+    if (a.value().realizable) {
+      EXPECT_TRUE(verified(a.value().verification)) << describe(a.value().verification);
+      EXPECT_TRUE(verified(b.value().verification)) << describe(b.value().verification);
+    }
+  }
+  EXPECT_TRUE(synth(m, "C").realizable);  // and through the model, verified against it
+  EXPECT_TRUE(synth(m, "H").realizable);
+}
+
 TEST(ModelBridge, TemporalLivenessIsAClearError) {
   auto m = compile(R"(
 P = (a -> P | b -> P).

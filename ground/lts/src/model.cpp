@@ -99,6 +99,51 @@ Result<const Lts*> CompiledModel::lts(const std::string& name, const std::vector
   }
 }
 
+Result<std::vector<const Lts*>> CompiledModel::safety_monitors(const std::string& name) {
+  auto whole = [&]() -> Result<std::vector<const Lts*>> {
+    auto l = lts(name);
+    if (!l) return Failure{l.reason()};
+    return std::vector<const Lts*>{l.value()};
+  };
+  auto& im = *impl_;
+  if (auto c = im.conjunct_cache.find(name); c != im.conjunct_cache.end()) {
+    std::vector<const Lts*> out;
+    for (const auto& m : c->second) out.push_back(m.get());
+    return out;
+  }
+  const auto f = im.formula_defs.find(name);
+  if (f == im.formula_defs.end() || !f->second->parameters.empty()) return whole();
+  logic::FormulaPtr formula;
+  try {
+    formula = im.formula_of(*f->second, {}, f->second->location);
+  } catch (const CompileError&) {
+    return whole();  // reported with its location there
+  }
+  std::vector<const logic::Formula*> conjuncts, open{formula.get()};
+  while (!open.empty()) {
+    const logic::Formula* g = open.back();
+    open.pop_back();
+    if (g->op == logic::Op::and_) {
+      open.push_back(g->rhs.get());
+      open.push_back(g->lhs.get());
+    } else {
+      conjuncts.push_back(g);
+    }
+  }
+  if (conjuncts.size() < 2) return whole();
+  std::vector<std::unique_ptr<Lts>> monitors;
+  const bool constraint = f->second->kind == spec::FormulaDef::Kind::constraint;
+  for (const logic::Formula* g : conjuncts) {
+    auto mon = logic::build_safety_monitor(*g, im.fluents, constraint, im.max_states);
+    if (!mon) return whole();  // the whole formula gives the located reason
+    monitors.push_back(std::make_unique<Lts>(std::move(mon).value()));
+  }
+  std::vector<const Lts*> out;
+  for (const auto& m : monitors) out.push_back(m.get());
+  im.conjunct_cache.emplace(name, std::move(monitors));
+  return out;
+}
+
 Result<std::vector<const Lts*>> CompiledModel::parallel_parts(const std::string& name) {
   auto whole = [&]() -> Result<std::vector<const Lts*>> {
     auto l = lts(name);

@@ -102,6 +102,7 @@ struct CompiledModel::Impl {
   std::vector<UpdatingControllerDefinition> updating;
 
   std::map<std::string, std::unique_ptr<Lts>> cache;
+  std::map<std::string, std::vector<std::unique_ptr<Lts>>> conjunct_cache;  // safety_monitors()
   std::map<std::string, std::unique_ptr<Lts>> defined;
   std::vector<std::unique_ptr<Lts>> retired;  // replaced entries, kept so earlier pointers stay valid
   std::set<std::string> building;

@@ -127,12 +127,13 @@ Result<GameSpec> game_spec_from_model(lts::CompiledModel& model, const std::stri
     const auto* any = model.find_definition(name);
     if (!prop && !any)
       return Failure{def->spec + ": safety names " + name + ", which is not an ltl_property, constraint or property"};
-    auto monitor = model.lts(name);
-    if (!monitor) return Failure{def->spec + ": safety property " + name + ": " + monitor.reason()};
+    // One monitor per conjunct of a conjunction (the monitor of the whole can be exponential).
+    auto monitors = model.safety_monitors(name);
+    if (!monitors) return Failure{def->spec + ": safety property " + name + ": " + monitors.reason()};
     // An FSP `property` process (or any process with ERROR) also serves as a safety monitor.
     const bool constraint = prop && prop->is_constraint;
-    spec.monitors.push_back(
-        Monitor{name, constraint ? Monitor::Kind::constraint : Monitor::Kind::safety, *monitor.value()});
+    for (const Lts* m : monitors.value())
+      spec.monitors.push_back(Monitor{name, constraint ? Monitor::Kind::constraint : Monitor::Kind::safety, *m});
   }
   FormulaConverter converter(model, spec, std::move(plant_alphabet));
   auto add = [&](const std::vector<std::string>& names, std::vector<NamedFormula>& into,

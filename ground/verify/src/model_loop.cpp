@@ -20,10 +20,10 @@ Result<ClosedLoop> controller_loop(lts::CompiledModel& model, const std::string&
     loop.environment = *env.value();
   }
   for (const auto& p : goal->safety) {
-    auto monitor = model.lts(p);
-    if (!monitor) return Failure{def->spec + ": safety property " + p + ": " + monitor.reason()};
+    auto monitors = model.safety_monitors(p);  // one per conjunct of a conjunction
+    if (!monitors) return Failure{def->spec + ": safety property " + p + ": " + monitors.reason()};
     const auto* prop = model.find_safety_property(p);
-    loop.properties.push_back({p, prop && prop->is_constraint, *monitor.value()});
+    for (const Lts* m : monitors.value()) loop.properties.push_back({p, prop && prop->is_constraint, *m});
   }
   auto condition = [&](const std::string& n, const char* field) -> Result<Condition> {
     if (const auto* a = model.find_assert(n)) return Condition{n, a->formula};

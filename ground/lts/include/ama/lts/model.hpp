@@ -167,6 +167,11 @@ class CompiledModel {
   /// whole and stays one part); anything else gives the single Lts lts(name). Composing the parts
   /// gives lts(name) (up to state numbering). The pointers stay valid as long as the model.
   Result<std::vector<const Lts*>> parallel_parts(const std::string& name);
+  /// The safety monitors of a safety goal `name`: for an ltl_property or constraint whose formula
+  /// is a conjunction (`forall [i:R] []P[i]`, `[]A && []B`), one monitor per conjunct (each
+  /// small; their composition is lts(name), which can be exponentially larger); otherwise the
+  /// single Lts lts(name). The pointers stay valid as long as the model.
+  Result<std::vector<const Lts*>> safety_monitors(const std::string& name);
   /// All fluents (indexed ones expanded), in declaration order.
   [[nodiscard]] const std::vector<logic::Fluent>& fluents() const;
   [[nodiscard]] std::optional<std::uint32_t> find_fluent(std::string_view name) const;
