@@ -250,8 +250,9 @@ Diagnosis diagnose(const GameSpec& spec, std::size_t max_games, std::size_t max_
     for (std::size_t k = 0; k < s.monitors.size(); ++k) {
       if (s.monitors[k].kind != Monitor::Kind::safety) continue;
       const auto r = realizable(without_monitor(s, k));
-      if (r && *r) {
-        names.push_back(s.monitors[k].name);
+      if (r && *r) {  // a property split into conjuncts is named once
+        if (std::find(names.begin(), names.end(), s.monitors[k].name) == names.end())
+          names.push_back(s.monitors[k].name);
         blamed.push_back(k);
       }
     }
