@@ -226,8 +226,8 @@ class Exploration {
   }
 
   /// Expands from `s` along the moves a guided search would take first: at a controller state the
-  /// unexplored target of least estimate (distance, then summed waits; ties to the newest: a part
-  /// that waits on a slow one is then served before another), at an environment state every
+  /// unexplored target of least estimate (its distance, then its summed waits, then the newest),
+  /// at an environment state every
   /// unexplored target; depth first, until `goal` states are expanded.
   template <class ExpandOne>
   std::optional<std::string> deepen(StateId s, std::size_t goal, const ExpandOne& expand_one) {
@@ -510,7 +510,7 @@ class Exploration {
   /// with those parts' own distances to offering it. A part's distance is its moves plus its
   /// longest wait, read in the current state of the parts it waits for; a state's estimate is, over
   /// the goal actions, the least of the largest of its parts' distances (one level deep: the parts
-  /// waited for are read alone).
+  /// waited for are read alone; the first kWaitHorizon moves of each way are read).
   void prepare_distances() {
     std::vector<std::uint8_t> polarity;
     for (const auto& g : spec_.guarantees) g.formula.polarities(polarity);
@@ -534,6 +534,7 @@ class Exploration {
     std::map<std::pair<std::uint32_t, LabelId>, std::uint32_t> wait_of;  // (part, action) -> waits_
     std::size_t wait_cells = 0;
     constexpr std::size_t kWaitBudget = std::size_t{1} << 25;  // distances and waits, in entries
+    constexpr std::uint32_t kWaitHorizon = 64;  // the moves of a way read for waits (each state walks its way)
     std::vector<Edge> next;
     for (LabelId l : actions) {
       if (l >= participants_.size() || participants_[l].empty()) continue;  // the plant never takes it
@@ -546,7 +547,8 @@ class Exploration {
         bool within = true;
         for (StateId s = 0; s < p.num_states() && within; ++s) {
           const std::size_t first = list.size();
-          for (StateId v = s; d[v] != 0 && d[v] != kFar && next[v].target != kNone;) {
+          for (StateId v = s;
+               d[v] != 0 && d[v] != kFar && next[v].target != kNone && std::uint32_t{d[s]} - d[v] < kWaitHorizon;) {
             const LabelId a = next[v].label;
             if (a != spec_.tau && participants_[a].size() > 1)
               for (auto j : participants_[a]) {
