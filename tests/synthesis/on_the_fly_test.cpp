@@ -92,6 +92,20 @@ TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
   EXPECT_GT(smaller, 5);  // some answers are known before the whole game is explored
 }
 
+/// `heuristic` synthesised on the fly guided and breadth first, and `controller` monolithic.
+struct ThreeWays {
+  Result<SynthesisOutcome> guided, breadth, mono;
+};
+ThreeWays three_ways(lts::CompiledModel& model, const std::string& heuristic, const std::string& controller) {
+  SynthesisOptions options;
+  options.strategy = Strategy::on_the_fly;
+  auto guided = synthesise_in_model(model, heuristic, options);
+  options.guided = false;
+  auto breadth = synthesise_in_model(model, heuristic, options);
+  options.strategy = Strategy::monolithic;
+  return {std::move(guided), std::move(breadth), synthesise_in_model(model, controller, options)};
+}
+
 TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
   // The corpus's N = K = 3 instance of each DCS family: the guided search (the best partial
   // solution of the greedy AND-OR search, deepened) expands fewer states than breadth first, with
@@ -104,13 +118,7 @@ TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
     const fs::path file = dir / (std::string(family) + "-3-3.fsp");
     auto model = lts::compile_model_file(file);
     ASSERT_TRUE(model.ok());
-    SynthesisOptions options;
-    options.strategy = Strategy::on_the_fly;
-    auto guided = synthesise_in_model(model, "DirectedController", options);
-    options.guided = false;
-    auto breadth = synthesise_in_model(model, "DirectedController", options);
-    options.strategy = Strategy::monolithic;
-    auto mono = synthesise_in_model(model, "MonolithicController", options);
+    auto [guided, breadth, mono] = three_ways(model, "DirectedController", "MonolithicController");
     ASSERT_TRUE(guided.ok() && breadth.ok() && mono.ok());
     EXPECT_EQ(guided.value().strategy, "on-the-fly");
     EXPECT_TRUE(guided.value().realizable);
@@ -157,12 +165,7 @@ heuristic ||Directed = Plant~{Goal}.
 )",
                                        "line.lts");
   ASSERT_TRUE(model.ok());
-  SynthesisOptions options;
-  auto guided = synthesise_in_model(model, "Directed", options);
-  options.guided = false;
-  auto breadth = synthesise_in_model(model, "Directed", options);
-  options.strategy = Strategy::monolithic;
-  auto mono = synthesise_in_model(model, "Mono", options);
+  auto [guided, breadth, mono] = three_ways(model, "Directed", "Mono");
   ASSERT_TRUE(guided.ok() && breadth.ok() && mono.ok());
   EXPECT_EQ(guided.value().strategy, "on-the-fly");
   EXPECT_TRUE(guided.value().realizable);

@@ -99,12 +99,16 @@ Result<const Lts*> CompiledModel::lts(const std::string& name, const std::vector
   }
 }
 
+namespace {
+/// One Lts as a list of one.
+Result<std::vector<const Lts*>> as_list(Result<const Lts*> l) {
+  if (!l) return Failure{l.reason()};
+  return std::vector<const Lts*>{l.value()};
+}
+}  // namespace
+
 Result<std::vector<const Lts*>> CompiledModel::safety_monitors(const std::string& name) {
-  auto whole = [&]() -> Result<std::vector<const Lts*>> {
-    auto l = lts(name);
-    if (!l) return Failure{l.reason()};
-    return std::vector<const Lts*>{l.value()};
-  };
+  auto whole = [&] { return as_list(lts(name)); };
   auto& im = *impl_;
   if (auto c = im.conjunct_cache.find(name); c != im.conjunct_cache.end()) {
     std::vector<const Lts*> out;
@@ -145,11 +149,7 @@ Result<std::vector<const Lts*>> CompiledModel::safety_monitors(const std::string
 }
 
 Result<std::vector<const Lts*>> CompiledModel::parallel_parts(const std::string& name) {
-  auto whole = [&]() -> Result<std::vector<const Lts*>> {
-    auto l = lts(name);
-    if (!l) return Failure{l.reason()};
-    return std::vector<const Lts*>{l.value()};
-  };
+  auto whole = [&] { return as_list(lts(name)); };
   auto& im = *impl_;
   if (im.defined.count(name)) return whole();
   const auto c = im.composites.find(name);
