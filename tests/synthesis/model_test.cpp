@@ -163,6 +163,31 @@ controller ||T = TwicePlant~{Goal}.
   EXPECT_TRUE(synth(m, "H").realizable);
 }
 
+TEST(ModelBridge, ALivenessLossIsShownByAPlayThatKeepsTheSafetyGoals) {
+  // The controller can stay safe (good) but then never reaches `goal`; its first move (bad) breaks
+  // the safety goal. The sample play of the liveness loss takes the safe move and ends in a cycle.
+  auto m = compile(R"(
+P = (bad -> Q | good -> R), Q = (spin -> Q | goal -> P), R = (spin -> R).
+||Plant = P.
+fluent G = <goal, {bad, good, spin}>
+assert Goal = G
+ltl_property NoBad = [](!bad)
+controllerSpec Spec = { safety = {NoBad} liveness = {Goal} controllable = {bad, good} }
+controller ||C = Plant~{Spec}.
+heuristic ||H = Plant~{Spec}.
+)");
+  ASSERT_TRUE(m.ok());
+  for (const char* name : {"C", "H"}) {
+    SCOPED_TRACE(name);
+    const auto out = synth(m, name);
+    EXPECT_FALSE(out.realizable);
+    ASSERT_TRUE(out.explanation);
+    EXPECT_EQ(out.explanation->kind, LossKind::liveness);
+    EXPECT_EQ(out.explanation->trace, (std::vector<std::string>{"good"}));
+    EXPECT_EQ(out.explanation->cycle, (std::vector<std::string>{"spin"}));
+  }
+}
+
 TEST(ModelBridge, TemporalLivenessIsAClearError) {
   auto m = compile(R"(
 P = (a -> P | b -> P).

@@ -164,6 +164,28 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
           queue.push_back(p);
         }
   }
+  // The states from which the controller can force the failed guarantee (its attractor): the
+  // environment's moves keep out of them where they can, so the play avoids the guarantee.
+  std::vector<std::uint8_t> forced(n, 0);
+  if (j < g.guarantees().size()) {
+    std::vector<std::uint32_t> remaining(n);
+    std::vector<StateId> queue;
+    for (StateId v = 0; v < n; ++v) {
+      remaining[v] = static_cast<std::uint32_t>(g.out(v).size());
+      if (g.guarantees()[j].test(v) && !g.is_error(v)) {
+        forced[v] = 1;
+        queue.push_back(v);
+      }
+    }
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (StateId p : g.in(queue[q])) {
+        if (forced[p] || g.is_error(p)) continue;
+        if (g.owner(p) == Owner::controller || --remaining[p] == 0) {
+          forced[p] = 1;
+          queue.push_back(p);
+        }
+      }
+  }
   std::map<std::pair<StateId, std::size_t>, std::size_t> seen;
   std::vector<std::string> steps;
   StateId s = s0;
@@ -181,12 +203,15 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
       const auto t = e.target;
       if (solution.loss[t] == LossKind::none) return ~std::uint64_t{0};
       if (solution.loss[t] == LossKind::safety) return ~std::uint64_t{0} - 1;
-      return na ? dist[next_assumption][t] : 0;
+      return (forced[t] ? std::uint64_t{1} << 32 : 0) + (na ? dist[next_assumption][t] : 0);
     };
     for (const auto& e : g.out(s)) {
       if (g.owner(s) == Owner::controller) {
-        pick = &e;  // every controller move stays outside Z; take the first
-        break;
+        // Every controller move stays outside Z; take the first that keeps the play safe (one
+        // does: the state is lost by liveness, not safety), so that the play shows the liveness.
+        if (!pick || (solution.loss[pick->target] == LossKind::safety && solution.loss[e.target] != LossKind::safety))
+          pick = &e;
+        continue;
       }
       if (!pick || score(e) < score(*pick)) pick = &e;
     }
