@@ -110,11 +110,12 @@ Result<std::vector<const Lts*>> as_list(Result<const Lts*> l) {
 Result<std::vector<const Lts*>> CompiledModel::safety_monitors(const std::string& name) {
   auto whole = [&] { return as_list(lts(name)); };
   auto& im = *impl_;
-  if (auto c = im.conjunct_cache.find(name); c != im.conjunct_cache.end()) {
+  auto cached = [&](const std::vector<std::unique_ptr<Lts>>& monitors) {
     std::vector<const Lts*> out;
-    for (const auto& m : c->second) out.push_back(m.get());
+    for (const auto& m : monitors) out.push_back(m.get());
     return out;
-  }
+  };
+  if (auto c = im.conjunct_cache.find(name); c != im.conjunct_cache.end()) return cached(c->second);
   const auto f = im.formula_defs.find(name);
   if (f == im.formula_defs.end() || !f->second->parameters.empty()) return whole();
   logic::FormulaPtr formula;
@@ -142,10 +143,7 @@ Result<std::vector<const Lts*>> CompiledModel::safety_monitors(const std::string
     if (!mon) return whole();  // the whole formula gives the located reason
     monitors.push_back(std::make_unique<Lts>(std::move(mon).value()));
   }
-  std::vector<const Lts*> out;
-  for (const auto& m : monitors) out.push_back(m.get());
-  im.conjunct_cache.emplace(name, std::move(monitors));
-  return out;
+  return cached(im.conjunct_cache.emplace(name, std::move(monitors)).first->second);
 }
 
 Result<std::vector<const Lts*>> CompiledModel::parallel_parts(const std::string& name) {

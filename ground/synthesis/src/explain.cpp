@@ -93,6 +93,32 @@ std::string error_cause(const BuiltGame& built, const GameSpec* spec, StateId fr
   return "ERROR";
 }
 
+/// The attractor of `player` to the states `target` (never through states `excluded`): each state's
+/// rank, the order it joined in (kInfinite outside). A state of `player` joins by one move into the
+/// attractor, one of the other player by all of its moves.
+template <class Target, class Excluded>
+std::vector<std::uint32_t> attractor(const Game& g, Owner player, const Target& target, const Excluded& excluded) {
+  const std::size_t n = g.num_states();
+  std::vector<std::uint32_t> rank(n, Gr1Solution::kInfinite), remaining(n);
+  std::vector<StateId> queue;
+  for (StateId s = 0; s < n; ++s) {
+    remaining[s] = static_cast<std::uint32_t>(g.out(s).size());
+    if (!excluded(s) && target(s)) {
+      rank[s] = static_cast<std::uint32_t>(queue.size());
+      queue.push_back(s);
+    }
+  }
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (StateId p : g.in(queue[q])) {
+      if (rank[p] != Gr1Solution::kInfinite || excluded(p)) continue;
+      if (g.owner(p) == player || --remaining[p] == 0) {
+        rank[p] = static_cast<std::uint32_t>(queue.size());
+        queue.push_back(p);
+      }
+    }
+  return rank;
+}
+
 }  // namespace
 
 Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& solution, const GameSpec* spec) {
@@ -106,23 +132,9 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
     u.kind = LossKind::safety;
     u.failed_part = "safety";
     // Attractor ranks of the environment to ERROR / dead ends.
-    std::vector<std::uint32_t> rank(n, Gr1Solution::kInfinite), remaining(n);
-    std::vector<StateId> queue;
-    for (StateId s = 0; s < n; ++s) {
-      remaining[s] = static_cast<std::uint32_t>(g.out(s).size());
-      if (g.is_error(s) || g.is_dead_end(s)) {
-        rank[s] = static_cast<std::uint32_t>(queue.size());
-        queue.push_back(s);
-      }
-    }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      for (StateId p : g.in(queue[q])) {
-        if (rank[p] != Gr1Solution::kInfinite) continue;
-        if (g.owner(p) == Owner::environment || --remaining[p] == 0) {
-          rank[p] = static_cast<std::uint32_t>(queue.size());
-          queue.push_back(p);
-        }
-      }
+    const auto rank = attractor(
+        g, Owner::environment, [&](StateId s) { return g.is_error(s) || g.is_dead_end(s); },
+        [](StateId) { return false; });
     StateId s = s0, prev = s0;
     LabelId last = 0;
     bool moved = false;
@@ -166,26 +178,11 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
   }
   // The states from which the controller can force the failed guarantee (its attractor): the
   // environment's moves keep out of them where they can, so the play avoids the guarantee.
-  std::vector<std::uint8_t> forced(n, 0);
-  if (j < g.guarantees().size()) {
-    std::vector<std::uint32_t> remaining(n);
-    std::vector<StateId> queue;
-    for (StateId v = 0; v < n; ++v) {
-      remaining[v] = static_cast<std::uint32_t>(g.out(v).size());
-      if (g.guarantees()[j].test(v) && !g.is_error(v)) {
-        forced[v] = 1;
-        queue.push_back(v);
-      }
-    }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      for (StateId p : g.in(queue[q])) {
-        if (forced[p] || g.is_error(p)) continue;
-        if (g.owner(p) == Owner::controller || --remaining[p] == 0) {
-          forced[p] = 1;
-          queue.push_back(p);
-        }
-      }
-  }
+  std::vector<std::uint32_t> forced(n, Gr1Solution::kInfinite);
+  if (j < g.guarantees().size())
+    forced = attractor(
+        g, Owner::controller, [&](StateId v) { return g.guarantees()[j].test(v); },
+        [&](StateId v) { return g.is_error(v); });
   std::map<std::pair<StateId, std::size_t>, std::size_t> seen;
   std::vector<std::string> steps;
   StateId s = s0;
@@ -203,7 +200,7 @@ Unrealizability explain_unrealizable(const BuiltGame& built, const Gr1Solution& 
       const auto t = e.target;
       if (solution.loss[t] == LossKind::none) return ~std::uint64_t{0};
       if (solution.loss[t] == LossKind::safety) return ~std::uint64_t{0} - 1;
-      return (forced[t] ? std::uint64_t{1} << 32 : 0) + (na ? dist[next_assumption][t] : 0);
+      return (forced[t] != Gr1Solution::kInfinite ? std::uint64_t{1} << 32 : 0) + (na ? dist[next_assumption][t] : 0);
     };
     for (const auto& e : g.out(s)) {
       if (g.owner(s) == Owner::controller) {

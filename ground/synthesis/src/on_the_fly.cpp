@@ -450,14 +450,15 @@ class Exploration {
     std::uint32_t h = (kFar << 16) | kSumCap;
     for (const auto& g : goals_) {
       std::uint32_t d = 0, waits = 0;
-      for (std::size_t r = 0; r < g.parts.size() && (d << 16) <= h; ++r) {
-        const StateId s = tuple[g.parts[r]];
-        std::uint32_t local = g.distance[r][s];
+      for (std::size_t r = 0; r < g.size() && (d << 16) <= h; ++r) {
+        const GoalPart& part = g[r];
+        const StateId s = tuple[part.part];
+        std::uint32_t local = part.distance[s];
         std::uint32_t wait = 0;
-        if (local < kFar && !g.wait_offsets[r].empty()) {
-          for (std::uint32_t w = g.wait_offsets[r][s]; w < g.wait_offsets[r][s + 1]; ++w) {
-            const Wait& x = waits_[g.waits[r][w]];
-            const std::uint32_t ready = x.distance[tuple[x.part]], at = g.wait_steps[r][w];
+        if (local < kFar && !part.wait_offsets.empty()) {
+          for (std::uint32_t w = part.wait_offsets[s]; w < part.wait_offsets[s + 1]; ++w) {
+            const Wait& x = waits_[part.waits[w].wait];
+            const std::uint32_t ready = x.distance[tuple[x.part]], at = part.waits[w].at;
             if (ready > at) wait = std::max(wait, ready - at);
           }
           local = std::min(kFar, local + wait);
@@ -473,10 +474,16 @@ class Exploration {
   /// Part `i`'s fewest moves (alone) from each of its states to a state offering `l` (a move into
   /// the part's ERROR is not an offer); with `next`, the label of each state's first move on such a
   /// way and its target (kNone where there is none).
-  std::vector<std::uint16_t> offer_distance(std::uint32_t i, LabelId l, std::vector<Edge>* next) {
+  /// Predecessors of each part's states (built on first use, while preparing the distances).
+  struct Predecessors {
+    std::vector<std::vector<StateId>> of;
+    std::vector<std::vector<std::uint32_t>> offsets;
+  };
+  std::vector<std::uint16_t> offer_distance(Predecessors& pred, std::uint32_t i, LabelId l, std::vector<Edge>* next) {
     const Lts& p = spec_.plant_parts[i];
-    if (pred_offsets_[i].empty())
-      detail::build_predecessors(p.num_states(), p.offsets(), p.edges(), pred_offsets_[i], pred_[i]);
+    auto& offsets = pred.offsets[i];
+    auto& of = pred.of[i];
+    if (offsets.empty()) detail::build_predecessors(p.num_states(), p.offsets(), p.edges(), offsets, of);
     std::vector<std::uint16_t> d(p.num_states(), static_cast<std::uint16_t>(kFar));
     if (next) next->assign(p.num_states(), Edge{kNone, kNone});
     std::vector<StateId> queue;
@@ -487,8 +494,8 @@ class Exploration {
       }
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const StateId v = queue[q];
-      for (std::uint32_t k = pred_offsets_[i][v]; k < pred_offsets_[i][v + 1]; ++k) {
-        const StateId u = pred_[i][k];
+      for (std::uint32_t k = offsets[v]; k < offsets[v + 1]; ++k) {
+        const StateId u = of[k];
         if (d[u] != kFar || std::uint32_t{d[v]} + 1 >= kFar) continue;
         d[u] = static_cast<std::uint16_t>(d[v] + 1);
         queue.push_back(u);
@@ -529,8 +536,7 @@ class Exploration {
       for (auto i : participants_[l]) cells += spec_.plant_parts[i].num_states();
     }
     if (actions.empty() || cells > (std::size_t{1} << 26)) return;  // no goal, or too costly to guide
-    pred_.assign(np_, {});
-    pred_offsets_.assign(np_, {});
+    Predecessors pred{std::vector<std::vector<StateId>>(np_), std::vector<std::vector<std::uint32_t>>(np_)};
     std::map<std::pair<std::uint32_t, LabelId>, std::uint32_t> wait_of;  // (part, action) -> waits_
     std::size_t wait_cells = 0;
     constexpr std::size_t kWaitBudget = std::size_t{1} << 25;  // distances and waits, in entries
@@ -541,12 +547,11 @@ class Exploration {
       Goal g;
       for (auto i : participants_[l]) {
         const Lts& p = spec_.plant_parts[i];
-        std::vector<std::uint16_t> d = offer_distance(i, l, &next);
-        std::vector<std::uint32_t> offsets{0}, list;
-        std::vector<std::uint16_t> steps;
+        GoalPart part{i, offer_distance(pred, i, l, &next), {0}, {}};
+        const auto& d = part.distance;
         bool within = true;
         for (StateId s = 0; s < p.num_states() && within; ++s) {
-          const std::size_t first = list.size();
+          const std::size_t first = part.waits.size();
           for (StateId v = s;
                d[v] != 0 && d[v] != kFar && next[v].target != kNone && std::uint32_t{d[s]} - d[v] < kWaitHorizon;) {
             const LabelId a = next[v].label;
@@ -556,44 +561,41 @@ class Exploration {
                 auto [it, fresh] = wait_of.try_emplace({j, a}, static_cast<std::uint32_t>(waits_.size()));
                 if (fresh) {
                   wait_cells += spec_.plant_parts[j].num_states();
-                  waits_.push_back(Wait{j, offer_distance(j, a, nullptr)});
+                  waits_.push_back(Wait{j, offer_distance(pred, j, a, nullptr)});
                 }
-                if (std::find(list.begin() + static_cast<std::ptrdiff_t>(first), list.end(), it->second) ==
-                    list.end()) {
-                  list.push_back(it->second);
-                  steps.push_back(static_cast<std::uint16_t>(d[s] - d[v]));
-                }
+                const auto begin = part.waits.begin() + static_cast<std::ptrdiff_t>(first);
+                if (std::none_of(begin, part.waits.end(), [&](const WaitRef& r) { return r.wait == it->second; }))
+                  part.waits.push_back(WaitRef{it->second, static_cast<std::uint16_t>(d[s] - d[v])});
               }
             v = next[v].target;
           }
-          offsets.push_back(static_cast<std::uint32_t>(list.size()));
-          within = list.size() + wait_cells <= kWaitBudget;
+          part.wait_offsets.push_back(static_cast<std::uint32_t>(part.waits.size()));
+          within = part.waits.size() + wait_cells <= kWaitBudget;
         }
-        if (within && !list.empty()) {
-          distance_bytes_ += (offsets.size() + list.size()) * 4 + steps.size() * 2;
-          g.wait_offsets.push_back(std::move(offsets));
-          g.waits.push_back(std::move(list));
-          g.wait_steps.push_back(std::move(steps));
-        } else {
-          g.wait_offsets.emplace_back();
-          g.waits.emplace_back();
-          g.wait_steps.emplace_back();
+        if (within && !part.waits.empty()) {
+          distance_bytes_ += part.wait_offsets.size() * 4 + part.waits.size() * sizeof(WaitRef);
+        } else {  // the part's own moves alone
+          part.wait_offsets.clear();
+          part.waits.clear();
         }
-        g.parts.push_back(i);
-        g.distance.push_back(std::move(d));
+        g.push_back(std::move(part));
       }
       goals_.push_back(std::move(g));
     }
-    pred_.clear();
-    pred_offsets_.clear();
   }
-  struct Goal {
-    std::vector<std::uint32_t> parts;
-    std::vector<std::vector<std::uint16_t>> distance;  ///< by entry of `parts`, by the part's state
-    /// By entry of `parts`: the waits (into waits_) on the way of each of the part's states.
-    std::vector<std::vector<std::uint32_t>> wait_offsets, waits;
-    std::vector<std::vector<std::uint16_t>> wait_steps;  ///< the moves before each wait's action
+  struct WaitRef {
+    std::uint32_t wait;  ///< into waits_
+    std::uint16_t at;    ///< the moves of the way before the action waited on
   };
+  /// A part that synchronises on a goal action: its distance to offering it, by its state, and
+  /// the waits on the way of each state (wait_offsets by state into waits; empty: none read).
+  struct GoalPart {
+    std::uint32_t part;
+    std::vector<std::uint16_t> distance;
+    std::vector<std::uint32_t> wait_offsets;
+    std::vector<WaitRef> waits;
+  };
+  using Goal = std::vector<GoalPart>;
   struct Wait {
     std::uint32_t part;
     std::vector<std::uint16_t> distance;  ///< by the part's state, to offering the action waited on
@@ -604,8 +606,6 @@ class Exploration {
   std::vector<std::vector<std::uint32_t>> participants_, monitors_of_;
   std::vector<Goal> goals_;
   std::vector<Wait> waits_;
-  std::vector<std::vector<StateId>> pred_;  ///< by part, while preparing the distances
-  std::vector<std::vector<std::uint32_t>> pred_offsets_;
   std::size_t distance_bytes_ = 0;
 
   detail::MappedArray<std::uint32_t> arena_;  ///< the tuples, width_ words per state
