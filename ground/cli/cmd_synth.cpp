@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -33,8 +34,9 @@ std::string join(const std::vector<std::string>& v) {
 int run_synth(const std::vector<std::string>& argv) {
   ama::cli::Args args(
       argv,
-      ama::cli::with_model_options({"--controller", "-o", "--out", "--old-controller", "--modules", "--strategy"}),
-      ama::cli::with_model_flags({"--json", "--no-verify", "--strict", "--breadth-first"}));
+      ama::cli::with_model_options(
+          {"--controller", "-o", "--out", "--old-controller", "--modules", "--strategy", "--max-controller"}),
+      ama::cli::with_model_flags({"--json", "--no-verify", "--strict", "--breadth-first", "--no-symmetry"}));
   const bool strict = args.flag("--strict");
   std::optional<ama::station::ModulesFile> modules;
   if (auto m = args.value("--modules")) {
@@ -67,6 +69,13 @@ int run_synth(const std::vector<std::string>& argv) {
   ama::synthesis::SynthesisOptions options;
   options.verify = !args.flag("--no-verify");
   options.guided = !args.flag("--breadth-first");
+  options.symmetry = !args.flag("--no-symmetry");
+  if (auto m = args.value("--max-controller")) {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(m->c_str(), &end, 10);
+    if (m->empty() || *end != '\0' || n == 0) throw ama::cli::UsageError("--max-controller takes a positive count");
+    options.max_controller_states = static_cast<std::size_t>(n);
+  }
   if (auto st = args.value("--strategy")) {
     if (*st == "monolithic")
       options.strategy = ama::synthesis::Strategy::monolithic;
@@ -119,6 +128,11 @@ int run_synth(const std::vector<std::string>& argv) {
       j["game_solves"] = o.game_solves;
     }
     if (!o.note.empty()) j["note"] = o.note;
+    if (!o.symmetry.empty()) {
+      j["symmetry"] = o.symmetry;
+      if (o.realizable) j["symmetric_controller_states"] = o.symmetric_controller_states;
+    }
+    if (o.realizable) j["controller_built"] = o.controller.has_value();
     j["controller_states"] = o.controller_states;
     j["controller_transitions"] = o.controller_transitions;
     j["seconds"] = seconds;
@@ -152,6 +166,10 @@ int run_synth(const std::vector<std::string>& argv) {
         }
       }
     }
+    if (o.realizable && !o.controller && out_path) {
+      std::cerr << args.positionals()[0] << ": error: controller " << name << " not written: " << o.note << "\n";
+      status = 1;
+    }
     if (o.controller && out_path && !refused) {
       std::filesystem::path p(*out_path);
       if (names.size() > 1) {
@@ -172,8 +190,14 @@ int run_synth(const std::vector<std::string>& argv) {
                   << " expanded, " << o.game_transitions << " transitions, " << o.game_solves << " partial solves\n";
       else
         std::cout << "  game: " << o.game_states << " states, " << o.game_transitions << " transitions\n";
+      if (!o.symmetry.empty())
+        std::cout << "  symmetry: " << o.symmetry << " (explored as one"
+                  << (o.realizable
+                          ? "; the controller over them: " + std::to_string(o.symmetric_controller_states) + " states)"
+                          : "; explained on every state)")
+                  << "\n";
       if (!o.note.empty()) std::cout << "  note: " << o.note << "\n";
-      if (o.realizable)
+      if (o.realizable && o.controller)
         std::cout << "  controller: " << o.controller_states << " states, " << o.controller_transitions
                   << " transitions" << (j.contains("file") ? " -> " + j["file"].get<std::string>() : "") << "\n";
       else
@@ -200,7 +224,8 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "synth FILE [--controller NAME] [-o OUT] [--json] [--no-verify] [--old-controller "
     "DEPLOYED.json]\n"
     "            [--modules modules.json] [--strict] [--strategy monolithic|on-the-fly|auto]\n"
-    "            [--breadth-first] [--max-states N] [--max-memory MB] [--quiet] [--undefined-as-stop]\n"
+    "            [--breadth-first] [--no-symmetry] [--max-controller N] [--max-states N] [--max-memory MB]\n"
+    "            [--quiet] [--undefined-as-stop]\n"
     "  Synthesises every `controller` / `heuristic` definition of FILE (or only NAME), prints\n"
     "  realizable or unrealizable (with the reason), game and controller sizes, time and peak memory.\n"
     "  -o OUT writes the controller file (a folder of NAME.json when there are several).\n"
@@ -212,6 +237,11 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  solve the whole game (monolithic). --strategy forces either; the answer is the same, the\n"
     "  controller may differ. A nondeterministic composition is always played monolithic (on the\n"
     "  controller's knowledge of the state), with a note. --json gives strategy, states_expanded.\n"
+    "  On the fly, interchangeable parts (copies of one process with their own actions, which every\n"
+    "  other part, property and fluent treats alike: Mouse(m), Airplane(p)) are explored as one, a\n"
+    "  state for each class of symmetric states (--no-symmetry: every state); the controller is then\n"
+    "  unfolded onto the parts' own states, up to --max-controller states (default 16,777,216):\n"
+    "  past that, the answer and the controller's size over the classes are told, no file written.\n"
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"
     "  vehicle (f is then in that file's states; a controller that does not fit the model is refused).\n"

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 
 #include "ama/lts/model.hpp"
@@ -92,13 +93,15 @@ TEST(OnTheFly, EveryCorpusControllerHasTheMonolithicAnswer) {
   EXPECT_GT(smaller, 5);  // some answers are known before the whole game is explored
 }
 
-/// `heuristic` synthesised on the fly guided and breadth first, and `controller` monolithic.
+/// `heuristic` synthesised on the fly guided and breadth first (over every state: the search
+/// alone), and `controller` monolithic.
 struct ThreeWays {
   Result<SynthesisOutcome> guided, breadth, mono;
 };
 ThreeWays three_ways(lts::CompiledModel& model, const std::string& heuristic, const std::string& controller) {
   SynthesisOptions options;
   options.strategy = Strategy::on_the_fly;
+  options.symmetry = false;
   auto guided = synthesise_in_model(model, heuristic, options);
   options.guided = false;
   auto breadth = synthesise_in_model(model, heuristic, options);
@@ -129,6 +132,46 @@ TEST(OnTheFly, TheGuidedSearchExpandsLessThanBreadthFirstOnTheDcsFamilies) {
     const std::string f = family;
     if (f == "BW" || f == "CM" || f == "DP" || f == "TL") {
       EXPECT_LT(6 * guided.value().states_expanded, mono.value().game_states);
+    }
+  }
+}
+
+TEST(OnTheFly, InterchangeablePartsAreExploredAsOneOnTheDcsFamilies) {
+  // The airplanes of AT, the cats and the mice of CM, the companies of BW: explored over one state
+  // per class of symmetric states, the game is smaller (CM-3-3: 3! x 3! permutations), with the
+  // answer of every state and a controller, unfolded onto the parts' own states, that passes the
+  // verifier. DP's philosophers sit at a round table (a swap of two is no symmetry): none found.
+  const fs::path dir = fs::path(AMA_SHARED_DIR) / "corpus/mtsa/dcs";
+  const std::map<std::string, std::string> expected{
+      {"AT", "3 interchangeable parts (requestLand[0] ... requestLand[2])"},
+      {"BW", "3 interchangeable parts (assign[0] ... assign[2])"},
+      {"CM",
+       "3 interchangeable parts (cat[0].move[0] ... cat[2].move[0]), 3 interchangeable parts (mouse[0].move[0] ... "
+       "mouse[2].move[0])"},
+      {"DP", ""}};
+  for (const auto& [family, classes] : expected) {
+    SCOPED_TRACE(family);
+    auto model = lts::compile_model_file(dir / (family + "-3-3.fsp"));
+    ASSERT_TRUE(model.ok());
+    SynthesisOptions options;
+    options.strategy = Strategy::on_the_fly;
+    auto sym = synthesise_in_model(model, "DirectedController", options);
+    options.symmetry = false;
+    auto every = synthesise_in_model(model, "DirectedController", options);
+    ASSERT_TRUE(sym.ok() && every.ok());
+    EXPECT_EQ(sym.value().symmetry, classes);
+    EXPECT_TRUE(sym.value().realizable);
+    EXPECT_TRUE(every.value().realizable);
+    ASSERT_TRUE(sym.value().controller);
+    EXPECT_TRUE(verified(sym.value().verification)) << describe(sym.value().verification);
+    if (classes.empty()) {
+      EXPECT_EQ(sym.value().game_states, every.value().game_states);
+    } else {
+      EXPECT_LT(sym.value().game_states, every.value().game_states);
+      EXPECT_LT(sym.value().symmetric_controller_states, sym.value().controller_states);
+    }
+    if (family == "CM") {
+      EXPECT_LT(8 * sym.value().game_states, every.value().game_states);
     }
   }
 }
@@ -263,6 +306,172 @@ TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
   EXPECT_GT(realizable, 200);
   EXPECT_GT(unrealizable, 200);
   EXPECT_GT(early, 50);
+}
+
+/// `templ` (over labels 0..shared-1 shared, then one per role) with copy `c`'s own label for each
+/// role (shared + c * roles + role); `fair`: each role's move for every copy (an observer that
+/// treats the copies alike), else for copy `c` only.
+Lts instance(const Lts& templ, std::size_t shared, std::size_t roles, std::size_t copies, std::size_t c, bool fair) {
+  LtsBuilder b(templ.num_states());
+  auto own = [&](std::size_t copy, LabelId a) { return static_cast<LabelId>(shared + copy * roles + (a - shared)); };
+  for (LabelId a : templ.alphabet()) {
+    if (a < shared) {
+      b.add_label(a);
+    } else {
+      for (std::size_t k = 0; k < copies; ++k)
+        if (fair || k == c) b.add_label(own(k, a));
+    }
+  }
+  for (StateId s = 0; s < templ.num_states(); ++s)
+    for (const auto& e : templ.out(s)) {
+      if (e.label < shared) {
+        b.add_transition(s, e.label, e.target);
+      } else {
+        for (std::size_t k = 0; k < copies; ++k)
+          if (fair || k == c) b.add_transition(s, own(k, e.label), e.target);
+      }
+    }
+  b.set_initial(templ.initial());
+  if (templ.error_state()) b.set_error_state(*templ.error_state());
+  return std::move(b).build();
+}
+
+TEST(OnTheFly, RandomCompositionsOfCopiesHaveTheMonolithicAnswerOverTheirSymmetry) {
+  // Copies of a random process, each with its own actions, beside observers that treat them alike
+  // or single one out, fluents and controllable actions alike for the copies or not: explored over
+  // the classes of symmetric states the answer is the monolithic one, and the controller unfolded
+  // onto the parts' own states passes the verifier on the parts and on the composed plant.
+  std::mt19937 rng(20261224);
+  int symmetric = 0, realizable = 0, unrealizable = 0, smaller = 0;
+  for (int round = 0; round < 800; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    const std::size_t shared = 1 + rng() % 3, roles = 1 + rng() % 2, copies = 2 + rng() % 2;
+    const std::size_t pool = shared + copies * roles;
+    GameSpec parts;
+    parts.name = "S";
+    for (std::size_t l = 0; l < pool; ++l)
+      parts.alphabet.intern(l < shared ? "s" + std::to_string(l)
+                                       : "c" + std::to_string((l - shared) / roles) + "." +
+                                             std::to_string((l - shared) % roles));
+    const bool alike = rng() % 4 != 0;  // controllable actions alike for the copies
+    std::vector<bool> role_controllable(roles);
+    for (std::size_t r = 0; r < roles; ++r) role_controllable[r] = rng() % 2 == 0;
+    parts.controllable.assign(pool, false);
+    for (std::size_t l = 0; l < pool; ++l)
+      parts.controllable[l] = l >= shared && alike ? role_controllable[(l - shared) % roles] : rng() % 2 == 0;
+    const Lts templ = random_part(rng, shared + roles);
+    for (std::size_t c = 0; c < copies; ++c)
+      parts.plant_parts.push_back(instance(templ, shared, roles, copies, c, false));
+    for (unsigned i = 0, n = rng() % 3; i < n; ++i) {
+      const Lts observer = random_part(rng, shared + roles);
+      parts.plant_parts.push_back(instance(observer, shared, roles, copies, rng() % copies, rng() % 3 != 0));
+    }
+    const auto fluents = static_cast<std::uint32_t>(rng() % 3);
+    for (std::uint32_t f = 0; f < fluents; ++f) {
+      logic::Fluent fl{"F" + std::to_string(f), {}, {}, rng() % 3 == 0};
+      const bool fair = rng() % 3 != 0;
+      for (LabelId a = 0; a < shared + roles; ++a) {
+        const auto r = rng() % 4;
+        if (r > 1) continue;
+        auto& set = r == 0 ? fl.initiating : fl.terminating;
+        if (a < shared) {
+          set.push_back(a);
+        } else {
+          const std::size_t one = rng() % copies;
+          for (std::size_t k = 0; k < copies; ++k)
+            if (fair || k == one) set.push_back(static_cast<LabelId>(shared + k * roles + (a - shared)));
+        }
+      }
+      parts.fluents.push_back(std::move(fl));
+    }
+    for (unsigned i = 0, na = rng() % 2; i < na; ++i)
+      parts.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
+    for (unsigned j = 0, ng = rng() % 3; j < ng; ++j)
+      parts.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
+
+    GameSpec whole = parts;
+    whole.plant_parts.clear();
+    std::vector<const Lts*> list;
+    for (const auto& p : parts.plant_parts) list.push_back(&p);
+    auto composed = lts::compose(list, static_cast<LabelId>(pool));
+    ASSERT_TRUE(composed.ok()) << composed.reason();
+    whole.plant = std::move(composed).value();
+
+    auto fly = synthesise_on_the_fly(parts);
+    ASSERT_TRUE(fly.ok()) << fly.reason();
+    auto mono = synthesise(whole);
+    ASSERT_TRUE(mono.ok()) << mono.reason();
+    const auto& f = fly.value();
+    ASSERT_EQ(f.realizable, mono.value().realizable) << f.symmetry << ": " << f.reason();
+    SynthesisOptions every_state;
+    every_state.symmetry = false;
+    auto plain = synthesise_on_the_fly(parts, every_state);
+    ASSERT_TRUE(plain.ok()) << plain.reason();
+    EXPECT_TRUE(plain.value().symmetry.empty());
+    if (!f.symmetry.empty()) {
+      ++symmetric;
+      if (f.realizable && f.game_states < plain.value().game_states) ++smaller;
+    }
+    if (f.realizable) {
+      ++realizable;
+      ASSERT_TRUE(f.controller);
+      EXPECT_TRUE(verified(f.verification)) << describe(f.verification);
+      const auto report = verify(whole, *f.controller);
+      EXPECT_TRUE(report.ok()) << to_string(report.failed) << ": " << report.message;
+    } else {
+      ++unrealizable;
+      ASSERT_TRUE(f.explanation);  // explained on the parts' own states
+      EXPECT_NE(f.explanation->kind, LossKind::none);
+    }
+  }
+  std::printf("symmetric %d (%d realizable over fewer states), realizable %d, unrealizable %d\n", symmetric, smaller,
+              realizable, unrealizable);
+  EXPECT_GT(symmetric, 200);
+  EXPECT_GT(smaller, 30);
+  EXPECT_GT(realizable, 100);
+  EXPECT_GT(unrealizable, 100);
+}
+
+TEST(OnTheFly, APartThatSinglesOutACopyKeepsItOutOfTheSymmetry) {
+  // Three copies of a worker; the trap makes the first one's done fatal, so the controller must
+  // never start it. Only the other two are interchangeable: taking the first for one of them
+  // would let the controller start it (its class's state looks safe).
+  auto model = lts::compile_model_text(R"(
+range R = 0..2
+W(I=0) = (go[I] -> done[I] -> W).
+Trap = (done[0] -> ERROR).
+||Plant = (forall [i:R] W(i) || Trap).
+fluent D = <done[R], go[R]>
+assert Done = D
+controllerSpec Goal = {
+  controllable = {go[R]}
+  liveness = {Done}
+}
+heuristic ||Directed = Plant~{Goal}.
+controller ||Mono = Plant~{Goal}.
+)",
+                                       "trap.lts");
+  ASSERT_TRUE(model.ok());
+  SynthesisOptions options;
+  auto fly = synthesise_in_model(model, "Directed", options);
+  ASSERT_TRUE(fly.ok()) << fly.reason();
+  const auto& f = fly.value();
+  EXPECT_EQ(f.strategy, "on-the-fly") << f.note;
+  EXPECT_EQ(f.symmetry, "2 interchangeable parts (done[1] ... done[2])");
+  EXPECT_TRUE(f.realizable);
+  ASSERT_TRUE(f.controller);
+  EXPECT_TRUE(verified(f.verification)) << describe(f.verification);
+  const auto& actions = f.controller->alphabet();
+  for (StateId s = 0; s < f.controller->lts().num_states(); ++s)
+    for (const auto& e : f.controller->lts().out(s)) EXPECT_NE(actions.name(e.label), "go[0]");
+  // Past the unfolding's limit: the answer, and the controller's size over the classes only.
+  options.max_controller_states = 2;
+  auto capped = synthesise_in_model(model, "Directed", options);
+  ASSERT_TRUE(capped.ok()) << capped.reason();
+  EXPECT_TRUE(capped.value().realizable);
+  EXPECT_FALSE(capped.value().controller);
+  EXPECT_GT(capped.value().symmetric_controller_states, 0U);
+  EXPECT_NE(capped.value().note.find("not built"), std::string::npos) << capped.value().note;
 }
 
 TEST(OnTheFly, NondeterministicCompositionFallsBackWithANote) {

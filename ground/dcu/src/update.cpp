@@ -1190,6 +1190,7 @@ Result<std::string> mapping_cannot_follow(const UpdateProblem& p, const UpdateGa
   synthesis::SynthesisOptions so;
   so.verify = false;
   so.diagnose = false;
+  so.symmetry = false;  // the explanation's trace is read on the copies' own actions
   auto r = synthesis::synthesise_on_the_fly(check, so);
   if (!r) return Failure{r.reason()};
   if (r.value().realizable || !r.value().explanation) return std::string{};
@@ -1225,6 +1226,7 @@ Result<std::optional<UpdateOutcome>> solve_update_on_the_fly(const UpdateProblem
   // strategy's frontier alone finds it (the fleet update of 6 drones: 1,492 states expanded in
   // 617 solves, 0.4 s, where growing by an eighth each round expanded 1,373,383 in 30 s).
   so.focus_work = 256;
+  so.symmetry = false;  // the state maps are read off the controller on the game's own states
   auto solved = synthesis::synthesise_on_the_fly(spec, so);
   if (!solved) {
     note = "played on the composed environments: on the fly, " + solved.reason();

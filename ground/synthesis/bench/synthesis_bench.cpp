@@ -298,7 +298,7 @@ void run_dcs(const std::string& dir, const std::string& family, int n, int k, in
 /// solved is counted as not solved, without running it).
 int run_grid(const std::string& ground, const std::string& dir, const std::string& family, int max_n, int timeout_s) {
   const auto tmp = std::filesystem::temp_directory_path();
-  int solved = 0, largest_diagonal = 0, k_limit = max_n;
+  int solved = 0, largest_diagonal = 0, k_limit = max_n, over_classes = 0;
   double cpu_total = 0, peak = 0;
   std::string matrix;
   for (int n = 1; n <= max_n; ++n) {
@@ -308,9 +308,10 @@ int run_grid(const std::string& ground, const std::string& dir, const std::strin
       const std::string file =
           (tmp / ("ama_grid_" + family + "_" + std::to_string(n) + "_" + std::to_string(k) + ".lts")).string();
       std::ofstream(file) << dcs_instance(dir, family, n, k);
-      const ProcessRun r = run_process({ground, "synth", file, "--quiet", "--no-verify", "--controller",
-                                        "DirectedController", "--strategy", "on-the-fly"},
-                                       timeout_s);
+      const ProcessRun r =
+          run_process({ground, "synth", file, "--quiet", "--no-verify", "--controller", "DirectedController",
+                       "--strategy", "on-the-fly", "--max-controller", "1000000"},
+                      timeout_s);
       std::filesystem::remove(file);
       std::smatch m;
       std::string states = "?", expanded = "?";
@@ -318,15 +319,24 @@ int run_grid(const std::string& ground, const std::string& dir, const std::strin
         states = m[1];
         expanded = m[2];
       }
+      // The controller: built on the parts' own states, or over the classes of symmetric states only
+      // (past --max-controller: a million states here, the controllers of docs/performance.md (f)).
+      std::string controller = "-";
+      if (std::regex_search(r.output, m, std::regex("\n  controller: ([0-9]+) states"))) {
+        controller = m[1];
+      } else if (std::regex_search(r.output, m, std::regex("the controller over them: ([0-9]+) states"))) {
+        controller = std::string(m[1]) + " (classes)";
+        ++over_classes;
+      }
       const bool ok = r.status == 0 && r.output.find("realizable") != std::string::npos;
       std::printf(
-          "g  %s-%d-%d | %-12s | game %9s states reached, %9s expanded | wall %8.3f s  cpu %8.3f s | peak RSS %7.1f "
-          "MB\n",
+          "g  %s-%d-%d | %-12s | game %9s states reached, %9s expanded | ctrl %18s | wall %8.3f s  cpu %8.3f s | "
+          "peak RSS %7.1f MB\n",
           family.c_str(), n, k,
           !ok                                                  ? (r.status < 0 ? "limit" : "failed")
           : r.output.find("unrealizable") != std::string::npos ? "unrealizable"
                                                                : "realizable",
-          states.c_str(), expanded.c_str(), r.wall, r.cpu, r.peak_mb);
+          states.c_str(), expanded.c_str(), controller.c_str(), r.wall, r.cpu, r.peak_mb);
       std::fflush(stdout);
       if (!ok) break;
       ++solved;
@@ -341,9 +351,9 @@ int run_grid(const std::string& ground, const std::string& dir, const std::strin
   }
   std::printf("%s", matrix.c_str());
   std::printf(
-      "g  %s: %d of %d instances solved within %d s of CPU and 8 GB; largest N = K solved: %d; CPU of the "
-      "solved %.1f s, largest peak RSS %.1f MB\n",
-      family.c_str(), solved, max_n * max_n, timeout_s, largest_diagonal, cpu_total, peak);
+      "g  %s: %d of %d instances solved within %d s of CPU and 8 GB (%d with the controller over the classes of "
+      "symmetric states only); largest N = K solved: %d; CPU of the solved %.1f s, largest peak RSS %.1f MB\n",
+      family.c_str(), solved, max_n * max_n, timeout_s, over_classes, largest_diagonal, cpu_total, peak);
   std::fflush(stdout);
   return solved;
 }
@@ -364,7 +374,9 @@ void usage(std::FILE* out, const char* self) {
                "  --write-dcs FAMILY N K prints that DCS instance (needs --dcs) and exits. (g): the grid N, K =\n"
                "  1..--grid-max (default 15) of each family (or --family F), synthesised on the fly as whole\n"
                "  processes, once each (no median: the grid is about which instances are solved); a row stops\n"
-               "  at its first instance not solved and the next row runs only the K below it.\n",
+               "  at its first instance not solved and the next row runs only the K below it. Each builds its\n"
+               "  controller on the parts' own states up to a million states (--max-controller 1000000), past\n"
+               "  that over the classes of symmetric states only (counted apart in the summary).\n",
                self);
 }
 

@@ -2,6 +2,7 @@
 // What the game constructions share (game.cpp, on_the_fly.cpp): the index of fixed-width state
 // tuples and the consistency check of a specification.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,21 @@ class BasicTupleIndex {
         if (same) return {id, false};
       }
       i = (i + 1) & mask;
+    }
+  }
+
+  /// The id recorded for `key`, or kNotFound.
+  static constexpr StateId kNotFound = 0xFFFFFFFFU;
+  [[nodiscard]] StateId find(const std::uint32_t* key) const {
+    const std::size_t mask = slots_.size() - 1;
+    const auto tag = static_cast<std::uint32_t>(hash(key) >> 32);
+    for (std::size_t i = home(tag);; i = (i + 1) & mask) {
+      const std::uint64_t v = slots_[i];
+      if (v == kEmpty) return kNotFound;
+      if (static_cast<std::uint32_t>(v >> 32) != tag) continue;
+      const auto id = static_cast<StateId>(v);
+      const std::uint32_t* t = arena_.data() + static_cast<std::size_t>(id) * width_;
+      if (std::equal(t, t + width_, key)) return id;
     }
   }
 

@@ -208,7 +208,7 @@ Result<SynthesisOutcome> synthesise_in_model(lts::CompiledModel& model, const st
   }
   auto& out = *result;
   if (!out) return Failure{controller_name + ": " + out.reason()};
-  out.value().note = note;
+  if (!note.empty()) out.value().note = note;
   if (out.value().controller) {
     // Checked from the model source by the independent verifier, as `ama-ground verify` does; after
     // synthesis on the fly, on the closed loop of the plant's parts (never composed whole).

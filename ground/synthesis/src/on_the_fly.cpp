@@ -9,14 +9,18 @@
 
 #include "ama/common/progress.hpp"
 #include "ama/synthesis/determinise.hpp"
+#include "ama/synthesis/extract.hpp"
 #include "ama/synthesis/synthesise.hpp"
 #include "game_detail.hpp"
+#include "symmetry.hpp"
 
 namespace ama::synthesis {
 namespace {
 
 constexpr StateId kNone = 0xFFFFFFFFU;
 constexpr std::uint32_t kFar = 0xFFFFU;  ///< distance of a goal action a part can never offer
+/// The controller states unfolded from a game explored with symmetry, unless the options say.
+constexpr std::size_t kUnfoldLimit = std::size_t{1} << 24;
 
 /// A state's estimate: its distance to a goal action (the high 16 bits), then the parts' waits
 /// summed (the low 16 bits, to tell apart states whose distance is that of their slowest part).
@@ -35,7 +39,7 @@ StateId step_of(const Lts& lts, StateId s, LabelId label) { return lts.successor
 /// A state's tuple: one word per part, one per monitor, then the fluent bits (32 per word).
 class Exploration {
  public:
-  Exploration(const GameSpec& spec, bool guided)
+  Exploration(const GameSpec& spec, bool guided, bool symmetric)
       : spec_(spec),
         np_(spec.plant_parts.size()),
         nm_(spec.monitors.size()),
@@ -52,7 +56,11 @@ class Exploration {
     for (std::uint32_t k = 0; k < nm_; ++k)
       for (LabelId l : spec.monitors[k].lts.alphabet()) monitors_of_[l].push_back(k);
     if (guided) prepare_distances();
+    if (symmetric) symmetry_ = detail::Symmetry::of(spec);
   }
+
+  /// The classes of interchangeable parts the exploration keeps one state of (empty: none).
+  [[nodiscard]] const detail::Symmetry& symmetry() const { return symmetry_; }
 
   /// The initial state (state 0).
   void start() {
@@ -70,9 +78,11 @@ class Exploration {
     }
     for (std::size_t i = 0; i < spec_.fluents.size(); ++i)
       if (spec_.fluents[i].initially) t[np_ + nm_ + i / 32] |= std::uint32_t{1} << (i % 32);
+    initial_ = t;
     if (error) {
       (void)error_state();
     } else {
+      if (!symmetry_.empty()) symmetry_.canonicalise(t.data());
       (void)intern(t.data());
     }
   }
@@ -256,9 +266,39 @@ class Exploration {
 
   /// Generates the moves of frontier state `s`. Fails on a nondeterministic composition.
   std::optional<std::string> expand(StateId s) {
+    const bool env = generate(arena_.data() + std::size_t{s} * width_);
+    if (!symmetry_.empty())
+      for (std::size_t c = 0; c < cand_.size(); ++c)
+        if (!cand_[c].error) symmetry_.canonicalise(cand_tuples_.data() + c * width_);
+    for (std::size_t c = 0; c < cand_.size(); ++c)
+      if (!cand_[c].error) index_.prefetch(cand_tuples_.data() + c * width_);
+    const std::size_t begin = edges_.size();
+    make_room(edges_, cand_.size());
+    for (std::size_t c = 0; c < cand_.size(); ++c) {
+      if (env && spec_.is_controllable(cand_[c].label)) continue;
+      const StateId t = cand_[c].error ? error_state() : intern(cand_tuples_.data() + c * width_);
+      edges_.push_back(Edge{cand_[c].label, t});
+    }
+    std::sort(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end());
+    edges_.erase(std::unique(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end()), edges_.end());
+    for (std::size_t k = begin + 1; k < edges_.size(); ++k)
+      if (edges_[k].label == edges_[k - 1].label)
+        return "action " + spec_.alphabet.name(edges_[k].label) + " leads to two different states";
+    first_[s] = begin;
+    count_[s] = static_cast<std::uint32_t>(edges_.size() - begin);
+    owner_[s] = static_cast<std::uint8_t>(env ? Owner::environment : Owner::controller);
+    expanded_[s] = 1;
+    ++num_expanded_;
+    if (num_states() >= 0xFFFFFFF0U) return "the game exceeds 2^32 states";
+    return std::nullopt;
+  }
+
+  /// The moves of the composition from tuple `cur` into cand_ and cand_tuples_ (the targets'
+  /// tuples as they are, not made canonical); whether the environment has one there (the
+  /// controller's moves then do not count).
+  bool generate(const std::uint32_t* cur) {
     cand_.clear();
     cand_tuples_.clear();
-    const std::uint32_t* cur = arena_.data() + std::size_t{s} * width_;
     std::copy_n(cur, width_, next_.begin());
     for (std::uint32_t i = 0; i < np_; ++i) {
       const Lts& part = spec_.plant_parts[i];
@@ -288,30 +328,9 @@ class Exploration {
         next_[i] = cur[i];
       }
     }
-    bool env = false;
     for (const auto& c : cand_)
-      if (!spec_.is_controllable(c.label)) env = true;
-    for (std::size_t c = 0; c < cand_.size(); ++c)
-      if (!cand_[c].error) index_.prefetch(cand_tuples_.data() + c * width_);
-    const std::size_t begin = edges_.size();
-    make_room(edges_, cand_.size());
-    for (std::size_t c = 0; c < cand_.size(); ++c) {
-      if (env && spec_.is_controllable(cand_[c].label)) continue;
-      const StateId t = cand_[c].error ? error_state() : intern(cand_tuples_.data() + c * width_);
-      edges_.push_back(Edge{cand_[c].label, t});
-    }
-    std::sort(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end());
-    edges_.erase(std::unique(edges_.begin() + static_cast<std::ptrdiff_t>(begin), edges_.end()), edges_.end());
-    for (std::size_t k = begin + 1; k < edges_.size(); ++k)
-      if (edges_[k].label == edges_[k - 1].label)
-        return "action " + spec_.alphabet.name(edges_[k].label) + " leads to two different states";
-    first_[s] = begin;
-    count_[s] = static_cast<std::uint32_t>(edges_.size() - begin);
-    owner_[s] = static_cast<std::uint8_t>(env ? Owner::environment : Owner::controller);
-    expanded_[s] = 1;
-    ++num_expanded_;
-    if (num_states() >= 0xFFFFFFF0U) return "the game exceeds 2^32 states";
-    return std::nullopt;
+      if (!spec_.is_controllable(c.label)) return true;
+    return false;
   }
 
   /// The explored part as a game (without the tuples: see tuples()). Unexplored states are dead
@@ -373,6 +392,103 @@ class Exploration {
     b.tuples.assign(arena_.begin(), arena_.end());
     b.error_state = error_ == kNone ? static_cast<StateId>(num_states()) : error_;
     return b;
+  }
+
+  /// The controller of the game explored over one state per class of symmetric states, on the
+  /// composition's own states: from the initial state, each state x plays as the explored state q
+  /// of its class (x made canonical): every environment move, or the controller's move of least
+  /// rank from q (to a state of the class of that move's target), with the guarantee counter as
+  /// extract_controller() keeps it. Fails past `limit` states (then `over_limit`).
+  Result<ExtractedController> unfold(const Game& game, const Gr1Solution& sol, const std::string& name,
+                                     const std::vector<LabelId>& plant_alphabet, std::size_t limit, bool& over_limit) {
+    over_limit = false;
+    const std::size_t k = sol.rank.size();
+    const auto& goals = game.guarantees();
+    auto update = [&](StateId q, std::uint32_t m) -> std::uint32_t {
+      if (goals.empty()) return 0;
+      return goals[m].test(q) ? static_cast<std::uint32_t>((m + 1) % k) : m;
+    };
+    std::vector<LabelId> labels(plant_alphabet);
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    std::vector<LabelId> to_local(game.alphabet().size(), kNone);
+    Alphabet actions;
+    std::vector<bool> flags;
+    for (LabelId l : labels) {
+      if (l >= game.alphabet().size()) return Failure{"plant label outside the game's alphabet"};
+      to_local[l] = actions.intern(game.alphabet().name(l));
+      flags.push_back(game.controllable(l));
+    }
+    const std::size_t w = width_ + 1;  // the tuple, then the guarantee counter
+    detail::MappedArray<std::uint32_t> states;
+    detail::BasicTupleIndex<detail::MappedArray<std::uint32_t>> index(states, w);
+    std::vector<std::uint32_t> key(w), canon(width_), x(w);
+    std::size_t count = 0;
+    auto class_of = [&](const std::uint32_t* t) {
+      std::copy_n(t, width_, canon.begin());
+      symmetry_.canonicalise(canon.data());
+      const StateId q = index_.find(canon.data());
+      return q != decltype(index_)::kNotFound && sol.winning.test(q) ? q : kNone;
+    };
+    auto intern = [&](const std::uint32_t* t, std::uint32_t m) {
+      std::copy_n(t, width_, key.begin());
+      key[width_] = m;
+      auto [id, fresh] = index.insert(key.data(), static_cast<StateId>(count));
+      if (fresh) {
+        states.append(key.data(), w);
+        ++count;
+      }
+      return id;
+    };
+    const StateId q0 = game.initial();
+    if (!sol.winning.test(q0)) return Failure{"the game is not realizable: no controller"};
+    (void)intern(initial_.data(), update(q0, 0));
+    LtsBuilder builder;
+    for (LabelId l = 0; l < actions.size(); ++l) builder.add_label(l);
+    std::size_t transitions = 0;
+    std::vector<LabelId> taken;
+    for (std::size_t c = 0; c < count; ++c) {
+      if (count > limit) {
+        over_limit = true;
+        return Failure{"the controller exceeds " + progress::grouped(limit) + " states"};
+      }
+      std::copy_n(states.data() + c * w, w, x.begin());
+      const std::uint32_t m = x[width_];
+      const StateId q = class_of(x.data());
+      if (q == kNone || !expanded_[q]) return Failure{"internal: a state of the strategy outside the winning region"};
+      const bool env = generate(x.data());
+      StateId chosen = kNone;
+      if (!env) {
+        const auto& rank = sol.rank[m];
+        for (const auto& e : game.out(q))
+          if (rank[e.target] != Gr1Solution::kInfinite && (chosen == kNone || rank[e.target] < rank[chosen]))
+            chosen = e.target;
+        if (chosen == kNone) return Failure{"internal: no winning move at a controller state"};
+      }
+      taken.clear();
+      for (std::size_t i = 0; i < cand_.size(); ++i) {
+        const Candidate& move = cand_[i];
+        if (env == spec_.is_controllable(move.label) || to_local[move.label] == kNone) continue;
+        if (std::find(taken.begin(), taken.end(), move.label) != taken.end()) continue;
+        const StateId qy = move.error ? kNone : class_of(cand_tuples_.data() + i * width_);
+        if (!env && (qy != chosen || !taken.empty())) continue;
+        if (qy == kNone) return Failure{"internal: the strategy leaves the winning region at an environment state"};
+        taken.push_back(move.label);
+        const StateId t = intern(cand_tuples_.data() + i * width_, update(qy, m));
+        builder.add_transition(static_cast<StateId>(c), to_local[move.label], t);
+        ++transitions;
+      }
+      if (taken.empty()) return Failure{"internal: the strategy's move has no counterpart on the composition"};
+    }
+    builder.ensure_states(count);
+    builder.set_initial(0);
+    ExtractedController result;
+    result.states = count;
+    result.transitions = transitions;
+    auto made = Controller::make(name, std::move(actions), std::move(flags), std::move(builder).build());
+    if (!made) return Failure{made.reason()};
+    result.controller = std::move(made).value();
+    return result;
   }
 
   [[nodiscard]] std::size_t memory_bytes() const {
@@ -603,6 +719,8 @@ class Exploration {
 
   const GameSpec& spec_;
   std::size_t np_, nm_, fw_, width_;
+  detail::Symmetry symmetry_;
+  std::vector<std::uint32_t> initial_;  ///< the initial state's tuple (before it is made canonical)
   std::vector<std::vector<std::uint32_t>> participants_, monitors_of_;
   std::vector<Goal> goals_;
   std::vector<Wait> waits_;
@@ -642,7 +760,7 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   out.strategy = "on-the-fly";
   const auto t0 = Clock::now();
   double solve_seconds = 0;
-  Exploration x(spec, options.guided);
+  Exploration x(spec, options.guided, options.symmetry);
   x.start();
   const std::size_t limit = options.max_states ? options.max_states : std::size_t{0xFFFFFFF0U};
   std::optional<Game> decided;
@@ -726,7 +844,19 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   out.realizable = solution->realizable(game);
   out.solve_seconds = solve_seconds;
   out.build_seconds = seconds(t0, Clock::now()) - solve_seconds;
+  out.symmetry = x.symmetry().describe();
   const auto t2 = Clock::now();
+  if (!out.symmetry.empty() && !out.realizable) {
+    // The explanation plays on the composition's own states: explored again without symmetry.
+    SynthesisOptions plain = options;
+    plain.symmetry = false;
+    auto again = synthesise_on_the_fly(spec, plain);
+    if (!again) return again;
+    if (again.value().realizable)
+      return Failure{"internal: the classes of symmetric states (" + out.symmetry + ") lose, every state wins"};
+    again.value().symmetry = out.symmetry;  // the answer found first over the classes
+    return again;
+  }
   if (!out.realizable) {
     out.explanation = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
     // The requirements to blame, each smaller game on the fly too (within a few times this one).
@@ -738,6 +868,27 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   std::vector<LabelId> plant_alphabet;
   for (const auto& p : spec.plant_parts)
     plant_alphabet.insert(plant_alphabet.end(), p.alphabet().begin(), p.alphabet().end());
+  if (!x.symmetry().empty()) {
+    bool over_limit = false;
+    const std::size_t max_controller = options.max_controller_states ? options.max_controller_states : kUnfoldLimit;
+    auto unfolded = x.unfold(game, *solution, spec.name, plant_alphabet, max_controller, over_limit);
+    if (!unfolded && !over_limit) return Failure{unfolded.reason()};
+    auto reduced = extract_controller(game, *solution, spec.name, plant_alphabet);
+    if (!reduced) return Failure{reduced.reason()};
+    out.symmetric_controller_states = reduced.value().states;
+    if (!unfolded) {
+      out.note = "the controller has more than " + progress::grouped(max_controller) +
+                 " states (not built); over one state per class of symmetric states (" + out.symmetry + ") it has " +
+                 progress::grouped(out.symmetric_controller_states);
+    } else {
+      out.controller_states = unfolded.value().states;
+      out.controller_transitions = unfolded.value().transitions;
+      out.controller = std::move(unfolded.value().controller);
+      if (options.verify) out.verification = verify(spec, *out.controller);
+    }
+    out.extract_seconds = seconds(t2, Clock::now());
+    return out;
+  }
   if (auto e = detail::add_controller(out, game, *solution, spec, plant_alphabet, options.verify)) return Failure{*e};
   out.extract_seconds = seconds(t2, Clock::now());
   return out;

@@ -33,6 +33,11 @@ struct SynthesisOutcome {
   std::size_t states_expanded = 0;  ///< on the fly: game states whose moves were generated
   std::size_t game_solves = 0;      ///< on the fly: games solved on the explored part
   std::string note;                 ///< e.g. why the monolithic path was taken instead
+  /// On the fly: the classes of interchangeable parts explored as one (empty: none; see
+  /// SynthesisOptions::symmetry), and the controller's states over one state per class of
+  /// symmetric states (controller_states counts it on the composition's own states).
+  std::string symmetry;
+  std::size_t symmetric_controller_states = 0;
   /// "realizable" or the explanation's summary.
   [[nodiscard]] std::string reason() const;
 };
@@ -61,6 +66,14 @@ struct SynthesisOptions {
   /// For an unrealizable answer, name the requirements to blame (Unrealizability::culprits) by
   /// solving smaller games (diagnose_unrealizable), when the game has at most a million states.
   bool diagnose = true;
+  /// On the fly: where the composition has interchangeable parts (copies of one process, each
+  /// with its own actions, that every other part, monitor, fluent and the controllable actions
+  /// treat alike), explore one state per class of symmetric states (they win or lose together);
+  /// the controller is then unfolded onto the composition's own states (and verified as any),
+  /// unless it has more than max_controller_states (0: 2^24), when only its size over the classes
+  /// is told (SynthesisOutcome::note). An unrealizable answer is explained without symmetry.
+  bool symmetry = true;
+  std::size_t max_controller_states = 0;
 };
 
 /// Fails only on an inconsistent spec; unrealizable is a definite answer. A spec with
