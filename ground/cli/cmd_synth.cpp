@@ -240,7 +240,7 @@ const ama::cli::Registration kSynth{ama::cli::Command{
     "  On the fly, interchangeable parts (copies of one process with their own actions, which every\n"
     "  other part, property and fluent treats alike: Mouse(m), Airplane(p)) are explored as one, a\n"
     "  state for each class of symmetric states (--no-symmetry: every state); the controller is then\n"
-    "  unfolded onto the parts' own states, up to --max-controller states (default 16,777,216):\n"
+    "  unfolded onto the parts' own states, up to --max-controller states (default 4,194,304):\n"
     "  past that, the answer and the controller's size over the classes are told, no file written.\n"
     "  For an `updatingController` NAME, synthesises the dynamic controller update (C' and the state\n"
     "  map f) and writes the update file; --old-controller pins it to the controller running on the\n"

@@ -336,13 +336,32 @@ Lts instance(const Lts& templ, std::size_t shared, std::size_t roles, std::size_
   return std::move(b).build();
 }
 
+/// Whether `trace`, then `cycle`, is a play of the (deterministic) plant, the cycle back where it
+/// began on the plant's states.
+bool plays(const Lts& plant, const Alphabet& names, const std::vector<std::string>& trace,
+           const std::vector<std::string>& cycle) {
+  StateId s = plant.initial();
+  auto walk = [&](const std::vector<std::string>& actions) {
+    for (const auto& a : actions) {
+      const auto l = names.find(a);
+      const auto t = l ? plant.successor(s, *l) : std::nullopt;
+      if (!t) return false;
+      s = *t;
+    }
+    return true;
+  };
+  if (!walk(trace)) return false;
+  const StateId start = s;
+  return walk(cycle) && (cycle.empty() || s == start);
+}
+
 TEST(OnTheFly, RandomCompositionsOfCopiesHaveTheMonolithicAnswerOverTheirSymmetry) {
   // Copies of a random process, each with its own actions, beside observers that treat them alike
   // or single one out, fluents and controllable actions alike for the copies or not: explored over
   // the classes of symmetric states the answer is the monolithic one, and the controller unfolded
   // onto the parts' own states passes the verifier on the parts and on the composed plant.
   std::mt19937 rng(20261224);
-  int symmetric = 0, realizable = 0, unrealizable = 0, smaller = 0;
+  int symmetric = 0, realizable = 0, unrealizable = 0, smaller = 0, replayed = 0;
   for (int round = 0; round < 800; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
     const std::size_t shared = 1 + rng() % 3, roles = 1 + rng() % 2, copies = 2 + rng() % 2;
@@ -422,10 +441,14 @@ TEST(OnTheFly, RandomCompositionsOfCopiesHaveTheMonolithicAnswerOverTheirSymmetr
       ++unrealizable;
       ASSERT_TRUE(f.explanation);  // explained on the parts' own states
       EXPECT_NE(f.explanation->kind, LossKind::none);
+      EXPECT_TRUE(plays(whole.plant, whole.alphabet, f.explanation->trace, f.explanation->cycle))
+          << f.explanation->summary();
+      if (!f.symmetry.empty() && !f.explanation->trace.empty()) ++replayed;
     }
   }
-  std::printf("symmetric %d (%d realizable over fewer states), realizable %d, unrealizable %d\n", symmetric, smaller,
-              realizable, unrealizable);
+  std::printf("symmetric %d (%d realizable over fewer states, %d plays replayed), realizable %d, unrealizable %d\n",
+              symmetric, smaller, replayed, realizable, unrealizable);
+  EXPECT_GT(replayed, 50);
   EXPECT_GT(symmetric, 200);
   EXPECT_GT(smaller, 30);
   EXPECT_GT(realizable, 100);

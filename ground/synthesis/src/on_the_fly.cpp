@@ -20,7 +20,7 @@ namespace {
 constexpr StateId kNone = 0xFFFFFFFFU;
 constexpr std::uint32_t kFar = 0xFFFFU;  ///< distance of a goal action a part can never offer
 /// The controller states unfolded from a game explored with symmetry, unless the options say.
-constexpr std::size_t kUnfoldLimit = std::size_t{1} << 24;
+constexpr std::size_t kUnfoldLimit = std::size_t{1} << 22;
 
 /// A state's estimate: its distance to a goal action (the high 16 bits), then the parts' waits
 /// summed (the low 16 bits, to tell apart states whose distance is that of their slowest part).
@@ -394,11 +394,70 @@ class Exploration {
     return b;
   }
 
+  /// Moves of a play on the parts' own states beside the explored game: at real state x, which
+  /// stands for explored state q in `frame` (member k of each class in q's tuple stands for member
+  /// frame[k] in x), the explored moves on `labels` from q, taken on x: for each, the real action
+  /// (kNone: no counterpart), the explored target, x's real target and its frame.
+  struct Move {
+    LabelId real = kNone;
+    StateId target = kNone;
+    std::vector<std::uint32_t> tuple, frame;
+  };
+  std::vector<Move> moves(const std::vector<std::uint32_t>& x, StateId q, const std::vector<std::uint32_t>& frame,
+                          const std::vector<LabelId>& labels) {
+    std::vector<Move> out(labels.size());
+    std::vector<std::uint32_t> from(symmetry_.members());
+    (void)generate(arena_.data() + std::size_t{q} * width_);
+    for (std::size_t n = 0; n < labels.size(); ++n) {
+      StateId target = kNone;
+      for (std::uint64_t k = first_[q]; k < first_[q] + count_[q]; ++k)
+        if (edges_[k].label == labels[n]) target = edges_[k].target;
+      for (std::size_t i = 0; i < cand_.size() && target != kNone; ++i) {
+        if (cand_[i].label != labels[n]) continue;
+        if (cand_[i].error != (target == error_)) break;
+        out[n].target = target;
+        out[n].frame = frame;
+        if (cand_[i].error) break;
+        // The target's frame: where its canonical form took each member.
+        std::uint32_t* t = cand_tuples_.data() + i * width_;
+        symmetry_.canonicalise(t, from.data());
+        if (!std::equal(t, t + width_, arena_.data() + std::size_t{target} * width_)) {
+          out[n].target = kNone;
+          break;
+        }
+        for (std::size_t k = 0; k < from.size(); ++k) out[n].frame[k] = frame[from[k]];
+        break;
+      }
+    }
+    (void)generate(x.data());
+    for (std::size_t n = 0; n < labels.size(); ++n) {
+      if (out[n].target == kNone) continue;
+      const LabelId real = symmetry_.rename(labels[n], frame);
+      for (std::size_t i = 0; i < cand_.size(); ++i) {
+        if (cand_[i].label != real) continue;
+        if (cand_[i].error == (out[n].target == error_)) {
+          out[n].real = real;
+          out[n].tuple.assign(cand_tuples_.data() + i * width_, cand_tuples_.data() + (i + 1) * width_);
+        }
+        break;
+      }
+    }
+    return out;
+  }
+
+  /// The frame of the initial state: its tuple stands for explored state 0.
+  [[nodiscard]] std::vector<std::uint32_t> initial_frame() const {
+    std::vector<std::uint32_t> t = initial_, from(symmetry_.members());
+    symmetry_.canonicalise(t.data(), from.data());
+    return from;
+  }
+
   /// The controller of the game explored over one state per class of symmetric states, on the
-  /// composition's own states: from the initial state, each state x plays as the explored state q
-  /// of its class (x made canonical): every environment move, or the controller's move of least
-  /// rank from q (to a state of the class of that move's target), with the guarantee counter as
-  /// extract_controller() keeps it. Fails past `limit` states (then `over_limit`).
+  /// parts' own states: from the initial state, each state x plays as the explored state q it
+  /// stands for (in a frame of its classes' members, kept along each move): every environment
+  /// move, or the controller's move of least rank from q, each renamed to x's members, with the
+  /// guarantee counter as extract_controller() keeps it. Fails past `limit` states (then
+  /// `over_limit`).
   Result<ExtractedController> unfold(const Game& game, const Gr1Solution& sol, const std::string& name,
                                      const std::vector<LabelId>& plant_alphabet, std::size_t limit, bool& over_limit) {
     over_limit = false;
@@ -420,65 +479,62 @@ class Exploration {
       flags.push_back(game.controllable(l));
     }
     const std::size_t w = width_ + 1;  // the tuple, then the guarantee counter
-    detail::MappedArray<std::uint32_t> states;
+    const std::size_t members = symmetry_.members();
+    detail::MappedArray<std::uint32_t> states, frames;  // by controller state: tuple and counter; frame
+    std::vector<StateId> stands_for;                    // by controller state: the explored state
     detail::BasicTupleIndex<detail::MappedArray<std::uint32_t>> index(states, w);
-    std::vector<std::uint32_t> key(w), canon(width_), x(w);
+    std::vector<std::uint32_t> key(w);
     std::size_t count = 0;
-    auto class_of = [&](const std::uint32_t* t) {
-      std::copy_n(t, width_, canon.begin());
-      symmetry_.canonicalise(canon.data());
-      const StateId q = index_.find(canon.data());
-      return q != decltype(index_)::kNotFound && sol.winning.test(q) ? q : kNone;
-    };
-    auto intern = [&](const std::uint32_t* t, std::uint32_t m) {
-      std::copy_n(t, width_, key.begin());
+    auto intern = [&](const std::vector<std::uint32_t>& t, std::uint32_t m, StateId q,
+                      const std::vector<std::uint32_t>& frame) {
+      std::copy_n(t.begin(), width_, key.begin());
       key[width_] = m;
       auto [id, fresh] = index.insert(key.data(), static_cast<StateId>(count));
       if (fresh) {
         states.append(key.data(), w);
+        frames.append(frame.data(), members);
+        stands_for.push_back(q);
         ++count;
       }
       return id;
     };
     const StateId q0 = game.initial();
     if (!sol.winning.test(q0)) return Failure{"the game is not realizable: no controller"};
-    (void)intern(initial_.data(), update(q0, 0));
+    (void)intern(initial_, update(q0, 0), q0, initial_frame());
     LtsBuilder builder;
     for (LabelId l = 0; l < actions.size(); ++l) builder.add_label(l);
     std::size_t transitions = 0;
-    std::vector<LabelId> taken;
+    std::vector<std::uint32_t> x(width_), frame(members);
+    std::vector<LabelId> labels_out;
     for (std::size_t c = 0; c < count; ++c) {
       if (count > limit) {
         over_limit = true;
         return Failure{"the controller exceeds " + progress::grouped(limit) + " states"};
       }
-      std::copy_n(states.data() + c * w, w, x.begin());
-      const std::uint32_t m = x[width_];
-      const StateId q = class_of(x.data());
-      if (q == kNone || !expanded_[q]) return Failure{"internal: a state of the strategy outside the winning region"};
-      const bool env = generate(x.data());
-      StateId chosen = kNone;
-      if (!env) {
+      std::copy_n(states.data() + c * w, width_, x.begin());
+      const std::uint32_t m = states.data()[c * w + width_];
+      std::copy_n(frames.data() + c * members, members, frame.begin());
+      const StateId q = stands_for[c];
+      if (!expanded_[q] || !sol.winning.test(q)) return Failure{"internal: the strategy leaves the winning region"};
+      labels_out.clear();
+      if (owner_[q] == static_cast<std::uint8_t>(Owner::environment)) {
+        for (std::uint64_t e = first_[q]; e < first_[q] + count_[q]; ++e) labels_out.push_back(edges_[e].label);
+      } else {
         const auto& rank = sol.rank[m];
+        const Edge* best = nullptr;
         for (const auto& e : game.out(q))
-          if (rank[e.target] != Gr1Solution::kInfinite && (chosen == kNone || rank[e.target] < rank[chosen]))
-            chosen = e.target;
-        if (chosen == kNone) return Failure{"internal: no winning move at a controller state"};
+          if (rank[e.target] != Gr1Solution::kInfinite && (!best || rank[e.target] < rank[best->target])) best = &e;
+        if (!best) return Failure{"internal: no winning move at a controller state"};
+        labels_out.push_back(best->label);
       }
-      taken.clear();
-      for (std::size_t i = 0; i < cand_.size(); ++i) {
-        const Candidate& move = cand_[i];
-        if (env == spec_.is_controllable(move.label) || to_local[move.label] == kNone) continue;
-        if (std::find(taken.begin(), taken.end(), move.label) != taken.end()) continue;
-        const StateId qy = move.error ? kNone : class_of(cand_tuples_.data() + i * width_);
-        if (!env && (qy != chosen || !taken.empty())) continue;
-        if (qy == kNone) return Failure{"internal: the strategy leaves the winning region at an environment state"};
-        taken.push_back(move.label);
-        const StateId t = intern(cand_tuples_.data() + i * width_, update(qy, m));
-        builder.add_transition(static_cast<StateId>(c), to_local[move.label], t);
+      for (const Move& mv : moves(x, q, frame, labels_out)) {
+        if (mv.real == kNone || to_local[mv.real] == kNone)
+          return Failure{"internal: a move of the strategy has no counterpart on the parts' own states"};
+        if (!sol.winning.test(mv.target)) return Failure{"internal: the strategy leaves the winning region"};
+        const StateId t = intern(mv.tuple, update(mv.target, m), mv.target, mv.frame);
+        builder.add_transition(static_cast<StateId>(c), to_local[mv.real], t);
         ++transitions;
       }
-      if (taken.empty()) return Failure{"internal: the strategy's move has no counterpart on the composition"};
     }
     builder.ensure_states(count);
     builder.set_initial(0);
@@ -489,6 +545,50 @@ class Exploration {
     if (!made) return Failure{made.reason()};
     result.controller = std::move(made).value();
     return result;
+  }
+
+  /// Replays a play of the game explored over the classes of symmetric states (`trace`, then
+  /// `cycle` forever: action names of the explored moves) on the parts' own states, its actions
+  /// renamed to the members they are taken by there: the cycle repeated until the parts' states
+  /// repeat (a class's members may come back permuted), at most `max_rounds` times. False when
+  /// it does not close within them.
+  bool lift(std::vector<std::string>& trace, std::vector<std::string>& cycle, std::size_t max_rounds) {
+    std::vector<std::uint32_t> x = initial_, frame = initial_frame();
+    StateId q = 0;
+    auto move = [&](const std::string& name) -> std::optional<std::string> {
+      const auto l = spec_.alphabet.find(name);
+      if (!l || q == error_ || !expanded_[q]) return std::nullopt;
+      auto mv = std::move(moves(x, q, frame, {*l}).front());
+      if (mv.real == kNone) return std::nullopt;
+      q = mv.target;
+      if (q != error_) {
+        x = std::move(mv.tuple);
+        frame = std::move(mv.frame);
+      }
+      return spec_.alphabet.name(mv.real);
+    };
+    std::vector<std::string> lifted_trace, lifted_cycle;
+    for (const auto& a : trace) {
+      auto r = move(a);
+      if (!r) return false;
+      lifted_trace.push_back(std::move(*r));
+    }
+    if (!cycle.empty()) {
+      const std::vector<std::uint32_t> start = x;
+      bool closed = false;
+      for (std::size_t round = 0; round < max_rounds && !closed; ++round) {
+        for (const auto& a : cycle) {
+          auto r = move(a);
+          if (!r) return false;
+          lifted_cycle.push_back(std::move(*r));
+        }
+        closed = x == start;
+      }
+      if (!closed) return false;
+    }
+    trace = std::move(lifted_trace);
+    cycle = std::move(lifted_cycle);
+    return true;
   }
 
   [[nodiscard]] std::size_t memory_bytes() const {
@@ -847,7 +947,16 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   out.symmetry = x.symmetry().describe();
   const auto t2 = Clock::now();
   if (!out.symmetry.empty() && !out.realizable) {
-    // The explanation plays on the composition's own states: explored again without symmetry.
+    // The explanation's play replayed on the parts' own states; where its cycle does not close
+    // there, explored again without symmetry.
+    Unrealizability u = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
+    if (x.lift(u.trace, u.cycle, 1024)) {
+      out.explanation = std::move(u);
+      if (options.diagnose && out.game_states <= 1'000'000)
+        out.explanation->culprits = diagnose_unrealizable(
+            spec, 64, std::min<std::size_t>(1'000'000, std::max<std::size_t>(200'000, 4 * out.game_states)));
+      return out;
+    }
     SynthesisOptions plain = options;
     plain.symmetry = false;
     auto again = synthesise_on_the_fly(spec, plain);

@@ -173,7 +173,7 @@ Symmetry Symmetry::of(const GameSpec& spec) {
         budget -= size;
         if (auto sigma = pairing(spec.plant_parts[a], spec.plant_parts[b], labels, spec.tau);
             sigma && keeps_goals(spec, *sigma)) {
-          swap = Swap{a, b, {}};
+          swap = Swap{a, b, {}, *sigma};
           for (std::uint32_t c = 0; c < np + spec.monitors.size() && swap; ++c) {
             if (c == a || c == b) continue;
             auto to = renaming(c < np ? spec.plant_parts[c] : spec.monitors[c - np].lts, *sigma);
@@ -195,7 +195,58 @@ Symmetry Symmetry::of(const GameSpec& spec) {
     }
     close_run();
   }
+  // A swap that renamed the states of a class's member would move that member's state when it
+  // is applied for another class, and its own actions would not follow: such compositions are
+  // explored over every state.
+  std::vector<char> member(np, 0);
+  for (const auto& c : sym.classes_)
+    for (auto m : c) member[m] = 1;
+  for (const auto& swaps : sym.swaps_)
+    for (const auto& sw : swaps)
+      for (const auto& r : sw.renamed)
+        if (r.component < np && member[r.component]) return Symmetry{};
+  if (!sym.name_roles(spec)) return Symmetry{};
   return sym;
+}
+
+bool Symmetry::name_roles(const GameSpec& spec) {
+  const std::size_t labels = spec.alphabet.size();
+  role_.assign(labels, Role{});
+  for (std::size_t c = 0; c < classes_.size(); ++c) {
+    const auto& m = classes_[c];
+    const auto entry = static_cast<std::uint32_t>(members_);
+    members_ += m.size();
+    // The first member's own actions: those of its alphabet its swap with the second moves.
+    std::vector<LabelId> roles;
+    for (LabelId l : spec.plant_parts[m[0]].alphabet())
+      if (l < labels && swaps_[c][0].sigma[l] != l) roles.push_back(l);
+    own_.push_back(roles);
+    for (std::size_t r = 0; r + 1 < m.size(); ++r) {
+      const auto& sigma = swaps_[c][r].sigma;
+      std::vector<LabelId> next;
+      for (LabelId l : own_.back()) next.push_back(sigma[l]);
+      // The member's own actions are exactly those its swap moves.
+      std::size_t moved = 0;
+      for (LabelId l : spec.plant_parts[m[r]].alphabet())
+        if (l < labels && sigma[l] != l) ++moved;
+      if (moved != own_.back().size()) return false;
+      own_.push_back(std::move(next));
+    }
+    for (std::size_t k = 0; k < m.size(); ++k)
+      for (std::size_t r = 0; r < roles.size(); ++r) {
+        Role& x = role_[own_[entry + k][r]];
+        if (x.entry != 0xFFFFFFFFU) return false;  // one action, two members' own
+        x = Role{static_cast<std::uint32_t>(entry + k), static_cast<std::uint32_t>(r)};
+      }
+    offsets_.push_back(entry);
+  }
+  return true;
+}
+
+LabelId Symmetry::rename(LabelId label, const std::vector<std::uint32_t>& to) const {
+  if (label >= role_.size() || role_[label].entry == 0xFFFFFFFFU) return label;
+  const Role& x = role_[label];
+  return own_[to[x.entry]][x.role];
 }
 
 void Symmetry::apply(const Swap& s, std::uint32_t* tuple) const {
@@ -203,11 +254,16 @@ void Symmetry::apply(const Swap& s, std::uint32_t* tuple) const {
   for (const auto& r : s.renamed) tuple[r.component] = r.to[tuple[r.component]];
 }
 
-void Symmetry::canonicalise(std::uint32_t* tuple) const {
+void Symmetry::canonicalise(std::uint32_t* tuple, std::uint32_t* from) const {
+  if (from)
+    for (std::uint32_t e = 0; e < members_; ++e) from[e] = e;
   for (std::size_t c = 0; c < classes_.size(); ++c) {
     const auto& m = classes_[c];
     for (std::size_t i = 1; i < m.size(); ++i)
-      for (std::size_t j = i; j > 0 && tuple[m[j - 1]] > tuple[m[j]]; --j) apply(swaps_[c][j - 1], tuple);
+      for (std::size_t j = i; j > 0 && tuple[m[j - 1]] > tuple[m[j]]; --j) {
+        apply(swaps_[c][j - 1], tuple);
+        if (from) std::swap(from[offsets_[c] + j - 1], from[offsets_[c] + j]);
+      }
   }
 }
 

@@ -70,7 +70,7 @@ struct SynthesisOptions {
   /// with its own actions, that every other part, monitor, fluent and the controllable actions
   /// treat alike), explore one state per class of symmetric states (they win or lose together);
   /// the controller is then unfolded onto the composition's own states (and verified as any),
-  /// unless it has more than max_controller_states (0: 2^24), when only its size over the classes
+  /// unless it has more than max_controller_states (0: 2^22), when only its size over the classes
   /// is told (SynthesisOutcome::note). An unrealizable answer is explained without symmetry.
   bool symmetry = true;
   std::size_t max_controller_states = 0;
