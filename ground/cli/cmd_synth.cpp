@@ -194,7 +194,7 @@ int run_synth(const std::vector<std::string>& argv) {
         std::cout << "  symmetry: " << o.symmetry << " (explored as one"
                   << (o.realizable
                           ? "; the controller over them: " + std::to_string(o.symmetric_controller_states) + " states)"
-                          : "; explained on every state)")
+                          : "; the play below is on the parts' own states)")
                   << "\n";
       if (!o.note.empty()) std::cout << "  note: " << o.note << "\n";
       if (o.realizable && o.controller)
