@@ -497,6 +497,42 @@ controller ||Mono = Plant~{Goal}.
   EXPECT_NE(capped.value().note.find("not built"), std::string::npos) << capped.value().note;
 }
 
+TEST(OnTheFly, CopiesWithTwoActionsBetweenTheSameStatesAreInterchangeable) {
+  // A worker's done and fail both lead back to its start: the copies' own actions between the
+  // same two states are paired by their names without numbers (done[1] with done[2], not fail[2]).
+  // A station serves one worker at a time; the environment may fail a job, but not forever.
+  auto model = lts::compile_model_text(R"(
+range R = 0..3
+W(I=0) = (go[I] -> (done[I] -> W | fail[I] -> W)).
+Station = (go[R] -> {done[R], fail[R]} -> Station).
+||Plant = (forall [i:R] W(i) || Station).
+fluent D = <done[R], go[R]>
+fluent F = <fail[R], done[R]>
+assert Done = D
+assert NotFailed = !F
+controllerSpec Goal = {
+  assumption = {NotFailed}
+  controllable = {go[R]}
+  liveness = {Done}
+}
+heuristic ||Directed = Plant~{Goal}.
+controller ||Mono = Plant~{Goal}.
+)",
+                                       "workers.lts");
+  ASSERT_TRUE(model.ok());
+  SynthesisOptions options;
+  auto fly = synthesise_in_model(model, "Directed", options);
+  options.strategy = Strategy::monolithic;
+  auto mono = synthesise_in_model(model, "Mono", options);
+  ASSERT_TRUE(fly.ok() && mono.ok());
+  EXPECT_EQ(fly.value().strategy, "on-the-fly") << fly.value().note;
+  EXPECT_EQ(fly.value().symmetry, "4 interchangeable parts (done[0] ... done[3])");
+  EXPECT_EQ(fly.value().realizable, mono.value().realizable);
+  EXPECT_TRUE(fly.value().realizable);
+  ASSERT_TRUE(fly.value().controller);
+  EXPECT_TRUE(verified(fly.value().verification)) << describe(fly.value().verification);
+}
+
 TEST(OnTheFly, NondeterministicCompositionFallsBackWithANote) {
   auto model = lts::compile_model_text(R"(
 P = (a -> P | a -> STOP).

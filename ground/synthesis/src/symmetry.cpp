@@ -25,10 +25,21 @@ std::vector<std::uint32_t> shape(const Lts& p) {
   return s;
 }
 
+/// A label's name without its numbers ("reset[3]" -> "reset[]"): how copies' own actions between
+/// the same two states are told apart.
+std::string skeleton(const std::string& name) {
+  std::string s;
+  for (char ch : name)
+    if (ch < '0' || ch > '9') s += ch;
+  return s;
+}
+
 /// The relabelling that swaps parts `a` and `b` of one shape (state v of one is state v of the
 /// other): each label of a's own (not b's) paired with the label of b's own that a move between
-/// the same states carries; the labels both have stay. Nothing when the moves do not pair up.
-std::optional<std::vector<LabelId>> pairing(const Lts& a, const Lts& b, std::size_t labels, LabelId tau) {
+/// the same states carries (several such moves: paired by their names without numbers); the
+/// labels both have stay. Nothing when the moves do not pair up.
+std::optional<std::vector<LabelId>> pairing(const Lts& a, const Lts& b, const Alphabet& names, LabelId tau) {
+  const std::size_t labels = names.size();
   std::vector<char> in_a(labels, 0), in_b(labels, 0);
   for (LabelId l : a.alphabet())
     if (l < labels) in_a[l] = 1;
@@ -37,6 +48,15 @@ std::optional<std::vector<LabelId>> pairing(const Lts& a, const Lts& b, std::siz
   std::vector<LabelId> sigma(labels);
   for (LabelId l = 0; l < labels; ++l) sigma[l] = l;
   std::vector<LabelId> to(labels, kUnset), from(labels, kUnset);
+  auto pair = [&](LabelId x, LabelId y) {
+    if (x == tau || y == tau) return false;
+    if (to[x] == kUnset && from[y] == kUnset) {
+      to[x] = y;
+      from[y] = x;
+      return true;
+    }
+    return to[x] == y && from[y] == x;
+  };
   std::vector<Edge> shared_a, shared_b, own_a, own_b;
   for (StateId v = 0; v < a.num_states(); ++v) {
     shared_a.clear();
@@ -51,19 +71,27 @@ std::optional<std::vector<LabelId>> pairing(const Lts& a, const Lts& b, std::siz
     auto by_target = [](const Edge& x, const Edge& y) { return x.target < y.target; };
     std::sort(own_a.begin(), own_a.end(), by_target);
     std::sort(own_b.begin(), own_b.end(), by_target);
-    for (std::size_t i = 0; i < own_a.size(); ++i) {
-      const Edge& x = own_a[i];
-      const Edge& y = own_b[i];
-      if (x.target != y.target) return std::nullopt;
-      // Two own moves to one state: which pairs with which is not told by the shape.
-      if ((i + 1 < own_a.size() && own_a[i + 1].target == x.target) || x.label == tau || y.label == tau)
-        return std::nullopt;
-      if (to[x.label] == kUnset && from[y.label] == kUnset) {
-        to[x.label] = y.label;
-        from[y.label] = x.label;
-      } else if (to[x.label] != y.label || from[y.label] != x.label) {
-        return std::nullopt;
+    for (std::size_t i = 0; i < own_a.size();) {
+      std::size_t j = i;
+      while (j < own_a.size() && own_a[j].target == own_a[i].target) ++j;
+      for (std::size_t k = i; k < j; ++k)
+        if (own_b[k].target != own_a[i].target) return std::nullopt;
+      if (j - i == 1) {
+        if (!pair(own_a[i].label, own_b[i].label)) return std::nullopt;
+      } else {
+        // Several own moves to one state: each of a's with the one of b's of the same skeleton.
+        for (std::size_t k = i; k < j; ++k) {
+          const std::string sk = skeleton(names.name(own_a[k].label));
+          std::optional<LabelId> match;
+          for (std::size_t m = i; m < j; ++m) {
+            if (skeleton(names.name(own_b[m].label)) != sk) continue;
+            if (match) return std::nullopt;  // two of the same skeleton: not told apart
+            match = own_b[m].label;
+          }
+          if (!match || !pair(own_a[k].label, *match)) return std::nullopt;
+        }
       }
+      i = j;
     }
   }
   for (LabelId l = 0; l < labels; ++l) {
@@ -171,7 +199,7 @@ Symmetry Symmetry::of(const GameSpec& spec) {
       std::optional<Swap> swap;
       if (budget >= size) {
         budget -= size;
-        if (auto sigma = pairing(spec.plant_parts[a], spec.plant_parts[b], labels, spec.tau);
+        if (auto sigma = pairing(spec.plant_parts[a], spec.plant_parts[b], spec.alphabet, spec.tau);
             sigma && keeps_goals(spec, *sigma)) {
           swap = Swap{a, b, {}, *sigma};
           for (std::uint32_t c = 0; c < np + spec.monitors.size() && swap; ++c) {
