@@ -946,28 +946,21 @@ Result<SynthesisOutcome> synthesise_on_the_fly(const GameSpec& spec, const Synth
   out.build_seconds = seconds(t0, Clock::now()) - solve_seconds;
   out.symmetry = x.symmetry().describe();
   const auto t2 = Clock::now();
-  if (!out.symmetry.empty() && !out.realizable) {
-    // The explanation's play replayed on the parts' own states; where its cycle does not close
-    // there, explored again without symmetry.
-    Unrealizability u = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
-    if (x.lift(u.trace, u.cycle, 1024)) {
-      out.explanation = std::move(u);
-      if (options.diagnose && out.game_states <= 1'000'000)
-        out.explanation->culprits = diagnose_unrealizable(
-            spec, 64, std::min<std::size_t>(1'000'000, std::max<std::size_t>(200'000, 4 * out.game_states)));
-      return out;
-    }
-    SynthesisOptions plain = options;
-    plain.symmetry = false;
-    auto again = synthesise_on_the_fly(spec, plain);
-    if (!again) return again;
-    if (again.value().realizable)
-      return Failure{"internal: the classes of symmetric states (" + out.symmetry + ") lose, every state wins"};
-    again.value().symmetry = out.symmetry;  // the answer found first over the classes
-    return again;
-  }
   if (!out.realizable) {
-    out.explanation = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
+    Unrealizability u = explain_unrealizable(x.built(std::move(*decided)), *solution, &spec);
+    // Over the classes of symmetric states, the play is replayed on the parts' own states; where
+    // its cycle does not close there, explored again without symmetry.
+    if (!out.symmetry.empty() && !x.lift(u.trace, u.cycle, 1024)) {
+      SynthesisOptions plain = options;
+      plain.symmetry = false;
+      auto again = synthesise_on_the_fly(spec, plain);
+      if (!again) return again;
+      if (again.value().realizable)
+        return Failure{"internal: the classes of symmetric states (" + out.symmetry + ") lose, every state wins"};
+      again.value().symmetry = out.symmetry;  // the answer found first over the classes
+      return again;
+    }
+    out.explanation = std::move(u);
     // The requirements to blame, each smaller game on the fly too (within a few times this one).
     if (options.diagnose && out.game_states <= 1'000'000)
       out.explanation->culprits = diagnose_unrealizable(
