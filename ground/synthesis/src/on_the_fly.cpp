@@ -293,6 +293,34 @@ class Exploration {
     return std::nullopt;
   }
 
+  /// The moves on `labels` only from tuple `cur` into cand_ and cand_tuples_, as generate() gives
+  /// them (all of them where a label is the hidden one, which several parts may take alone).
+  void generate_on(const std::uint32_t* cur, const std::vector<LabelId>& labels) {
+    if (std::find(labels.begin(), labels.end(), spec_.tau) != labels.end()) {
+      (void)generate(cur);
+      return;
+    }
+    cand_.clear();
+    cand_tuples_.clear();
+    std::copy_n(cur, width_, next_.begin());
+    for (LabelId l : labels) {
+      if (l >= participants_.size() || participants_[l].empty()) continue;
+      bool enabled = true, error = false;
+      for (std::size_t r = 0; r < participants_[l].size() && enabled; ++r) {
+        const auto j = participants_[l][r];
+        const StateId t = step_of(spec_.plant_parts[j], cur[j], l);
+        if (t == kNone) {
+          enabled = false;
+        } else {
+          next_[j] = t;
+          error = error || spec_.plant_parts[j].is_error(t);
+        }
+      }
+      if (enabled) candidate(cur, l, error);
+      for (auto j : participants_[l]) next_[j] = cur[j];
+    }
+  }
+
   /// The moves of the composition from tuple `cur` into cand_ and cand_tuples_ (the targets'
   /// tuples as they are, not made canonical); whether the environment has one there (the
   /// controller's moves then do not count).
@@ -407,7 +435,7 @@ class Exploration {
                           const std::vector<LabelId>& labels) {
     std::vector<Move> out(labels.size());
     std::vector<std::uint32_t> from(symmetry_.members());
-    (void)generate(arena_.data() + std::size_t{q} * width_);
+    generate_on(arena_.data() + std::size_t{q} * width_, labels);
     for (std::size_t n = 0; n < labels.size(); ++n) {
       StateId target = kNone;
       for (std::uint64_t k = first_[q]; k < first_[q] + count_[q]; ++k)
@@ -429,10 +457,12 @@ class Exploration {
         break;
       }
     }
-    (void)generate(x.data());
+    std::vector<LabelId> real_labels;
+    for (LabelId l : labels) real_labels.push_back(symmetry_.rename(l, frame));
+    generate_on(x.data(), real_labels);
     for (std::size_t n = 0; n < labels.size(); ++n) {
       if (out[n].target == kNone) continue;
-      const LabelId real = symmetry_.rename(labels[n], frame);
+      const LabelId real = real_labels[n];
       for (std::size_t i = 0; i < cand_.size(); ++i) {
         if (cand_[i].label != real) continue;
         if (cand_[i].error == (out[n].target == error_)) {
