@@ -45,6 +45,40 @@ TEST(SynthCli, RealizableJsonThenVerify) {
   fs::remove(out);
 }
 
+TEST(SynthCli, InterchangeablePartsAreToldAndTheirControllerVerifiedOrNotWrittenPastTheLimit) {
+  // CM-3-3: the cats and the mice explored as one; the controller unfolded onto the parts' own
+  // states, written, and verified by `verify` from the model. Past --max-controller only its size
+  // over the classes: -o is then an error and no file is written.
+  const std::string model = std::string(AMA_SHARED_DIR) + "/corpus/mtsa/dcs/CM-3-3.fsp";
+  const fs::path out = fs::temp_directory_path() / "ama_synth_cli_test_sym.json";
+  fs::remove(out);
+  const auto r = run("synth " + model + " --controller DirectedController --json -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("symmetry"),
+            "3 interchangeable parts (cat[0].move[0] ... cat[2].move[0]), 3 interchangeable parts (mouse[0].move[0] "
+            "... mouse[2].move[0])");
+  EXPECT_TRUE(j.at("controller_built").get<bool>());
+  EXPECT_GT(j.at("controller_states").get<int>(), j.at("symmetric_controller_states").get<int>());
+  EXPECT_TRUE(j.at("verified").get<bool>());
+  ASSERT_TRUE(fs::exists(out));
+  const auto v = run("verify " + model + " --controller DirectedController " + out.string());
+  EXPECT_EQ(v.status, 0) << v.out;
+  fs::remove(out);
+  const auto capped =
+      run("synth " + model + " --controller DirectedController --max-controller 100 -o " + out.string());
+  EXPECT_EQ(capped.status, 1) << capped.out;
+  EXPECT_NE(capped.out.find("symmetry: "), std::string::npos) << capped.out;
+  EXPECT_NE(capped.out.find("not built"), std::string::npos) << capped.out;
+  EXPECT_FALSE(fs::exists(out));
+  const auto every = run("synth " + model + " --controller DirectedController --no-symmetry --json");
+  ASSERT_EQ(every.status, 0) << every.out;
+  const auto k = nlohmann::json::parse(every.out);
+  EXPECT_FALSE(k.contains("symmetry"));
+  EXPECT_GT(k.at("game_states").get<int>(), j.at("game_states").get<int>());
+  EXPECT_EQ(run("synth " + model + " --max-controller 0").status, 2);
+}
+
 TEST(SynthCli, UnrealizableIsADefiniteAnswer) {
   const auto r = run("synth " + corpus("unrealizable/GR1Test11.lts") + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
