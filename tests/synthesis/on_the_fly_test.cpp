@@ -235,6 +235,26 @@ Lts random_part(std::mt19937& rng, std::size_t pool) {
   return std::move(b).build();
 }
 
+/// Fewer than `assumptions` assumptions and fewer than 3 guarantees, random over `fluents` fluents.
+void add_random_goals(GameSpec& spec, std::mt19937& rng, std::uint32_t fluents, unsigned assumptions) {
+  for (unsigned i = 0, na = rng() % assumptions; i < na; ++i)
+    spec.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
+  for (unsigned j = 0, ng = rng() % 3; j < ng; ++j)
+    spec.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
+}
+
+/// The same game over the composition of its parts (`tau`: the composition's hidden label).
+Result<GameSpec> with_composed_plant(const GameSpec& parts, LabelId tau) {
+  GameSpec whole = parts;
+  whole.plant_parts.clear();
+  std::vector<const Lts*> list;
+  for (const auto& p : parts.plant_parts) list.push_back(&p);
+  auto composed = lts::compose(list, tau);
+  if (!composed) return Failure{composed.reason()};
+  whole.plant = std::move(composed).value();
+  return whole;
+}
+
 TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
   std::mt19937 rng(20261217);
   int realizable = 0, unrealizable = 0, early = 0, diagnosed = 0;
@@ -262,18 +282,10 @@ TEST(OnTheFly, RandomCompositionsHaveTheMonolithicAnswer) {
       }
       parts.fluents.push_back(std::move(fl));
     }
-    for (unsigned i = 0, na = rng() % 3; i < na; ++i)
-      parts.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
-    for (unsigned j = 0, ng = rng() % 3; j < ng; ++j)
-      parts.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
-
-    GameSpec whole = parts;
-    whole.plant_parts.clear();
-    std::vector<const Lts*> list;
-    for (const auto& p : parts.plant_parts) list.push_back(&p);
-    auto composed = lts::compose(list, static_cast<LabelId>(pool));  // a tau no part uses
+    add_random_goals(parts, rng, fluents, 3);
+    auto composed = with_composed_plant(parts, static_cast<LabelId>(pool));  // a tau no part uses
     ASSERT_TRUE(composed.ok()) << composed.reason();
-    whole.plant = std::move(composed).value();
+    const GameSpec& whole = composed.value();
 
     auto fly = synthesise_on_the_fly(parts);
     ASSERT_TRUE(fly.ok()) << fly.reason();
@@ -403,18 +415,10 @@ TEST(OnTheFly, RandomCompositionsOfCopiesHaveTheMonolithicAnswerOverTheirSymmetr
       }
       parts.fluents.push_back(std::move(fl));
     }
-    for (unsigned i = 0, na = rng() % 2; i < na; ++i)
-      parts.assumptions.push_back({"A" + std::to_string(i), test::random_formula(rng, fluents, 2)});
-    for (unsigned j = 0, ng = rng() % 3; j < ng; ++j)
-      parts.guarantees.push_back({"G" + std::to_string(j), test::random_formula(rng, fluents, 2)});
-
-    GameSpec whole = parts;
-    whole.plant_parts.clear();
-    std::vector<const Lts*> list;
-    for (const auto& p : parts.plant_parts) list.push_back(&p);
-    auto composed = lts::compose(list, static_cast<LabelId>(pool));
+    add_random_goals(parts, rng, fluents, 2);
+    auto composed = with_composed_plant(parts, static_cast<LabelId>(pool));
     ASSERT_TRUE(composed.ok()) << composed.reason();
-    whole.plant = std::move(composed).value();
+    const GameSpec& whole = composed.value();
 
     auto fly = synthesise_on_the_fly(parts);
     ASSERT_TRUE(fly.ok()) << fly.reason();

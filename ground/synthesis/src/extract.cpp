@@ -2,9 +2,26 @@
 
 #include <algorithm>
 
+#include "game_detail.hpp"
 #include "huge_pages.hpp"
 
 namespace ama::synthesis {
+
+Result<detail::ControllerActions> detail::controller_actions(const Game& game,
+                                                             const std::vector<LabelId>& plant_alphabet) {
+  // The plant's labels in id order.
+  std::vector<LabelId> labels(plant_alphabet);
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  ControllerActions named;
+  named.to_local.assign(game.alphabet().size(), kNotAnAction);
+  for (LabelId l : labels) {
+    if (l >= game.alphabet().size()) return Failure{"plant label outside the game's alphabet"};
+    named.to_local[l] = named.actions.intern(game.alphabet().name(l));
+    named.flags.push_back(game.controllable(l));
+  }
+  return named;
+}
 
 Result<ExtractedController> extract_controller(const Game& game, const Gr1Solution& solution, const std::string& name,
                                                const std::vector<LabelId>& plant_alphabet) {
@@ -16,18 +33,9 @@ Result<ExtractedController> extract_controller(const Game& game, const Gr1Soluti
     return goals[m].test(s) ? (m + 1) % k : m;
   };
 
-  // Controller alphabet: the plant's labels in id order.
-  std::vector<LabelId> labels(plant_alphabet);
-  std::sort(labels.begin(), labels.end());
-  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-  std::vector<LabelId> to_local(game.alphabet().size(), 0xFFFFFFFFU);
-  Alphabet actions;
-  std::vector<bool> flags;
-  for (LabelId l : labels) {
-    if (l >= game.alphabet().size()) return Failure{"plant label outside the game's alphabet"};
-    to_local[l] = actions.intern(game.alphabet().name(l));
-    flags.push_back(game.controllable(l));
-  }
+  auto named = detail::controller_actions(game, plant_alphabet);
+  if (!named) return Failure{named.reason()};
+  auto& [actions, flags, to_local] = named.value();
 
   // (game state, memory) -> controller state, as one flat array of k * n entries.
   std::vector<StateId> index;
@@ -51,7 +59,7 @@ Result<ExtractedController> extract_controller(const Game& game, const Gr1Soluti
     const auto& rank = solution.rank[m];
     const auto out = game.out(s);
     auto emit = [&](const Edge& e) -> bool {
-      if (!solution.winning.test(e.target) || to_local[e.label] == 0xFFFFFFFFU) return false;
+      if (!solution.winning.test(e.target) || to_local[e.label] == detail::kNotAnAction) return false;
       const StateId t = intern(e.target, update(e.target, m));
       builder.add_transition(static_cast<StateId>(c), to_local[e.label], t);
       ++transitions;

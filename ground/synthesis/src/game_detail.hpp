@@ -142,6 +142,17 @@ void build_predecessors(std::size_t n, const std::vector<std::uint32_t>& offsets
                                                         const Gr1Solution& solution, const GameSpec& spec,
                                                         const std::vector<LabelId>& plant_alphabet, bool check);
 
+/// The controller's actions: the labels of `plant_alphabet` in id order with their controllable
+/// flags, and each game label's index among them (kNotAnAction where it is none).
+inline constexpr LabelId kNotAnAction = 0xFFFFFFFFU;
+struct ControllerActions {
+  Alphabet actions;
+  std::vector<bool> flags;
+  std::vector<LabelId> to_local;
+};
+[[nodiscard]] Result<ControllerActions> controller_actions(const Game& game,
+                                                           const std::vector<LabelId>& plant_alphabet);
+
 /// Why `spec` is inconsistent (label or fluent ids out of range, a fluent both initiated and
 /// terminated by one label), or nothing.
 [[nodiscard]] std::optional<std::string> check_spec(const GameSpec& spec);

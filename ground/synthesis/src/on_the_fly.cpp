@@ -305,20 +305,23 @@ class Exploration {
     std::copy_n(cur, width_, next_.begin());
     for (LabelId l : labels) {
       if (l >= participants_.size() || participants_[l].empty()) continue;
-      bool enabled = true, error = false;
-      for (std::size_t r = 0; r < participants_[l].size() && enabled; ++r) {
-        const auto j = participants_[l][r];
-        const StateId t = step_of(spec_.plant_parts[j], cur[j], l);
-        if (t == kNone) {
-          enabled = false;
-        } else {
-          next_[j] = t;
-          error = error || spec_.plant_parts[j].is_error(t);
-        }
-      }
-      if (enabled) candidate(cur, l, error);
+      bool error = false;
+      if (join(cur, l, 0, error)) candidate(cur, l, error);
       for (auto j : participants_[l]) next_[j] = cur[j];
     }
+  }
+
+  /// Moves the participants of `l` from the `first`-th on in next_ (the caller restores them);
+  /// whether each can, `error` set when one reaches its ERROR.
+  bool join(const std::uint32_t* cur, LabelId l, std::size_t first, bool& error) {
+    for (std::size_t r = first; r < participants_[l].size(); ++r) {
+      const auto j = participants_[l][r];
+      const StateId t = step_of(spec_.plant_parts[j], cur[j], l);
+      if (t == kNone) return false;
+      next_[j] = t;
+      error = error || spec_.plant_parts[j].is_error(t);
+    }
+    return true;
   }
 
   /// The moves of the composition from tuple `cur` into cand_ and cand_tuples_ (the targets'
@@ -335,19 +338,8 @@ class Exploration {
         bool error = part.is_error(e.target);
         if (l != spec_.tau && participants_[l].size() > 1) {
           if (participants_[l][0] != i) continue;  // the first participant generates the move
-          bool enabled = true;
           next_[i] = e.target;
-          for (std::size_t r = 1; r < participants_[l].size() && enabled; ++r) {
-            const auto j = participants_[l][r];
-            const StateId t = step_of(spec_.plant_parts[j], cur[j], l);
-            if (t == kNone) {
-              enabled = false;
-            } else {
-              next_[j] = t;
-              error = error || spec_.plant_parts[j].is_error(t);
-            }
-          }
-          if (enabled) candidate(cur, l, error);
+          if (join(cur, l, 1, error)) candidate(cur, l, error);
           for (auto j : participants_[l]) next_[j] = cur[j];
           continue;
         }
@@ -497,17 +489,9 @@ class Exploration {
       if (goals.empty()) return 0;
       return goals[m].test(q) ? static_cast<std::uint32_t>((m + 1) % k) : m;
     };
-    std::vector<LabelId> labels(plant_alphabet);
-    std::sort(labels.begin(), labels.end());
-    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-    std::vector<LabelId> to_local(game.alphabet().size(), kNone);
-    Alphabet actions;
-    std::vector<bool> flags;
-    for (LabelId l : labels) {
-      if (l >= game.alphabet().size()) return Failure{"plant label outside the game's alphabet"};
-      to_local[l] = actions.intern(game.alphabet().name(l));
-      flags.push_back(game.controllable(l));
-    }
+    auto named = detail::controller_actions(game, plant_alphabet);
+    if (!named) return Failure{named.reason()};
+    auto& [actions, flags, to_local] = named.value();
     const std::size_t w = width_ + 1;  // the tuple, then the guarantee counter
     const std::size_t members = symmetry_.members();
     detail::MappedArray<std::uint32_t> states, frames;  // by controller state: tuple and counter; frame
@@ -558,7 +542,7 @@ class Exploration {
         labels_out.push_back(best->label);
       }
       for (const Move& mv : moves(x, q, frame, labels_out)) {
-        if (mv.real == kNone || to_local[mv.real] == kNone)
+        if (mv.real == kNone || to_local[mv.real] == detail::kNotAnAction)
           return Failure{"internal: a move of the strategy has no counterpart on the parts' own states"};
         if (!sol.winning.test(mv.target)) return Failure{"internal: the strategy leaves the winning region"};
         const StateId t = intern(mv.tuple, update(mv.target, m), mv.target, mv.frame);
