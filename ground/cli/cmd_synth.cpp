@@ -3,7 +3,6 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -70,10 +69,9 @@ int run_synth(const std::vector<std::string>& argv) {
   options.verify = !args.flag("--no-verify");
   options.guided = !args.flag("--breadth-first");
   options.symmetry = !args.flag("--no-symmetry");
-  if (auto m = args.value("--max-controller")) {
-    char* end = nullptr;
-    const unsigned long long n = std::strtoull(m->c_str(), &end, 10);
-    if (m->empty() || *end != '\0' || n == 0) throw ama::cli::UsageError("--max-controller takes a positive count");
+  if (args.value("--max-controller")) {
+    const double n = args.number_or("--max-controller", 0);
+    if (!(n >= 1)) throw ama::cli::UsageError("--max-controller must be at least 1");
     options.max_controller_states = static_cast<std::size_t>(n);
   }
   if (auto st = args.value("--strategy")) {

@@ -267,11 +267,11 @@ class Exploration {
   /// Generates the moves of frontier state `s`. Fails on a nondeterministic composition.
   std::optional<std::string> expand(StateId s) {
     const bool env = generate(arena_.data() + std::size_t{s} * width_);
-    if (!symmetry_.empty())
-      for (std::size_t c = 0; c < cand_.size(); ++c)
-        if (!cand_[c].error) symmetry_.canonicalise(cand_tuples_.data() + c * width_);
-    for (std::size_t c = 0; c < cand_.size(); ++c)
-      if (!cand_[c].error) index_.prefetch(cand_tuples_.data() + c * width_);
+    for (std::size_t c = 0; c < cand_.size(); ++c) {
+      if (cand_[c].error) continue;
+      if (!symmetry_.empty()) symmetry_.canonicalise(cand_tuples_.data() + c * width_);
+      index_.prefetch(cand_tuples_.data() + c * width_);
+    }
     const std::size_t begin = edges_.size();
     make_room(edges_, cand_.size());
     for (std::size_t c = 0; c < cand_.size(); ++c) {
@@ -423,15 +423,24 @@ class Exploration {
     StateId target = kNone;
     std::vector<std::uint32_t> tuple, frame;
   };
-  std::vector<Move> moves(const std::vector<std::uint32_t>& x, StateId q, const std::vector<std::uint32_t>& frame,
-                          const std::vector<LabelId>& labels) {
-    std::vector<Move> out(labels.size());
-    std::vector<std::uint32_t> from(symmetry_.members());
+  /// (The result is overwritten by the next call.)
+  const std::vector<Move>& moves(const std::vector<std::uint32_t>& x, StateId q,
+                                 const std::vector<std::uint32_t>& frame, const std::vector<LabelId>& labels) {
+    auto& out = moves_;
+    out.resize(labels.size());
+    for (auto& m : out) {
+      m.real = kNone;
+      m.target = kNone;
+    }
+    auto& from = from_;
+    from.resize(symmetry_.members());
     generate_on(arena_.data() + std::size_t{q} * width_, labels);
+    const auto begin = edges_.begin() + static_cast<std::ptrdiff_t>(first_[q]);
+    const auto end = begin + count_[q];
     for (std::size_t n = 0; n < labels.size(); ++n) {
-      StateId target = kNone;
-      for (std::uint64_t k = first_[q]; k < first_[q] + count_[q]; ++k)
-        if (edges_[k].label == labels[n]) target = edges_[k].target;
+      // A state's moves are sorted by label, one per label.
+      const auto e = std::lower_bound(begin, end, labels[n], [](const Edge& a, LabelId l) { return a.label < l; });
+      const StateId target = e != end && e->label == labels[n] ? e->target : kNone;
       for (std::size_t i = 0; i < cand_.size() && target != kNone; ++i) {
         if (cand_[i].label != labels[n]) continue;
         if (cand_[i].error != (target == error_)) break;
@@ -449,7 +458,8 @@ class Exploration {
         break;
       }
     }
-    std::vector<LabelId> real_labels;
+    auto& real_labels = real_labels_;
+    real_labels.clear();
     for (LabelId l : labels) real_labels.push_back(symmetry_.rename(l, frame));
     generate_on(x.data(), real_labels);
     for (std::size_t n = 0; n < labels.size(); ++n) {
@@ -572,7 +582,7 @@ class Exploration {
     auto move = [&](const std::string& name) -> std::optional<std::string> {
       const auto l = spec_.alphabet.find(name);
       if (!l || q == error_ || !expanded_[q]) return std::nullopt;
-      auto mv = std::move(moves(x, q, frame, {*l}).front());
+      Move mv = moves(x, q, frame, {*l}).front();
       if (mv.real == kNone) return std::nullopt;
       q = mv.target;
       if (q != error_) {
@@ -855,6 +865,9 @@ class Exploration {
   std::vector<std::uint32_t> next_ = std::vector<std::uint32_t>(width_);
   std::vector<Candidate> cand_;
   std::vector<std::uint32_t> cand_tuples_;
+  std::vector<Move> moves_;  ///< moves()'s result, its buffers kept from call to call
+  std::vector<std::uint32_t> from_;
+  std::vector<LabelId> real_labels_;
 };
 
 }  // namespace

@@ -23,8 +23,6 @@ class Symmetry {
   static Symmetry of(const GameSpec& spec);
 
   [[nodiscard]] bool empty() const { return classes_.empty(); }
-  /// Each class of interchangeable parts (part indices, at least two each).
-  [[nodiscard]] const std::vector<std::vector<std::uint32_t>>& classes() const { return classes_; }
   /// The classes, each as its size and an action of its first and last part's own:
   /// "3 interchangeable parts (mouse[0].move[0] ... mouse[2].move[0])".
   [[nodiscard]] std::string describe() const { return description_; }
